@@ -1,0 +1,257 @@
+//! Rotor aerodynamics: the NREL 5-MW Cp/Ct table and the actuator-disc models of FOWFSim-Dyn.
+//!
+//! * Table mode (the paper's 3-input mode): `Cp(lambda, beta)` and `Ct(lambda, beta)` by bilinear
+//!   interpolation on the FOWFSim-Dyn / Homer grid (`paraVal.mat`: pitch -30..30 deg x tsr
+//!   1..25.75), exactly as MATLAB `interp2` does in FOWFSim-Dyn. Outside the grid the arguments
+//!   are clamped and the clamp is reported.
+//! * Axial-induction mode: `Ct(a, gamma)` and `Cp(a, gamma)` of the yawed actuator disc
+//!   (`Vortex`, the FOWFSim-Dyn default, with skew angle `chi = (1 + 0.6 a) gamma`:
+//!   `K = cos g + tan(chi/2) sin g - a sec^2(chi/2)`, `Ct = 4 a K`, `Cp = 4 a (cos g - a) K`;
+//!   also `Momentum` and `Glauert`).
+//!
+//! Pitch follows the OpenFAST convention (positive toward feather, negative toward stall).
+//!
+//! # References
+//! Kheirabadi & Nagamune (2021), FOWFSim-Dyn, Ocean Eng. 234:109313 and its public code;
+//! Jonkman et al. (2009), NREL/TP-500-38060.
+
+use crate::ModelError;
+
+/// The FOWFSim-Dyn / Homer Cp/Ct grid shipped with this crate (see `data/` for provenance).
+pub const FOWFSIM_TABLE_CSV: &str = include_str!("../data/nrel5mw_cp_ct_fowfsim_paraval.csv");
+/// The ROSCO NREL-5MW Cp/Ct/Cq table (pitch -5..30 deg), for cross-checks.
+pub const ROSCO_TABLE_CSV: &str = include_str!("../data/nrel5mw_cp_ct_cq.csv");
+
+/// A rectangular Cp/Ct table over (pitch, tip-speed ratio).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CpCtTable {
+    /// Pitch grid [rad], ascending.
+    pub pitch: Vec<f64>,
+    /// Tip-speed-ratio grid [-], ascending.
+    pub tsr: Vec<f64>,
+    /// `cp[ip * tsr.len() + il]`.
+    pub cp: Vec<f64>,
+    /// `ct[ip * tsr.len() + il]`.
+    pub ct: Vec<f64>,
+}
+
+/// Result of a table lookup.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AeroCoefficients {
+    /// Power coefficient.
+    pub cp: f64,
+    /// Thrust coefficient.
+    pub ct: f64,
+    /// True when lambda or beta had to be clamped into the table.
+    pub clamped: bool,
+}
+
+impl CpCtTable {
+    /// Parses the long-format CSV (`pitch_deg,tsr,cp,ct[,cq]`, `#` comment lines).
+    ///
+    /// # Errors
+    /// A malformed line, a non-rectangular grid or non-finite values.
+    pub fn from_csv(text: &str) -> Result<Self, ModelError> {
+        let mut rows: Vec<(f64, f64, f64, f64)> = Vec::new();
+        let mut header_seen = false;
+        for (lineno, line) in text.lines().enumerate() {
+            let line = line.trim();
+            if line.is_empty() || line.starts_with('#') {
+                continue;
+            }
+            if !header_seen {
+                header_seen = true;
+                if line.starts_with("pitch") {
+                    continue;
+                }
+            }
+            let f: Vec<&str> = line.split(',').collect();
+            if f.len() < 4 {
+                return Err(ModelError::Data(format!("Cp/Ct table line {}: expected pitch_deg,tsr,cp,ct", lineno + 1)));
+            }
+            let mut v = [0.0; 4];
+            for k in 0..4 {
+                v[k] = f[k].trim().parse::<f64>().map_err(|e| {
+                    ModelError::Data(format!("Cp/Ct table line {}: field {} '{}': {e}", lineno + 1, k + 1, f[k]))
+                })?;
+                if !v[k].is_finite() {
+                    return Err(ModelError::Data(format!("Cp/Ct table line {}: non-finite value", lineno + 1)));
+                }
+            }
+            rows.push((v[0], v[1], v[2], v[3]));
+        }
+        let mut pitch: Vec<f64> = rows.iter().map(|r| r.0).collect();
+        pitch.sort_by(f64::total_cmp);
+        pitch.dedup();
+        let mut tsr: Vec<f64> = rows.iter().map(|r| r.1).collect();
+        tsr.sort_by(f64::total_cmp);
+        tsr.dedup();
+        if pitch.len() < 2 || tsr.len() < 2 || pitch.len() * tsr.len() != rows.len() {
+            return Err(ModelError::Data(format!(
+                "Cp/Ct table is not a full grid: {} pitch x {} tsr values but {} rows",
+                pitch.len(),
+                tsr.len(),
+                rows.len()
+            )));
+        }
+        let nl = tsr.len();
+        let mut cp = vec![f64::NAN; rows.len()];
+        let mut ct = vec![f64::NAN; rows.len()];
+        for r in &rows {
+            let ip = pitch.binary_search_by(|p| p.total_cmp(&r.0)).expect("pitch value present");
+            let il = tsr.binary_search_by(|p| p.total_cmp(&r.1)).expect("tsr value present");
+            cp[ip * nl + il] = r.2;
+            ct[ip * nl + il] = r.3;
+        }
+        if cp.iter().any(|x| x.is_nan()) {
+            return Err(ModelError::Data("Cp/Ct table has duplicate rows".into()));
+        }
+        Ok(Self { pitch: pitch.iter().map(|p| p.to_radians()).collect(), tsr, cp, ct })
+    }
+
+    /// The FOWFSim-Dyn grid (the default of plant and controller).
+    pub fn fowfsim() -> Self {
+        Self::from_csv(FOWFSIM_TABLE_CSV).expect("the shipped FOWFSim table parses")
+    }
+
+    /// The ROSCO table.
+    pub fn rosco() -> Self {
+        Self::from_csv(ROSCO_TABLE_CSV).expect("the shipped ROSCO table parses")
+    }
+
+    /// Bilinear lookup at tip-speed ratio `tsr` and pitch `pitch` [rad]; arguments outside the
+    /// grid are clamped (reported in [`AeroCoefficients::clamped`]).
+    pub fn lookup(&self, tsr: f64, pitch: f64) -> AeroCoefficients {
+        let (il, fl, cl) = locate(&self.tsr, tsr);
+        let (ip, fp, cpc) = locate(&self.pitch, pitch);
+        let nl = self.tsr.len();
+        let at = |v: &[f64], i: usize, j: usize| v[i * nl + j];
+        let bil = |v: &[f64]| {
+            let a = at(v, ip, il) * (1.0 - fl) + at(v, ip, il + 1) * fl;
+            let b = at(v, ip + 1, il) * (1.0 - fl) + at(v, ip + 1, il + 1) * fl;
+            a * (1.0 - fp) + b * fp
+        };
+        AeroCoefficients { cp: bil(&self.cp), ct: bil(&self.ct), clamped: cl || cpc }
+    }
+}
+
+/// Cell index, fraction in the cell and clamp flag.
+fn locate(grid: &[f64], x: f64) -> (usize, f64, bool) {
+    let n = grid.len();
+    let (lo, hi) = (grid[0], grid[n - 1]);
+    let (xc, clamped) = if x.is_nan() {
+        (lo, true)
+    } else if x < lo {
+        (lo, true)
+    } else if x > hi {
+        (hi, true)
+    } else {
+        (x, false)
+    };
+    let i = match grid.binary_search_by(|g| g.total_cmp(&xc)) {
+        Ok(i) => i.min(n - 2),
+        Err(i) => (i.max(1) - 1).min(n - 2),
+    };
+    let f = ((xc - grid[i]) / (grid[i + 1] - grid[i])).clamp(0.0, 1.0);
+    (i, f, clamped)
+}
+
+/// Actuator-disc model of the axial-induction mode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ActuatorDisc {
+    /// Coleman-type vortex model with skew `chi = (1 + 0.6 a) gamma` (FOWFSim-Dyn default).
+    #[default]
+    Vortex,
+    /// Plain momentum theory with `cos(gamma)` projection.
+    Momentum,
+    /// Glauert's yawed momentum theory.
+    Glauert,
+}
+
+impl ActuatorDisc {
+    /// `(Ct, Cp)` for axial induction `a` and relative yaw `gamma` [rad].
+    pub fn coefficients(self, a: f64, gamma: f64) -> (f64, f64) {
+        let c = gamma.cos();
+        match self {
+            ActuatorDisc::Vortex => {
+                let chi = (1.0 + 0.6 * a) * gamma;
+                let half = 0.5 * chi;
+                let k = c + half.tan() * gamma.sin() - a / (half.cos() * half.cos());
+                (4.0 * a * k, 4.0 * a * (c - a) * k)
+            }
+            ActuatorDisc::Momentum => (4.0 * a * (c - a), 4.0 * a * (c - a) * (c - a)),
+            ActuatorDisc::Glauert => {
+                let s = (1.0 - a * (2.0 * c - a)).max(0.0).sqrt();
+                (4.0 * a * s, 4.0 * a * (c - a) * s)
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a3_table_nodes_are_exact() {
+        let t = CpCtTable::fowfsim();
+        assert_eq!(t.pitch.len(), 100);
+        assert_eq!(t.tsr.len(), 100);
+        let n = t.lookup(7.5, (-0.303030303030_f64).to_radians());
+        assert!((n.cp - 0.498624).abs() < 2e-6 && (n.ct - 0.810540).abs() < 2e-6, "{n:?}");
+        let p = t.lookup(7.5, 0.303030303030_f64.to_radians());
+        assert!((p.cp - 0.497032).abs() < 2e-6 && (p.ct - 0.779178).abs() < 2e-6, "{p:?}");
+    }
+
+    #[test]
+    fn a4_bilinear_matches_interp2() {
+        let t = CpCtTable::fowfsim();
+        for (beta, tsr, cp, ct) in [
+            (0.0, 7.5, 0.497828, 0.794859),
+            (-7.358, 5.702, 0.252737, 0.696128),
+            (-20.0, 5.702, -0.397374, 0.579434),
+        ] {
+            let c = t.lookup(tsr, f64::to_radians(beta));
+            assert!((c.cp - cp).abs() < 1e-6, "cp at ({beta}, {tsr}): {} vs {cp}", c.cp);
+            assert!((c.ct - ct).abs() < 1e-6, "ct at ({beta}, {tsr}): {} vs {ct}", c.ct);
+            assert!(!c.clamped);
+        }
+    }
+
+    #[test]
+    fn a1_a2_rosco_table_nodes() {
+        let t = CpCtTable::rosco();
+        for (beta, tsr, cp, ct) in [(0.0, 7.5, 0.465861, 0.778188), (-5.0, 5.5, 0.306243, 0.634417), (20.0, 3.5, 0.069499, 0.083356)] {
+            let c = t.lookup(tsr, f64::to_radians(beta));
+            assert!((c.cp - cp).abs() < 1e-9 && (c.ct - ct).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn lookup_clamps_outside_the_grid() {
+        let t = CpCtTable::fowfsim();
+        let c = t.lookup(40.0, 1.0);
+        assert!(c.clamped && c.cp.is_finite());
+        let c = t.lookup(f64::NAN, 0.0);
+        assert!(c.clamped && c.cp.is_finite());
+    }
+
+    #[test]
+    fn w1_vortex_ct() {
+        let (ct0, _) = ActuatorDisc::Vortex.coefficients(0.3, 0.0);
+        let (ct20, _) = ActuatorDisc::Vortex.coefficients(0.3, 20f64.to_radians());
+        assert!((ct0 - 0.8400).abs() < 1e-4);
+        assert!((ct20 - 0.8377).abs() < 1e-4, "{ct20}");
+        let (_, cp0) = ActuatorDisc::Vortex.coefficients(0.3, 0.0);
+        assert!((cp0 - 4.0 * 0.3 * 0.49).abs() < 1e-12);
+    }
+
+    #[test]
+    fn malformed_table_is_rejected_with_a_line_number() {
+        let e = CpCtTable::from_csv("pitch_deg,tsr,cp,ct\n0,1,0.1\n").unwrap_err();
+        assert!(e.to_string().contains("line 2"), "{e}");
+        let e = CpCtTable::from_csv("0,1,0.1,0.2\n0,2,x,0.2\n").unwrap_err();
+        assert!(e.to_string().contains("'x'"), "{e}");
+    }
+}

@@ -1,0 +1,590 @@
+//! Dynamic wake module of FOWFSim-Dyn: eqs (1)-(4) of the paper.
+//!
+//! Each turbine `i` carries a wake on a 1-D grid `xh >= 0` in its translating frame, with four
+//! fields per node: the centre-line offset `y_w` (relative to the platform), the mean wake
+//! velocity `v_w = (v_wx, v_wy)` (relative to the platform velocity) and the top-hat diameter
+//! `D_w`. With the advection speed `c = U_inf - v_x,i`:
+//!
+//! ```text
+//! dv_w/dt + c dv_w/dxh = dV_inf/dt - dv_i/dt + (2 k_t / D_w) (V_inf - v_i - v_w)    (1)
+//! dy_w/dt + c dy_w/dxh = v_wy                                                     (2)
+//! dD_w/dt + c dD_w/dxh = k_t                                                      (3)
+//! ```
+//!
+//! solved by the method of lines on the FOWFSim-Dyn grid (cells of one rotor diameter plus four
+//! halving end cells), with central differences (first node against the rotor boundary value,
+//! backward difference at the last node) or first-order upwind differences. The rotor boundary
+//! condition is `y_w = 0`, `D_w = D`, `|v_w0| = |V_rel| sqrt(|1 - Ct|)` deflected by the Jimenez
+//! skew angle `-cos^2(g) sin(g) Ct / 2` (or Bastankhah's). `k_t = k_D U_ref` is constant.
+//!
+//! The velocity seen by a downstream rotor is a Gaussian profile with standard deviation
+//! `b(dx) = D (s dx/D + c)` and an amplitude `0.5 ((D_w/2)/b)^2 (U_inf - U_w)` from momentum
+//! equivalence with the top-hat, averaged over the rotor disc (radial trapezoid with the
+//! arc-overlap angle, 10 points as FOWFSim-Dyn), ignored beyond the top-hat edge
+//! `d >= R + D_w/2`, and wakes are combined by the kinetic-energy-deficit rule (4):
+//! `V_i = (|V_inf| - sqrt(sum_q (|V_inf| - V_q->i . n_inf)^2)) n_inf`.
+//!
+//! Deviation from FOWFSim-Dyn, by default: the radial quadrature is applied to the *deficit*
+//! only (the free-stream part of the rotor average is integrated exactly). FOWFSim-Dyn
+//! integrates the whole profile with 10 points, which, for an off-centre rotor, creates a
+//! spurious deficit or surplus of up to a few percent of `U_inf` even where the wake has none.
+//! [`RotorAverage::FowfsimFullProfile`] restores the reference behaviour. Wake interpolation
+//! between nodes uses a local C1 cubic (three-point slopes) instead of MATLAB's global spline.
+//!
+//! # References
+//! Kheirabadi & Nagamune (2021), Ocean Eng. 234:109313; Jimenez et al. (2010), Wind Energy 13;
+//! Bastankhah & Porte-Agel (2016), JFM 806.
+
+use serde::{Deserialize, Serialize};
+
+/// Finite-difference stencil of the advection term.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Stencil {
+    /// Central differences (FOWFSim-Dyn `CentralDiff = 1`, the reference).
+    #[default]
+    Central,
+    /// First-order upwind differences (`CentralDiff = 0`).
+    Upwind,
+}
+
+/// Rotor boundary condition (near-wake velocity and skew angle).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RotorBoundary {
+    /// `|v_w0| = |V_rel| sqrt(|1 - Ct|)`, `theta_0 = -cos^2 g sin g Ct/2` (FOWFSim-Dyn default).
+    #[default]
+    Jimenez,
+    /// `|v_w0| = |V_rel| sqrt(1 - Ct)`, `theta_0 = -0.3 g / cos g (1 - sqrt(1 - Ct cos g))`.
+    Bastankhah,
+}
+
+/// How the rotor-averaged wake velocity is integrated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RotorAverage {
+    /// Quadrature of the Gaussian deficit only; the free stream integrates exactly.
+    #[default]
+    DeficitOnly,
+    /// FOWFSim-Dyn: quadrature of the whole velocity profile.
+    FowfsimFullProfile,
+}
+
+/// How the wakes start.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WakeInit {
+    /// Analytic steady state of eqs (1)-(3) for the initial inflow and controls, turbine by
+    /// turbine from upstream (no start-up transient).
+    #[default]
+    Steady,
+    /// FOWFSim-Dyn: no deficit, `D_w = D + (k_t/|V|) xh`; the wake fills in at the advection speed.
+    Freestream,
+}
+
+/// Wake-model parameters (FOWFSim-Dyn defaults).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct WakeParams {
+    /// Diametral spatial expansion constant k_D [-] (`k_t = k_D U_ref`).
+    pub expansion_constant: f64,
+    /// Reference speed U_ref for `k_t` [m/s]; FOWFSim-Dyn uses the mean wind speed.
+    pub reference_speed: f64,
+    /// Slope s of the Gaussian width `b = D (s dx/D + c)` [-].
+    pub sigma_slope: f64,
+    /// Intercept c of the Gaussian width [-].
+    pub sigma_intercept: f64,
+    /// Advection stencil.
+    pub stencil: Stencil,
+    /// Rotor boundary condition.
+    pub boundary: RotorBoundary,
+    /// Clamp Ct to <= 1 in the boundary condition (FOWFSim-Dyn's `|1 - Ct|` makes Ct > 1 shrink
+    /// the deficit).
+    pub clamp_ct: bool,
+    /// Radial quadrature points of the rotor average (10 = FOWFSim-Dyn).
+    pub rotor_points: usize,
+    /// Rotor-average integration mode.
+    pub rotor_average: RotorAverage,
+    /// Include `dV_inf/dt` in eq (1) (FOWFSim-Dyn sets it to zero).
+    pub freestream_acceleration: bool,
+    /// Initial wake state.
+    pub initial: WakeInit,
+    /// Main cell length as a multiple of D [-].
+    pub cell_diameters: f64,
+    /// Halving end cells (FOWFSim-Dyn `NumMeshRedElm = 4`).
+    pub end_cells: usize,
+}
+
+impl Default for WakeParams {
+    fn default() -> Self {
+        Self {
+            expansion_constant: 0.08,
+            reference_speed: 14.0,
+            sigma_slope: 0.0250176061678923,
+            sigma_intercept: 0.396350723166689,
+            stencil: Stencil::Central,
+            boundary: RotorBoundary::Jimenez,
+            clamp_ct: true,
+            rotor_points: 10,
+            rotor_average: RotorAverage::DeficitOnly,
+            freestream_acceleration: false,
+            initial: WakeInit::Steady,
+            cell_diameters: 1.0,
+            end_cells: 4,
+        }
+    }
+}
+
+impl WakeParams {
+    /// Checks ranges.
+    ///
+    /// # Errors
+    /// The first parameter out of range.
+    pub fn validate(&self) -> Result<(), crate::ModelError> {
+        crate::check_range("wake.expansion_constant", self.expansion_constant, 1e-4, 1.0, "-")?;
+        crate::check_range("wake.reference_speed", self.reference_speed, 1.0, 60.0, "m/s")?;
+        crate::check_range("wake.sigma_slope", self.sigma_slope, 0.0, 1.0, "-")?;
+        crate::check_range("wake.sigma_intercept", self.sigma_intercept, 0.01, 5.0, "-")?;
+        crate::check_range("wake.rotor_points", self.rotor_points as f64, 2.0, 10_000.0, "-")?;
+        crate::check_range("wake.cell_diameters", self.cell_diameters, 0.05, 10.0, "-")?;
+        crate::check_range("wake.end_cells", self.end_cells as f64, 0.0, 10.0, "-")?;
+        Ok(())
+    }
+
+    /// Temporal expansion rate k_t [m/s].
+    pub fn expansion_rate(&self) -> f64 {
+        self.expansion_constant * self.reference_speed
+    }
+
+    /// Gaussian standard deviation b [m] at downstream distance `dx` for rotor diameter `d`.
+    #[inline]
+    pub fn gauss_width(&self, dx: f64, d: f64) -> f64 {
+        d * (self.sigma_slope * dx / d + self.sigma_intercept)
+    }
+}
+
+/// The FOWFSim-Dyn grid of one wake.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WakeGrid {
+    /// Node positions including the rotor node 0: `xe[0] = 0`, states at `xe[1..]`.
+    pub xe: Vec<f64>,
+    /// Per state node j: coefficients of `f[j-1], f[j], f[j+1]` (extended indices) in df/dx.
+    coef: Vec<[f64; 3]>,
+    /// Interpolation slopes' weights per extended node: (w_left, w_right) for a 3-point slope.
+    slope_w: Vec<(f64, f64)>,
+}
+
+impl WakeGrid {
+    /// Builds the grid of a wake of length `domain` [m] with main cells of about `cell` [m].
+    pub fn new(domain: f64, cell: f64, end_cells: usize, stencil: Stencil) -> Self {
+        let n = (domain / cell).ceil().max(1.0) as usize;
+        let dx = domain / n as f64;
+        let mut xe = vec![0.0];
+        for k in 0..n {
+            xe.push(dx * (k + 1) as f64);
+        }
+        let mut h = dx / 2.0;
+        for _ in 0..end_cells {
+            let last = *xe.last().expect("non-empty");
+            xe.push(last + h);
+            h /= 2.0;
+        }
+        let m = xe.len() - 1;
+        let coef = (1..=m)
+            .map(|je| {
+                if stencil == Stencil::Upwind || je == m {
+                    let inv = 1.0 / (xe[je] - xe[je - 1]);
+                    [-inv, inv, 0.0]
+                } else {
+                    let inv = 1.0 / (xe[je + 1] - xe[je - 1]);
+                    [-inv, 0.0, inv]
+                }
+            })
+            .collect();
+        let slope_w = (0..xe.len())
+            .map(|j| {
+                if j == 0 || j == xe.len() - 1 {
+                    (0.0, 0.0)
+                } else {
+                    let hl = xe[j] - xe[j - 1];
+                    let hr = xe[j + 1] - xe[j];
+                    (hr / (hl + hr), hl / (hl + hr))
+                }
+            })
+            .collect();
+        Self { xe, coef, slope_w }
+    }
+
+    /// Number of state nodes (without the rotor node).
+    pub fn nodes(&self) -> usize {
+        self.xe.len() - 1
+    }
+
+    /// Downstream end of the grid [m].
+    pub fn length(&self) -> f64 {
+        *self.xe.last().expect("non-empty")
+    }
+}
+
+/// Rotor boundary values `[y_w, v_wx, v_wy, D_w]` of a wake.
+pub type Boundary = [f64; 4];
+
+/// Read-only view of one wake's state.
+#[derive(Debug, Clone, Copy)]
+pub struct WakeView<'a> {
+    /// The grid.
+    pub grid: &'a WakeGrid,
+    /// `[y_w | v_wx | v_wy | D_w]`, each of `grid.nodes()` values.
+    pub state: &'a [f64],
+    /// Rotor boundary values.
+    pub boundary: Boundary,
+}
+
+impl WakeView<'_> {
+    #[inline]
+    fn value(&self, field: usize, je: usize) -> f64 {
+        if je == 0 { self.boundary[field] } else { self.state[field * self.grid.nodes() + je - 1] }
+    }
+
+    /// The four fields at downstream distance `x` (local C1 cubic Hermite), or `None` beyond the
+    /// grid.
+    #[inline]
+    pub fn sample(&self, x: f64) -> Option<[f64; 4]> {
+        let xe = &self.grid.xe;
+        let last = xe.len() - 1;
+        if !(0.0..=xe[last]).contains(&x) {
+            return None;
+        }
+        let i = match xe.binary_search_by(|p| p.total_cmp(&x)) {
+            Ok(i) => i.min(last - 1),
+            Err(i) => i - 1,
+        };
+        let h = xe[i + 1] - xe[i];
+        let t = (x - xe[i]) / h;
+        let t2 = t * t;
+        let t3 = t2 * t;
+        let (h00, h10, h01, h11) = (2.0 * t3 - 3.0 * t2 + 1.0, t3 - 2.0 * t2 + t, -2.0 * t3 + 3.0 * t2, t3 - t2);
+        let mut out = [0.0; 4];
+        for (f, o) in out.iter_mut().enumerate() {
+            let slope = |j: usize| -> f64 {
+                if j == 0 {
+                    (self.value(f, 1) - self.value(f, 0)) / (xe[1] - xe[0])
+                } else if j == last {
+                    (self.value(f, last) - self.value(f, last - 1)) / (xe[last] - xe[last - 1])
+                } else {
+                    let (wl, wr) = self.grid.slope_w[j];
+                    let dl = (self.value(f, j) - self.value(f, j - 1)) / (xe[j] - xe[j - 1]);
+                    let dr = (self.value(f, j + 1) - self.value(f, j)) / (xe[j + 1] - xe[j]);
+                    wl * dl + wr * dr
+                }
+            };
+            *o = h00 * self.value(f, i) + h10 * h * slope(i) + h01 * self.value(f, i + 1) + h11 * h * slope(i + 1);
+        }
+        Some(out)
+    }
+
+    /// Largest |y_w| and D_w over the grid (for culling pairs that cannot interact).
+    pub fn lateral_extent(&self) -> (f64, f64) {
+        let n = self.grid.nodes();
+        let ymax = self.state[..n].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let dmax = self.state[3 * n..4 * n].iter().fold(self.boundary[3], |m, v| m.max(*v));
+        (ymax, dmax)
+    }
+}
+
+/// Inputs of one wake's right-hand side.
+#[derive(Debug, Clone, Copy)]
+pub struct WakeForcing {
+    /// Advection speed `U_inf - v_x,i` [m/s].
+    pub advection: f64,
+    /// `dV_inf/dt - dv_i/dt` [m/s^2].
+    pub acceleration: [f64; 2],
+    /// `V_inf - v_i` [m/s]: the velocity the wake recovers toward, in the platform frame.
+    pub recovery_target: [f64; 2],
+    /// `k_t` [m/s].
+    pub expansion_rate: f64,
+}
+
+/// Right-hand side of eqs (1)-(3) for one wake: writes `dstate` (same layout as the state).
+pub fn wake_rhs(grid: &WakeGrid, state: &[f64], boundary: &Boundary, forcing: &WakeForcing, dstate: &mut [f64]) {
+    let n = grid.nodes();
+    let c = forcing.advection;
+    let kt = forcing.expansion_rate;
+    let (y, rest) = state.split_at(n);
+    let (vx, rest) = rest.split_at(n);
+    let (vy, dw) = rest.split_at(n);
+    let (dy, drest) = dstate.split_at_mut(n);
+    let (dvx, drest) = drest.split_at_mut(n);
+    let (dvy, ddw) = drest.split_at_mut(n);
+    let fields: [&[f64]; 4] = [y, vx, vy, dw];
+    // Spatial derivatives: node 0 and the last node use the boundary/backward rules, the
+    // interior is a branch-free loop over slices so it vectorises.
+    let grad = |f: usize, j: usize| -> f64 {
+        let k = grid.coef[j];
+        let left = if j == 0 { boundary[f] } else { fields[f][j - 1] };
+        let right = if j + 1 < n { fields[f][j + 1] } else { 0.0 };
+        k[0] * left + k[1] * fields[f][j] + k[2] * right
+    };
+    let [ax, ay] = forcing.acceleration;
+    let [wx, wy] = forcing.recovery_target;
+    let mut node = |j: usize, g: [f64; 4]| {
+        let rec = 2.0 * kt / dw[j];
+        dy[j] = vy[j] - c * g[0];
+        dvx[j] = ax + rec * (wx - vx[j]) - c * g[1];
+        dvy[j] = ay + rec * (wy - vy[j]) - c * g[2];
+        ddw[j] = kt - c * g[3];
+    };
+    node(0, [grad(0, 0), grad(1, 0), grad(2, 0), grad(3, 0)]);
+    if n >= 2 {
+        for j in 1..n - 1 {
+            let k = grid.coef[j];
+            let g = [
+                k[0] * y[j - 1] + k[1] * y[j] + k[2] * y[j + 1],
+                k[0] * vx[j - 1] + k[1] * vx[j] + k[2] * vx[j + 1],
+                k[0] * vy[j - 1] + k[1] * vy[j] + k[2] * vy[j + 1],
+                k[0] * dw[j - 1] + k[1] * dw[j] + k[2] * dw[j + 1],
+            ];
+            node(j, g);
+        }
+        let j = n - 1;
+        node(j, [grad(0, j), grad(1, j), grad(2, j), grad(3, j)]);
+    }
+}
+
+/// Rotor boundary values from the rotor's relative wind, relative yaw and thrust coefficient.
+pub fn rotor_boundary(p: &WakeParams, rotor_diameter: f64, v_rel: [f64; 2], yaw_rel: f64, ct: f64) -> Boundary {
+    let speed = v_rel[0].hypot(v_rel[1]);
+    let theta_rel = v_rel[1].atan2(v_rel[0]);
+    let ct_bc = if p.clamp_ct { ct.min(1.0) } else { ct };
+    let (mag, skew) = match p.boundary {
+        RotorBoundary::Jimenez => {
+            let c = yaw_rel.cos();
+            (speed * (1.0 - ct_bc).abs().sqrt(), -c * c * yaw_rel.sin() * ct_bc / 2.0)
+        }
+        RotorBoundary::Bastankhah => {
+            let c = yaw_rel.cos();
+            let s = (1.0 - ct_bc.min(1.0)).max(0.0).sqrt();
+            let inner = (1.0 - ct_bc * c).max(0.0).sqrt();
+            (speed * s, -0.3 * yaw_rel / c * (1.0 - inner))
+        }
+    };
+    let dir = theta_rel + skew;
+    [0.0, mag * dir.cos(), mag * dir.sin(), rotor_diameter]
+}
+
+/// Angle of the circle of radius `r` about the wake centre that lies inside a rotor of radius
+/// `rr` whose centre is `d` away (FOWFSim-Dyn's rule, with its 1 mm tolerance).
+#[inline]
+pub fn overlap_angle(d: f64, r: f64, rr: f64) -> f64 {
+    if d <= (r - rr).abs() + 0.001 {
+        if r <= rr { std::f64::consts::TAU } else { 0.0 }
+    } else if d < r + rr && r > 0.0 {
+        let c = ((r * r - rr * rr + d * d) / (2.0 * r * d)).clamp(-1.0, 1.0);
+        2.0 * c.acos()
+    } else {
+        0.0
+    }
+}
+
+/// Rotor-averaged Gaussian deficit: `(1/A) int r theta(r) exp(-r^2/(2 b^2)) dr` over
+/// `[max(d - R, 0), d + R]` by the trapezoid rule with `points` nodes (the wake "shape factor";
+/// multiply by the amplitude to get the averaged deficit).
+#[inline]
+pub fn rotor_shape_factor(d: f64, rr: f64, b: f64, points: usize) -> f64 {
+    let lo = (d - rr).max(0.0);
+    let hi = d + rr;
+    let n = points.max(2);
+    let step = (hi - lo) / (n - 1) as f64;
+    let inv2b2 = 1.0 / (2.0 * b * b);
+    let mut sum = 0.0;
+    for k in 0..n {
+        let r = lo + step * k as f64;
+        let w = if k == 0 || k == n - 1 { 0.5 } else { 1.0 };
+        sum += w * r * overlap_angle(d, r, rr) * (-r * r * inv2b2).exp();
+    }
+    sum * step / (std::f64::consts::PI * rr * rr)
+}
+
+/// Same quadrature applied to a constant (the free-stream part): equals 1 up to quadrature error.
+#[inline]
+pub fn rotor_unit_factor(d: f64, rr: f64, points: usize) -> f64 {
+    let lo = (d - rr).max(0.0);
+    let hi = d + rr;
+    let n = points.max(2);
+    let step = (hi - lo) / (n - 1) as f64;
+    let mut sum = 0.0;
+    for k in 0..n {
+        let r = lo + step * k as f64;
+        let w = if k == 0 || k == n - 1 { 0.5 } else { 1.0 };
+        sum += w * r * overlap_angle(d, r, rr);
+    }
+    sum * step / (std::f64::consts::PI * rr * rr)
+}
+
+/// Analytic steady state of eqs (1)-(3) for a fixed turbine: fills `state` with the wake of a
+/// rotor with boundary `bc` in a steady free stream `(u, v)`.
+pub fn steady_wake(grid: &WakeGrid, bc: &Boundary, u: f64, v: f64, expansion_rate: f64, state: &mut [f64]) {
+    let n = grid.nodes();
+    let d0 = bc[3];
+    let s = expansion_rate / u;
+    for j in 0..n {
+        let x = grid.xe[j + 1];
+        let dw = d0 + s * x;
+        let fac = (d0 / dw) * (d0 / dw);
+        state[j] = (v * x - (v - bc[2]) * (d0 / s) * (1.0 - d0 / dw)) / u;
+        state[n + j] = u - (u - bc[1]) * fac;
+        state[2 * n + j] = v - (v - bc[2]) * fac;
+        state[3 * n + j] = dw;
+    }
+}
+
+/// FOWFSim-Dyn initial wake: no deficit, linear expansion.
+pub fn freestream_wake(grid: &WakeGrid, d0: f64, rel_wind: [f64; 2], expansion_rate: f64, state: &mut [f64]) {
+    let n = grid.nodes();
+    let speed = rel_wind[0].hypot(rel_wind[1]).max(1e-6);
+    for j in 0..n {
+        let x = grid.xe[j + 1];
+        state[j] = rel_wind[1] / rel_wind[0].max(1e-6) * x;
+        state[n + j] = rel_wind[0];
+        state[2 * n + j] = rel_wind[1];
+        state[3 * n + j] = d0 + expansion_rate / speed * x;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const D: f64 = 126.0;
+    const U: f64 = 14.0;
+
+    fn amplitude(p: &WakeParams, x: f64, dw: f64, vx: f64) -> f64 {
+        let b = p.gauss_width(x, D);
+        0.5 * (dw / 2.0 / b).powi(2) * (U - vx)
+    }
+
+    #[test]
+    fn w2_w3_steady_wake_at_7d() {
+        let p = WakeParams::default();
+        let grid = WakeGrid::new(4410.0, D, 4, Stencil::Central);
+        let bc = rotor_boundary(&p, D, [U, 0.0], 0.0, 0.84);
+        let mut s = vec![0.0; 4 * grid.nodes()];
+        steady_wake(&grid, &bc, U, 0.0, p.expansion_rate(), &mut s);
+        let view = WakeView { grid: &grid, state: &s, boundary: bc };
+        let f = view.sample(7.0 * D).unwrap();
+        let b = p.gauss_width(7.0 * D, D);
+        let ax = amplitude(&p, 7.0 * D, f[3], f[1]);
+        assert!((f[1] - 10.5483).abs() < 1e-3, "v_wx {}", f[1]);
+        assert!((f[3] - 196.56).abs() < 1e-2, "D_w {}", f[3]);
+        assert!((b - 72.01).abs() < 1e-2 && (ax - 3.2151).abs() < 1e-3, "b {b} a {ax}");
+        let v10 = U - ax * rotor_shape_factor(0.0, D / 2.0, b, 10);
+        let v400 = U - ax * rotor_shape_factor(0.0, D / 2.0, b, 400);
+        assert!((v10 - 11.3342).abs() < 1e-3, "{v10}");
+        assert!((v400 - 11.3287).abs() < 1e-3, "{v400}");
+        // Closed form of the aligned average.
+        let rr = D / 2.0;
+        let closed = U - ax * (2.0 * b * b / (rr * rr)) * (1.0 - (-rr * rr / (2.0 * b * b)).exp());
+        assert!((v400 - closed).abs() < 2e-4);
+    }
+
+    fn march(stencil: Stencil, yaw: f64, t_end: f64) -> (WakeGrid, Vec<f64>, Boundary) {
+        let p = WakeParams { stencil, ..Default::default() };
+        let grid = WakeGrid::new(4410.0, D, 4, stencil);
+        let (ct, _) = crate::aero::ActuatorDisc::Vortex.coefficients(0.3, yaw);
+        let bc = rotor_boundary(&p, D, [U, 0.0], yaw, ct);
+        let n = grid.nodes();
+        let mut s = vec![0.0; 4 * n];
+        freestream_wake(&grid, D, [U, 0.0], p.expansion_rate(), &mut s);
+        let forcing = WakeForcing { advection: U, acceleration: [0.0, 0.0], recovery_target: [U, 0.0], expansion_rate: p.expansion_rate() };
+        let dt = 0.5;
+        let mut k = [vec![0.0; 4 * n], vec![0.0; 4 * n], vec![0.0; 4 * n], vec![0.0; 4 * n]];
+        let mut tmp = vec![0.0; 4 * n];
+        for _ in 0..(t_end / dt) as usize {
+            wake_rhs(&grid, &s, &bc, &forcing, &mut k[0]);
+            for i in 0..s.len() { tmp[i] = s[i] + 0.5 * dt * k[0][i]; }
+            wake_rhs(&grid, &tmp, &bc, &forcing, &mut k[1]);
+            for i in 0..s.len() { tmp[i] = s[i] + 0.5 * dt * k[1][i]; }
+            wake_rhs(&grid, &tmp, &bc, &forcing, &mut k[2]);
+            for i in 0..s.len() { tmp[i] = s[i] + dt * k[2][i]; }
+            wake_rhs(&grid, &tmp, &bc, &forcing, &mut k[3]);
+            for i in 0..s.len() {
+                s[i] += dt / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
+            }
+        }
+        (grid, s, bc)
+    }
+
+    #[test]
+    fn w4_method_of_lines_converges_to_the_reference() {
+        let (grid, s, bc) = march(Stencil::Central, 0.0, 1500.0);
+        let n = grid.nodes();
+        let view = WakeView { grid: &grid, state: &s, boundary: bc };
+        assert!((s[n + 6] - 10.5229).abs() < 5e-3, "7D {}", s[n + 6]);
+        assert!((s[n + 13] - 12.1128).abs() < 5e-3, "14D {}", s[n + 13]);
+        assert!((view.sample(7.0 * D).unwrap()[3] - 196.56).abs() < 1e-6);
+        let (_, su, _) = march(Stencil::Upwind, 0.0, 1500.0);
+        assert!((su[n + 6] - 10.2693).abs() < 5e-3, "upwind 7D {}", su[n + 6]);
+    }
+
+    #[test]
+    fn w5_yawed_centre_line() {
+        let p = WakeParams::default();
+        let grid = WakeGrid::new(4410.0, D, 4, Stencil::Central);
+        for (deg, y7) in [(10.0, -16.00), (20.0, -28.74), (30.0, -35.87)] {
+            let g = f64::to_radians(deg);
+            let (ct, _) = crate::aero::ActuatorDisc::Vortex.coefficients(0.3, g);
+            let bc = rotor_boundary(&p, D, [U, 0.0], g, ct);
+            let mut s = vec![0.0; 4 * grid.nodes()];
+            steady_wake(&grid, &bc, U, 0.0, p.expansion_rate(), &mut s);
+            let y = WakeView { grid: &grid, state: &s, boundary: bc }.sample(7.0 * D).unwrap()[0];
+            assert!((y - y7).abs() < 0.05, "yaw {deg}: {y} vs {y7}");
+        }
+        // The dynamic solution reaches the same deflection.
+        let (grid, s, bc) = march(Stencil::Central, 20f64.to_radians(), 1500.0);
+        let y = WakeView { grid: &grid, state: &s, boundary: bc }.sample(7.0 * D).unwrap()[0];
+        assert!((y + 28.74).abs() < 0.5, "dynamic yaw 20: {y}");
+    }
+
+    #[test]
+    fn overlap_angle_limits() {
+        assert_eq!(overlap_angle(0.0, 10.0, 63.0), std::f64::consts::TAU);
+        assert_eq!(overlap_angle(0.0, 70.0, 63.0), 0.0);
+        assert_eq!(overlap_angle(200.0, 10.0, 63.0), 0.0);
+        let a = overlap_angle(63.0, 63.0, 63.0);
+        assert!((a - 2.0 * (0.5f64).acos()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn deficit_only_average_has_no_spurious_deficit() {
+        // Far from the wake centre the Gaussian is ~0, so the deficit vanishes; the full-profile
+        // FOWFSim rule instead shows the quadrature error of the free-stream part.
+        let f = rotor_shape_factor(150.0, 63.0, 20.0, 10);
+        assert!(f.abs() < 1e-6);
+        let unit = rotor_unit_factor(100.0, 63.0, 10);
+        assert!((unit - 1.0).abs() > 1e-3, "the 10-point rule is inexact off-centre: {unit}");
+        let unit_fine = rotor_unit_factor(100.0, 63.0, 4000);
+        assert!((unit_fine - 1.0).abs() < 1e-3, "{unit_fine}");
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn steady_deficit_decays_downstream(ct in 0.05f64..0.99, yaw in -0.5f64..0.5) {
+            let p = WakeParams::default();
+            let grid = WakeGrid::new(3000.0, D, 4, Stencil::Central);
+            let bc = rotor_boundary(&p, D, [U, 0.0], yaw, ct);
+            let mut s = vec![0.0; 4 * grid.nodes()];
+            steady_wake(&grid, &bc, U, 0.0, p.expansion_rate(), &mut s);
+            let n = grid.nodes();
+            for j in 1..n {
+                proptest::prop_assert!(s[n + j] >= s[n + j - 1] - 1e-12);
+                proptest::prop_assert!(s[n + j] <= U + 1e-12);
+            }
+        }
+
+        #[test]
+        fn shape_factor_is_a_fraction(d in 0.0f64..400.0, b in 20.0f64..200.0) {
+            let f = rotor_shape_factor(d, 63.0, b, 50);
+            proptest::prop_assert!((-1e-12..=1.0 + 1e-9).contains(&f));
+        }
+    }
+}
