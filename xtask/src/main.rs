@@ -1,1 +1,202 @@
-fn main() {}
+//! Workspace tasks.
+//!
+//! * `cargo xtask md [--check]`: regenerate `modelDescription/*.xml` from the Rust variable
+//!   tables (the paper's 1x3 farm for the plant); `--check` fails when the committed files drift.
+//! * `cargo xtask package plant [--farm FILE] [--out FILE]`: build the plant cdylib in release
+//!   mode and write `target/fmu/plant.fmu` (modelDescription.xml, `binaries/linux64/plant.so`,
+//!   resources with the layout, the Cp/Ct table and the reference wind, documentation).
+//! * `cargo xtask package all`: every FMU of the workspace with its default layout.
+#![forbid(unsafe_code)]
+
+use clap::{Parser, Subcommand};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+#[derive(Parser)]
+#[command(name = "xtask", about = "Generate modelDescription XML and package FMUs")]
+struct Cli {
+    #[command(subcommand)]
+    cmd: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Regenerate modelDescription/*.xml (or check them with --check).
+    Md {
+        /// Fail if a committed file differs from the generated one.
+        #[arg(long)]
+        check: bool,
+    },
+    /// Build and package an FMU.
+    Package {
+        /// `plant` or `all`.
+        which: String,
+        /// Farm layout file (grid or explicit list) for the plant.
+        #[arg(long)]
+        farm: Option<PathBuf>,
+        /// Output .fmu path (default target/fmu/<name>.fmu).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+}
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("workspace root").to_path_buf()
+}
+
+fn target_dir() -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root().join("target"))
+}
+
+fn cargo() -> Command {
+    Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
+}
+
+fn run(cmd: &mut Command) -> Result<Vec<u8>, String> {
+    let out = cmd.output().map_err(|e| format!("cannot run {cmd:?}: {e}"))?;
+    if !out.status.success() {
+        return Err(format!("{cmd:?} failed ({}):\n{}", out.status, String::from_utf8_lossy(&out.stderr)));
+    }
+    Ok(out.stdout)
+}
+
+fn build_release(package: &str) -> Result<(), String> {
+    let status = cargo()
+        .current_dir(root())
+        .args(["build", "--release", "--quiet", "-p", package])
+        .status()
+        .map_err(|e| format!("cannot run cargo: {e}"))?;
+    if !status.success() {
+        return Err(format!("cargo build -p {package} failed"));
+    }
+    Ok(())
+}
+
+fn describe_plant(farm: Option<&Path>, layout_out: Option<&Path>) -> Result<String, String> {
+    let exe = target_dir().join("release").join("plant-describe");
+    let mut cmd = Command::new(&exe);
+    if let Some(f) = farm {
+        cmd.arg("--farm").arg(f);
+    }
+    if let Some(l) = layout_out {
+        cmd.arg("--layout-out").arg(l);
+    }
+    String::from_utf8(run(&mut cmd)?).map_err(|e| e.to_string())
+}
+
+fn md(check: bool) -> Result<(), String> {
+    build_release("fmu-plant")?;
+    let files = [("plant.xml", describe_plant(None, None)?)];
+    let dir = root().join("modelDescription");
+    std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
+    let mut drift = Vec::new();
+    for (name, xml) in files {
+        let path = dir.join(name);
+        let old = std::fs::read_to_string(&path).unwrap_or_default();
+        if old != xml {
+            if check {
+                drift.push(path.display().to_string());
+            } else {
+                std::fs::write(&path, xml).map_err(|e| format!("{}: {e}", path.display()))?;
+                println!("wrote {}", path.display());
+            }
+        } else {
+            println!("{} is up to date", path.display());
+        }
+    }
+    if !drift.is_empty() {
+        return Err(format!("modelDescription drift (run `cargo xtask md`): {}", drift.join(", ")));
+    }
+    Ok(())
+}
+
+struct Entry {
+    path: String,
+    data: Vec<u8>,
+    executable: bool,
+}
+
+fn write_zip(out: &Path, entries: &[Entry]) -> Result<(), String> {
+    if let Some(dir) = out.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
+    let tmp = out.with_extension("fmu.partial");
+    let file = std::fs::File::create(&tmp).map_err(|e| format!("{}: {e}", tmp.display()))?;
+    let mut zip = zip::ZipWriter::new(file);
+    for e in entries {
+        let opts = zip::write::SimpleFileOptions::default()
+            .compression_method(zip::CompressionMethod::Deflated)
+            .unix_permissions(if e.executable { 0o755 } else { 0o644 });
+        zip.start_file(e.path.as_str(), opts).map_err(|err| err.to_string())?;
+        zip.write_all(&e.data).map_err(|err| err.to_string())?;
+    }
+    zip.finish().map_err(|e| e.to_string())?;
+    std::fs::rename(&tmp, out).map_err(|e| format!("{}: {e}", out.display()))?;
+    Ok(())
+}
+
+fn documentation(title: &str, body: &str) -> Vec<u8> {
+    format!(
+        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{title}</title></head>\n<body>\n<h1>{title}</h1>\n{body}\n</body></html>\n"
+    )
+    .into_bytes()
+}
+
+fn package_plant(farm: Option<&Path>, out: Option<&Path>) -> Result<PathBuf, String> {
+    build_release("fmu-plant")?;
+    let tmp_layout = target_dir().join("fmu").join("plant-farm.toml");
+    std::fs::create_dir_all(tmp_layout.parent().expect("dir")).map_err(|e| e.to_string())?;
+    let xml = describe_plant(farm, Some(&tmp_layout))?;
+    let so = target_dir().join("release").join("libfmu_plant.so");
+    let data = root().join("crates").join("plant-model").join("data");
+    let read = |p: &Path| std::fs::read(p).map_err(|e| format!("{}: {e}", p.display()));
+    let n_turbines = xml.matches(".axial_induction\"").count();
+    let entries = vec![
+        Entry { path: "modelDescription.xml".into(), data: xml.into_bytes(), executable: false },
+        Entry { path: "binaries/linux64/plant.so".into(), data: read(&so)?, executable: true },
+        Entry { path: "resources/farm.toml".into(), data: read(&tmp_layout)?, executable: false },
+        Entry { path: "resources/cp_ct.csv".into(), data: read(&data.join("nrel5mw_cp_ct_fowfsim_paraval.csv"))?, executable: false },
+        Entry {
+            path: "resources/wind_reference.csv".into(),
+            data: read(&data.join("vonkarman_u14_ti036_L170_seed1.csv"))?,
+            executable: false,
+        },
+        Entry {
+            path: "documentation/index.html".into(),
+            data: documentation(
+                "plant: FOWFSim-Dyn floating wind farm",
+                &format!(
+                    "<p>FMI 2.0 Co-Simulation FMU of a floating offshore wind farm with {n_turbines} NREL 5-MW turbines on OC4 semi-submersibles \
+(FOWFSim-Dyn: dynamic 1-D wakes with Gaussian profiles and kinetic-energy-deficit superposition, surge/sway platforms under thrust, drag, \
+a linear damper and quasi-static catenary mooring).</p>\n\
+<p>Inputs per turbine: <code>turbine[i].axial_induction</code>, <code>pitch</code>, <code>generator_torque</code>, <code>yaw</code> (SI: rad, N m). \
+Outputs: positions, velocities, incident and rotor-normal wind, rotor and generator speed, thrust, power; <code>farm.power</code>, <code>wind.u</code>, <code>wind.v</code>.</p>\n\
+<p>Parameters: <code>actuation_mode</code> (0 axial induction, 1 rotor), <code>wind.source</code> (0 constant, 1 Von Karman, 2 inputs, 3 stored reference series), \
+wind, mooring, platform and wake options. The layout is <code>resources/farm.toml</code>.</p>\n\
+<p>Try: <code>fmpy simulate plant.fmu --output-file out.csv</code> (one hour of the farm under turbulent wind).</p>"
+                ),
+            ),
+            executable: false,
+        },
+    ];
+    let out = out.map(Path::to_path_buf).unwrap_or_else(|| target_dir().join("fmu").join("plant.fmu"));
+    write_zip(&out, &entries)?;
+    Ok(out)
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let result = match cli.cmd {
+        Cmd::Md { check } => md(check),
+        Cmd::Package { which, farm, out } => match which.as_str() {
+            "plant" => package_plant(farm.as_deref(), out.as_deref()).map(|p| println!("wrote {}", p.display())),
+            "all" => package_plant(None, None).map(|p| println!("wrote {}", p.display())),
+            other => Err(format!("unknown FMU '{other}' (expected plant or all)")),
+        },
+    };
+    if let Err(e) = result {
+        eprintln!("xtask: {e}");
+        std::process::exit(1);
+    }
+}

@@ -36,7 +36,9 @@ pub(crate) struct Snapshot<M> {
     terminated: bool,
 }
 
-/// One FMU instance, boxed behind `fmi2Component`.
+/// One FMU instance, boxed behind `fmi2Component`. `repr(C)` so that `magic` is the first
+/// field, which the runtime reads before trusting a component pointer.
+#[repr(C)]
 pub(crate) struct Instance<M: CoSimModel> {
     pub(crate) magic: u64,
     model: M,

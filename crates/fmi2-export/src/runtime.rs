@@ -122,10 +122,16 @@ unsafe fn instance_mut<'a, M: CoSimModel>(c: fmi2Component) -> Option<&'a mut In
     if !p.is_aligned() {
         return None;
     }
-    // SAFETY: by the contract `p` is a live, exclusively used `Box<Instance<M>>` allocation;
-    // the magic number only catches some violations of that contract, best effort.
-    let inst = unsafe { &mut *p };
-    (inst.magic == MAGIC).then_some(inst)
+    // SAFETY: by the contract `p` points to a live `Instance<M>`. The magic number (the first
+    // field of the `repr(C)` struct) is read through the raw pointer before any reference is
+    // formed, so a stray pointer to some other readable memory is refused without creating a
+    // reference to an invalid value (best effort: a dangling pointer stays undefined behaviour).
+    let magic = unsafe { std::ptr::addr_of!((*p).magic).read() };
+    if magic != MAGIC {
+        return None;
+    }
+    // SAFETY: a live instance (checked above, per the contract), used exclusively by this call.
+    Some(unsafe { &mut *p })
 }
 
 /// The frame of every instance function: NULL check, panic containment, state check, then

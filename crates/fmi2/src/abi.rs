@@ -2,7 +2,7 @@
 //!
 //! Enums are plain `c_int` constants, never `#[repr(C)] enum`s: a Rust enum that receives an
 //! undeclared value from C is undefined behaviour.
-#![allow(non_camel_case_types, non_upper_case_globals)]
+#![allow(non_camel_case_types, non_upper_case_globals, non_snake_case)]
 
 use std::ffi::{c_char, c_int, c_uint, c_void};
 
