@@ -87,7 +87,11 @@ impl<M: CoSimModel> Drop for Instance<M> {
 
 fn fmt_num(x: f64) -> String {
     let a = x.abs();
-    if x == 0.0 || !x.is_finite() || (1e-4..1e15).contains(&a) { format!("{x}") } else { format!("{x:e}") }
+    if x == 0.0 || !x.is_finite() || (1e-4..1e15).contains(&a) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
 }
 
 fn fmt_limit(x: Option<f64>, inf: &str) -> String {
@@ -136,9 +140,16 @@ impl<M: CoSimModel> Instance<M> {
         logging_on: bool,
         resources: Option<PathBuf>,
     ) -> Self {
-        let index = table.variables.iter().enumerate().map(|(i, v)| (v.vr, i)).collect();
-        let mut categories: Vec<(&'static str, bool)> =
-            STANDARD_CATEGORIES.iter().map(|c| (*c, logging_on)).collect();
+        let index = table
+            .variables
+            .iter()
+            .enumerate()
+            .map(|(i, v)| (v.vr, i))
+            .collect();
+        let mut categories: Vec<(&'static str, bool)> = STANDARD_CATEGORIES
+            .iter()
+            .map(|c| (*c, logging_on))
+            .collect();
         for c in &table.log_categories {
             if !categories.iter().any(|(n, _)| *n == c.name) {
                 categories.push((c.name, logging_on));
@@ -200,7 +211,8 @@ impl<M: CoSimModel> Instance<M> {
             self.last_error = Some(msg.to_string());
         }
         if status >= fmi2Warning || self.enabled(category) {
-            self.sink.emit(status, category, &format!("{}: {msg}", self.func));
+            self.sink
+                .emit(status, category, &format!("{}: {msg}", self.func));
         }
     }
 
@@ -229,12 +241,23 @@ impl<M: CoSimModel> Instance<M> {
         if !self.logging_on {
             return Log::filtered(Vec::new());
         }
-        Log::filtered(self.categories.iter().filter(|(_, on)| *on).map(|(n, _)| *n).collect())
+        Log::filtered(
+            self.categories
+                .iter()
+                .filter(|(_, on)| *on)
+                .map(|(n, _)| *n)
+                .collect(),
+        )
     }
 
     /// Forwards what the model logged.
     fn flush(&mut self, mut log: Log) {
-        for LogEntry { level, category, message } in log.take() {
+        for LogEntry {
+            level,
+            category,
+            message,
+        } in log.take()
+        {
             match level {
                 LogLevel::Warning => self.log(fmi2Warning, &category, &message),
                 LogLevel::Info | LogLevel::Debug => self.log(fmi2OK, &category, &message),
@@ -249,7 +272,9 @@ impl<M: CoSimModel> Instance<M> {
             ModelError::Discard(m) if discard_ok => self.log(fmi2Discard, LOG_STATUS_DISCARD, &m),
             ModelError::Discard(m) => {
                 self.state = FmiState::Error;
-                self.error(format!("{m} (Discard is not allowed here; treated as an error)"));
+                self.error(format!(
+                    "{m} (Discard is not allowed here; treated as an error)"
+                ));
             }
             ModelError::Error(m) => {
                 self.state = FmiState::Error;
@@ -331,7 +356,9 @@ impl<M: CoSimModel> Instance<M> {
         if let Some(stop) = stop
             && !(stop.is_finite() && stop >= start)
         {
-            self.error(format!("stopTime = {stop} must be finite and >= startTime = {start}"));
+            self.error(format!(
+                "stopTime = {stop} must be finite and >= startTime = {start}"
+            ));
             return;
         }
         self.start_time = start;
@@ -354,7 +381,9 @@ impl<M: CoSimModel> Instance<M> {
             self.time = 0.0;
         }
         let mut log = self.make_log();
-        let r = self.model.enter_initialization(self.start_time, self.stop_time, &mut log);
+        let r = self
+            .model
+            .enter_initialization(self.start_time, self.stop_time, &mut log);
         self.flush(log);
         match r {
             Ok(()) => {
@@ -374,7 +403,10 @@ impl<M: CoSimModel> Instance<M> {
             Ok(()) => {
                 self.state = FmiState::StepComplete;
                 self.last_successful_time = self.time;
-                self.info(format!("initialized, stepComplete at t = {}", fmt_num(self.time)));
+                self.info(format!(
+                    "initialized, stepComplete at t = {}",
+                    fmt_num(self.time)
+                ));
             }
             Err(e) => self.model_failed(e, false),
         }
@@ -389,7 +421,9 @@ impl<M: CoSimModel> Instance<M> {
             return;
         }
         if !t.is_finite() {
-            self.error(format!("currentCommunicationPoint t = {t} is not finite (h = {h})"));
+            self.error(format!(
+                "currentCommunicationPoint t = {t} is not finite (h = {h})"
+            ));
             return;
         }
         let end = t + h;
@@ -424,7 +458,11 @@ impl<M: CoSimModel> Instance<M> {
                 self.terminated = true;
                 self.time = t;
                 self.last_successful_time = t;
-                self.log(fmi2Discard, LOG_STATUS_DISCARD, &format!("step from t = {t} discarded: {m}"));
+                self.log(
+                    fmi2Discard,
+                    LOG_STATUS_DISCARD,
+                    &format!("step from t = {t} discarded: {m}"),
+                );
             }
             Err(e) => self.model_failed(e, false),
         }
@@ -572,25 +610,37 @@ impl<M: CoSimModel> Instance<M> {
     }
 
     pub(crate) fn set_real(&mut self, vrs: &[u32], values: &[f64]) {
-        self.set_values(ScalarType::Real, vrs, values, check_real, |m, vr, v| m.set_real(vr, v));
+        self.set_values(ScalarType::Real, vrs, values, check_real, |m, vr, v| {
+            m.set_real(vr, v)
+        });
     }
 
     pub(crate) fn set_integer(&mut self, vrs: &[u32], values: &[i32]) {
-        self.set_values(ScalarType::Integer, vrs, values, check_integer, |m, vr, v| {
-            m.set_integer(vr, v)
-        });
+        self.set_values(
+            ScalarType::Integer,
+            vrs,
+            values,
+            check_integer,
+            |m, vr, v| m.set_integer(vr, v),
+        );
     }
 
     pub(crate) fn set_boolean(&mut self, vrs: &[u32], values: &[fmi2Boolean]) {
-        self.set_values(ScalarType::Boolean, vrs, values, |_, _| Ok(()), |m, vr, v| {
-            m.set_boolean(vr, v != fmi2False)
-        });
+        self.set_values(
+            ScalarType::Boolean,
+            vrs,
+            values,
+            |_, _| Ok(()),
+            |m, vr, v| m.set_boolean(vr, v != fmi2False),
+        );
     }
 
     pub(crate) fn set_string(&mut self, vrs: &[u32], values: &[Option<&CStr>]) {
         let check = |spec: &VarSpec, v: Option<&CStr>| match v {
             None => Err(format!("{}: value is NULL", spec.name)),
-            Some(s) if s.to_str().is_err() => Err(format!("{}: value is not valid UTF-8", spec.name)),
+            Some(s) if s.to_str().is_err() => {
+                Err(format!("{}: value is not valid UTF-8", spec.name))
+            }
             Some(_) => Ok(()),
         };
         self.set_values(ScalarType::String, vrs, values, check, |m, vr, v| {
@@ -603,18 +653,30 @@ impl<M: CoSimModel> Instance<M> {
             if v.is_finite() {
                 Ok(())
             } else {
-                Err(format!("{} = {v} is not finite (model output withheld)", spec.name))
+                Err(format!(
+                    "{} = {v} is not finite (model output withheld)",
+                    spec.name
+                ))
             }
         };
         self.get_values(ScalarType::Real, vrs, out, |m, vr| m.get_real(vr), check);
     }
 
     pub(crate) fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) {
-        self.get_values(ScalarType::Integer, vrs, out, |m, vr| m.get_integer(vr), |_, _| Ok(()));
+        self.get_values(
+            ScalarType::Integer,
+            vrs,
+            out,
+            |m, vr| m.get_integer(vr),
+            |_, _| Ok(()),
+        );
     }
 
     pub(crate) fn get_boolean(&mut self, vrs: &[u32], out: &mut [fmi2Boolean]) {
-        let get = |m: &M, vr| m.get_boolean(vr).map(|b| if b { fmi2True } else { fmi2False });
+        let get = |m: &M, vr| {
+            m.get_boolean(vr)
+                .map(|b| if b { fmi2True } else { fmi2False })
+        };
         self.get_values(ScalarType::Boolean, vrs, out, get, |_, _| Ok(()));
     }
 
@@ -710,7 +772,9 @@ impl<M: CoSimModel> Instance<M> {
             return;
         }
         let Some(p) = self.find_snapshot(state) else {
-            return self.error(format!("FMU state {state:p} was not created by this instance"));
+            return self.error(format!(
+                "FMU state {state:p} was not created by this instance"
+            ));
         };
         // SAFETY: `p` is a live snapshot owned by this instance (see `get_fmu_state`); only a
         // shared reference is formed, for the duration of the clone.
@@ -723,7 +787,11 @@ impl<M: CoSimModel> Instance<M> {
         self.experiment_set = s.experiment_set;
         self.last_successful_time = s.last_successful_time;
         self.terminated = s.terminated;
-        self.debug(format!("FMU state restored: t = {}, state {}", fmt_num(self.time), self.state));
+        self.debug(format!(
+            "FMU state restored: t = {}, state {}",
+            fmt_num(self.time),
+            self.state
+        ));
     }
 
     /// `fmi2FreeFMUstate`: `*slot == NULL` is a no-op; afterwards `*slot` is NULL.
@@ -732,7 +800,10 @@ impl<M: CoSimModel> Instance<M> {
             return;
         }
         let Some(p) = self.find_snapshot(*slot) else {
-            return self.error(format!("FMU state {:p} was not created by this instance", *slot));
+            return self.error(format!(
+                "FMU state {:p} was not created by this instance",
+                *slot
+            ));
         };
         self.snapshots.retain(|&s| s != p);
         // SAFETY: `p` came from `Box::into_raw` in `get_fmu_state`, was live (it was in

@@ -75,7 +75,11 @@ pub struct Log {
 
 impl Default for Log {
     fn default() -> Self {
-        Self { entries: Vec::new(), all: true, enabled: Vec::new() }
+        Self {
+            entries: Vec::new(),
+            all: true,
+            enabled: Vec::new(),
+        }
     }
 }
 
@@ -88,7 +92,11 @@ impl Log {
     /// A log that records warnings and only the info/debug messages of `enabled`.
     pub(crate) fn filtered(enabled: Vec<&'static str>) -> Self {
         let all = enabled.contains(&LOG_ALL);
-        Self { entries: Vec::new(), all, enabled }
+        Self {
+            entries: Vec::new(),
+            all,
+            enabled,
+        }
     }
 
     /// True if an info message of `category` would be kept (debug messages use `logAll`).
@@ -188,7 +196,11 @@ impl Sink {
         env: fmi2ComponentEnvironment,
         name: &str,
     ) -> Self {
-        Self { logger, env, name: c_string_lossy(name) }
+        Self {
+            logger,
+            env,
+            name: c_string_lossy(name),
+        }
     }
 
     /// Calls the importer's logger (nothing happens if it is NULL).
@@ -196,7 +208,11 @@ impl Sink {
         let Some(logger) = self.logger else { return };
         let category = c_string_lossy(category);
         let msg = escape_message(msg);
-        let status = if (fmi2OK..=fmi2Fatal).contains(&status) { status } else { fmi2Error };
+        let status = if (fmi2OK..=fmi2Fatal).contains(&status) {
+            status
+        } else {
+            fmi2Error
+        };
         let name: *const c_char = self.name.as_ptr();
         // SAFETY: `logger` is the importer's `fmi2CallbackLogger`, a C function with this
         // (variadic) signature that the importer keeps valid for the instance's lifetime. All

@@ -261,5 +261,9 @@ pub fn check_start_values<M: CoSimModel>(resources: Option<&Path>) -> Result<(),
             problems.push(format!("{} (vr {}): {m}", v.name, v.vr));
         }
     }
-    if problems.is_empty() { Ok(()) } else { Err(problems) }
+    if problems.is_empty() {
+        Ok(())
+    } else {
+        Err(problems)
+    }
 }

@@ -8,7 +8,8 @@
 //!    no logger to log to);
 //! 2. runs everything else inside `catch_unwind`: a panic is logged as
 //!    `"internal error (panic): <payload>"`, moves the instance to the *error* state and
-//!    returns `fmi2Error`, never `fmi2Fatal`, so the master can still free the instance;
+//!    returns `fmi2Error`, never `fmi2Fatal`, so the master can still free the instance
+//!    (`get_types_platform`/`get_version` only return a static literal and cannot panic);
 //! 3. checks the FMI state machine; an illegal call is logged and returns `fmi2Error` without
 //!    changing anything;
 //! 4. turns the C arrays into slices (NULL with `n > 0` is an error; `n == 0` needs no array);
@@ -29,12 +30,12 @@ use std::path::PathBuf;
 
 use fmi2::abi::{
     fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2CoSimulation, fmi2Component, fmi2Error,
-    fmi2FMUstate, fmi2False, fmi2Integer, fmi2LastSuccessfulTime, fmi2Real, fmi2Status,
+    fmi2FMUstate, fmi2False, fmi2Integer, fmi2LastSuccessfulTime, fmi2OK, fmi2Real, fmi2Status,
     fmi2StatusKind, fmi2String, fmi2Terminated, fmi2True, fmi2Type, fmi2ValueReference,
 };
 
 use crate::instance::{Instance, MAGIC};
-use crate::log::{LOG_STATUS_ERROR, LOG_STATUS_WARNING, Sink};
+use crate::log::{LOG_EVENTS, LOG_STATUS_ERROR, Sink};
 use crate::model::CoSimModel;
 use crate::state::{self, Mask};
 use crate::uri::resource_uri_to_path;
@@ -188,16 +189,21 @@ pub unsafe fn set_debug_logging<M: CoSimModel>(
     categories: *const fmi2String,
 ) -> fmi2Status {
     // SAFETY: forwarded contract (module docs).
-    run(unsafe { instance_mut::<M>(c) }, "fmi2SetDebugLogging", state::ANY, |inst| {
-        // SAFETY: `categories` holds `n_categories` strings by the contract.
-        let Some(cats) = (unsafe { in_slice(categories, n_categories) }) else {
-            return null_args(inst, "categories", n_categories);
-        };
-        // SAFETY: each entry is NULL or a NUL-terminated string by the contract.
-        let names: Vec<Option<String>> = cats.iter().map(|&s| unsafe { opt_str(s) }).collect();
-        let names: Vec<Option<&str>> = names.iter().map(|s| s.as_deref()).collect();
-        inst.set_debug_logging(logging_on != fmi2False, &names);
-    })
+    run(
+        unsafe { instance_mut::<M>(c) },
+        "fmi2SetDebugLogging",
+        state::ANY,
+        |inst| {
+            // SAFETY: `categories` holds `n_categories` strings by the contract.
+            let Some(cats) = (unsafe { in_slice(categories, n_categories) }) else {
+                return null_args(inst, "categories", n_categories);
+            };
+            // SAFETY: each entry is NULL or a NUL-terminated string by the contract.
+            let names: Vec<Option<String>> = cats.iter().map(|&s| unsafe { opt_str(s) }).collect();
+            let names: Vec<Option<&str>> = names.iter().map(|s| s.as_deref()).collect();
+            inst.set_debug_logging(logging_on != fmi2False, &names);
+        },
+    )
 }
 
 // ----- instantiation -----------------------------------------------------------------------
@@ -215,38 +221,41 @@ fn instantiate_inner<M: CoSimModel>(
              (fmi2CoSimulation = {fmi2CoSimulation})"
         ));
     }
+    // A missing or unusable folder is not an error here (FMPy passes a URI even when the FMU
+    // has no resources/ folder); a model that needs resources reports `None` itself. So this
+    // is an info message under logEvents, shown only with debug logging on.
+    let note = |msg: String| {
+        if logging_on {
+            sink.emit(fmi2OK, LOG_EVENTS, &format!("fmi2Instantiate: {msg}"));
+        }
+    };
     let resources: Option<PathBuf> = match &location {
-        None => None,
+        None => {
+            note("no resource location given: continuing without resources".to_string());
+            None
+        }
         Some(uri) => match resource_uri_to_path(uri) {
             Some(p) if p.is_dir() => Some(p),
             Some(p) => {
-                sink.emit(
-                    fmi2::abi::fmi2Warning,
-                    LOG_STATUS_WARNING,
-                    &format!(
-                        "fmi2Instantiate: resource location '{uri}' ({}) is not a directory; \
-                         continuing without resources",
-                        p.display()
-                    ),
-                );
+                note(format!(
+                    "resource location '{uri}' ({}) is not a directory: continuing without resources",
+                    p.display()
+                ));
                 None
             }
             None => {
-                sink.emit(
-                    fmi2::abi::fmi2Warning,
-                    LOG_STATUS_WARNING,
-                    &format!(
-                        "fmi2Instantiate: resource location '{uri}' is not a local file URI; \
-                         continuing without resources"
-                    ),
-                );
+                note(format!(
+                    "resource location '{uri}' is not a local file URI: continuing without resources"
+                ));
                 None
             }
         },
     };
     let table = M::variables(resources.as_deref())
         .map_err(|e| format!("cannot build the variable table: {e}"))?;
-    table.check().map_err(|p| format!("invalid variable table: {}", p.join("; ")))?;
+    table
+        .check()
+        .map_err(|p| format!("invalid variable table: {}", p.join("; ")))?;
     let expected = fmi2::guid_of(&table);
     let got = guid.unwrap_or_else(|| "(NULL)".to_string());
     if got != expected {
@@ -254,7 +263,13 @@ fn instantiate_inner<M: CoSimModel>(
     }
     let model = M::instantiate(resources.as_deref(), &table)
         .map_err(|e| format!("cannot instantiate the model: {}", e.message()))?;
-    let mut inst = Box::new(Instance::new(model, table, sink.clone(), logging_on, resources));
+    let mut inst = Box::new(Instance::new(
+        model,
+        table,
+        sink.clone(),
+        logging_on,
+        resources,
+    ));
     inst.created();
     Ok(inst)
 }
@@ -302,7 +317,11 @@ pub unsafe fn instantiate<M: CoSimModel>(
         }
     };
     let _ = catch_unwind(AssertUnwindSafe(|| {
-        sink.emit(fmi2Error, LOG_STATUS_ERROR, &format!("fmi2Instantiate: {msg}"));
+        sink.emit(
+            fmi2Error,
+            LOG_STATUS_ERROR,
+            &format!("fmi2Instantiate: {msg}"),
+        );
     }));
     std::ptr::null_mut()
 }
@@ -314,7 +333,9 @@ pub unsafe fn instantiate<M: CoSimModel>(
 /// See the [module docs](self); `c` must not be used afterwards.
 pub unsafe fn free_instance<M: CoSimModel>(c: fmi2Component) {
     // SAFETY: forwarded contract (module docs).
-    let Some(inst) = (unsafe { instance_mut::<M>(c) }) else { return };
+    let Some(inst) = (unsafe { instance_mut::<M>(c) }) else {
+        return;
+    };
     let sink = inst.sink.clone();
     // SAFETY: `c` came from `Box::into_raw` in `instantiate` (the magic matched) and the
     // importer hands ownership back here; `inst` is not used after this line.
@@ -323,7 +344,11 @@ pub unsafe fn free_instance<M: CoSimModel>(c: fmi2Component) {
         let text = payload_text(&*payload);
         drop_payload(payload);
         let _ = catch_unwind(AssertUnwindSafe(|| {
-            sink.emit(fmi2Error, LOG_STATUS_ERROR, &format!("fmi2FreeInstance: internal error (panic): {text}"));
+            sink.emit(
+                fmi2Error,
+                LOG_STATUS_ERROR,
+                &format!("fmi2FreeInstance: internal error (panic): {text}"),
+            );
         }));
     }
 }
@@ -353,11 +378,16 @@ pub unsafe fn setup_experiment<M: CoSimModel>(
     stop_time: fmi2Real,
 ) -> fmi2Status {
     // SAFETY: forwarded contract (module docs).
-    run(unsafe { instance_mut::<M>(c) }, "fmi2SetupExperiment", state::SETUP, |inst| {
-        let tol = (tolerance_defined != fmi2False).then_some(tolerance);
-        let stop = (stop_time_defined != fmi2False).then_some(stop_time);
-        inst.setup_experiment(tol, start_time, stop);
-    })
+    run(
+        unsafe { instance_mut::<M>(c) },
+        "fmi2SetupExperiment",
+        state::SETUP,
+        |inst| {
+            let tol = (tolerance_defined != fmi2False).then_some(tolerance);
+            let stop = (stop_time_defined != fmi2False).then_some(stop_time);
+            inst.setup_experiment(tol, start_time, stop);
+        },
+    )
 }
 
 /// `fmi2EnterInitializationMode`: calls `CoSimModel::enter_initialization`.
@@ -366,7 +396,12 @@ pub unsafe fn setup_experiment<M: CoSimModel>(
 /// See the [module docs](self).
 pub unsafe fn enter_initialization_mode<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
     // SAFETY: forwarded contract (module docs).
-    run(unsafe { instance_mut::<M>(c) }, "fmi2EnterInitializationMode", state::SETUP, |i| i.enter_initialization())
+    run(
+        unsafe { instance_mut::<M>(c) },
+        "fmi2EnterInitializationMode",
+        state::SETUP,
+        |i| i.enter_initialization(),
+    )
 }
 
 /// `fmi2ExitInitializationMode`: calls `CoSimModel::exit_initialization`.
@@ -375,7 +410,12 @@ pub unsafe fn enter_initialization_mode<M: CoSimModel>(c: fmi2Component) -> fmi2
 /// See the [module docs](self).
 pub unsafe fn exit_initialization_mode<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
     // SAFETY: forwarded contract (module docs).
-    run(unsafe { instance_mut::<M>(c) }, "fmi2ExitInitializationMode", state::EXIT_INIT, |i| i.exit_initialization())
+    run(
+        unsafe { instance_mut::<M>(c) },
+        "fmi2ExitInitializationMode",
+        state::EXIT_INIT,
+        |i| i.exit_initialization(),
+    )
 }
 
 /// `fmi2Terminate`: calls `CoSimModel::terminate`.
@@ -384,7 +424,12 @@ pub unsafe fn exit_initialization_mode<M: CoSimModel>(c: fmi2Component) -> fmi2S
 /// See the [module docs](self).
 pub unsafe fn terminate<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
     // SAFETY: forwarded contract (module docs).
-    run(unsafe { instance_mut::<M>(c) }, "fmi2Terminate", state::TERMINATE, |i| i.terminate())
+    run(
+        unsafe { instance_mut::<M>(c) },
+        "fmi2Terminate",
+        state::TERMINATE,
+        |i| i.terminate(),
+    )
 }
 
 /// `fmi2Reset`: a fresh model from `CoSimModel::instantiate`, state *instantiated*, time 0.
@@ -393,7 +438,12 @@ pub unsafe fn terminate<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
 /// See the [module docs](self).
 pub unsafe fn reset<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
     // SAFETY: forwarded contract (module docs).
-    run(unsafe { instance_mut::<M>(c) }, "fmi2Reset", state::RESET, |i| i.reset())
+    run(
+        unsafe { instance_mut::<M>(c) },
+        "fmi2Reset",
+        state::RESET,
+        |i| i.reset(),
+    )
 }
 
 // ----- get / set ---------------------------------------------------------------------------
@@ -489,18 +539,25 @@ pub unsafe fn set_string<M: CoSimModel>(
     value: *const fmi2String,
 ) -> fmi2Status {
     // SAFETY: forwarded contract (module docs).
-    run(unsafe { instance_mut::<M>(c) }, "fmi2SetString", state::SET, |inst| {
-        // SAFETY: `vr` and `value` hold `nvr` elements by the contract.
-        let (Some(vrs), Some(vals)) = (unsafe { in_slice(vr, nvr) }, unsafe { in_slice(value, nvr) }) else {
-            return null_args(inst, "vr or value array", nvr);
-        };
-        let strs: Vec<Option<&CStr>> = vals
-            .iter()
-            // SAFETY: each non-NULL entry is NUL-terminated and valid for the call.
-            .map(|&s| (!s.is_null()).then(|| unsafe { CStr::from_ptr(s) }))
-            .collect();
-        inst.set_string(vrs, &strs);
-    })
+    run(
+        unsafe { instance_mut::<M>(c) },
+        "fmi2SetString",
+        state::SET,
+        |inst| {
+            // SAFETY: `vr` and `value` hold `nvr` elements by the contract.
+            let (Some(vrs), Some(vals)) = (unsafe { in_slice(vr, nvr) }, unsafe {
+                in_slice(value, nvr)
+            }) else {
+                return null_args(inst, "vr or value array", nvr);
+            };
+            let strs: Vec<Option<&CStr>> = vals
+                .iter()
+                // SAFETY: each non-NULL entry is NUL-terminated and valid for the call.
+                .map(|&s| (!s.is_null()).then(|| unsafe { CStr::from_ptr(s) }))
+                .collect();
+            inst.set_string(vrs, &strs);
+        },
+    )
 }
 
 // ----- FMU state ---------------------------------------------------------------------------
@@ -510,48 +567,78 @@ pub unsafe fn set_string<M: CoSimModel>(
 ///
 /// # Safety
 /// See the [module docs](self); `fmu_state` is NULL or points to a writable `fmi2FMUstate`.
-pub unsafe fn get_fmu_state<M: CoSimModel>(c: fmi2Component, fmu_state: *mut fmi2FMUstate) -> fmi2Status {
+pub unsafe fn get_fmu_state<M: CoSimModel>(
+    c: fmi2Component,
+    fmu_state: *mut fmi2FMUstate,
+) -> fmi2Status {
     // SAFETY: forwarded contract (module docs).
-    run(unsafe { instance_mut::<M>(c) }, "fmi2GetFMUstate", state::FMU_STATE, |inst| {
-        // SAFETY: NULL or a writable slot by the contract.
-        match unsafe { out_slice(fmu_state, 1) } {
-            Some([slot]) => inst.get_fmu_state(slot),
-            _ => null_args(inst, "FMUstate", 1),
-        }
-    })
+    run(
+        unsafe { instance_mut::<M>(c) },
+        "fmi2GetFMUstate",
+        state::FMU_STATE,
+        |inst| {
+            // SAFETY: NULL or a writable slot by the contract.
+            match unsafe { out_slice(fmu_state, 1) } {
+                Some([slot]) => inst.get_fmu_state(slot),
+                _ => null_args(inst, "FMUstate", 1),
+            }
+        },
+    )
 }
 
 /// `fmi2SetFMUstate`: restores a state this instance handed out.
 ///
 /// # Safety
 /// See the [module docs](self).
-pub unsafe fn set_fmu_state<M: CoSimModel>(c: fmi2Component, fmu_state: fmi2FMUstate) -> fmi2Status {
+pub unsafe fn set_fmu_state<M: CoSimModel>(
+    c: fmi2Component,
+    fmu_state: fmi2FMUstate,
+) -> fmi2Status {
     // SAFETY: forwarded contract (module docs).
-    run(unsafe { instance_mut::<M>(c) }, "fmi2SetFMUstate", state::FMU_STATE, |i| i.set_fmu_state(fmu_state))
+    run(
+        unsafe { instance_mut::<M>(c) },
+        "fmi2SetFMUstate",
+        state::FMU_STATE,
+        |i| i.set_fmu_state(fmu_state),
+    )
 }
 
 /// `fmi2FreeFMUstate`: frees the state and sets `*fmu_state` to NULL.
 ///
 /// # Safety
 /// See the [module docs](self); `fmu_state` is NULL or points to a writable `fmi2FMUstate`.
-pub unsafe fn free_fmu_state<M: CoSimModel>(c: fmi2Component, fmu_state: *mut fmi2FMUstate) -> fmi2Status {
+pub unsafe fn free_fmu_state<M: CoSimModel>(
+    c: fmi2Component,
+    fmu_state: *mut fmi2FMUstate,
+) -> fmi2Status {
     // SAFETY: forwarded contract (module docs).
-    run(unsafe { instance_mut::<M>(c) }, "fmi2FreeFMUstate", state::FMU_STATE, |inst| {
-        // SAFETY: NULL or a writable slot by the contract.
-        match unsafe { out_slice(fmu_state, 1) } {
-            Some([slot]) => inst.free_fmu_state(slot),
-            _ => null_args(inst, "FMUstate", 1),
-        }
-    })
+    run(
+        unsafe { instance_mut::<M>(c) },
+        "fmi2FreeFMUstate",
+        state::FMU_STATE,
+        |inst| {
+            // SAFETY: NULL or a writable slot by the contract.
+            match unsafe { out_slice(fmu_state, 1) } {
+                Some([slot]) => inst.free_fmu_state(slot),
+                _ => null_args(inst, "FMUstate", 1),
+            }
+        },
+    )
 }
 
 /// Logs "not supported" and returns `fmi2Error` (after the NULL-component check).
 ///
 /// # Safety
 /// See the [module docs](self).
-unsafe fn unsupported<M: CoSimModel>(c: fmi2Component, func: &'static str, what: &str) -> fmi2Status {
+unsafe fn unsupported<M: CoSimModel>(
+    c: fmi2Component,
+    func: &'static str,
+    what: &str,
+) -> fmi2Status {
     // SAFETY: forwarded contract (module docs).
-    run(unsafe { instance_mut::<M>(c) }, func, state::ANY, |i| i.error(format!("not supported ({what})")))
+    run(unsafe { instance_mut::<M>(c) }, func, state::ANY, |i| {
+        i.error(format!("not supported ({what})"))
+    })
 }
 
 /// `fmi2SerializedFMUstateSize`: not supported.
@@ -656,9 +743,12 @@ pub unsafe fn do_step<M: CoSimModel>(
     _no_set_fmu_state_prior_to_current_point: fmi2Boolean,
 ) -> fmi2Status {
     // SAFETY: forwarded contract (module docs).
-    run(unsafe { instance_mut::<M>(c) }, "fmi2DoStep", state::DO_STEP, |i| {
-        i.do_step(current_communication_point, communication_step_size)
-    })
+    run(
+        unsafe { instance_mut::<M>(c) },
+        "fmi2DoStep",
+        state::DO_STEP,
+        |i| i.do_step(current_communication_point, communication_step_size),
+    )
 }
 
 /// `fmi2CancelStep`: not supported (steps are synchronous).
@@ -681,29 +771,46 @@ unsafe fn status_query<M: CoSimModel, T>(
     body: impl FnOnce(&mut Instance<M>, &mut T),
 ) -> fmi2Status {
     // SAFETY: forwarded contract (module docs).
-    run(unsafe { instance_mut::<M>(c) }, func, state::STATUS, |inst| {
-        // SAFETY: NULL or a writable `T` by the contract.
-        match unsafe { out_slice(value, 1) } {
-            Some([v]) => body(inst, v),
-            _ => null_args(inst, "value", 1),
-        }
-    })
+    run(
+        unsafe { instance_mut::<M>(c) },
+        func,
+        state::STATUS,
+        |inst| {
+            // SAFETY: NULL or a writable `T` by the contract.
+            match unsafe { out_slice(value, 1) } {
+                Some([v]) => body(inst, v),
+                _ => null_args(inst, "value", 1),
+            }
+        },
+    )
 }
 
 /// `fmi2GetStatus`: always `fmi2Discard` (no asynchronous steps, so no kind applies).
 ///
 /// # Safety
 /// See the [module docs](self).
-pub unsafe fn get_status<M: CoSimModel>(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status {
+pub unsafe fn get_status<M: CoSimModel>(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Status,
+) -> fmi2Status {
     // SAFETY: forwarded contract (module docs).
-    unsafe { status_query::<M, _>(c, "fmi2GetStatus", value, |inst, _| inst.status_unavailable(s)) }
+    unsafe {
+        status_query::<M, _>(c, "fmi2GetStatus", value, |inst, _| {
+            inst.status_unavailable(s)
+        })
+    }
 }
 
 /// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime` answers; other kinds return `fmi2Discard`.
 ///
 /// # Safety
 /// See the [module docs](self).
-pub unsafe fn get_real_status<M: CoSimModel>(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
+pub unsafe fn get_real_status<M: CoSimModel>(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Real,
+) -> fmi2Status {
     // SAFETY: forwarded contract (module docs).
     unsafe {
         status_query::<M, _>(c, "fmi2GetRealStatus", value, |inst, v| {
@@ -726,7 +833,11 @@ pub unsafe fn get_integer_status<M: CoSimModel>(
     value: *mut fmi2Integer,
 ) -> fmi2Status {
     // SAFETY: forwarded contract (module docs).
-    unsafe { status_query::<M, _>(c, "fmi2GetIntegerStatus", value, |inst, _| inst.status_unavailable(s)) }
+    unsafe {
+        status_query::<M, _>(c, "fmi2GetIntegerStatus", value, |inst, _| {
+            inst.status_unavailable(s)
+        })
+    }
 }
 
 /// `fmi2GetBooleanStatus`: `fmi2Terminated` answers (true after a discarded step); other
@@ -743,7 +854,11 @@ pub unsafe fn get_boolean_status<M: CoSimModel>(
     unsafe {
         status_query::<M, _>(c, "fmi2GetBooleanStatus", value, |inst, v| {
             if s == fmi2Terminated {
-                *v = if inst.terminated_flag() { fmi2True } else { fmi2False };
+                *v = if inst.terminated_flag() {
+                    fmi2True
+                } else {
+                    fmi2False
+                };
             } else {
                 inst.status_unavailable(s);
             }
@@ -761,7 +876,11 @@ pub unsafe fn get_string_status<M: CoSimModel>(
     value: *mut fmi2String,
 ) -> fmi2Status {
     // SAFETY: forwarded contract (module docs).
-    unsafe { status_query::<M, _>(c, "fmi2GetStringStatus", value, |inst, _| inst.status_unavailable(s)) }
+    unsafe {
+        status_query::<M, _>(c, "fmi2GetStringStatus", value, |inst, _| {
+            inst.status_unavailable(s)
+        })
+    }
 }
 
 #[cfg(test)]
@@ -771,7 +890,12 @@ mod tests {
     #[test]
     fn static_strings() {
         // SAFETY: both are static NUL-terminated literals.
-        let (p, v) = unsafe { (CStr::from_ptr(get_types_platform()), CStr::from_ptr(get_version())) };
+        let (p, v) = unsafe {
+            (
+                CStr::from_ptr(get_types_platform()),
+                CStr::from_ptr(get_version()),
+            )
+        };
         assert_eq!(p.to_str().unwrap(), "default");
         assert_eq!(v.to_str().unwrap(), "2.0");
     }

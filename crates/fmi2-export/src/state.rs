@@ -108,8 +108,12 @@ pub(crate) const SET: Mask = Mask::of(&[S::Instantiated, S::InitializationMode, 
 /// DoStep.
 pub(crate) const DO_STEP: Mask = Mask::of(&[S::StepComplete]);
 /// GetStatus and Get{Real,Integer,Boolean,String}Status.
-pub(crate) const STATUS: Mask =
-    Mask::of(&[S::StepComplete, S::StepInProgress, S::StepFailed, S::Terminated]);
+pub(crate) const STATUS: Mask = Mask::of(&[
+    S::StepComplete,
+    S::StepInProgress,
+    S::StepFailed,
+    S::Terminated,
+]);
 
 #[cfg(test)]
 mod tests {

@@ -129,11 +129,23 @@ mod tests {
 
     #[test]
     fn percent_decoding() {
-        assert_eq!(p("file:///tmp/my%20fmu/res%25ources"), Some(PathBuf::from("/tmp/my fmu/res%ources")));
-        assert_eq!(p("file:///tmp/caf%C3%A9"), Some(PathBuf::from("/tmp/caf\u{e9}")));
-        assert_eq!(p("file:///tmp/caf%c3%a9"), Some(PathBuf::from("/tmp/caf\u{e9}")));
+        assert_eq!(
+            p("file:///tmp/my%20fmu/res%25ources"),
+            Some(PathBuf::from("/tmp/my fmu/res%ources"))
+        );
+        assert_eq!(
+            p("file:///tmp/caf%C3%A9"),
+            Some(PathBuf::from("/tmp/caf\u{e9}"))
+        );
+        assert_eq!(
+            p("file:///tmp/caf%c3%a9"),
+            Some(PathBuf::from("/tmp/caf\u{e9}"))
+        );
         // Malformed escapes are kept literally.
-        assert_eq!(p("file:///tmp/a%zzb%4"), Some(PathBuf::from("/tmp/a%zzb%4")));
+        assert_eq!(
+            p("file:///tmp/a%zzb%4"),
+            Some(PathBuf::from("/tmp/a%zzb%4"))
+        );
         assert_eq!(p("file:///tmp/a%"), Some(PathBuf::from("/tmp/a%")));
         // Encoded slash decodes to a slash; encoded NUL is rejected.
         assert_eq!(p("file:///tmp%2Fx"), Some(PathBuf::from("/tmp/x")));
@@ -149,7 +161,10 @@ mod tests {
 
     #[test]
     fn bare_absolute_path() {
-        assert_eq!(p("/tmp/fmu/resources/"), Some(PathBuf::from("/tmp/fmu/resources")));
+        assert_eq!(
+            p("/tmp/fmu/resources/"),
+            Some(PathBuf::from("/tmp/fmu/resources"))
+        );
     }
 
     #[test]

@@ -13,7 +13,9 @@ use std::sync::Mutex;
 
 use fmi2::abi::*;
 use fmi2::table::{standard_log_categories, standard_units};
-use fmi2::{Causality, DefaultExperiment, Initial, ScalarType, Start, VarSpec, VarTable, Variability};
+use fmi2::{
+    Causality, DefaultExperiment, Initial, ScalarType, Start, VarSpec, VarTable, Variability,
+};
 use fmi2_export::{CoSimModel, Log, ModelError};
 
 // ----- the toy model: a first-order lag y' = (k*u - y)/tau -------------------------------------
@@ -65,13 +67,16 @@ fn lag_table() -> VarTable {
                 .start_real(1.0)
                 .unit("s", None)
                 .range(Some(1e-6), None),
-            VarSpec::real("k", K, C::Parameter, V::Tunable).start_real(2.0).range(Some(-10.0), Some(10.0)),
+            VarSpec::real("k", K, C::Parameter, V::Tunable)
+                .start_real(2.0)
+                .range(Some(-10.0), Some(10.0)),
             VarSpec::real("y", Y, C::Output, V::Continuous),
             VarSpec::integer("steps", STEPS, C::Output, V::Discrete),
             VarSpec::boolean("clamp", CLAMP, C::Parameter, V::Fixed).start(Start::Boolean(false)),
             VarSpec {
                 ty: ScalarType::String,
-                ..VarSpec::real("label", LABEL, C::Parameter, V::Fixed).start(Start::String("lag".into()))
+                ..VarSpec::real("label", LABEL, C::Parameter, V::Fixed)
+                    .start(Start::String("lag".into()))
             },
             VarSpec::real("panic_at", PANIC_AT, C::Parameter, V::Tunable).start_real(never),
             VarSpec::real("discard_at", DISCARD_AT, C::Parameter, V::Tunable).start_real(never),
@@ -80,14 +85,22 @@ fn lag_table() -> VarTable {
             VarSpec::integer("max_steps", MAX_STEPS, C::Parameter, V::Tunable)
                 .start(Start::Integer(1000))
                 .range(Some(0.0), Some(1000.0)),
-            VarSpec { ty: ScalarType::String, ..VarSpec::real("resources_dir", RES_DIR, C::Output, V::Discrete) },
+            VarSpec {
+                ty: ScalarType::String,
+                ..VarSpec::real("resources_dir", RES_DIR, C::Output, V::Discrete)
+            },
             VarSpec::real("version", VERSION, C::Local, V::Constant)
                 .start_real(1.0)
                 .initial(Some(Initial::Exact)),
         ],
         units: standard_units(),
         log_categories: standard_log_categories(),
-        default_experiment: Some(DefaultExperiment { start_time: 0.0, stop_time: 10.0, step_size: 0.1, tolerance: None }),
+        default_experiment: Some(DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 10.0,
+            step_size: 0.1,
+            tolerance: None,
+        }),
         can_get_and_set_fmu_state: true,
     }
 }
@@ -117,7 +130,9 @@ impl CoSimModel for Lag {
             fail_at: 1e9,
             nan_at: 1e9,
             max_steps: 1000,
-            resources: resources.map(|p| p.display().to_string()).unwrap_or_default(),
+            resources: resources
+                .map(|p| p.display().to_string())
+                .unwrap_or_default(),
         })
     }
 
@@ -198,14 +213,25 @@ impl CoSimModel for Lag {
         }
     }
 
-    fn enter_initialization(&mut self, start: f64, stop: Option<f64>, log: &mut Log) -> Result<(), ModelError> {
-        log.info(fmi2_export::LOG_EVENTS, format!("model: init from {start} to {stop:?}"));
+    fn enter_initialization(
+        &mut self,
+        start: f64,
+        stop: Option<f64>,
+        log: &mut Log,
+    ) -> Result<(), ModelError> {
+        log.info(
+            fmi2_export::LOG_EVENTS,
+            format!("model: init from {start} to {stop:?}"),
+        );
         Ok(())
     }
 
     fn exit_initialization(&mut self, log: &mut Log) -> Result<(), ModelError> {
         if self.tau > 1e4 {
-            return Err(ModelError::error(format!("tau = {} s outside [1e-6, 10000]", self.tau)));
+            return Err(ModelError::error(format!(
+                "tau = {} s outside [1e-6, 10000]",
+                self.tau
+            )));
         }
         if self.label == "warn" {
             log.warning("label 'warn' means 100% fine");
@@ -279,7 +305,8 @@ unsafe extern "C" fn capture_logger(
     sink.0.lock().unwrap().push(line);
 }
 
-type PlainLogger = unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String);
+type PlainLogger =
+    unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String);
 
 fn variadic_logger() -> fmi2CallbackLogger {
     let f: PlainLogger = capture_logger;
@@ -289,7 +316,14 @@ fn variadic_logger() -> fmi2CallbackLogger {
     Some(unsafe {
         std::mem::transmute::<
             PlainLogger,
-            unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...),
+            unsafe extern "C" fn(
+                fmi2ComponentEnvironment,
+                fmi2String,
+                fmi2Status,
+                fmi2String,
+                fmi2String,
+                ...
+            ),
         >(f)
     })
 }
@@ -357,7 +391,16 @@ impl Fmu {
 
     fn setup(&self, start: f64, stop: Option<f64>) -> fmi2Status {
         // SAFETY: live instance.
-        unsafe { fmi2SetupExperiment(self.c, fmi2False, 0.0, start, stop.is_some() as c_int, stop.unwrap_or(0.0)) }
+        unsafe {
+            fmi2SetupExperiment(
+                self.c,
+                fmi2False,
+                0.0,
+                start,
+                stop.is_some() as c_int,
+                stop.unwrap_or(0.0),
+            )
+        }
     }
 
     fn enter(&self) -> fmi2Status {
@@ -408,14 +451,16 @@ impl Fmu {
     fn integer(&self, vr: u32) -> i32 {
         let mut out = [0];
         // SAFETY: arrays of one element.
-        assert_eq!(unsafe { fmi2GetInteger(self.c, &vr, 1, out.as_mut_ptr()) }, fmi2OK);
+        let status = unsafe { fmi2GetInteger(self.c, &vr, 1, out.as_mut_ptr()) };
+        assert_eq!(status, fmi2OK);
         out[0]
     }
 
     fn boolean(&self, vr: u32) -> bool {
         let mut out = [7];
         // SAFETY: arrays of one element.
-        assert_eq!(unsafe { fmi2GetBoolean(self.c, &vr, 1, out.as_mut_ptr()) }, fmi2OK);
+        let status = unsafe { fmi2GetBoolean(self.c, &vr, 1, out.as_mut_ptr()) };
+        assert_eq!(status, fmi2OK);
         assert!(out[0] == fmi2True || out[0] == fmi2False);
         out[0] == fmi2True
     }
@@ -423,9 +468,13 @@ impl Fmu {
     fn string(&self, vr: u32) -> String {
         let mut out = [ptr::null()];
         // SAFETY: arrays of one element.
-        assert_eq!(unsafe { fmi2GetString(self.c, &vr, 1, out.as_mut_ptr()) }, fmi2OK);
+        let status = unsafe { fmi2GetString(self.c, &vr, 1, out.as_mut_ptr()) };
+        assert_eq!(status, fmi2OK);
         // SAFETY: valid until the next GetString on this instance.
-        unsafe { CStr::from_ptr(out[0]) }.to_str().unwrap().to_string()
+        unsafe { CStr::from_ptr(out[0]) }
+            .to_str()
+            .unwrap()
+            .to_string()
     }
 
     fn last_successful_time(&self) -> (fmi2Status, f64) {
@@ -456,7 +505,12 @@ impl Fmu {
     fn run(&self, t0: f64, h: f64, n: usize) -> Vec<f64> {
         (0..n)
             .map(|k| {
-                assert_eq!(self.step(t0 + k as f64 * h, h), fmi2OK, "{:?}", self.log.all());
+                assert_eq!(
+                    self.step(t0 + k as f64 * h, h),
+                    fmi2OK,
+                    "{:?}",
+                    self.log.all()
+                );
                 self.real(Y)
             })
             .collect()
@@ -475,7 +529,9 @@ fn lag_exact(k: f64, u: f64, tau: f64, t: f64) -> f64 {
 }
 
 fn temp_dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("fmi2 export test {}", std::process::id())).join(tag);
+    let d = std::env::temp_dir()
+        .join(format!("fmi2 export test {}", std::process::id()))
+        .join(tag);
     std::fs::create_dir_all(&d).unwrap();
     d
 }
@@ -499,7 +555,10 @@ fn file_uri(p: &Path) -> String {
 fn happy_path() {
     // SAFETY: static strings.
     unsafe {
-        assert_eq!(CStr::from_ptr(fmi2GetTypesPlatform()).to_str().unwrap(), "default");
+        assert_eq!(
+            CStr::from_ptr(fmi2GetTypesPlatform()).to_str().unwrap(),
+            "default"
+        );
         assert_eq!(CStr::from_ptr(fmi2GetVersion()).to_str().unwrap(), "2.0");
     }
     let fmu = Fmu::new("happy");
@@ -515,7 +574,10 @@ fn happy_path() {
     let ys = fmu.run(0.0, h, 100);
     for (k, y) in ys.iter().enumerate() {
         let t = (k + 1) as f64 * h;
-        assert!((y - lag_exact(3.0, 1.0, 0.5, t)).abs() < 1e-12, "t = {t}: {y}");
+        assert!(
+            (y - lag_exact(3.0, 1.0, 0.5, t)).abs() < 1e-12,
+            "t = {t}: {y}"
+        );
     }
     assert_eq!(fmu.integer(STEPS), 100);
     let (s, t) = fmu.last_successful_time();
@@ -527,9 +589,16 @@ fn happy_path() {
     assert!(fmu.real(Y) > 0.0);
     assert_eq!(fmu.step(1.0, h), fmi2Error);
     // Errors were logged only for that illegal DoStep.
-    let errors: Vec<_> = fmu.log.all().into_iter().filter(|m| !m.starts_with("0|")).collect();
+    let errors: Vec<_> = fmu
+        .log
+        .all()
+        .into_iter()
+        .filter(|m| !m.starts_with("0|"))
+        .collect();
     assert_eq!(errors.len(), 1, "{errors:?}");
-    assert!(errors[0].contains("3|logStatusError|happy|fmi2DoStep: illegal call in state terminated"));
+    assert!(
+        errors[0].contains("3|logStatusError|happy|fmi2DoStep: illegal call in state terminated")
+    );
 }
 
 #[test]
@@ -537,7 +606,10 @@ fn guid_mismatch_returns_null_and_logs() {
     let log = Messages::default();
     let c = instantiate_raw("g", fmi2CoSimulation, "{not-the-guid}", None, &log, false);
     assert!(c.is_null());
-    let want = format!("fmi2Instantiate: GUID mismatch: got {{not-the-guid}}, expected {}", guid());
+    let want = format!(
+        "fmi2Instantiate: GUID mismatch: got {{not-the-guid}}, expected {}",
+        guid()
+    );
     assert!(log.contains(&want), "{:?}", log.all());
     assert!(log.all()[0].starts_with("3|logStatusError|g|"));
 }
@@ -547,7 +619,11 @@ fn wrong_fmu_type_returns_null() {
     let log = Messages::default();
     let c = instantiate_raw("me", fmi2ModelExchange, &guid(), None, &log, false);
     assert!(c.is_null());
-    assert!(log.contains("fmuType 0 is not supported"), "{:?}", log.all());
+    assert!(
+        log.contains("fmuType 0 is not supported"),
+        "{:?}",
+        log.all()
+    );
     let c = instantiate_raw("bad", 42, &guid(), None, &log, false);
     assert!(c.is_null());
 }
@@ -557,7 +633,17 @@ fn instantiate_without_callbacks_or_logger() {
     let name = c"quiet";
     let g = CString::new(guid()).unwrap();
     // SAFETY: valid strings; NULL callbacks are allowed.
-    let c = unsafe { fmi2Instantiate(name.as_ptr(), fmi2CoSimulation, g.as_ptr(), ptr::null(), ptr::null(), 0, 1) };
+    let c = unsafe {
+        fmi2Instantiate(
+            name.as_ptr(),
+            fmi2CoSimulation,
+            g.as_ptr(),
+            ptr::null(),
+            ptr::null(),
+            0,
+            1,
+        )
+    };
     assert!(!c.is_null());
     // SAFETY: live instance; errors are not logged anywhere but still returned.
     unsafe {
@@ -575,10 +661,30 @@ fn instantiate_without_callbacks_or_logger() {
         componentEnvironment: ptr::null_mut(),
     };
     // SAFETY: valid strings and callbacks with a NULL logger; a wrong GUID must not crash.
-    let c = unsafe { fmi2Instantiate(name.as_ptr(), fmi2CoSimulation, c"x".as_ptr(), ptr::null(), &cb, 0, 1) };
+    let c = unsafe {
+        fmi2Instantiate(
+            name.as_ptr(),
+            fmi2CoSimulation,
+            c"x".as_ptr(),
+            ptr::null(),
+            &cb,
+            0,
+            1,
+        )
+    };
     assert!(c.is_null());
     // SAFETY: NULL GUID and NULL name are tolerated (mismatch / empty name).
-    let c = unsafe { fmi2Instantiate(ptr::null(), fmi2CoSimulation, ptr::null(), ptr::null(), &cb, 0, 1) };
+    let c = unsafe {
+        fmi2Instantiate(
+            ptr::null(),
+            fmi2CoSimulation,
+            ptr::null(),
+            ptr::null(),
+            &cb,
+            0,
+            1,
+        )
+    };
     assert!(c.is_null());
 }
 
@@ -586,15 +692,24 @@ fn instantiate_without_callbacks_or_logger() {
 fn illegal_sequences_return_error_and_change_nothing() {
     let fmu = Fmu::new("seq");
     assert_eq!(fmu.step(0.0, 0.1), fmi2Error);
-    assert!(fmu.log.contains("3|logStatusError|seq|fmi2DoStep: illegal call in state instantiated"));
+    assert!(
+        fmu.log
+            .contains("3|logStatusError|seq|fmi2DoStep: illegal call in state instantiated")
+    );
     assert_eq!(fmu.exit(), fmi2Error);
-    assert!(fmu.log.contains("fmi2ExitInitializationMode: illegal call in state instantiated"));
+    assert!(
+        fmu.log
+            .contains("fmi2ExitInitializationMode: illegal call in state instantiated")
+    );
     assert_eq!(fmu.terminate(), fmi2Error);
     // Still in instantiated: the legal sequence works.
     assert_eq!(fmu.setup(0.0, None), fmi2OK);
     assert_eq!(fmu.enter(), fmi2OK);
     assert_eq!(fmu.enter(), fmi2Error);
-    assert!(fmu.log.contains("fmi2EnterInitializationMode: illegal call in state initializationMode"));
+    assert!(
+        fmu.log
+            .contains("fmi2EnterInitializationMode: illegal call in state initializationMode")
+    );
     assert_eq!(fmu.setup(0.0, None), fmi2Error);
     assert_eq!(fmu.step(0.0, 0.1), fmi2Error);
     assert_eq!(fmu.exit(), fmi2OK);
@@ -602,15 +717,26 @@ fn illegal_sequences_return_error_and_change_nothing() {
     assert!(fmu.log.contains("illegal call in state stepComplete"));
     // A fixed parameter after initialization: error naming it, value unchanged.
     assert_eq!(fmu.set_real(&[TAU], &[2.0]), fmi2Error);
-    assert!(fmu.log.contains("fmi2SetReal: fixed parameter 'tau' cannot be set after initialization"), "{:?}", fmu.log.all());
+    assert!(
+        fmu.log
+            .contains("fmi2SetReal: fixed parameter 'tau' cannot be set after initialization"),
+        "{:?}",
+        fmu.log.all()
+    );
     assert_eq!(fmu.real(TAU), 1.0);
     // SAFETY: arrays of one element.
     let s = unsafe { fmi2SetBoolean(fmu.c, &CLAMP, 1, &fmi2True) };
     assert_eq!(s, fmi2Error);
-    assert!(fmu.log.contains("fixed parameter 'clamp' cannot be set after initialization"));
+    assert!(
+        fmu.log
+            .contains("fixed parameter 'clamp' cannot be set after initialization")
+    );
     // An output can never be set; a constant neither.
     assert_eq!(fmu.set_real(&[Y], &[1.0]), fmi2Error);
-    assert!(fmu.log.contains("continuous output 'y' cannot be set in state stepComplete"));
+    assert!(
+        fmu.log
+            .contains("continuous output 'y' cannot be set in state stepComplete")
+    );
     assert_eq!(fmu.set_real(&[VERSION], &[2.0]), fmi2Error);
     assert!(fmu.log.contains("constant local 'version' cannot be set"));
     // Tunable parameter and input are fine, and stepping still works.
@@ -626,7 +752,10 @@ fn illegal_sequences_return_error_and_change_nothing() {
 fn setup_experiment_is_optional() {
     let fmu = Fmu::with("nosetup", None, true);
     assert_eq!(fmu.enter(), fmi2OK);
-    assert!(fmu.log.contains("fmi2SetupExperiment was not called: startTime = 0"));
+    assert!(
+        fmu.log
+            .contains("fmi2SetupExperiment was not called: startTime = 0")
+    );
     assert!(fmu.log.contains("model: init from 0 to None"));
     assert_eq!(fmu.exit(), fmi2OK);
     assert_eq!(fmu.step(0.0, 0.5), fmi2OK);
@@ -637,7 +766,10 @@ fn setup_experiment_validates_times() {
     let fmu = Fmu::new("times");
     assert_eq!(fmu.setup(f64::NAN, None), fmi2Error);
     assert_eq!(fmu.setup(5.0, Some(1.0)), fmi2Error);
-    assert!(fmu.log.contains("stopTime = 1 must be finite and >= startTime = 5"));
+    assert!(
+        fmu.log
+            .contains("stopTime = 1 must be finite and >= startTime = 5")
+    );
     fmu.init(5.0, Some(6.0));
     assert_eq!(fmu.step(5.0, 0.5), fmi2OK);
     assert_eq!(fmu.last_successful_time(), (fmi2OK, 5.5));
@@ -649,7 +781,12 @@ fn non_finite_inputs_are_rejected_and_not_stored() {
     fmu.init(0.0, None);
     assert_eq!(fmu.set_real(&[U], &[0.25]), fmi2OK);
     assert_eq!(fmu.set_real(&[U], &[f64::NAN]), fmi2Error);
-    assert!(fmu.log.contains("3|logStatusError|nan|fmi2SetReal: u: value NaN is not finite"), "{:?}", fmu.log.all());
+    assert!(
+        fmu.log
+            .contains("3|logStatusError|nan|fmi2SetReal: u: value NaN is not finite"),
+        "{:?}",
+        fmu.log.all()
+    );
     assert_eq!(fmu.set_real(&[U], &[f64::INFINITY]), fmi2Error);
     assert!(fmu.log.contains("u: value inf is not finite"));
     assert_eq!(fmu.set_real(&[K], &[f64::NEG_INFINITY]), fmi2Error);
@@ -665,11 +802,21 @@ fn non_finite_inputs_are_rejected_and_not_stored() {
 fn range_violations_are_rejected_and_not_stored() {
     let fmu = Fmu::new("range");
     assert_eq!(fmu.set_real(&[TAU], &[0.0]), fmi2Error);
-    assert!(fmu.log.contains("fmi2SetReal: tau = 0 s outside [1e-6, inf]"), "{:?}", fmu.log.all());
+    assert!(
+        fmu.log
+            .contains("fmi2SetReal: tau = 0 s outside [1e-6, inf]"),
+        "{:?}",
+        fmu.log.all()
+    );
     assert_eq!(fmu.set_real(&[K], &[11.0]), fmi2Error);
     assert!(fmu.log.contains("k = 11 outside [-10, 10]"));
     assert_eq!(fmu.set_integer(&[MAX_STEPS], &[-1]), fmi2Error);
-    assert!(fmu.log.contains("fmi2SetInteger: max_steps = -1 outside [0, 1000]"), "{:?}", fmu.log.all());
+    assert!(
+        fmu.log
+            .contains("fmi2SetInteger: max_steps = -1 outside [0, 1000]"),
+        "{:?}",
+        fmu.log.all()
+    );
     assert_eq!(fmu.get_real(&[TAU, K]), (fmi2OK, vec![1.0, 2.0]));
     assert_eq!(fmu.integer(MAX_STEPS), 1000);
     // Limits themselves are inside.
@@ -687,7 +834,8 @@ fn unknown_vr_wrong_type_and_null_arrays() {
     assert!(fmu.log.contains("fmi2GetReal: unknown value reference 999"));
     let mut i = [0];
     // SAFETY: arrays of one element.
-    assert_eq!(unsafe { fmi2GetInteger(fmu.c, &U, 1, i.as_mut_ptr()) }, fmi2Error);
+    let status = unsafe { fmi2GetInteger(fmu.c, &U, 1, i.as_mut_ptr()) };
+    assert_eq!(status, fmi2Error);
     assert!(fmu.log.contains("variable 'u' (vr 0) is Real, not Integer"));
     assert_eq!(fmu.set_integer(&[U], &[1]), fmi2Error);
     // SAFETY: nvr = 0 with NULL arrays is legal; nvr > 0 with NULL must be rejected.
@@ -699,9 +847,15 @@ fn unknown_vr_wrong_type_and_null_arrays() {
         assert_eq!(fmi2SetString(fmu.c, &LABEL, 1, ptr::null()), fmi2Error);
         let null_str: fmi2String = ptr::null();
         assert_eq!(fmi2SetString(fmu.c, &LABEL, 1, &null_str), fmi2Error);
-        assert_eq!(fmi2GetRealStatus(fmu.c, fmi2LastSuccessfulTime, ptr::null_mut()), fmi2Error);
+        assert_eq!(
+            fmi2GetRealStatus(fmu.c, fmi2LastSuccessfulTime, ptr::null_mut()),
+            fmi2Error
+        );
     }
-    assert!(fmu.log.contains("vr or value array is NULL or misaligned (n = 2)"));
+    assert!(
+        fmu.log
+            .contains("vr or value array is NULL or misaligned (n = 2)")
+    );
     assert!(fmu.log.contains("label: value is NULL"));
     assert_eq!(fmu.string(LABEL), "lag");
 }
@@ -719,7 +873,8 @@ fn string_and_boolean_variables() {
     // Several strings in one call all stay valid until the next GetString.
     let mut out = [ptr::null(); 2];
     // SAFETY: arrays of two elements.
-    assert_eq!(unsafe { fmi2GetString(fmu.c, [LABEL, RES_DIR].as_ptr(), 2, out.as_mut_ptr()) }, fmi2OK);
+    let status = unsafe { fmi2GetString(fmu.c, [LABEL, RES_DIR].as_ptr(), 2, out.as_mut_ptr()) };
+    assert_eq!(status, fmi2OK);
     // SAFETY: pointers valid until the next GetString.
     let (a, b) = unsafe { (CStr::from_ptr(out[0]), CStr::from_ptr(out[1])) };
     assert_eq!(a.to_str().unwrap(), "hello 100% world");
@@ -737,11 +892,17 @@ fn bad_step_sizes_are_errors_naming_h() {
     for h in [0.0, -0.1, f64::NAN, f64::INFINITY] {
         assert_eq!(fmu.step(0.0, h), fmi2Error, "h = {h}");
     }
-    assert!(fmu.log.contains("fmi2DoStep: communication step size h = 0 must be finite and > 0"));
+    assert!(
+        fmu.log
+            .contains("fmi2DoStep: communication step size h = 0 must be finite and > 0")
+    );
     assert!(fmu.log.contains("h = -0.1 must be finite"));
     assert!(fmu.log.contains("h = NaN must be finite"));
     assert_eq!(fmu.step(f64::NAN, 0.1), fmi2Error);
-    assert!(fmu.log.contains("currentCommunicationPoint t = NaN is not finite"));
+    assert!(
+        fmu.log
+            .contains("currentCommunicationPoint t = NaN is not finite")
+    );
     assert_eq!(fmu.integer(STEPS), 0);
     assert_eq!(fmu.step(0.0, 0.1), fmi2OK);
     assert_eq!(fmu.integer(STEPS), 1);
@@ -752,7 +913,12 @@ fn float_noise_in_h_and_t_is_accepted() {
     let fmu = Fmu::new("noise");
     fmu.init(0.0, Some(2.0));
     assert_eq!(fmu.set_real(&[U], &[1.0]), fmi2OK);
-    let hs = [0.1999999999999993, 0.010000000000000231, 0.009999999999999998, 0.010000000000000002];
+    let hs = [
+        0.1999999999999993,
+        0.010000000000000231,
+        0.009999999999999998,
+        0.010000000000000002,
+    ];
     let mut t = 0.0;
     for &h in hs.iter().cycle().take(20) {
         assert_eq!(fmu.step(t, h), fmi2OK, "{:?}", fmu.log.all());
@@ -767,12 +933,20 @@ fn float_noise_in_h_and_t_is_accepted() {
     }
     let t_end = t0 + 0.5;
     assert!((fmu.real(Y) - lag_exact(2.0, 1.0, 1.0, t_end)).abs() < 1e-9);
-    assert!(fmu.log.all().iter().all(|m| m.starts_with("0|")), "{:?}", fmu.log.all());
+    assert!(
+        fmu.log.all().iter().all(|m| m.starts_with("0|")),
+        "{:?}",
+        fmu.log.all()
+    );
     // The stop time tolerates noise but not a real overshoot.
     let (_, last) = fmu.last_successful_time();
     assert_eq!(fmu.step(last, 2.0 - last + 1e-12), fmi2OK);
     assert_eq!(fmu.step(2.0, 0.1), fmi2Error);
-    assert!(fmu.log.contains("exceeds stopTime = 2"), "{:?}", fmu.log.all());
+    assert!(
+        fmu.log.contains("exceeds stopTime = 2"),
+        "{:?}",
+        fmu.log.all()
+    );
 }
 
 #[test]
@@ -806,7 +980,10 @@ fn reset_then_rerun_gives_identical_outputs() {
     assert_eq!(fmu.get_real(&[U, K, Y]), (fmi2OK, vec![0.0, 2.0, 0.0]));
     assert_eq!(fmu.integer(STEPS), 0);
     let second = run(&fmu);
-    assert_eq!(first.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), second.iter().map(|x| x.to_bits()).collect::<Vec<_>>());
+    assert_eq!(
+        first.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+        second.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
+    );
     // Reset from the middle of a run works too (and from initializationMode).
     assert_eq!(fmu.reset(), fmi2OK);
     assert_eq!(fmu.setup(0.0, None), fmi2OK);
@@ -875,7 +1052,13 @@ fn panic_in_do_step_is_an_error_not_an_abort() {
     assert_eq!(fmu.set_real(&[PANIC_AT, U], &[0.25, 1.0]), fmi2OK);
     fmu.run(0.0, 0.1, 3);
     assert_eq!(fmu.step(0.3, 0.1), fmi2Error);
-    assert!(fmu.log.contains("3|logStatusError|panic|fmi2DoStep: internal error (panic): lag panicked at t = 0.3"), "{:?}", fmu.log.all());
+    assert!(
+        fmu.log.contains(
+            "3|logStatusError|panic|fmi2DoStep: internal error (panic): lag panicked at t = 0.3"
+        ),
+        "{:?}",
+        fmu.log.all()
+    );
     // Error state: no more stepping or setting, but Get* works for diagnostics.
     assert_eq!(fmu.step(0.4, 0.1), fmi2Error);
     assert!(fmu.log.contains("fmi2DoStep: illegal call in state error"));
@@ -895,11 +1078,29 @@ fn panic_in_do_step_is_an_error_not_an_abort() {
 fn panic_in_instantiate_returns_null() {
     let dir = temp_dir("panic_dir");
     let log = Messages::default();
-    let c = instantiate_raw("p", fmi2CoSimulation, &guid(), Some(&file_uri(&dir)), &log, false);
+    let c = instantiate_raw(
+        "p",
+        fmi2CoSimulation,
+        &guid(),
+        Some(&file_uri(&dir)),
+        &log,
+        false,
+    );
     assert!(c.is_null());
-    assert!(log.contains("fmi2Instantiate: internal error (panic): instantiate was told to panic"), "{:?}", log.all());
+    assert!(
+        log.contains("fmi2Instantiate: internal error (panic): instantiate was told to panic"),
+        "{:?}",
+        log.all()
+    );
     let dir = temp_dir("fail_dir");
-    let c = instantiate_raw("f", fmi2CoSimulation, &guid(), Some(&file_uri(&dir)), &log, false);
+    let c = instantiate_raw(
+        "f",
+        fmi2CoSimulation,
+        &guid(),
+        Some(&file_uri(&dir)),
+        &log,
+        false,
+    );
     assert!(c.is_null());
     assert!(log.contains("cannot instantiate the model: resources folder says no"));
 }
@@ -921,11 +1122,20 @@ fn discard_ends_the_run_at_the_last_good_time() {
     unsafe {
         assert_eq!(fmi2GetStatus(fmu.c, fmi2DoStepStatus, &mut st), fmi2Discard);
         let mut i = 0;
-        assert_eq!(fmi2GetIntegerStatus(fmu.c, fmi2DoStepStatus, &mut i), fmi2Discard);
+        assert_eq!(
+            fmi2GetIntegerStatus(fmu.c, fmi2DoStepStatus, &mut i),
+            fmi2Discard
+        );
         let mut s: fmi2String = ptr::null();
-        assert_eq!(fmi2GetStringStatus(fmu.c, fmi2PendingStatus, &mut s), fmi2Discard);
+        assert_eq!(
+            fmi2GetStringStatus(fmu.c, fmi2PendingStatus, &mut s),
+            fmi2Discard
+        );
         let mut r = 0.0;
-        assert_eq!(fmi2GetRealStatus(fmu.c, fmi2Terminated, &mut r), fmi2Discard);
+        assert_eq!(
+            fmi2GetRealStatus(fmu.c, fmi2Terminated, &mut r),
+            fmi2Discard
+        );
     }
     // stepFailed: no DoStep, but outputs and Terminate.
     assert_eq!(fmu.step(0.5, 0.25), fmi2Error);
@@ -946,7 +1156,8 @@ fn model_error_moves_to_error_state() {
     assert!(fmu.log.contains("illegal call in state error"));
     assert_eq!(fmu.integer(STEPS), 1);
     // SAFETY: SetDebugLogging is legal in every state.
-    assert_eq!(unsafe { fmi2SetDebugLogging(fmu.c, fmi2True, 0, ptr::null()) }, fmi2OK);
+    let status = unsafe { fmi2SetDebugLogging(fmu.c, fmi2True, 0, ptr::null()) };
+    assert_eq!(status, fmi2OK);
     assert_eq!(fmu.reset(), fmi2OK);
     fmu.init(0.0, None);
 }
@@ -958,7 +1169,9 @@ fn exit_initialization_errors_carry_the_model_message() {
     assert_eq!(fmu.setup(0.0, None), fmi2OK);
     assert_eq!(fmu.enter(), fmi2OK);
     assert_eq!(fmu.exit(), fmi2Error);
-    assert!(fmu.log.contains("3|logStatusError|exit|fmi2ExitInitializationMode: tau = 100000 s outside [1e-6, 10000]"));
+    assert!(fmu.log.contains(
+        "3|logStatusError|exit|fmi2ExitInitializationMode: tau = 100000 s outside [1e-6, 10000]"
+    ));
     assert_eq!(fmu.step(0.0, 0.1), fmi2Error);
 }
 
@@ -972,7 +1185,11 @@ fn non_finite_outputs_are_never_returned_silently() {
     let (s, v) = fmu.get_real(&[U, Y]);
     assert_eq!(s, fmi2Error);
     assert_eq!(v[1], -12345.0, "the NaN is not written");
-    assert!(fmu.log.contains("fmi2GetReal: y = NaN is not finite"), "{:?}", fmu.log.all());
+    assert!(
+        fmu.log.contains("fmi2GetReal: y = NaN is not finite"),
+        "{:?}",
+        fmu.log.all()
+    );
 }
 
 #[test]
@@ -1009,7 +1226,10 @@ fn fmu_state_round_trip() {
     let mut bogus = 0u64;
     // SAFETY: the runtime never dereferences a state it did not create.
     unsafe {
-        assert_eq!(fmi2SetFMUstate(fmu.c, ptr::from_mut(&mut bogus).cast()), fmi2Error);
+        assert_eq!(
+            fmi2SetFMUstate(fmu.c, ptr::from_mut(&mut bogus).cast()),
+            fmi2Error
+        );
         assert_eq!(fmi2SetFMUstate(fmu.c, ptr::null_mut()), fmi2Error);
         let mut b: fmi2FMUstate = ptr::from_mut(&mut bogus).cast();
         assert_eq!(fmi2FreeFMUstate(fmu.c, &mut b), fmi2Error);
@@ -1034,11 +1254,26 @@ fn serialization_and_derivatives_are_unsupported() {
     // SAFETY: live instance; the unsupported functions read none of their arguments.
     unsafe {
         assert_eq!(fmi2SerializedFMUstateSize(fmu.c, st, &mut size), fmi2Error);
-        assert_eq!(fmi2SerializeFMUstate(fmu.c, st, ptr::null_mut(), 0), fmi2Error);
-        assert_eq!(fmi2DeSerializeFMUstate(fmu.c, ptr::null(), 0, &mut st), fmi2Error);
-        assert_eq!(fmi2GetDirectionalDerivative(fmu.c, &Y, 1, &U, 1, r.as_ptr(), r.as_mut_ptr()), fmi2Error);
-        assert_eq!(fmi2SetRealInputDerivatives(fmu.c, &U, 1, &1, r.as_ptr()), fmi2Error);
-        assert_eq!(fmi2GetRealOutputDerivatives(fmu.c, &Y, 1, &1, r.as_mut_ptr()), fmi2Error);
+        assert_eq!(
+            fmi2SerializeFMUstate(fmu.c, st, ptr::null_mut(), 0),
+            fmi2Error
+        );
+        assert_eq!(
+            fmi2DeSerializeFMUstate(fmu.c, ptr::null(), 0, &mut st),
+            fmi2Error
+        );
+        assert_eq!(
+            fmi2GetDirectionalDerivative(fmu.c, &Y, 1, &U, 1, r.as_ptr(), r.as_mut_ptr()),
+            fmi2Error
+        );
+        assert_eq!(
+            fmi2SetRealInputDerivatives(fmu.c, &U, 1, &1, r.as_ptr()),
+            fmi2Error
+        );
+        assert_eq!(
+            fmi2GetRealOutputDerivatives(fmu.c, &Y, 1, &1, r.as_mut_ptr()),
+            fmi2Error
+        );
         assert_eq!(fmi2CancelStep(fmu.c), fmi2Error);
     }
     for f in [
@@ -1064,7 +1299,10 @@ struct NoState(Lag);
 
 impl CoSimModel for NoState {
     fn variables(r: Option<&Path>) -> Result<VarTable, String> {
-        Ok(VarTable { can_get_and_set_fmu_state: false, ..Lag::variables(r)? })
+        Ok(VarTable {
+            can_get_and_set_fmu_state: false,
+            ..Lag::variables(r)?
+        })
     }
     fn instantiate(r: Option<&Path>, t: &VarTable) -> Result<Self, ModelError> {
         Lag::instantiate(r, t).map(NoState)
@@ -1097,7 +1335,15 @@ fn fmu_state_refused_when_the_table_says_so() {
     };
     // SAFETY: valid strings and callbacks; `log` outlives the instance.
     unsafe {
-        let c = rt::instantiate::<NoState>(c"ns".as_ptr(), fmi2CoSimulation, g.as_ptr(), ptr::null(), &cb, 0, 0);
+        let c = rt::instantiate::<NoState>(
+            c"ns".as_ptr(),
+            fmi2CoSimulation,
+            g.as_ptr(),
+            ptr::null(),
+            &cb,
+            0,
+            0,
+        );
         assert!(!c.is_null());
         let mut s: fmi2FMUstate = ptr::null_mut();
         assert_eq!(rt::get_fmu_state::<NoState>(c, &mut s), fmi2Error);
@@ -1109,7 +1355,9 @@ fn fmu_state_refused_when_the_table_says_so() {
         assert_eq!(rt::get_integer::<NoState>(c, &STEPS, 1, &mut i), fmi2Error);
         rt::free_instance::<NoState>(c);
     }
-    assert!(log.contains("3|logStatusError|ns|fmi2GetFMUstate: not supported (canGetAndSetFMUstate is false)"));
+    assert!(log.contains(
+        "3|logStatusError|ns|fmi2GetFMUstate: not supported (canGetAndSetFMUstate is false)"
+    ));
     assert!(log.contains("get_integer is not supported by this model"));
 }
 
@@ -1143,17 +1391,41 @@ fn null_component_is_an_error_not_a_crash() {
         assert_eq!(fmi2FreeFMUstate(n, &mut st), fmi2Error);
         assert_eq!(fmi2SerializedFMUstateSize(n, st, &mut size), fmi2Error);
         assert_eq!(fmi2SerializeFMUstate(n, st, ptr::null_mut(), 0), fmi2Error);
-        assert_eq!(fmi2DeSerializeFMUstate(n, ptr::null(), 0, &mut st), fmi2Error);
-        assert_eq!(fmi2GetDirectionalDerivative(n, &Y, 1, &U, 1, r.as_ptr(), r.as_mut_ptr()), fmi2Error);
-        assert_eq!(fmi2SetRealInputDerivatives(n, &U, 1, &1, r.as_ptr()), fmi2Error);
-        assert_eq!(fmi2GetRealOutputDerivatives(n, &Y, 1, &1, r.as_mut_ptr()), fmi2Error);
+        assert_eq!(
+            fmi2DeSerializeFMUstate(n, ptr::null(), 0, &mut st),
+            fmi2Error
+        );
+        assert_eq!(
+            fmi2GetDirectionalDerivative(n, &Y, 1, &U, 1, r.as_ptr(), r.as_mut_ptr()),
+            fmi2Error
+        );
+        assert_eq!(
+            fmi2SetRealInputDerivatives(n, &U, 1, &1, r.as_ptr()),
+            fmi2Error
+        );
+        assert_eq!(
+            fmi2GetRealOutputDerivatives(n, &Y, 1, &1, r.as_mut_ptr()),
+            fmi2Error
+        );
         assert_eq!(fmi2DoStep(n, 0.0, 0.1, 0), fmi2Error);
         assert_eq!(fmi2CancelStep(n), fmi2Error);
         assert_eq!(fmi2GetStatus(n, fmi2DoStepStatus, &mut status), fmi2Error);
-        assert_eq!(fmi2GetRealStatus(n, fmi2LastSuccessfulTime, r.as_mut_ptr()), fmi2Error);
-        assert_eq!(fmi2GetIntegerStatus(n, fmi2DoStepStatus, i.as_mut_ptr()), fmi2Error);
-        assert_eq!(fmi2GetBooleanStatus(n, fmi2Terminated, i.as_mut_ptr()), fmi2Error);
-        assert_eq!(fmi2GetStringStatus(n, fmi2PendingStatus, s.as_mut_ptr()), fmi2Error);
+        assert_eq!(
+            fmi2GetRealStatus(n, fmi2LastSuccessfulTime, r.as_mut_ptr()),
+            fmi2Error
+        );
+        assert_eq!(
+            fmi2GetIntegerStatus(n, fmi2DoStepStatus, i.as_mut_ptr()),
+            fmi2Error
+        );
+        assert_eq!(
+            fmi2GetBooleanStatus(n, fmi2Terminated, i.as_mut_ptr()),
+            fmi2Error
+        );
+        assert_eq!(
+            fmi2GetStringStatus(n, fmi2PendingStatus, s.as_mut_ptr()),
+            fmi2Error
+        );
         fmi2FreeInstance(n);
         // A pointer that is not an instance is refused by the magic check.
         let mut junk = vec![0u64; 4096];
@@ -1171,16 +1443,31 @@ fn debug_logging_filters_categories_and_escapes_percent() {
     // SAFETY: live instance; category arrays of the given length.
     unsafe {
         let cats = [c"logEvents".as_ptr()];
-        assert_eq!(fmi2SetDebugLogging(fmu.c, fmi2True, 1, cats.as_ptr()), fmi2OK);
+        assert_eq!(
+            fmi2SetDebugLogging(fmu.c, fmi2True, 1, cats.as_ptr()),
+            fmi2OK
+        );
     }
     assert_eq!(fmu.enter(), fmi2OK);
-    assert!(fmu.log.contains("0|logEvents|dbg|fmi2EnterInitializationMode: model: init from 0"));
-    assert!(fmu.log.contains("0|logEvents|dbg|fmi2EnterInitializationMode: initialization mode at t = 0"));
+    assert!(
+        fmu.log
+            .contains("0|logEvents|dbg|fmi2EnterInitializationMode: model: init from 0")
+    );
+    assert!(
+        fmu.log
+            .contains("0|logEvents|dbg|fmi2EnterInitializationMode: initialization mode at t = 0")
+    );
     // SAFETY: strings of one element.
     unsafe { assert_eq!(fmi2SetString(fmu.c, &LABEL, 1, &c"warn".as_ptr()), fmi2OK) };
     assert_eq!(fmu.exit(), fmi2Warning, "a model warning raises the status");
     // '%' reaches the printf-style logger doubled.
-    assert!(fmu.log.contains("1|logStatusWarning|dbg|fmi2ExitInitializationMode: label 'warn' means 100%% fine"), "{:?}", fmu.log.all());
+    assert!(
+        fmu.log.contains(
+            "1|logStatusWarning|dbg|fmi2ExitInitializationMode: label 'warn' means 100%% fine"
+        ),
+        "{:?}",
+        fmu.log.all()
+    );
     // logAll is off: no per-step debug message.
     fmu.log.clear();
     assert_eq!(fmu.step(0.0, 0.1), fmi2OK);
@@ -1189,21 +1476,42 @@ fn debug_logging_filters_categories_and_escapes_percent() {
     unsafe {
         assert_eq!(fmi2SetDebugLogging(fmu.c, fmi2True, 0, ptr::null()), fmi2OK);
         assert_eq!(fmu.step(0.1, 0.1), fmi2OK);
-        assert!(fmu.log.contains("0|logAll|dbg|fmi2DoStep: t = 0.1, h = 0.1"));
-        assert!(fmu.log.contains("0|logAll|dbg|fmi2DoStep: model: step 0.1 + 0.1"));
-        assert_eq!(fmi2SetDebugLogging(fmu.c, fmi2False, 0, ptr::null()), fmi2OK);
+        assert!(
+            fmu.log
+                .contains("0|logAll|dbg|fmi2DoStep: t = 0.1, h = 0.1")
+        );
+        assert!(
+            fmu.log
+                .contains("0|logAll|dbg|fmi2DoStep: model: step 0.1 + 0.1")
+        );
+        assert_eq!(
+            fmi2SetDebugLogging(fmu.c, fmi2False, 0, ptr::null()),
+            fmi2OK
+        );
         fmu.log.clear();
         assert_eq!(fmu.step(0.2, 0.1), fmi2OK);
         assert!(fmu.log.all().is_empty());
         // Unknown category: a warning, the known ones still apply; NULL entries: error.
         let cats = [c"logNonsense".as_ptr(), c"logAll".as_ptr()];
-        assert_eq!(fmi2SetDebugLogging(fmu.c, fmi2True, 2, cats.as_ptr()), fmi2Warning);
-        assert!(fmu.log.contains("unknown log category 'logNonsense' ignored"));
+        assert_eq!(
+            fmi2SetDebugLogging(fmu.c, fmi2True, 2, cats.as_ptr()),
+            fmi2Warning
+        );
+        assert!(
+            fmu.log
+                .contains("unknown log category 'logNonsense' ignored")
+        );
         assert_eq!(fmu.step(0.3, 0.1), fmi2OK);
         assert!(fmu.log.contains("model: step 0.3"));
         let cats = [ptr::null()];
-        assert_eq!(fmi2SetDebugLogging(fmu.c, fmi2True, 1, cats.as_ptr()), fmi2Error);
-        assert_eq!(fmi2SetDebugLogging(fmu.c, fmi2True, 1, ptr::null()), fmi2Error);
+        assert_eq!(
+            fmi2SetDebugLogging(fmu.c, fmi2True, 1, cats.as_ptr()),
+            fmi2Error
+        );
+        assert_eq!(
+            fmi2SetDebugLogging(fmu.c, fmi2True, 1, ptr::null()),
+            fmi2Error
+        );
     }
 }
 
@@ -1222,16 +1530,34 @@ fn resource_locations_reach_the_model() {
         let fmu = Fmu::with("res", Some(&form), false);
         assert_eq!(fmu.string(RES_DIR), plain, "{form}");
     }
-    // Missing folder, other scheme, NULL: no resources (with a warning for the first two).
-    for (form, warns) in [
-        (Some("file:///nonexistent/fmi2-export/resources".to_string()), true),
-        (Some("http://example.invalid/resources".to_string()), true),
-        (None, false),
+    // Missing folder, other scheme, NULL: no resources, and no warning (FMPy passes a URI even
+    // without a resources/ folder); with debug logging on, an info message says why.
+    for form in [
+        Some("file:///nonexistent/fmi2-export/resources"),
+        Some("http://example.invalid/resources"),
+        None,
     ] {
-        let fmu = Fmu::with("nores", form.as_deref(), false);
-        assert_eq!(fmu.string(RES_DIR), "");
-        assert_eq!(fmu.log.contains("continuing without resources"), warns, "{form:?}");
+        let quiet = Fmu::with("nores", form, false);
+        assert_eq!(quiet.string(RES_DIR), "");
+        assert!(quiet.log.all().is_empty(), "{:?}", quiet.log.all());
+        let chatty = Fmu::with("nores", form, true);
+        assert_eq!(chatty.string(RES_DIR), "");
+        assert!(
+            chatty.log.contains("0|logEvents|nores|fmi2Instantiate: "),
+            "{form:?}"
+        );
+        assert!(
+            chatty.log.contains("continuing without resources"),
+            "{form:?}"
+        );
     }
+    // With logging on, the created instance reports its GUID and resources folder.
+    let fmu = Fmu::with("res", Some(&uri), true);
+    assert!(fmu.log.contains(&format!(
+        "fmi2Instantiate: instance of 'Lag' created (GUID {}",
+        guid()
+    )));
+    assert!(fmu.log.contains(&format!("resources '{plain}'")));
 }
 
 #[test]
@@ -1245,12 +1571,23 @@ fn all_34_functions_are_exported_with_their_c_signatures() {
     // Each line pins one exported item to its exact C signature; a missing or mistyped
     // function fails to compile.
     let table: Vec<(&str, usize)> = vec![
-        ("fmi2GetTypesPlatform", fmi2GetTypesPlatform as unsafe extern "C" fn() -> *const c_char as usize),
-        ("fmi2GetVersion", fmi2GetVersion as unsafe extern "C" fn() -> *const c_char as usize),
+        (
+            "fmi2GetTypesPlatform",
+            fmi2GetTypesPlatform as unsafe extern "C" fn() -> *const c_char as usize,
+        ),
+        (
+            "fmi2GetVersion",
+            fmi2GetVersion as unsafe extern "C" fn() -> *const c_char as usize,
+        ),
         (
             "fmi2SetDebugLogging",
-            fmi2SetDebugLogging as unsafe extern "C" fn(fmi2Component, fmi2Boolean, usize, *const fmi2String) -> fmi2Status
-                as usize,
+            fmi2SetDebugLogging
+                as unsafe extern "C" fn(
+                    fmi2Component,
+                    fmi2Boolean,
+                    usize,
+                    *const fmi2String,
+                ) -> fmi2Status as usize,
         ),
         (
             "fmi2Instantiate",
@@ -1265,126 +1602,219 @@ fn all_34_functions_are_exported_with_their_c_signatures() {
                     fmi2Boolean,
                 ) -> fmi2Component as usize,
         ),
-        ("fmi2FreeInstance", fmi2FreeInstance as unsafe extern "C" fn(fmi2Component) as usize),
+        (
+            "fmi2FreeInstance",
+            fmi2FreeInstance as unsafe extern "C" fn(fmi2Component) as usize,
+        ),
         (
             "fmi2SetupExperiment",
             fmi2SetupExperiment
-                as unsafe extern "C" fn(fmi2Component, fmi2Boolean, fmi2Real, fmi2Real, fmi2Boolean, fmi2Real) -> fmi2Status
-                as usize,
+                as unsafe extern "C" fn(
+                    fmi2Component,
+                    fmi2Boolean,
+                    fmi2Real,
+                    fmi2Real,
+                    fmi2Boolean,
+                    fmi2Real,
+                ) -> fmi2Status as usize,
         ),
         (
             "fmi2EnterInitializationMode",
-            fmi2EnterInitializationMode as unsafe extern "C" fn(fmi2Component) -> fmi2Status as usize,
+            fmi2EnterInitializationMode as unsafe extern "C" fn(fmi2Component) -> fmi2Status
+                as usize,
         ),
         (
             "fmi2ExitInitializationMode",
-            fmi2ExitInitializationMode as unsafe extern "C" fn(fmi2Component) -> fmi2Status as usize,
+            fmi2ExitInitializationMode as unsafe extern "C" fn(fmi2Component) -> fmi2Status
+                as usize,
         ),
-        ("fmi2Terminate", fmi2Terminate as unsafe extern "C" fn(fmi2Component) -> fmi2Status as usize),
-        ("fmi2Reset", fmi2Reset as unsafe extern "C" fn(fmi2Component) -> fmi2Status as usize),
+        (
+            "fmi2Terminate",
+            fmi2Terminate as unsafe extern "C" fn(fmi2Component) -> fmi2Status as usize,
+        ),
+        (
+            "fmi2Reset",
+            fmi2Reset as unsafe extern "C" fn(fmi2Component) -> fmi2Status as usize,
+        ),
         (
             "fmi2GetReal",
-            fmi2GetReal as unsafe extern "C" fn(fmi2Component, Vr, usize, *mut fmi2Real) -> fmi2Status as usize,
+            fmi2GetReal
+                as unsafe extern "C" fn(fmi2Component, Vr, usize, *mut fmi2Real) -> fmi2Status
+                as usize,
         ),
         (
             "fmi2GetInteger",
-            fmi2GetInteger as unsafe extern "C" fn(fmi2Component, Vr, usize, *mut fmi2Integer) -> fmi2Status as usize,
+            fmi2GetInteger
+                as unsafe extern "C" fn(fmi2Component, Vr, usize, *mut fmi2Integer) -> fmi2Status
+                as usize,
         ),
         (
             "fmi2GetBoolean",
-            fmi2GetBoolean as unsafe extern "C" fn(fmi2Component, Vr, usize, *mut fmi2Boolean) -> fmi2Status as usize,
+            fmi2GetBoolean
+                as unsafe extern "C" fn(fmi2Component, Vr, usize, *mut fmi2Boolean) -> fmi2Status
+                as usize,
         ),
         (
             "fmi2GetString",
-            fmi2GetString as unsafe extern "C" fn(fmi2Component, Vr, usize, *mut fmi2String) -> fmi2Status as usize,
+            fmi2GetString
+                as unsafe extern "C" fn(fmi2Component, Vr, usize, *mut fmi2String) -> fmi2Status
+                as usize,
         ),
         (
             "fmi2SetReal",
-            fmi2SetReal as unsafe extern "C" fn(fmi2Component, Vr, usize, *const fmi2Real) -> fmi2Status as usize,
+            fmi2SetReal
+                as unsafe extern "C" fn(fmi2Component, Vr, usize, *const fmi2Real) -> fmi2Status
+                as usize,
         ),
         (
             "fmi2SetInteger",
-            fmi2SetInteger as unsafe extern "C" fn(fmi2Component, Vr, usize, *const fmi2Integer) -> fmi2Status as usize,
+            fmi2SetInteger
+                as unsafe extern "C" fn(fmi2Component, Vr, usize, *const fmi2Integer) -> fmi2Status
+                as usize,
         ),
         (
             "fmi2SetBoolean",
-            fmi2SetBoolean as unsafe extern "C" fn(fmi2Component, Vr, usize, *const fmi2Boolean) -> fmi2Status as usize,
+            fmi2SetBoolean
+                as unsafe extern "C" fn(fmi2Component, Vr, usize, *const fmi2Boolean) -> fmi2Status
+                as usize,
         ),
         (
             "fmi2SetString",
-            fmi2SetString as unsafe extern "C" fn(fmi2Component, Vr, usize, *const fmi2String) -> fmi2Status as usize,
+            fmi2SetString
+                as unsafe extern "C" fn(fmi2Component, Vr, usize, *const fmi2String) -> fmi2Status
+                as usize,
         ),
         (
             "fmi2GetFMUstate",
-            fmi2GetFMUstate as unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status as usize,
+            fmi2GetFMUstate as unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status
+                as usize,
         ),
-        ("fmi2SetFMUstate", fmi2SetFMUstate as unsafe extern "C" fn(fmi2Component, fmi2FMUstate) -> fmi2Status as usize),
+        (
+            "fmi2SetFMUstate",
+            fmi2SetFMUstate as unsafe extern "C" fn(fmi2Component, fmi2FMUstate) -> fmi2Status
+                as usize,
+        ),
         (
             "fmi2FreeFMUstate",
-            fmi2FreeFMUstate as unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status as usize,
+            fmi2FreeFMUstate as unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status
+                as usize,
         ),
         (
             "fmi2SerializedFMUstateSize",
-            fmi2SerializedFMUstateSize as unsafe extern "C" fn(fmi2Component, fmi2FMUstate, *mut usize) -> fmi2Status
+            fmi2SerializedFMUstateSize
+                as unsafe extern "C" fn(fmi2Component, fmi2FMUstate, *mut usize) -> fmi2Status
                 as usize,
         ),
         (
             "fmi2SerializeFMUstate",
             fmi2SerializeFMUstate
-                as unsafe extern "C" fn(fmi2Component, fmi2FMUstate, *mut fmi2Byte, usize) -> fmi2Status as usize,
+                as unsafe extern "C" fn(
+                    fmi2Component,
+                    fmi2FMUstate,
+                    *mut fmi2Byte,
+                    usize,
+                ) -> fmi2Status as usize,
         ),
         (
             "fmi2DeSerializeFMUstate",
             fmi2DeSerializeFMUstate
-                as unsafe extern "C" fn(fmi2Component, *const fmi2Byte, usize, *mut fmi2FMUstate) -> fmi2Status
-                as usize,
+                as unsafe extern "C" fn(
+                    fmi2Component,
+                    *const fmi2Byte,
+                    usize,
+                    *mut fmi2FMUstate,
+                ) -> fmi2Status as usize,
         ),
         (
             "fmi2GetDirectionalDerivative",
             fmi2GetDirectionalDerivative
-                as unsafe extern "C" fn(fmi2Component, Vr, usize, Vr, usize, *const fmi2Real, *mut fmi2Real) -> fmi2Status
-                as usize,
+                as unsafe extern "C" fn(
+                    fmi2Component,
+                    Vr,
+                    usize,
+                    Vr,
+                    usize,
+                    *const fmi2Real,
+                    *mut fmi2Real,
+                ) -> fmi2Status as usize,
         ),
         (
             "fmi2SetRealInputDerivatives",
             fmi2SetRealInputDerivatives
-                as unsafe extern "C" fn(fmi2Component, Vr, usize, *const fmi2Integer, *const fmi2Real) -> fmi2Status
-                as usize,
+                as unsafe extern "C" fn(
+                    fmi2Component,
+                    Vr,
+                    usize,
+                    *const fmi2Integer,
+                    *const fmi2Real,
+                ) -> fmi2Status as usize,
         ),
         (
             "fmi2GetRealOutputDerivatives",
             fmi2GetRealOutputDerivatives
-                as unsafe extern "C" fn(fmi2Component, Vr, usize, *const fmi2Integer, *mut fmi2Real) -> fmi2Status
-                as usize,
+                as unsafe extern "C" fn(
+                    fmi2Component,
+                    Vr,
+                    usize,
+                    *const fmi2Integer,
+                    *mut fmi2Real,
+                ) -> fmi2Status as usize,
         ),
         (
             "fmi2DoStep",
-            fmi2DoStep as unsafe extern "C" fn(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean) -> fmi2Status as usize,
+            fmi2DoStep
+                as unsafe extern "C" fn(
+                    fmi2Component,
+                    fmi2Real,
+                    fmi2Real,
+                    fmi2Boolean,
+                ) -> fmi2Status as usize,
         ),
-        ("fmi2CancelStep", fmi2CancelStep as unsafe extern "C" fn(fmi2Component) -> fmi2Status as usize),
+        (
+            "fmi2CancelStep",
+            fmi2CancelStep as unsafe extern "C" fn(fmi2Component) -> fmi2Status as usize,
+        ),
         (
             "fmi2GetStatus",
-            fmi2GetStatus as unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2Status) -> fmi2Status as usize,
+            fmi2GetStatus
+                as unsafe extern "C" fn(
+                    fmi2Component,
+                    fmi2StatusKind,
+                    *mut fmi2Status,
+                ) -> fmi2Status as usize,
         ),
         (
             "fmi2GetRealStatus",
-            fmi2GetRealStatus as unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2Real) -> fmi2Status
+            fmi2GetRealStatus
+                as unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2Real) -> fmi2Status
                 as usize,
         ),
         (
             "fmi2GetIntegerStatus",
-            fmi2GetIntegerStatus as unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2Integer) -> fmi2Status
-                as usize,
+            fmi2GetIntegerStatus
+                as unsafe extern "C" fn(
+                    fmi2Component,
+                    fmi2StatusKind,
+                    *mut fmi2Integer,
+                ) -> fmi2Status as usize,
         ),
         (
             "fmi2GetBooleanStatus",
-            fmi2GetBooleanStatus as unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2Boolean) -> fmi2Status
-                as usize,
+            fmi2GetBooleanStatus
+                as unsafe extern "C" fn(
+                    fmi2Component,
+                    fmi2StatusKind,
+                    *mut fmi2Boolean,
+                ) -> fmi2Status as usize,
         ),
         (
             "fmi2GetStringStatus",
-            fmi2GetStringStatus as unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2String) -> fmi2Status
-                as usize,
+            fmi2GetStringStatus
+                as unsafe extern "C" fn(
+                    fmi2Component,
+                    fmi2StatusKind,
+                    *mut fmi2String,
+                ) -> fmi2Status as usize,
         ),
     ];
     assert_eq!(table.len(), 34);

@@ -268,6 +268,7 @@ pub struct FarmModel {
     outputs: Vec<TurbineOutputs>,
     time: f64,
     clamp_events: u64,
+    culling: bool,
 }
 
 impl FarmModel {
@@ -322,7 +323,14 @@ impl FarmModel {
             outputs: vec![TurbineOutputs::default(); n],
             time: 0.0,
             clamp_events: 0,
+            culling: true,
         })
+    }
+
+    /// Switches the pair culling off (every wake is sampled for every rotor). Results are the
+    /// same; this exists for benchmarks and tests.
+    pub fn set_pair_culling(&mut self, on: bool) {
+        self.culling = on;
     }
 
     /// Number of turbines.
@@ -429,7 +437,7 @@ impl FarmModel {
             wake::freestream_wake(&self.ctx.grids[i], d, [w.u, w.v], self.ctx.expansion_rate, &mut self.state[off..off + len]);
             self.scratch.boundary[i] = [0.0, w.u, w.v, d];
         }
-        rebuild_candidates(&self.ctx, &self.state, &mut self.scratch);
+        rebuild_candidates(&self.ctx, &self.state, &mut self.scratch, self.culling);
         if self.ctx.params.wake.initial == WakeInit::Steady {
             let order = self.ctx.order.clone();
             for &i in &order {
@@ -442,7 +450,7 @@ impl FarmModel {
                 let bc = self.scratch.boundary[i];
                 wake::steady_wake(&self.ctx.grids[i], &bc, w.u, w.v, self.ctx.expansion_rate, &mut self.state[off..off + len]);
             }
-            rebuild_candidates(&self.ctx, &self.state, &mut self.scratch);
+            rebuild_candidates(&self.ctx, &self.state, &mut self.scratch, self.culling);
         }
         self.refresh_outputs();
         Ok(())
@@ -461,7 +469,7 @@ impl FarmModel {
         self.backup.copy_from_slice(&self.state);
         for k in 0..n_sub {
             let ts = t + k as f64 * dt;
-            rebuild_candidates(&self.ctx, &self.state, &mut self.scratch);
+            rebuild_candidates(&self.ctx, &self.state, &mut self.scratch, self.culling);
             self.rk4(ts, dt);
         }
         if let Some(bad) = self.state.iter().position(|v| !v.is_finite()) {
@@ -537,8 +545,15 @@ fn axpy(out: &mut [f64], s: &[f64], a: f64, k: &[f64]) {
     }
 }
 
-fn rebuild_candidates(ctx: &Context, s: &[f64], sc: &mut Scratch) {
+fn rebuild_candidates(ctx: &Context, s: &[f64], sc: &mut Scratch, culling: bool) {
     let n = ctx.neutral.len();
+    if !culling {
+        for (i, list) in sc.candidates.iter_mut().enumerate() {
+            list.clear();
+            list.extend((0..n).filter(|q| *q != i));
+        }
+        return;
+    }
     let rr = 0.5 * ctx.params.rotor.diameter;
     const MARGIN: f64 = 25.0;
     let extents: Vec<(f64, f64)> = (0..n)
