@@ -1,0 +1,118 @@
+//! The plant adapter through its `CoSimModel` contract: the committed modelDescription, layouts
+//! from resources, and bad input. (The C ABI itself is exercised by `fmi2-export`'s tests and by
+//! fmpy in `scripts/check_fmu.py`.)
+
+use fmi2_export::{CoSimModel, Log};
+use fmu_plant::variables::{self, vr};
+use fmu_plant::Plant;
+use plant_model::Layout;
+use std::path::Path;
+
+fn committed_path() -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../modelDescription/plant.xml")
+}
+
+#[test]
+fn committed_model_description_matches_the_variable_table() {
+    let xml = fmi2::write_model_description(&variables::variables(&Layout::paper_1x3()));
+    if std::env::var_os("BLESS").is_some() {
+        std::fs::write(committed_path(), &xml).unwrap();
+    }
+    let committed = std::fs::read_to_string(committed_path()).expect("modelDescription/plant.xml is committed");
+    assert!(committed == xml, "modelDescription/plant.xml drifted from the Rust table: run `cargo xtask md` (or BLESS=1 cargo test)");
+}
+
+#[test]
+fn start_values_are_the_instance_defaults() {
+    fmi2_export::check_start_values::<Plant>(None).unwrap_or_else(|p| panic!("{p:#?}"));
+}
+
+fn resources(farm: &str) -> tempdir::Dir {
+    let d = tempdir::Dir::new();
+    std::fs::write(d.path().join("farm.toml"), farm).unwrap();
+    d
+}
+
+mod tempdir {
+    /// A scratch folder removed on drop (no extra dependency).
+    pub struct Dir(std::path::PathBuf);
+    impl Dir {
+        pub fn new() -> Self {
+            use std::sync::atomic::{AtomicUsize, Ordering};
+            static N: AtomicUsize = AtomicUsize::new(0);
+            let p = std::env::temp_dir().join(format!("fmu-plant-test-{}-{}", std::process::id(), N.fetch_add(1, Ordering::Relaxed)));
+            std::fs::create_dir_all(&p).unwrap();
+            Self(p)
+        }
+        pub fn path(&self) -> &std::path::Path {
+            &self.0
+        }
+    }
+    impl Drop for Dir {
+        fn drop(&mut self) {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+}
+
+#[test]
+fn a_corrupt_farm_file_is_named_with_its_line() {
+    let d = resources("[grid]\nrows = 1\ncolumns = \n");
+    let e = Plant::variables(Some(d.path())).unwrap_err();
+    assert!(e.contains("farm.toml") && e.contains("line 3"), "{e}");
+}
+
+#[test]
+fn a_farm_with_zero_turbines_is_refused() {
+    let d = resources("[grid]\nrows = 0\ncolumns = 3\nspacing_x = 882\nspacing_y = 882\n");
+    let e = Plant::variables(Some(d.path())).unwrap_err();
+    assert!(e.contains("no turbine"), "{e}");
+}
+
+#[test]
+fn any_layout_from_resources_runs() {
+    let d = resources("[grid]\nrows = 2\ncolumns = 2\nspacing_x = 630\nspacing_y = 504\ninitial_offset_x = 84\n");
+    let table = Plant::variables(Some(d.path())).unwrap();
+    assert!(table.by_name("turbine[4].yaw").is_some() && table.by_name("turbine[5].yaw").is_none());
+    let mut p = Plant::instantiate(Some(d.path()), &table).unwrap();
+    let mut log = Log::new();
+    p.exit_initialization(&mut log).unwrap();
+    for k in 0..10 {
+        p.do_step(10.0 * k as f64, 10.0, &mut log).unwrap();
+    }
+    let power = p.get_real(vr::FARM_POWER).unwrap();
+    assert!(power.is_finite() && power > 1e6, "{power}");
+    let x4 = p.get_real(4 * vr::TURBINE + vr::T_X).unwrap();
+    assert!((x4 - 714.0).abs() < 20.0, "{x4}");
+}
+
+#[test]
+fn turbines_placed_on_each_other_fail_at_initialisation() {
+    let table = Plant::variables(None).unwrap();
+    let mut p = Plant::instantiate(None, &table).unwrap();
+    p.set_real(2 * vr::TURBINE + vr::T_NEUTRAL_X, 40.0).unwrap();
+    let e = p.exit_initialization(&mut Log::new()).unwrap_err();
+    assert!(e.message().contains("turbines 1 and 2") && e.message().contains("minimum 126"), "{e}");
+}
+
+#[test]
+fn the_reference_wind_needs_its_resource() {
+    let table = Plant::variables(None).unwrap();
+    let mut p = Plant::instantiate(None, &table).unwrap();
+    p.set_integer(vr::WIND_SOURCE, 3).unwrap();
+    let e = p.exit_initialization(&mut Log::new()).unwrap_err();
+    assert!(e.message().contains("wind_reference.csv"), "{e}");
+}
+
+#[test]
+fn rotor_mode_with_start_values_runs_at_rated_power() {
+    let table = Plant::variables(None).unwrap();
+    let mut p = Plant::instantiate(None, &table).unwrap();
+    p.set_integer(vr::ACTUATION_MODE, 1).unwrap();
+    p.set_integer(vr::WIND_SOURCE, 0).unwrap();
+    p.exit_initialization(&mut Log::new()).unwrap();
+    let p1 = p.get_real(vr::TURBINE + vr::T_POWER).unwrap();
+    assert!((p1 - 5.0e6).abs() < 3e4, "{p1}");
+    let wg = p.get_real(vr::TURBINE + vr::T_GENERATOR_SPEED).unwrap();
+    assert!((wg * 60.0 / std::f64::consts::TAU - 1173.7).abs() < 0.5, "{wg}");
+}

@@ -1,0 +1,239 @@
+#!/usr/bin/env python3
+"""fmpy-based checks of this project's FMUs, as an outside importer sees them.
+
+Usage:  python scripts/check_fmu.py FMU [--profile plant|generic] [--stop T]
+
+Generic checks (any FMI 2.0 CS FMU):
+  * `fmpy validate` reports no problem;
+  * `fmpy simulate FMU --output-file ...` (the real command line, no other argument) runs the
+    DefaultExperiment to its stop time with finite outputs;
+  * two instances from one loaded library agree step by step, and fmi2Reset + a re-run
+    reproduces the first run;
+  * an illegal call sequence (fmi2DoStep before initialisation) and a NaN input are refused with
+    fmi2Error and a log message naming the problem, and the instance keeps working afterwards.
+Plant profile (the FOWFSim-Dyn farm, paper 1x3 layout):
+  * W6: aligned steady inflows 14.000 / 11.334 / 10.555 m/s (axial-induction mode, constant
+    14 m/s, platforms fixed) within 0.05 m/s, through `fmpy simulate --start-values`;
+  * V7: free-floating turbine 1 settles at a surge offset of 90.92 m (thrust 1.2574 MN) within 0.1 m;
+  * a parameter out of range (negative mooring line length) fails at exitInitializationMode with a
+    message naming the parameter and its limit.
+
+Prints one line per check and a final 'N passed, M failed' line; exits non-zero on any failure.
+"""
+import argparse
+import csv
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+import fmpy
+from fmpy import read_model_description, extract
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import FMU2Slave
+
+RESULTS = []
+
+
+def check(name, ok, detail=""):
+    RESULTS.append(ok)
+    print(("PASS " if ok else "FAIL ") + name + (": " + detail if detail else ""), flush=True)
+    return ok
+
+
+def fmpy_cli():
+    exe = shutil.which("fmpy", path=os.path.dirname(sys.executable)) or shutil.which("fmpy")
+    return [exe] if exe else [sys.executable, "-m", "fmpy.command_line"]
+
+
+def read_result(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    header = [h.strip().strip('"') for h in rows[0]]
+    data = [[float(x) for x in r] for r in rows[1:] if r]
+    return header, data
+
+
+def run_cli(fmu, extra, out):
+    cmd = fmpy_cli() + ["simulate", fmu, "--output-file", out] + extra
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=900)
+    return p
+
+
+def generic_checks(fmu, md, stop):
+    from fmpy.validation import validate_fmu
+    problems = validate_fmu(fmu)
+    check("fmpy validate", len(problems) == 0, "; ".join(problems[:5]))
+
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "out.csv")
+        p = run_cli(fmu, [], out)
+        ok = p.returncode == 0 and os.path.exists(out)
+        detail = p.stderr.strip().splitlines()[-1] if p.stderr.strip() else ""
+        if ok:
+            header, data = read_result(out)
+            t_end = data[-1][0]
+            finite = all(math.isfinite(v) for row in data for v in row)
+            de = md.defaultExperiment
+            ok = finite and abs(t_end - float(de.stopTime)) < 1e-6 * max(1.0, float(de.stopTime))
+            detail = f"{len(data)} rows to t = {t_end}, {len(header) - 1} columns, finite = {finite}"
+        check("fmpy simulate (CLI, DefaultExperiment)", ok, detail)
+
+    unzipdir = extract(fmu)
+    try:
+        two_instances_and_reset(md, unzipdir, stop)
+        illegal_calls(md, unzipdir)
+    finally:
+        shutil.rmtree(unzipdir, ignore_errors=True)
+
+
+def make_slave(md, unzipdir, name, log):
+    def logger(env, instance, status, category, message):
+        log.append((status, category.decode() if category else "", message.decode(errors="replace")))
+    from fmpy.fmi2 import fmi2CallbackLoggerTYPE, fmi2CallbackFunctions, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, fmi2StepFinishedTYPE
+    from fmpy import calloc, free
+    s = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+    cb = fmi2CallbackFunctions()
+    cb.logger = fmi2CallbackLoggerTYPE(lambda env, inst, status, cat, msg: logger(env, inst, status, cat, msg))
+    cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    cb.stepFinished = fmi2StepFinishedTYPE()
+    cb.componentEnvironment = None
+    s._keep_callbacks = cb
+    s.instantiate(callbacks=cb)
+    return s
+
+
+def outputs(md):
+    return [v for v in md.modelVariables if v.causality == "output" and v.type == "Real"]
+
+
+def run_steps(s, vrs, n, h):
+    rows = []
+    for k in range(n):
+        s.doStep(currentCommunicationPoint=k * h, communicationStepSize=h)
+        rows.append(s.getReal(vrs))
+    return rows
+
+
+def two_instances_and_reset(md, unzipdir, stop):
+    vrs = [v.valueReference for v in outputs(md)]
+    h = float(md.defaultExperiment.stepSize) if md.defaultExperiment and md.defaultExperiment.stepSize else 1.0
+    n = max(1, int(round(stop / h)))
+    logs = ([], [])
+    a = make_slave(md, unzipdir, "a", logs[0])
+    b = make_slave(md, unzipdir, "b", logs[1])
+    for s in (a, b):
+        s.setupExperiment(startTime=0.0)
+        s.enterInitializationMode()
+        s.exitInitializationMode()
+    ra, rb = [], []
+    for k in range(n):
+        a.doStep(k * h, h)
+        b.doStep(k * h, h)
+        ra.append(a.getReal(vrs))
+        rb.append(b.getReal(vrs))
+    same = ra == rb
+    check("two instances from one library agree", same, f"{n} steps of {h} s, {len(vrs)} outputs")
+    a.reset()
+    a.setupExperiment(startTime=0.0)
+    a.enterInitializationMode()
+    a.exitInitializationMode()
+    rr = run_steps(a, vrs, n, h)
+    check("fmi2Reset then re-run reproduces the run", rr == ra)
+    for s in (a, b):
+        s.terminate()
+        s.freeInstance()
+
+
+def illegal_calls(md, unzipdir):
+    log = []
+    s = make_slave(md, unzipdir, "illegal", log)
+    try:
+        s.doStep(0.0, 1.0)
+        ok = False
+    except FMICallException:
+        ok = any("illegal call" in m or "state" in m for _, _, m in log)
+    check("fmi2DoStep before initialisation is refused with a message", ok, (log[-1][2] if log else "no log"))
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+    inputs = [v for v in md.modelVariables if v.causality == "input" and v.type == "Real"]
+    if inputs:
+        v = inputs[0]
+        log.clear()
+        try:
+            s.setReal([v.valueReference], [float("nan")])
+            ok = False
+        except FMICallException:
+            ok = any(v.name in m and "NaN" in m for _, _, m in log)
+        check("a NaN input is refused naming the variable", ok, (log[-1][2] if log else "no log"))
+        try:
+            s.doStep(0.0, 1.0)
+            ok = True
+        except FMICallException:
+            ok = False
+        check("the instance keeps working after a refused input", ok)
+    s.terminate()
+    s.freeInstance()
+
+
+def plant_checks(fmu, md):
+    names = [v.name for v in md.modelVariables]
+    n = sum(1 for x in names if x.endswith(".axial_induction"))
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "w6.csv")
+        p = run_cli(fmu, ["--stop-time", "1800", "--start-values", "wind.source", "0", "platform.fixed", "true"], out)
+        if check("fmpy simulate --start-values (constant wind, fixed platforms)", p.returncode == 0, p.stderr.strip()[-300:]):
+            header, data = read_result(out)
+            if n == 3:
+                v = [data[-1][header.index(f"turbine[{i}].wind_speed")] for i in (1, 2, 3)]
+                ref = (14.000, 11.334, 10.555)
+                ok = all(abs(a - b) <= 0.05 for a, b in zip(v, ref))
+                check("W6 aligned steady inflows", ok, "got " + ", ".join(f"{x:.3f}" for x in v) + " m/s; reference 14.000, 11.334, 10.555 +- 0.05")
+        out = os.path.join(tmp, "v7.csv")
+        p = run_cli(fmu, ["--start-values", "wind.source", "0"], out)
+        if check("fmpy simulate --start-values (constant wind, floating)", p.returncode == 0, p.stderr.strip()[-300:]):
+            header, data = read_result(out)
+            x1 = data[-1][header.index("turbine[1].x")]
+            # Turbine 1's neutral position is x = 0.
+            check("V7 surge equilibrium of turbine 1", abs(x1 - 90.92) <= 0.1, f"x1 = {x1:.3f} m; reference 90.92 +- 0.1")
+    logs = []
+    try:
+        fmpy.simulate_fmu(fmu, stop_time=10.0, start_values={"mooring.line_length": -5.0},
+                          logger=lambda *a: logs.append(a[-1].decode(errors="replace") if isinstance(a[-1], bytes) else str(a[-1])))
+        ok = False
+        detail = "accepted"
+    except Exception as e:  # FMICallException or the min/max validation of fmpy
+        text = " ".join(logs) + " " + str(e)
+        ok = "mooring.line_length" in text and "-5" in text
+        detail = text.strip()[-200:]
+    check("negative mooring line length is refused naming the parameter", ok, detail)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("fmu")
+    ap.add_argument("--profile", default="generic", choices=["generic", "plant"])
+    ap.add_argument("--stop", type=float, default=200.0, help="duration of the two-instance run [s]")
+    args = ap.parse_args()
+    fmu = os.path.abspath(args.fmu)
+    if not os.path.exists(fmu):
+        print(f"FAIL {fmu}: no such file")
+        print("0 passed, 1 failed")
+        return 1
+    md = read_model_description(fmu)
+    print(f"checking {fmu}: {md.modelName}, fmpy {fmpy.__version__}")
+    generic_checks(fmu, md, args.stop)
+    if args.profile == "plant":
+        plant_checks(fmu, md)
+    passed = sum(RESULTS)
+    failed = len(RESULTS) - passed
+    print(f"fmpy: {passed} passed, {failed} failed")
+    return 0 if failed == 0 else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# The whole test suite: formatting, lints, unit/property/golden/integration tests, the committed
+# modelDescription files, packaging, and fmpy checks of every FMU. Exits non-zero on any failure.
+set -euo pipefail
+source "$(dirname "$0")/env.sh"
+cd "$ROOT"
+
+echo "== cargo fmt --check"
+cargo fmt --all --check
+echo "== cargo clippy (all targets, -D warnings)"
+cargo clippy --workspace --all-targets --quiet -- -D warnings
+echo "== cargo test (release)"
+cargo test --workspace --release
+echo "== modelDescription drift"
+cargo xtask md --check
+echo "== package FMUs"
+cargo xtask package all
+echo "== fmpy checks"
+ensure_venv
+"$VENV/bin/python" scripts/check_fmu.py target/fmu/plant.fmu --profile plant
+echo "== all tests passed"
