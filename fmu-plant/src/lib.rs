@@ -13,13 +13,13 @@
 
 pub mod variables;
 
-use fmi2::{ScalarType, VarTable};
+use fmi2::VarTable;
 use fmi2_export::{CoSimModel, Log, ModelError};
+use plant_model::Layout;
 use plant_model::aero::CpCtTable;
 use plant_model::farm::{ActuationMode, Controls, FarmModel, FarmParams};
 use plant_model::wake::{RotorAverage, RotorBoundary, Stencil, WakeInit};
 use plant_model::wind::{VonKarmanParams, WindField, WindSample, WindSeries};
-use plant_model::Layout;
 use std::collections::HashMap;
 use std::path::Path;
 use std::sync::Arc;
@@ -29,6 +29,9 @@ use variables::{vr, wind_source};
 pub const FARM_FILE: &str = "farm.toml";
 /// Cp/Ct table file name inside `resources/`.
 pub const TABLE_FILE: &str = "cp_ct.csv";
+/// Longest communication step accepted [s] (one day; longer steps are almost surely a unit
+/// mistake, and would be sub-stepped for minutes).
+pub const MAX_COMMUNICATION_STEP: f64 = 86_400.0;
 /// Reference wind file name inside `resources/`.
 pub const WIND_FILE: &str = "wind_reference.csv";
 
@@ -44,7 +47,8 @@ pub fn layout_from_resources(resources: Option<&Path>) -> Result<Layout, String>
             if !path.exists() {
                 return Ok(Layout::paper_1x3());
             }
-            let text = std::fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+            let text = std::fs::read_to_string(&path)
+                .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
             Layout::from_toml(&text).map_err(|e| format!("{}: {e}", path.display()))
         }
         None => Ok(Layout::paper_1x3()),
@@ -85,7 +89,11 @@ impl Plant {
 
     fn params(&self) -> FarmParams {
         let mut p = FarmParams::default();
-        p.actuation = if self.value(vr::ACTUATION_MODE) as i32 == 1 { ActuationMode::Rotor } else { ActuationMode::AxialInduction };
+        p.actuation = if self.value(vr::ACTUATION_MODE) as i32 == 1 {
+            ActuationMode::Rotor
+        } else {
+            ActuationMode::AxialInduction
+        };
         p.mooring.line_length = self.value(vr::LINE_LENGTH);
         p.platform.linear_damping = self.value(vr::LINEAR_DAMPING);
         p.platform.fixed = self.flag(vr::PLATFORM_FIXED);
@@ -93,12 +101,28 @@ impl Plant {
         p.wake.reference_speed = self.value(vr::WAKE_REFERENCE_SPEED);
         p.wake.sigma_slope = self.value(vr::WAKE_SIGMA_SLOPE);
         p.wake.sigma_intercept = self.value(vr::WAKE_SIGMA_INTERCEPT);
-        p.wake.stencil = if self.flag(vr::WAKE_CENTRAL) { Stencil::Central } else { Stencil::Upwind };
+        p.wake.stencil = if self.flag(vr::WAKE_CENTRAL) {
+            Stencil::Central
+        } else {
+            Stencil::Upwind
+        };
         p.wake.rotor_points = self.value(vr::WAKE_ROTOR_POINTS) as usize;
-        p.wake.rotor_average = if self.flag(vr::WAKE_FOWFSIM_AVERAGE) { RotorAverage::FowfsimFullProfile } else { RotorAverage::DeficitOnly };
+        p.wake.rotor_average = if self.flag(vr::WAKE_FOWFSIM_AVERAGE) {
+            RotorAverage::FowfsimFullProfile
+        } else {
+            RotorAverage::DeficitOnly
+        };
         p.wake.clamp_ct = self.flag(vr::WAKE_CLAMP_CT);
-        p.wake.boundary = if self.value(vr::WAKE_BOUNDARY) as i32 == 1 { RotorBoundary::Bastankhah } else { RotorBoundary::Jimenez };
-        p.wake.initial = if self.flag(vr::WAKE_STEADY_INITIAL) { WakeInit::Steady } else { WakeInit::Freestream };
+        p.wake.boundary = if self.value(vr::WAKE_BOUNDARY) as i32 == 1 {
+            RotorBoundary::Bastankhah
+        } else {
+            RotorBoundary::Jimenez
+        };
+        p.wake.initial = if self.flag(vr::WAKE_STEADY_INITIAL) {
+            WakeInit::Steady
+        } else {
+            WakeInit::Freestream
+        };
         p.wake.freestream_acceleration = self.flag(vr::WAKE_FREESTREAM_ACCEL);
         p.max_step = self.value(vr::MAX_STEP);
         p
@@ -107,7 +131,10 @@ impl Plant {
     fn wind_field(&self) -> Result<WindField, ModelError> {
         let source = self.value(vr::WIND_SOURCE) as i32;
         match source {
-            wind_source::CONSTANT => Ok(WindField::Constant { u: self.value(vr::WIND_MEAN_U), v: self.value(vr::WIND_MEAN_V) }),
+            wind_source::CONSTANT => Ok(WindField::Constant {
+                u: self.value(vr::WIND_MEAN_U),
+                v: self.value(vr::WIND_MEAN_V),
+            }),
             wind_source::VON_KARMAN => {
                 let p = VonKarmanParams {
                     mean_u: self.value(vr::WIND_MEAN_U),
@@ -118,7 +145,9 @@ impl Plant {
                     duration: self.value(vr::WIND_DURATION),
                     dt: self.value(vr::WIND_SAMPLE_INTERVAL),
                 };
-                let s = p.synthesise(true).map_err(|e| ModelError::error(e.to_string()))?;
+                let s = p
+                    .synthesise(true)
+                    .map_err(|e| ModelError::error(e.to_string()))?;
                 Ok(WindField::Series(Arc::new(s)))
             }
             wind_source::INPUTS => Ok(WindField::External(self.external_wind())),
@@ -129,12 +158,19 @@ impl Plant {
                     self.resources_note
                 ))),
             },
-            other => Err(ModelError::error(format!("wind.source = {other} outside [0, 3]"))),
+            other => Err(ModelError::error(format!(
+                "wind.source = {other} outside [0, 3]"
+            ))),
         }
     }
 
     fn external_wind(&self) -> WindSample {
-        WindSample { u: self.value(vr::WIND_IN_U), v: self.value(vr::WIND_IN_V), du: 0.0, dv: 0.0 }
+        WindSample {
+            u: self.value(vr::WIND_IN_U),
+            v: self.value(vr::WIND_IN_V),
+            du: 0.0,
+            dv: 0.0,
+        }
     }
 
     fn layout(&self) -> Layout {
@@ -142,8 +178,14 @@ impl Plant {
             .map(|i| {
                 let b = vr::TURBINE * (i as u32 + 1);
                 plant_model::Site {
-                    neutral: [self.value(b + vr::T_NEUTRAL_X), self.value(b + vr::T_NEUTRAL_Y)],
-                    initial: Some([self.value(b + vr::T_INITIAL_X), self.value(b + vr::T_INITIAL_Y)]),
+                    neutral: [
+                        self.value(b + vr::T_NEUTRAL_X),
+                        self.value(b + vr::T_NEUTRAL_Y),
+                    ],
+                    initial: Some([
+                        self.value(b + vr::T_INITIAL_X),
+                        self.value(b + vr::T_INITIAL_Y),
+                    ]),
                 }
             })
             .collect();
@@ -159,13 +201,19 @@ impl Plant {
         let controls: Vec<Controls> = (0..self.n).map(|i| self.controls(i)).collect();
         let wind = self.external_wind();
         let external = self.value(vr::WIND_SOURCE) as i32 == wind_source::INPUTS;
-        let Some(m) = self.model.as_mut() else { return Ok(()) };
+        let Some(m) = self.model.as_mut() else {
+            return Ok(());
+        };
         for (i, c) in controls.into_iter().enumerate() {
-            m.set_controls(i, c).map_err(|e| ModelError::error(e.to_string()))?;
+            m.set_controls(i, c)
+                .map_err(|e| ModelError::error(e.to_string()))?;
         }
         if external {
             if !(wind.u > 0.0) {
-                return Err(ModelError::error(format!("wind_in.u = {} m/s must be positive", wind.u)));
+                return Err(ModelError::error(format!(
+                    "wind_in.u = {} m/s must be positive",
+                    wind.u
+                )));
             }
             m.set_wind(WindField::External(wind));
         }
@@ -191,17 +239,23 @@ impl CoSimModel for Plant {
             Some(dir) => {
                 let t = dir.join(TABLE_FILE);
                 if t.exists() {
-                    let text = std::fs::read_to_string(&t).map_err(|e| ModelError::error(format!("cannot read {}: {e}", t.display())))?;
-                    cp_table = Some(Arc::new(
-                        CpCtTable::from_csv(&text).map_err(|e| ModelError::error(format!("{}: {e}", t.display())))?,
-                    ));
+                    let text = std::fs::read_to_string(&t).map_err(|e| {
+                        ModelError::error(format!("cannot read {}: {e}", t.display()))
+                    })?;
+                    cp_table =
+                        Some(Arc::new(CpCtTable::from_csv(&text).map_err(|e| {
+                            ModelError::error(format!("{}: {e}", t.display()))
+                        })?));
                 }
                 let w = dir.join(WIND_FILE);
                 if w.exists() {
-                    let text = std::fs::read_to_string(&w).map_err(|e| ModelError::error(format!("cannot read {}: {e}", w.display())))?;
-                    reference_wind = Some(Arc::new(
-                        WindSeries::from_csv(&text).map_err(|e| ModelError::error(format!("{}: {e}", w.display())))?,
-                    ));
+                    let text = std::fs::read_to_string(&w).map_err(|e| {
+                        ModelError::error(format!("cannot read {}: {e}", w.display()))
+                    })?;
+                    reference_wind =
+                        Some(Arc::new(WindSeries::from_csv(&text).map_err(|e| {
+                            ModelError::error(format!("{}: {e}", w.display()))
+                        })?));
                 }
                 format!("resources at {}", dir.display())
             }
@@ -243,31 +297,40 @@ impl CoSimModel for Plant {
         if vr >= vr::TURBINE {
             let i = (vr / vr::TURBINE) as usize - 1;
             let o = m.outputs(i);
-            let val = match vr % vr::TURBINE {
-                vr::T_X => o.position[0],
-                vr::T_Y => o.position[1],
-                vr::T_VX => o.velocity[0],
-                vr::T_VY => o.velocity[1],
-                vr::T_WIND_NORMAL => o.wind_normal,
-                vr::T_WIND_SPEED => o.inflow[0].hypot(o.inflow[1]),
-                vr::T_ROTOR_SPEED => o.rotor_speed,
-                vr::T_GENERATOR_SPEED => o.generator_speed,
-                vr::T_THRUST => o.thrust[0].hypot(o.thrust[1]),
-                vr::T_POWER => o.power,
-                vr::T_CT => o.ct,
-                vr::T_CP => o.cp,
-                vr::T_RELATIVE_YAW => o.relative_yaw,
-                vr::T_INFLOW_U => o.inflow[0],
-                vr::T_INFLOW_V => o.inflow[1],
-                _ => return self.values.get(&vr).copied().ok_or_else(|| ModelError::error(format!("unknown value reference {vr}"))),
-            };
+            let val =
+                match vr % vr::TURBINE {
+                    vr::T_X => o.position[0],
+                    vr::T_Y => o.position[1],
+                    vr::T_VX => o.velocity[0],
+                    vr::T_VY => o.velocity[1],
+                    vr::T_WIND_NORMAL => o.wind_normal,
+                    vr::T_WIND_SPEED => o.inflow[0].hypot(o.inflow[1]),
+                    vr::T_ROTOR_SPEED => o.rotor_speed,
+                    vr::T_GENERATOR_SPEED => o.generator_speed,
+                    vr::T_THRUST => o.thrust[0].hypot(o.thrust[1]),
+                    vr::T_POWER => o.power,
+                    vr::T_CT => o.ct,
+                    vr::T_CP => o.cp,
+                    vr::T_RELATIVE_YAW => o.relative_yaw,
+                    vr::T_INFLOW_U => o.inflow[0],
+                    vr::T_INFLOW_V => o.inflow[1],
+                    _ => {
+                        return self.values.get(&vr).copied().ok_or_else(|| {
+                            ModelError::error(format!("unknown value reference {vr}"))
+                        });
+                    }
+                };
             return Ok(val);
         }
         match vr {
             vr::FARM_POWER => Ok(m.farm_power()),
             vr::WIND_U => Ok(m.freestream().u),
             vr::WIND_V => Ok(m.freestream().v),
-            _ => self.values.get(&vr).copied().ok_or_else(|| ModelError::error(format!("unknown value reference {vr}"))),
+            _ => self
+                .values
+                .get(&vr)
+                .copied()
+                .ok_or_else(|| ModelError::error(format!("unknown value reference {vr}"))),
         }
     }
 
@@ -280,7 +343,10 @@ impl CoSimModel for Plant {
         if vr == vr::TABLE_CLAMPS {
             return Ok(self.last_clamps.min(i32::MAX as u64) as i32);
         }
-        self.values.get(&vr).map(|v| *v as i32).ok_or_else(|| ModelError::error(format!("unknown value reference {vr}")))
+        self.values
+            .get(&vr)
+            .map(|v| *v as i32)
+            .ok_or_else(|| ModelError::error(format!("unknown value reference {vr}")))
     }
 
     fn set_boolean(&mut self, vr: u32, value: bool) -> Result<(), ModelError> {
@@ -289,21 +355,34 @@ impl CoSimModel for Plant {
     }
 
     fn get_boolean(&self, vr: u32) -> Result<bool, ModelError> {
-        self.values.get(&vr).map(|v| *v != 0.0).ok_or_else(|| ModelError::error(format!("unknown value reference {vr}")))
+        self.values
+            .get(&vr)
+            .map(|v| *v != 0.0)
+            .ok_or_else(|| ModelError::error(format!("unknown value reference {vr}")))
     }
 
     fn exit_initialization(&mut self, log: &mut Log) -> Result<(), ModelError> {
         let params = self.params();
         let wind = self.wind_field()?;
         let layout = self.layout();
-        let mut model = FarmModel::new(&layout, params, wind, self.table.clone()).map_err(|e| ModelError::error(e.to_string()))?;
+        let mut model = FarmModel::new(&layout, params, wind, self.table.clone())
+            .map_err(|e| ModelError::error(e.to_string()))?;
         for i in 0..self.n {
-            model.set_controls(i, self.controls(i)).map_err(|e| ModelError::error(e.to_string()))?;
+            model
+                .set_controls(i, self.controls(i))
+                .map_err(|e| ModelError::error(e.to_string()))?;
         }
-        model.initialize(0.0).map_err(|e| ModelError::error(e.to_string()))?;
+        model
+            .initialize(0.0)
+            .map_err(|e| ModelError::error(e.to_string()))?;
         log.info(
             "logEvents",
-            format!("plant initialised: {} turbines, {} states, {:?} mode", self.n, model.state_len(), model.params().actuation),
+            format!(
+                "plant initialised: {} turbines, {} states, {:?} mode",
+                self.n,
+                model.state_len(),
+                model.params().actuation
+            ),
         );
         self.model = Some(model);
         self.push_inputs()?;
@@ -311,8 +390,16 @@ impl CoSimModel for Plant {
     }
 
     fn do_step(&mut self, t: f64, h: f64, log: &mut Log) -> Result<(), ModelError> {
+        if h > MAX_COMMUNICATION_STEP {
+            return Err(ModelError::error(format!(
+                "communication step h = {h} s above the limit of {MAX_COMMUNICATION_STEP} s"
+            )));
+        }
         self.push_inputs()?;
-        let m = self.model.as_mut().ok_or_else(|| ModelError::error("do_step before initialisation"))?;
+        let m = self
+            .model
+            .as_mut()
+            .ok_or_else(|| ModelError::error("do_step before initialisation"))?;
         m.step(t, h).map_err(|e| ModelError::error(e.to_string()))?;
         let clamps = m.table_clamp_events();
         if clamps > self.last_clamps && self.last_clamps == 0 {
@@ -321,12 +408,6 @@ impl CoSimModel for Plant {
         self.last_clamps = clamps;
         Ok(())
     }
-}
-
-/// Unused helper kept private: variables of a type, for debug listings.
-#[allow(dead_code)]
-fn count_of(table: &VarTable, ty: ScalarType) -> usize {
-    table.variables.iter().filter(|v| v.ty == ty).count()
 }
 
 fmi2_export::export_fmu!(Plant);

@@ -3,8 +3,8 @@
 //! fmpy in `scripts/check_fmu.py`.)
 
 use fmi2_export::{CoSimModel, Log};
-use fmu_plant::variables::{self, vr};
 use fmu_plant::Plant;
+use fmu_plant::variables::{self, vr};
 use plant_model::Layout;
 use std::path::Path;
 
@@ -18,8 +18,12 @@ fn committed_model_description_matches_the_variable_table() {
     if std::env::var_os("BLESS").is_some() {
         std::fs::write(committed_path(), &xml).unwrap();
     }
-    let committed = std::fs::read_to_string(committed_path()).expect("modelDescription/plant.xml is committed");
-    assert!(committed == xml, "modelDescription/plant.xml drifted from the Rust table: run `cargo xtask md` (or BLESS=1 cargo test)");
+    let committed =
+        std::fs::read_to_string(committed_path()).expect("modelDescription/plant.xml is committed");
+    assert!(
+        committed == xml,
+        "modelDescription/plant.xml drifted from the Rust table: run `cargo xtask md` (or BLESS=1 cargo test)"
+    );
 }
 
 #[test]
@@ -40,7 +44,11 @@ mod tempdir {
         pub fn new() -> Self {
             use std::sync::atomic::{AtomicUsize, Ordering};
             static N: AtomicUsize = AtomicUsize::new(0);
-            let p = std::env::temp_dir().join(format!("fmu-plant-test-{}-{}", std::process::id(), N.fetch_add(1, Ordering::Relaxed)));
+            let p = std::env::temp_dir().join(format!(
+                "fmu-plant-test-{}-{}",
+                std::process::id(),
+                N.fetch_add(1, Ordering::Relaxed)
+            ));
             std::fs::create_dir_all(&p).unwrap();
             Self(p)
         }
@@ -71,7 +79,9 @@ fn a_farm_with_zero_turbines_is_refused() {
 
 #[test]
 fn any_layout_from_resources_runs() {
-    let d = resources("[grid]\nrows = 2\ncolumns = 2\nspacing_x = 630\nspacing_y = 504\ninitial_offset_x = 84\n");
+    let d = resources(
+        "[grid]\nrows = 2\ncolumns = 2\nspacing_x = 630\nspacing_y = 504\ninitial_offset_x = 84\n",
+    );
     let table = Plant::variables(Some(d.path())).unwrap();
     assert!(table.by_name("turbine[4].yaw").is_some() && table.by_name("turbine[5].yaw").is_none());
     let mut p = Plant::instantiate(Some(d.path()), &table).unwrap();
@@ -92,7 +102,10 @@ fn turbines_placed_on_each_other_fail_at_initialisation() {
     let mut p = Plant::instantiate(None, &table).unwrap();
     p.set_real(2 * vr::TURBINE + vr::T_NEUTRAL_X, 40.0).unwrap();
     let e = p.exit_initialization(&mut Log::new()).unwrap_err();
-    assert!(e.message().contains("turbines 1 and 2") && e.message().contains("minimum 126"), "{e}");
+    assert!(
+        e.message().contains("turbines 1 and 2") && e.message().contains("minimum 126"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -114,5 +127,23 @@ fn rotor_mode_with_start_values_runs_at_rated_power() {
     let p1 = p.get_real(vr::TURBINE + vr::T_POWER).unwrap();
     assert!((p1 - 5.0e6).abs() < 3e4, "{p1}");
     let wg = p.get_real(vr::TURBINE + vr::T_GENERATOR_SPEED).unwrap();
-    assert!((wg * 60.0 / std::f64::consts::TAU - 1173.7).abs() < 0.5, "{wg}");
+    assert!(
+        (wg * 60.0 / std::f64::consts::TAU - 1173.7).abs() < 0.5,
+        "{wg}"
+    );
+}
+
+#[test]
+fn an_absurd_communication_step_is_refused() {
+    let table = Plant::variables(None).unwrap();
+    let mut p = Plant::instantiate(None, &table).unwrap();
+    let mut log = Log::new();
+    p.exit_initialization(&mut log).unwrap();
+    let e = p.do_step(0.0, 1e9, &mut log).unwrap_err();
+    assert!(
+        e.message().contains("h = 1000000000 s above the limit"),
+        "{e}"
+    );
+    // The instance is still usable at the model level (the runtime decides the FMI state).
+    p.do_step(0.0, 1.0, &mut log).unwrap();
 }

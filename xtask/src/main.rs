@@ -14,7 +14,10 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 #[derive(Parser)]
-#[command(name = "xtask", about = "Generate modelDescription XML and package FMUs")]
+#[command(
+    name = "xtask",
+    about = "Generate modelDescription XML and package FMUs"
+)]
 struct Cli {
     #[command(subcommand)]
     cmd: Cmd,
@@ -42,11 +45,16 @@ enum Cmd {
 }
 
 fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("workspace root").to_path_buf()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("workspace root")
+        .to_path_buf()
 }
 
 fn target_dir() -> PathBuf {
-    std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root().join("target"))
+    std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root().join("target"))
 }
 
 fn cargo() -> Command {
@@ -54,9 +62,15 @@ fn cargo() -> Command {
 }
 
 fn run(cmd: &mut Command) -> Result<Vec<u8>, String> {
-    let out = cmd.output().map_err(|e| format!("cannot run {cmd:?}: {e}"))?;
+    let out = cmd
+        .output()
+        .map_err(|e| format!("cannot run {cmd:?}: {e}"))?;
     if !out.status.success() {
-        return Err(format!("{cmd:?} failed ({}):\n{}", out.status, String::from_utf8_lossy(&out.stderr)));
+        return Err(format!(
+            "{cmd:?} failed ({}):\n{}",
+            out.status,
+            String::from_utf8_lossy(&out.stderr)
+        ));
     }
     Ok(out.stdout)
 }
@@ -106,7 +120,10 @@ fn md(check: bool) -> Result<(), String> {
         }
     }
     if !drift.is_empty() {
-        return Err(format!("modelDescription drift (run `cargo xtask md`): {}", drift.join(", ")));
+        return Err(format!(
+            "modelDescription drift (run `cargo xtask md`): {}",
+            drift.join(", ")
+        ));
     }
     Ok(())
 }
@@ -128,7 +145,8 @@ fn write_zip(out: &Path, entries: &[Entry]) -> Result<(), String> {
         let opts = zip::write::SimpleFileOptions::default()
             .compression_method(zip::CompressionMethod::Deflated)
             .unix_permissions(if e.executable { 0o755 } else { 0o644 });
-        zip.start_file(e.path.as_str(), opts).map_err(|err| err.to_string())?;
+        zip.start_file(e.path.as_str(), opts)
+            .map_err(|err| err.to_string())?;
         zip.write_all(&e.data).map_err(|err| err.to_string())?;
     }
     zip.finish().map_err(|e| e.to_string())?;
@@ -153,10 +171,31 @@ fn package_plant(farm: Option<&Path>, out: Option<&Path>) -> Result<PathBuf, Str
     let read = |p: &Path| std::fs::read(p).map_err(|e| format!("{}: {e}", p.display()));
     let n_turbines = xml.matches(".axial_induction\"").count();
     let entries = vec![
-        Entry { path: "modelDescription.xml".into(), data: xml.into_bytes(), executable: false },
-        Entry { path: "binaries/linux64/plant.so".into(), data: read(&so)?, executable: true },
-        Entry { path: "resources/farm.toml".into(), data: read(&tmp_layout)?, executable: false },
-        Entry { path: "resources/cp_ct.csv".into(), data: read(&data.join("nrel5mw_cp_ct_fowfsim_paraval.csv"))?, executable: false },
+        Entry {
+            path: "modelDescription.xml".into(),
+            data: xml.into_bytes(),
+            executable: false,
+        },
+        Entry {
+            path: "binaries/linux64/plant.so".into(),
+            data: read(&so)?,
+            executable: true,
+        },
+        Entry {
+            path: "resources/farm.toml".into(),
+            data: read(&tmp_layout)?,
+            executable: false,
+        },
+        Entry {
+            path: "resources/cp_ct.csv".into(),
+            data: read(&data.join("nrel5mw_cp_ct_fowfsim_paraval.csv"))?,
+            executable: false,
+        },
+        Entry {
+            path: "resources/cp_ct_rosco.csv".into(),
+            data: read(&data.join("nrel5mw_cp_ct_cq.csv"))?,
+            executable: false,
+        },
         Entry {
             path: "resources/wind_reference.csv".into(),
             data: read(&data.join("vonkarman_u14_ti036_L170_seed1.csv"))?,
@@ -180,7 +219,9 @@ wind, mooring, platform and wake options. The layout is <code>resources/farm.tom
             executable: false,
         },
     ];
-    let out = out.map(Path::to_path_buf).unwrap_or_else(|| target_dir().join("fmu").join("plant.fmu"));
+    let out = out
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| target_dir().join("fmu").join("plant.fmu"));
     write_zip(&out, &entries)?;
     Ok(out)
 }
@@ -190,7 +231,8 @@ fn main() {
     let result = match cli.cmd {
         Cmd::Md { check } => md(check),
         Cmd::Package { which, farm, out } => match which.as_str() {
-            "plant" => package_plant(farm.as_deref(), out.as_deref()).map(|p| println!("wrote {}", p.display())),
+            "plant" => package_plant(farm.as_deref(), out.as_deref())
+                .map(|p| println!("wrote {}", p.display())),
             "all" => package_plant(None, None).map(|p| println!("wrote {}", p.display())),
             other => Err(format!("unknown FMU '{other}' (expected plant or all)")),
         },

@@ -77,11 +77,13 @@ pub type fmi2CallbackLogger = Option<
     ),
 >;
 /// `fmi2CallbackAllocateMemory`.
-pub type fmi2CallbackAllocateMemory = Option<unsafe extern "C" fn(nobj: usize, size: usize) -> *mut c_void>;
+pub type fmi2CallbackAllocateMemory =
+    Option<unsafe extern "C" fn(nobj: usize, size: usize) -> *mut c_void>;
 /// `fmi2CallbackFreeMemory`.
 pub type fmi2CallbackFreeMemory = Option<unsafe extern "C" fn(obj: *mut c_void)>;
 /// `fmi2StepFinished`.
-pub type fmi2StepFinished = Option<unsafe extern "C" fn(env: fmi2ComponentEnvironment, status: fmi2Status)>;
+pub type fmi2StepFinished =
+    Option<unsafe extern "C" fn(env: fmi2ComponentEnvironment, status: fmi2Status)>;
 
 /// `fmi2CallbackFunctions` (the header packs it with `#pragma pack(8)`, which `repr(C)` gives on
 /// 64-bit targets).
@@ -119,8 +121,14 @@ mod tests {
 
     #[test]
     fn callback_struct_layout_matches_the_c_header() {
-        assert_eq!(std::mem::size_of::<fmi2CallbackFunctions>(), 5 * std::mem::size_of::<usize>());
-        assert_eq!(std::mem::align_of::<fmi2CallbackFunctions>(), std::mem::align_of::<usize>());
+        assert_eq!(
+            std::mem::size_of::<fmi2CallbackFunctions>(),
+            5 * std::mem::size_of::<usize>()
+        );
+        assert_eq!(
+            std::mem::align_of::<fmi2CallbackFunctions>(),
+            std::mem::align_of::<usize>()
+        );
         assert_eq!(std::mem::size_of::<fmi2Boolean>(), 4);
         assert_eq!(std::mem::size_of::<fmi2ValueReference>(), 4);
     }

@@ -22,7 +22,10 @@ pub struct ModelDescription<'a> {
 impl<'a> ModelDescription<'a> {
     /// Wraps a table and computes its GUID.
     pub fn new(table: &'a VarTable) -> Self {
-        Self { table, guid: guid_of(table) }
+        Self {
+            table,
+            guid: guid_of(table),
+        }
     }
 }
 
@@ -34,10 +37,18 @@ pub fn guid_of(table: &VarTable) -> String {
     let _ = write!(
         canon,
         "{}|{}|{}|{}|{}|",
-        table.model_name, table.model_identifier, table.version, table.description, table.can_get_and_set_fmu_state
+        table.model_name,
+        table.model_identifier,
+        table.version,
+        table.description,
+        table.can_get_and_set_fmu_state
     );
     if let Some(de) = table.default_experiment {
-        let _ = write!(canon, "de:{:e}:{:e}:{:e}:{:?}|", de.start_time, de.stop_time, de.step_size, de.tolerance);
+        let _ = write!(
+            canon,
+            "de:{:e}:{:e}:{:e}:{:?}|",
+            de.start_time, de.stop_time, de.step_size, de.tolerance
+        );
     }
     for v in &table.variables {
         let _ = write!(
@@ -64,7 +75,14 @@ pub fn guid_of(table: &VarTable) -> String {
     b[6] = (b[6] & 0x0f) | 0x50;
     b[8] = (b[8] & 0x3f) | 0x80;
     let hex: String = b.iter().map(|x| format!("{x:02x}")).collect();
-    format!("{{{}-{}-{}-{}-{}}}", &hex[0..8], &hex[8..12], &hex[12..16], &hex[16..20], &hex[20..32])
+    format!(
+        "{{{}-{}-{}-{}-{}}}",
+        &hex[0..8],
+        &hex[8..12],
+        &hex[12..16],
+        &hex[16..20],
+        &hex[20..32]
+    )
 }
 
 /// Escapes text for an XML attribute value.
@@ -110,7 +128,11 @@ pub fn write_model_description(table: &VarTable) -> String {
         xml_escape(&t.version),
         GENERATION_TOOL
     );
-    let state = if t.can_get_and_set_fmu_state { "true" } else { "false" };
+    let state = if t.can_get_and_set_fmu_state {
+        "true"
+    } else {
+        "false"
+    };
     let _ = writeln!(
         x,
         r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="{state}" canSerializeFMUstate="false" providesDirectionalDerivative="false"/>"#,
@@ -137,7 +159,12 @@ pub fn write_model_description(table: &VarTable) -> String {
             let _ = writeln!(x, "{base}");
             for (name, factor, offset) in &u.display {
                 if *offset == 0.0 {
-                    let _ = writeln!(x, r#"      <DisplayUnit name="{}" factor="{}"/>"#, xml_escape(name), fmt_real(*factor));
+                    let _ = writeln!(
+                        x,
+                        r#"      <DisplayUnit name="{}" factor="{}"/>"#,
+                        xml_escape(name),
+                        fmt_real(*factor)
+                    );
                 } else {
                     let _ = writeln!(
                         x,
@@ -165,7 +192,10 @@ pub fn write_model_description(table: &VarTable) -> String {
         let _ = writeln!(x, "  </LogCategories>");
     }
     if let Some(de) = t.default_experiment {
-        let tol = de.tolerance.map(|v| format!(r#" tolerance="{}""#, fmt_real(v))).unwrap_or_default();
+        let tol = de
+            .tolerance
+            .map(|v| format!(r#" tolerance="{}""#, fmt_real(v)))
+            .unwrap_or_default();
         let _ = writeln!(
             x,
             r#"  <DefaultExperiment startTime="{}" stopTime="{}"{tol} stepSize="{}"/>"#,
@@ -185,7 +215,12 @@ pub fn write_model_description(table: &VarTable) -> String {
         if !v.description.is_empty() {
             let _ = write!(line, r#" description="{}""#, xml_escape(&v.description));
         }
-        let _ = write!(line, r#" causality="{}" variability="{}""#, v.causality.xml_name(), v.variability.xml_name());
+        let _ = write!(
+            line,
+            r#" causality="{}" variability="{}""#,
+            v.causality.xml_name(),
+            v.variability.xml_name()
+        );
         if let Some(init) = v.initial {
             let _ = write!(line, r#" initial="{}""#, init.xml_name());
         }
@@ -200,7 +235,13 @@ pub fn write_model_description(table: &VarTable) -> String {
         }
         if matches!(v.ty, ScalarType::Real | ScalarType::Integer) {
             let int = v.ty == ScalarType::Integer;
-            let f = |val: f64| if int { format!("{}", val as i64) } else { fmt_real(val) };
+            let f = |val: f64| {
+                if int {
+                    format!("{}", val as i64)
+                } else {
+                    fmt_real(val)
+                }
+            };
             if let Some(m) = v.min {
                 let _ = write!(ty, r#" min="{}""#, f(m));
             }
@@ -246,7 +287,11 @@ pub fn write_model_description(table: &VarTable) -> String {
                     let mut d: Vec<usize> = deps.iter().filter_map(|vr| index_of_vr(*vr)).collect();
                     d.sort_unstable();
                     let d: Vec<String> = d.iter().map(|i| i.to_string()).collect();
-                    let _ = writeln!(x, r#"      <Unknown index="{idx}" dependencies="{}"/>"#, d.join(" "));
+                    let _ = writeln!(
+                        x,
+                        r#"      <Unknown index="{idx}" dependencies="{}"/>"#,
+                        d.join(" ")
+                    );
                 }
                 None => {
                     let _ = writeln!(x, r#"      <Unknown index="{idx}"/>"#);
@@ -262,7 +307,8 @@ pub fn write_model_description(table: &VarTable) -> String {
         .iter()
         .enumerate()
         .filter(|(_, v)| {
-            (v.causality == Causality::Output && matches!(v.initial, Some(Initial::Approx | Initial::Calculated)))
+            (v.causality == Causality::Output
+                && matches!(v.initial, Some(Initial::Approx | Initial::Calculated)))
                 || v.causality == Causality::CalculatedParameter
         })
         .map(|(i, _)| i + 1)
@@ -292,12 +338,21 @@ mod tests {
             version: "1".into(),
             variables: vec![
                 VarSpec::real("u", 1, Causality::Input, Variability::Continuous).start_real(1.0),
-                VarSpec::real("y", 2, Causality::Output, Variability::Continuous).unit("m", None).depends_on(vec![]),
-                VarSpec::real("tau", 3, Causality::Parameter, Variability::Fixed).start_real(0.5).unit("s", None),
+                VarSpec::real("y", 2, Causality::Output, Variability::Continuous)
+                    .unit("m", None)
+                    .depends_on(vec![]),
+                VarSpec::real("tau", 3, Causality::Parameter, Variability::Fixed)
+                    .start_real(0.5)
+                    .unit("s", None),
             ],
             units: standard_units(),
             log_categories: standard_log_categories(),
-            default_experiment: Some(DefaultExperiment { start_time: 0.0, stop_time: 5.0, step_size: 0.01, tolerance: None }),
+            default_experiment: Some(DefaultExperiment {
+                start_time: 0.0,
+                stop_time: 5.0,
+                step_size: 0.01,
+                tolerance: None,
+            }),
             can_get_and_set_fmu_state: false,
         }
     }
@@ -322,14 +377,22 @@ mod tests {
         assert!(x.contains("first-order lag &amp; &lt;test&gt;"));
         assert!(x.contains(r#"<Unknown index="2" dependencies=""/>"#));
         assert!(x.contains(r#"<Unit name="m">"#));
-        assert!(!x.contains(r#"<Unit name="N">"#), "unused units are not written");
+        assert!(
+            !x.contains(r#"<Unit name="N">"#),
+            "unused units are not written"
+        );
         assert!(x.contains(r#"stepSize="0.01""#));
     }
 
     #[test]
     fn check_rejects_bad_tables() {
         let mut t = table();
-        t.variables.push(VarSpec::real("u", 1, Causality::Input, Variability::Continuous));
+        t.variables.push(VarSpec::real(
+            "u",
+            1,
+            Causality::Input,
+            Variability::Continuous,
+        ));
         let p = t.check().unwrap_err();
         assert!(p.iter().any(|m| m.contains("duplicate variable name")));
         assert!(p.iter().any(|m| m.contains("duplicate value reference")));

@@ -154,7 +154,12 @@ pub struct VarSpec {
 
 impl VarSpec {
     /// A Real variable with the given name, vr, causality and variability; other fields empty.
-    pub fn real(name: impl Into<String>, vr: u32, causality: Causality, variability: Variability) -> Self {
+    pub fn real(
+        name: impl Into<String>,
+        vr: u32,
+        causality: Causality,
+        variability: Variability,
+    ) -> Self {
         let initial = default_initial(causality, variability);
         Self {
             name: name.into(),
@@ -174,13 +179,29 @@ impl VarSpec {
     }
 
     /// An Integer variable (discrete or fixed/tunable parameter).
-    pub fn integer(name: impl Into<String>, vr: u32, causality: Causality, variability: Variability) -> Self {
-        Self { ty: ScalarType::Integer, ..Self::real(name, vr, causality, variability) }
+    pub fn integer(
+        name: impl Into<String>,
+        vr: u32,
+        causality: Causality,
+        variability: Variability,
+    ) -> Self {
+        Self {
+            ty: ScalarType::Integer,
+            ..Self::real(name, vr, causality, variability)
+        }
     }
 
     /// A Boolean variable.
-    pub fn boolean(name: impl Into<String>, vr: u32, causality: Causality, variability: Variability) -> Self {
-        Self { ty: ScalarType::Boolean, ..Self::real(name, vr, causality, variability) }
+    pub fn boolean(
+        name: impl Into<String>,
+        vr: u32,
+        causality: Causality,
+        variability: Variability,
+    ) -> Self {
+        Self {
+            ty: ScalarType::Boolean,
+            ..Self::real(name, vr, causality, variability)
+        }
     }
 
     /// Sets the start value.
@@ -325,7 +346,10 @@ impl VarTable {
         let mut names = std::collections::HashSet::new();
         let mut vrs = std::collections::HashSet::new();
         if !is_c_identifier(&self.model_identifier) {
-            problems.push(format!("modelIdentifier '{}' is not a C identifier", self.model_identifier));
+            problems.push(format!(
+                "modelIdentifier '{}' is not a C identifier",
+                self.model_identifier
+            ));
         }
         for v in &self.variables {
             if !names.insert(v.name.as_str()) {
@@ -335,13 +359,19 @@ impl VarTable {
                 problems.push(format!("duplicate value reference {} ('{}')", v.vr, v.name));
             }
             if !v.name.is_ascii() || !v.description.is_ascii() {
-                problems.push(format!("variable '{}': name and description must be ASCII", v.name));
+                problems.push(format!(
+                    "variable '{}': name and description must be ASCII",
+                    v.name
+                ));
             }
             if let Err(e) = check_combination(v) {
                 problems.push(format!("variable '{}': {e}", v.name));
             }
             for u in v.unit.iter().chain(v.display_unit.iter()) {
-                let known = self.units.iter().any(|d| d.name == *u || d.display.iter().any(|x| x.0 == *u));
+                let known = self
+                    .units
+                    .iter()
+                    .any(|d| d.name == *u || d.display.iter().any(|x| x.0 == *u));
                 if !known {
                     problems.push(format!("variable '{}': unit '{u}' is not defined", v.name));
                 }
@@ -352,16 +382,24 @@ impl VarTable {
                     .and_then(|u| self.units.iter().find(|d| d.name == u))
                     .is_some_and(|d| d.display.iter().any(|x| x.0 == du));
                 if !ok {
-                    problems.push(format!("variable '{}': display unit '{du}' is not a display unit of its unit", v.name));
+                    problems.push(format!(
+                        "variable '{}': display unit '{du}' is not a display unit of its unit",
+                        v.name
+                    ));
                 }
             }
         }
         if let Some(de) = self.default_experiment
             && !(de.stop_time > de.start_time && de.step_size > 0.0)
         {
-            problems.push("DefaultExperiment needs stopTime > startTime and stepSize > 0".to_string());
+            problems
+                .push("DefaultExperiment needs stopTime > startTime and stepSize > 0".to_string());
         }
-        if problems.is_empty() { Ok(()) } else { Err(problems) }
+        if problems.is_empty() {
+            Ok(())
+        } else {
+            Err(problems)
+        }
     }
 }
 
@@ -373,23 +411,38 @@ fn check_combination(v: &VarSpec) -> Result<(), String> {
     }
     let allowed: &[Option<Initial>] = match (v.causality, v.variability) {
         (C::Parameter, V::Fixed | V::Tunable) => &[Some(Initial::Exact)],
-        (C::CalculatedParameter, V::Fixed | V::Tunable) => &[Some(Initial::Calculated), Some(Initial::Approx)],
+        (C::CalculatedParameter, V::Fixed | V::Tunable) => {
+            &[Some(Initial::Calculated), Some(Initial::Approx)]
+        }
         (C::Input, V::Discrete | V::Continuous) => &[None],
         (C::Output, V::Constant) => &[Some(Initial::Exact)],
-        (C::Output, V::Discrete | V::Continuous) => {
-            &[Some(Initial::Calculated), Some(Initial::Exact), Some(Initial::Approx)]
-        }
+        (C::Output, V::Discrete | V::Continuous) => &[
+            Some(Initial::Calculated),
+            Some(Initial::Exact),
+            Some(Initial::Approx),
+        ],
         (C::Local, V::Constant) => &[Some(Initial::Exact)],
         (C::Local, V::Fixed | V::Tunable) => &[Some(Initial::Calculated), Some(Initial::Approx)],
-        (C::Local, V::Discrete | V::Continuous) => {
-            &[Some(Initial::Calculated), Some(Initial::Exact), Some(Initial::Approx)]
+        (C::Local, V::Discrete | V::Continuous) => &[
+            Some(Initial::Calculated),
+            Some(Initial::Exact),
+            Some(Initial::Approx),
+        ],
+        _ => {
+            return Err(format!(
+                "illegal combination {:?}/{:?}",
+                v.causality, v.variability
+            ));
         }
-        _ => return Err(format!("illegal combination {:?}/{:?}", v.causality, v.variability)),
     };
     if !allowed.contains(&v.initial) {
-        return Err(format!("initial {:?} not allowed for {:?}/{:?}", v.initial, v.causality, v.variability));
+        return Err(format!(
+            "initial {:?} not allowed for {:?}/{:?}",
+            v.initial, v.causality, v.variability
+        ));
     }
-    let needs_start = v.causality == C::Input || matches!(v.initial, Some(Initial::Exact | Initial::Approx));
+    let needs_start =
+        v.causality == C::Input || matches!(v.initial, Some(Initial::Exact | Initial::Approx));
     let forbids_start = v.initial == Some(Initial::Calculated);
     if needs_start && v.start.is_none() {
         return Err("a start value is required".into());
@@ -437,34 +490,100 @@ pub fn standard_units() -> Vec<UnitDef> {
     use std::f64::consts::PI;
     let deg = 180.0 / PI;
     vec![
-        UnitDef { name: "m", base: [0, 1, 0, 0, 0, 0, 0, 0], display: vec![] },
-        UnitDef { name: "s", base: [0, 0, 1, 0, 0, 0, 0, 0], display: vec![] },
-        UnitDef { name: "m/s", base: [0, 1, -1, 0, 0, 0, 0, 0], display: vec![] },
-        UnitDef { name: "m/s2", base: [0, 1, -2, 0, 0, 0, 0, 0], display: vec![] },
-        UnitDef { name: "rad", base: [0, 0, 0, 0, 0, 0, 0, 1], display: vec![("deg", deg, 0.0)] },
+        UnitDef {
+            name: "m",
+            base: [0, 1, 0, 0, 0, 0, 0, 0],
+            display: vec![],
+        },
+        UnitDef {
+            name: "s",
+            base: [0, 0, 1, 0, 0, 0, 0, 0],
+            display: vec![],
+        },
+        UnitDef {
+            name: "m/s",
+            base: [0, 1, -1, 0, 0, 0, 0, 0],
+            display: vec![],
+        },
+        UnitDef {
+            name: "m/s2",
+            base: [0, 1, -2, 0, 0, 0, 0, 0],
+            display: vec![],
+        },
+        UnitDef {
+            name: "rad",
+            base: [0, 0, 0, 0, 0, 0, 0, 1],
+            display: vec![("deg", deg, 0.0)],
+        },
         UnitDef {
             name: "rad/s",
             base: [0, 0, -1, 0, 0, 0, 0, 1],
             display: vec![("rpm", 60.0 / (2.0 * PI), 0.0), ("deg/s", deg, 0.0)],
         },
-        UnitDef { name: "N", base: [1, 1, -2, 0, 0, 0, 0, 0], display: vec![("kN", 1e-3, 0.0)] },
-        UnitDef { name: "N.m", base: [1, 2, -2, 0, 0, 0, 0, 0], display: vec![("kN.m", 1e-3, 0.0)] },
-        UnitDef { name: "N.m/s", base: [1, 2, -3, 0, 0, 0, 0, 0], display: vec![("kN.m/s", 1e-3, 0.0)] },
-        UnitDef { name: "W", base: [1, 2, -3, 0, 0, 0, 0, 0], display: vec![("kW", 1e-3, 0.0), ("MW", 1e-6, 0.0)] },
-        UnitDef { name: "kg", base: [1, 0, 0, 0, 0, 0, 0, 0], display: vec![] },
-        UnitDef { name: "N.s/m", base: [1, 0, -1, 0, 0, 0, 0, 0], display: vec![] },
-        UnitDef { name: "1/s", base: [0, 0, -1, 0, 0, 0, 0, 0], display: vec![] },
+        UnitDef {
+            name: "N",
+            base: [1, 1, -2, 0, 0, 0, 0, 0],
+            display: vec![("kN", 1e-3, 0.0)],
+        },
+        UnitDef {
+            name: "N.m",
+            base: [1, 2, -2, 0, 0, 0, 0, 0],
+            display: vec![("kN.m", 1e-3, 0.0)],
+        },
+        UnitDef {
+            name: "N.m/s",
+            base: [1, 2, -3, 0, 0, 0, 0, 0],
+            display: vec![("kN.m/s", 1e-3, 0.0)],
+        },
+        UnitDef {
+            name: "W",
+            base: [1, 2, -3, 0, 0, 0, 0, 0],
+            display: vec![("kW", 1e-3, 0.0), ("MW", 1e-6, 0.0)],
+        },
+        UnitDef {
+            name: "kg",
+            base: [1, 0, 0, 0, 0, 0, 0, 0],
+            display: vec![],
+        },
+        UnitDef {
+            name: "N.s/m",
+            base: [1, 0, -1, 0, 0, 0, 0, 0],
+            display: vec![],
+        },
+        UnitDef {
+            name: "1/s",
+            base: [0, 0, -1, 0, 0, 0, 0, 0],
+            display: vec![],
+        },
     ]
 }
 
 /// The log categories every FMU of this workspace declares.
 pub fn standard_log_categories() -> Vec<LogCategory> {
     vec![
-        LogCategory { name: "logEvents", description: "Initialisation, parameter and mode changes" },
-        LogCategory { name: "logStatusWarning", description: "Warnings (clipped inputs, fallbacks)" },
-        LogCategory { name: "logStatusDiscard", description: "Discarded steps" },
-        LogCategory { name: "logStatusError", description: "Errors (illegal calls, bad inputs)" },
-        LogCategory { name: "logStatusFatal", description: "Fatal errors" },
-        LogCategory { name: "logAll", description: "Everything, including per-step debug messages" },
+        LogCategory {
+            name: "logEvents",
+            description: "Initialisation, parameter and mode changes",
+        },
+        LogCategory {
+            name: "logStatusWarning",
+            description: "Warnings (clipped inputs, fallbacks)",
+        },
+        LogCategory {
+            name: "logStatusDiscard",
+            description: "Discarded steps",
+        },
+        LogCategory {
+            name: "logStatusError",
+            description: "Errors (illegal calls, bad inputs)",
+        },
+        LogCategory {
+            name: "logStatusFatal",
+            description: "Fatal errors",
+        },
+        LogCategory {
+            name: "logAll",
+            description: "Everything, including per-step debug messages",
+        },
     ]
 }

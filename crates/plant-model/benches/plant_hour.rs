@@ -15,7 +15,13 @@ use std::sync::Arc;
 use std::time::Instant;
 
 fn hour(layout: &Layout, wind: &WindField, culling: bool) -> f64 {
-    let mut m = FarmModel::new(layout, FarmParams::default(), wind.clone(), Arc::new(CpCtTable::fowfsim())).expect("model");
+    let mut m = FarmModel::new(
+        layout,
+        FarmParams::default(),
+        wind.clone(),
+        Arc::new(CpCtTable::fowfsim()),
+    )
+    .expect("model");
     m.set_pair_culling(culling);
     m.initialize(0.0).expect("init");
     let t0 = Instant::now();
@@ -34,21 +40,52 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 fn main() {
     let quick = std::env::var_os("PLANT_BENCH_QUICK").is_some();
-    let wind = WindField::Series(Arc::new(VonKarmanParams::default().synthesise(true).expect("wind")));
+    let wind = WindField::Series(Arc::new(
+        VonKarmanParams::default().synthesise(true).expect("wind"),
+    ));
     let cases = [
-        ("1x3 (paper)", Layout::paper_1x3(), if quick { 1 } else { 15 }),
+        (
+            "1x3 (paper)",
+            Layout::paper_1x3(),
+            if quick { 1 } else { 15 },
+        ),
         (
             "10x10 (7D x 7D)",
-            Layout::grid(&GridLayout { rows: 10, columns: 10, spacing_x: 882.0, spacing_y: 882.0, initial_offset_x: 84.0, initial_offset_y: 0.0 })
-                .expect("layout"),
+            Layout::grid(&GridLayout {
+                rows: 10,
+                columns: 10,
+                spacing_x: 882.0,
+                spacing_y: 882.0,
+                initial_offset_x: 84.0,
+                initial_offset_y: 0.0,
+            })
+            .expect("layout"),
             if quick { 1 } else { 3 },
         ),
     ];
-    println!("{:<18} {:>10} {:>14} {:>16} {:>22}", "farm", "states", "wall/hour [s]", "real-time factor", "vs. no culling (same run)");
+    println!(
+        "{:<18} {:>10} {:>14} {:>16} {:>22}",
+        "farm", "states", "wall/hour [s]", "real-time factor", "vs. no culling (same run)"
+    );
     for (name, layout, reps) in cases {
-        let states = FarmModel::new(&layout, FarmParams::default(), wind.clone(), Arc::new(CpCtTable::fowfsim())).expect("model").state_len();
+        let states = FarmModel::new(
+            &layout,
+            FarmParams::default(),
+            wind.clone(),
+            Arc::new(CpCtTable::fowfsim()),
+        )
+        .expect("model")
+        .state_len();
         let fast = median((0..reps).map(|_| hour(&layout, &wind, true)).collect());
-        let base = median((0..reps.min(3)).map(|_| hour(&layout, &wind, false)).collect());
-        println!("{name:<18} {states:>10} {fast:>14.4} {:>16.0} {:>21.2}x", 3600.0 / fast, base / fast);
+        let base = median(
+            (0..reps.min(3))
+                .map(|_| hour(&layout, &wind, false))
+                .collect(),
+        );
+        println!(
+            "{name:<18} {states:>10} {fast:>14.4} {:>16.0} {:>21.2}x",
+            3600.0 / fast,
+            base / fast
+        );
     }
 }

@@ -67,15 +67,26 @@ impl CpCtTable {
             }
             let f: Vec<&str> = line.split(',').collect();
             if f.len() < 4 {
-                return Err(ModelError::Data(format!("Cp/Ct table line {}: expected pitch_deg,tsr,cp,ct", lineno + 1)));
+                return Err(ModelError::Data(format!(
+                    "Cp/Ct table line {}: expected pitch_deg,tsr,cp,ct",
+                    lineno + 1
+                )));
             }
             let mut v = [0.0; 4];
             for k in 0..4 {
                 v[k] = f[k].trim().parse::<f64>().map_err(|e| {
-                    ModelError::Data(format!("Cp/Ct table line {}: field {} '{}': {e}", lineno + 1, k + 1, f[k]))
+                    ModelError::Data(format!(
+                        "Cp/Ct table line {}: field {} '{}': {e}",
+                        lineno + 1,
+                        k + 1,
+                        f[k]
+                    ))
                 })?;
                 if !v[k].is_finite() {
-                    return Err(ModelError::Data(format!("Cp/Ct table line {}: non-finite value", lineno + 1)));
+                    return Err(ModelError::Data(format!(
+                        "Cp/Ct table line {}: non-finite value",
+                        lineno + 1
+                    )));
                 }
             }
             rows.push((v[0], v[1], v[2], v[3]));
@@ -98,15 +109,24 @@ impl CpCtTable {
         let mut cp = vec![f64::NAN; rows.len()];
         let mut ct = vec![f64::NAN; rows.len()];
         for r in &rows {
-            let ip = pitch.binary_search_by(|p| p.total_cmp(&r.0)).expect("pitch value present");
-            let il = tsr.binary_search_by(|p| p.total_cmp(&r.1)).expect("tsr value present");
+            let ip = pitch
+                .binary_search_by(|p| p.total_cmp(&r.0))
+                .expect("pitch value present");
+            let il = tsr
+                .binary_search_by(|p| p.total_cmp(&r.1))
+                .expect("tsr value present");
             cp[ip * nl + il] = r.2;
             ct[ip * nl + il] = r.3;
         }
         if cp.iter().any(|x| x.is_nan()) {
             return Err(ModelError::Data("Cp/Ct table has duplicate rows".into()));
         }
-        Ok(Self { pitch: pitch.iter().map(|p| p.to_radians()).collect(), tsr, cp, ct })
+        Ok(Self {
+            pitch: pitch.iter().map(|p| p.to_radians()).collect(),
+            tsr,
+            cp,
+            ct,
+        })
     }
 
     /// The FOWFSim-Dyn grid (the default of plant and controller).
@@ -131,7 +151,11 @@ impl CpCtTable {
             let b = at(v, ip + 1, il) * (1.0 - fl) + at(v, ip + 1, il + 1) * fl;
             a * (1.0 - fp) + b * fp
         };
-        AeroCoefficients { cp: bil(&self.cp), ct: bil(&self.ct), clamped: cl || cpc }
+        AeroCoefficients {
+            cp: bil(&self.cp),
+            ct: bil(&self.ct),
+            clamped: cl || cpc,
+        }
     }
 }
 
@@ -139,9 +163,7 @@ impl CpCtTable {
 fn locate(grid: &[f64], x: f64) -> (usize, f64, bool) {
     let n = grid.len();
     let (lo, hi) = (grid[0], grid[n - 1]);
-    let (xc, clamped) = if x.is_nan() {
-        (lo, true)
-    } else if x < lo {
+    let (xc, clamped) = if x.is_nan() || x < lo {
         (lo, true)
     } else if x > hi {
         (hi, true)
@@ -199,9 +221,15 @@ mod tests {
         assert_eq!(t.pitch.len(), 100);
         assert_eq!(t.tsr.len(), 100);
         let n = t.lookup(7.5, (-0.303030303030_f64).to_radians());
-        assert!((n.cp - 0.498624).abs() < 2e-6 && (n.ct - 0.810540).abs() < 2e-6, "{n:?}");
+        assert!(
+            (n.cp - 0.498624).abs() < 2e-6 && (n.ct - 0.810540).abs() < 2e-6,
+            "{n:?}"
+        );
         let p = t.lookup(7.5, 0.303030303030_f64.to_radians());
-        assert!((p.cp - 0.497032).abs() < 2e-6 && (p.ct - 0.779178).abs() < 2e-6, "{p:?}");
+        assert!(
+            (p.cp - 0.497032).abs() < 2e-6 && (p.ct - 0.779178).abs() < 2e-6,
+            "{p:?}"
+        );
     }
 
     #[test]
@@ -213,8 +241,16 @@ mod tests {
             (-20.0, 5.702, -0.397374, 0.579434),
         ] {
             let c = t.lookup(tsr, f64::to_radians(beta));
-            assert!((c.cp - cp).abs() < 1e-6, "cp at ({beta}, {tsr}): {} vs {cp}", c.cp);
-            assert!((c.ct - ct).abs() < 1e-6, "ct at ({beta}, {tsr}): {} vs {ct}", c.ct);
+            assert!(
+                (c.cp - cp).abs() < 1e-6,
+                "cp at ({beta}, {tsr}): {} vs {cp}",
+                c.cp
+            );
+            assert!(
+                (c.ct - ct).abs() < 1e-6,
+                "ct at ({beta}, {tsr}): {} vs {ct}",
+                c.ct
+            );
             assert!(!c.clamped);
         }
     }
@@ -222,7 +258,11 @@ mod tests {
     #[test]
     fn a1_a2_rosco_table_nodes() {
         let t = CpCtTable::rosco();
-        for (beta, tsr, cp, ct) in [(0.0, 7.5, 0.465861, 0.778188), (-5.0, 5.5, 0.306243, 0.634417), (20.0, 3.5, 0.069499, 0.083356)] {
+        for (beta, tsr, cp, ct) in [
+            (0.0, 7.5, 0.465861, 0.778188),
+            (-5.0, 5.5, 0.306243, 0.634417),
+            (20.0, 3.5, 0.069499, 0.083356),
+        ] {
             let c = t.lookup(tsr, f64::to_radians(beta));
             assert!((c.cp - cp).abs() < 1e-9 && (c.ct - ct).abs() < 1e-9);
         }

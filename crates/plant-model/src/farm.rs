@@ -17,6 +17,7 @@
 //! top-hat edge, or upstream of it) are skipped with a candidate list rebuilt every internal step;
 //! the exact truncation test is still applied per evaluation, so culling changes no number.
 
+use crate::ModelError;
 use crate::aero::{ActuatorDisc, CpCtTable};
 use crate::layout::Layout;
 use crate::mooring::{MooringParams, MooringSystem};
@@ -24,7 +25,6 @@ use crate::wake::{
     self, Boundary, RotorAverage, WakeForcing, WakeGrid, WakeInit, WakeParams, WakeView,
 };
 use crate::wind::{WindField, WindSample};
-use crate::ModelError;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
@@ -101,7 +101,13 @@ pub struct PlatformParams {
 
 impl Default for PlatformParams {
     fn default() -> Self {
-        Self { mass: 1.4e7, added_mass: 8_779_898.6, drag_factor: 346_436.0, linear_damping: 1.0e6, fixed: false }
+        Self {
+            mass: 1.4e7,
+            added_mass: 8_779_898.6,
+            drag_factor: 346_436.0,
+            linear_damping: 1.0e6,
+            fixed: false,
+        }
     }
 }
 
@@ -126,7 +132,11 @@ pub struct FarmParams {
 impl FarmParams {
     /// The internal step bound [s].
     pub fn max_step(&self) -> f64 {
-        if self.max_step > 0.0 { self.max_step } else { 0.5 }
+        if self.max_step > 0.0 {
+            self.max_step
+        } else {
+            0.5
+        }
     }
 
     /// Checks every parameter's physical range.
@@ -137,16 +147,40 @@ impl FarmParams {
         let r = &self.rotor;
         crate::check_range("rotor.diameter", r.diameter, 1.0, 500.0, "m")?;
         crate::check_range("rotor.air_density", r.air_density, 0.5, 2.0, "kg/m3")?;
-        crate::check_range("rotor.drivetrain_inertia", r.drivetrain_inertia, 1e3, 1e10, "kg.m2")?;
+        crate::check_range(
+            "rotor.drivetrain_inertia",
+            r.drivetrain_inertia,
+            1e3,
+            1e10,
+            "kg.m2",
+        )?;
         crate::check_range("rotor.gearbox_ratio", r.gearbox_ratio, 1.0, 1000.0, "-")?;
-        crate::check_range("rotor.generator_efficiency", r.generator_efficiency, 0.1, 1.0, "-")?;
+        crate::check_range(
+            "rotor.generator_efficiency",
+            r.generator_efficiency,
+            0.1,
+            1.0,
+            "-",
+        )?;
         crate::check_range("rotor.cut_in_speed", r.cut_in_speed, 0.0, 20.0, "m/s")?;
-        crate::check_range("rotor.initial_rotor_speed", r.initial_rotor_speed, 0.0, 10.0, "rad/s")?;
+        crate::check_range(
+            "rotor.initial_rotor_speed",
+            r.initial_rotor_speed,
+            0.0,
+            10.0,
+            "rad/s",
+        )?;
         let p = &self.platform;
         crate::check_range("platform.mass", p.mass, 1e3, 1e10, "kg")?;
         crate::check_range("platform.added_mass", p.added_mass, 0.0, 1e10, "kg")?;
         crate::check_range("platform.drag_factor", p.drag_factor, 0.0, 1e9, "N.s2/m2")?;
-        crate::check_range("platform.linear_damping", p.linear_damping, 0.0, 1e10, "N.s/m")?;
+        crate::check_range(
+            "platform.linear_damping",
+            p.linear_damping,
+            0.0,
+            1e10,
+            "N.s/m",
+        )?;
         self.mooring.validate()?;
         self.wake.validate()?;
         crate::check_range("solver.max_step", self.max_step(), 1e-3, 2.0, "s")?;
@@ -186,7 +220,13 @@ impl Controls {
         use std::f64::consts::FRAC_PI_2;
         [
             ("axial_induction", self.axial_induction, 0.0, 0.5, "-"),
-            ("pitch", self.pitch, (-30f64).to_radians(), 30f64.to_radians(), "rad"),
+            (
+                "pitch",
+                self.pitch,
+                (-30f64).to_radians(),
+                30f64.to_radians(),
+                "rad",
+            ),
             ("generator_torque", self.generator_torque, 0.0, 1.0e6, "N.m"),
             ("yaw", self.yaw, -FRAC_PI_2, FRAC_PI_2, "rad"),
         ]
@@ -237,7 +277,9 @@ struct Context {
     neutral: Vec<[f64; 2]>,
     table: Arc<CpCtTable>,
     mooring: MooringSystem,
-    grids: Vec<WakeGrid>,
+    /// Wake grid of each turbine; turbines with the same domain length share one grid, so the
+    /// stencil coefficients stay in cache.
+    grids: Vec<Arc<WakeGrid>>,
     wake_offset: Vec<usize>,
     /// Turbines by neutral x, upstream first.
     order: Vec<usize>,
@@ -252,6 +294,33 @@ struct Scratch {
     boundary: Vec<Boundary>,
     accel: Vec<[f64; 2]>,
     candidates: Vec<Vec<usize>>,
+    /// Per wake: largest |y_w| and D_w (rebuilt with the candidate lists).
+    extents: Vec<(f64, f64)>,
+}
+
+/// RK4 registers besides the state: the stage input, `k1` and `k2 + k3`.
+///
+/// A stage evaluates the wakes one at a time into `work` (a few kB, cache-resident) and folds
+/// the derivative straight into the registers, so the full-length derivative vectors `k2`,
+/// `k3`, `k4` never exist and every stage makes a single pass over the large arrays.
+#[derive(Debug, Clone)]
+struct RkBuffers {
+    tmp: Vec<f64>,
+    k1: Vec<f64>,
+    k23: Vec<f64>,
+    /// Derivative of one wake.
+    work: Vec<f64>,
+    /// Derivatives of the turbine states.
+    dturb: Vec<f64>,
+}
+
+/// The four evaluations of a classical RK4 step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Stage {
+    K1,
+    K2,
+    K3,
+    K4,
 }
 
 /// The farm model.
@@ -261,8 +330,7 @@ pub struct FarmModel {
     wind: WindField,
     controls: Vec<Controls>,
     state: Vec<f64>,
-    k: [Vec<f64>; 4],
-    tmp: Vec<f64>,
+    rk: RkBuffers,
     backup: Vec<f64>,
     scratch: Scratch,
     outputs: Vec<TurbineOutputs>,
@@ -276,20 +344,39 @@ impl FarmModel {
     ///
     /// # Errors
     /// Invalid parameters or layout (turbines closer than one rotor diameter).
-    pub fn new(layout: &Layout, params: FarmParams, wind: WindField, table: Arc<CpCtTable>) -> Result<Self, ModelError> {
+    pub fn new(
+        layout: &Layout,
+        params: FarmParams,
+        wind: WindField,
+        table: Arc<CpCtTable>,
+    ) -> Result<Self, ModelError> {
         params.validate()?;
         layout.validate(params.rotor.diameter)?;
         let n = layout.len();
         let d = params.rotor.diameter;
         let neutral: Vec<[f64; 2]> = layout.sites.iter().map(|s| s.neutral).collect();
         let x_min = neutral.iter().map(|p| p[0]).fold(f64::INFINITY, f64::min);
-        let x_max = neutral.iter().map(|p| p[0]).fold(f64::NEG_INFINITY, f64::max);
+        let x_max = neutral
+            .iter()
+            .map(|p| p[0])
+            .fold(f64::NEG_INFINITY, f64::max);
         let span = x_max - x_min;
-        let grids: Vec<WakeGrid> = neutral
+        let mut unique: std::collections::HashMap<u64, Arc<WakeGrid>> =
+            std::collections::HashMap::new();
+        let grids: Vec<Arc<WakeGrid>> = neutral
             .iter()
             .map(|p| {
                 let domain = 2.0 * span + 7.0 * d - (p[0] - x_min);
-                WakeGrid::new(domain, params.wake.cell_diameters * d, params.wake.end_cells, params.wake.stencil)
+                // The grid is a function of the domain length alone: share identical ones.
+                let grid = unique.entry(domain.to_bits()).or_insert_with(|| {
+                    Arc::new(WakeGrid::new(
+                        domain,
+                        params.wake.cell_diameters * d,
+                        params.wake.end_cells,
+                        params.wake.stencil,
+                    ))
+                });
+                Arc::clone(grid)
             })
             .collect();
         let mut wake_offset = Vec::with_capacity(n);
@@ -304,19 +391,40 @@ impl FarmModel {
         let expansion_rate = params.wake.expansion_rate();
         let mut state = vec![0.0; len];
         for (i, s) in layout.sites.iter().enumerate() {
-            let p = if params.platform.fixed { s.initial_position() } else { s.initial_position() };
+            let p = s.initial_position();
             state[TURBINE_STATES * i] = p[0];
             state[TURBINE_STATES * i + 1] = p[1];
             state[TURBINE_STATES * i + 4] = params.rotor.initial_rotor_speed;
         }
-        let ctx = Context { params, neutral, table, mooring, grids, wake_offset, order, expansion_rate };
-        let scratch = Scratch { boundary: vec![[0.0, 0.0, 0.0, d]; n], accel: vec![[0.0; 2]; n], candidates: vec![Vec::new(); n] };
+        let ctx = Context {
+            params,
+            neutral,
+            table,
+            mooring,
+            grids,
+            wake_offset,
+            order,
+            expansion_rate,
+        };
+        let scratch = Scratch {
+            boundary: vec![[0.0, 0.0, 0.0, d]; n],
+            accel: vec![[0.0; 2]; n],
+            candidates: vec![Vec::new(); n],
+            extents: vec![(0.0, 0.0); n],
+        };
+        let max_wake = ctx.grids.iter().map(|g| 4 * g.nodes()).max().unwrap_or(0);
+        let rk = RkBuffers {
+            tmp: vec![0.0; len],
+            k1: vec![0.0; len],
+            k23: vec![0.0; len],
+            work: vec![0.0; max_wake],
+            dturb: vec![0.0; TURBINE_STATES * n],
+        };
         Ok(Self {
             ctx,
             wind,
             controls: vec![Controls::default(); n],
-            k: [vec![0.0; len], vec![0.0; len], vec![0.0; len], vec![0.0; len]],
-            tmp: vec![0.0; len],
+            rk,
             backup: vec![0.0; len],
             state,
             scratch,
@@ -362,7 +470,11 @@ impl FarmModel {
     pub fn wake_view(&self, i: usize) -> WakeView<'_> {
         let off = self.ctx.wake_offset[i];
         let n = self.ctx.grids[i].nodes();
-        WakeView { grid: &self.ctx.grids[i], state: &self.state[off..off + 4 * n], boundary: self.scratch.boundary[i] }
+        WakeView {
+            grid: &self.ctx.grids[i],
+            state: &self.state[off..off + 4 * n],
+            boundary: self.scratch.boundary[i],
+        }
     }
 
     /// Sets the controls of turbine `i`.
@@ -372,7 +484,10 @@ impl FarmModel {
     pub fn set_controls(&mut self, i: usize, c: Controls) -> Result<(), ModelError> {
         for (name, v, lo, hi, unit) in c.limits() {
             if !v.is_finite() || v < lo || v > hi {
-                return Err(ModelError::Input(format!("turbine {}: {name} = {v} {unit} outside [{lo}, {hi}] {unit}", i + 1)));
+                return Err(ModelError::Input(format!(
+                    "turbine {}: {name} = {v} {unit} outside [{lo}, {hi}] {unit}",
+                    i + 1
+                )));
             }
         }
         self.controls[i] = c;
@@ -424,7 +539,10 @@ impl FarmModel {
         self.time = t0;
         let w = self.wind.at(t0);
         if !(w.u.is_finite() && w.v.is_finite()) || w.u <= 0.0 {
-            return Err(ModelError::Input(format!("wind at t = {t0} s: U = {} m/s must be finite and positive", w.u)));
+            return Err(ModelError::Input(format!(
+                "wind at t = {t0} s: U = {} m/s must be finite and positive",
+                w.u
+            )));
         }
         let n = self.turbines();
         let d = self.ctx.params.rotor.diameter;
@@ -434,7 +552,13 @@ impl FarmModel {
             self.state[b + 3] = 0.0;
             let off = self.ctx.wake_offset[i];
             let len = 4 * self.ctx.grids[i].nodes();
-            wake::freestream_wake(&self.ctx.grids[i], d, [w.u, w.v], self.ctx.expansion_rate, &mut self.state[off..off + len]);
+            wake::freestream_wake(
+                &self.ctx.grids[i],
+                d,
+                [w.u, w.v],
+                self.ctx.expansion_rate,
+                &mut self.state[off..off + len],
+            );
             self.scratch.boundary[i] = [0.0, w.u, w.v, d];
         }
         rebuild_candidates(&self.ctx, &self.state, &mut self.scratch, self.culling);
@@ -442,13 +566,28 @@ impl FarmModel {
             let order = self.ctx.order.clone();
             for &i in &order {
                 // Evaluate with the wakes set so far: turbine i's inflow, Ct and boundary value.
-                let mut ds = std::mem::take(&mut self.k[0]);
-                evaluate(&self.ctx, &self.wind, &self.controls, t0, &self.state, &mut ds, &mut self.scratch, Some(&mut self.outputs));
-                self.k[0] = ds;
+                let ds = &mut self.rk.k1;
+                evaluate(
+                    &self.ctx,
+                    &self.wind,
+                    &self.controls,
+                    t0,
+                    &self.state,
+                    ds,
+                    &mut self.scratch,
+                    Some(&mut self.outputs),
+                );
                 let off = self.ctx.wake_offset[i];
                 let len = 4 * self.ctx.grids[i].nodes();
                 let bc = self.scratch.boundary[i];
-                wake::steady_wake(&self.ctx.grids[i], &bc, w.u, w.v, self.ctx.expansion_rate, &mut self.state[off..off + len]);
+                wake::steady_wake(
+                    &self.ctx.grids[i],
+                    &bc,
+                    w.u,
+                    w.v,
+                    self.ctx.expansion_rate,
+                    &mut self.state[off..off + len],
+                );
             }
             rebuild_candidates(&self.ctx, &self.state, &mut self.scratch, self.culling);
         }
@@ -461,8 +600,10 @@ impl FarmModel {
     /// # Errors
     /// `h` not positive and finite, or a non-finite state (the previous state is kept).
     pub fn step(&mut self, t: f64, h: f64) -> Result<(), ModelError> {
-        if !(h.is_finite() && h > 0.0) || !t.is_finite() {
-            return Err(ModelError::Input(format!("step from t = {t} s with h = {h} s: h must be positive and finite")));
+        if !(h.is_finite() && h > 0.0 && t.is_finite()) {
+            return Err(ModelError::Input(format!(
+                "step from t = {t} s with h = {h} s: h must be positive and finite"
+            )));
         }
         let n_sub = ((h / self.ctx.params.max_step()) - 1e-9).ceil().max(1.0) as usize;
         let dt = h / n_sub as f64;
@@ -472,12 +613,22 @@ impl FarmModel {
             rebuild_candidates(&self.ctx, &self.state, &mut self.scratch, self.culling);
             self.rk4(ts, dt);
         }
-        if let Some(bad) = self.state.iter().position(|v| !v.is_finite()) {
+        if !all_finite(&self.state) {
+            let bad = self.state.iter().position(|v| !v.is_finite()).unwrap_or(0);
             self.state.copy_from_slice(&self.backup);
             let what = if bad < TURBINE_STATES * self.turbines() {
-                format!("turbine {} state {}", bad / TURBINE_STATES + 1, bad % TURBINE_STATES)
+                format!(
+                    "turbine {} state {}",
+                    bad / TURBINE_STATES + 1,
+                    bad % TURBINE_STATES
+                )
             } else {
-                let i = self.ctx.wake_offset.iter().rposition(|o| *o <= bad).unwrap_or(0);
+                let i = self
+                    .ctx
+                    .wake_offset
+                    .iter()
+                    .rposition(|o| *o <= bad)
+                    .unwrap_or(0);
                 format!("wake of turbine {}", i + 1)
             };
             return Err(ModelError::Diverged(format!(
@@ -490,28 +641,46 @@ impl FarmModel {
     }
 
     fn rk4(&mut self, t: f64, dt: f64) {
-        let [k1, k2, k3, k4] = &mut self.k;
-        let ctx = &self.ctx;
-        let s = &self.state;
-        let tmp = &mut self.tmp;
-        let sc = &mut self.scratch;
-        evaluate(ctx, &self.wind, &self.controls, t, s, k1, sc, None);
-        axpy(tmp, s, 0.5 * dt, k1);
-        evaluate(ctx, &self.wind, &self.controls, t + 0.5 * dt, tmp, k2, sc, None);
-        axpy(tmp, s, 0.5 * dt, k2);
-        evaluate(ctx, &self.wind, &self.controls, t + 0.5 * dt, tmp, k3, sc, None);
-        axpy(tmp, s, dt, k3);
-        evaluate(ctx, &self.wind, &self.controls, t + dt, tmp, k4, sc, None);
-        let c = dt / 6.0;
-        for (i, x) in self.state.iter_mut().enumerate() {
-            *x += c * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
-        }
+        let (ctx, wind, controls) = (&self.ctx, &self.wind, &self.controls);
+        let (state, rk, sc) = (&mut self.state, &mut self.rk, &mut self.scratch);
+        rk_stage(ctx, wind, controls, t, dt, Stage::K1, state, rk, sc);
+        rk_stage(
+            ctx,
+            wind,
+            controls,
+            t + 0.5 * dt,
+            dt,
+            Stage::K2,
+            state,
+            rk,
+            sc,
+        );
+        rk_stage(
+            ctx,
+            wind,
+            controls,
+            t + 0.5 * dt,
+            dt,
+            Stage::K3,
+            state,
+            rk,
+            sc,
+        );
+        rk_stage(ctx, wind, controls, t + dt, dt, Stage::K4, state, rk, sc);
     }
 
     fn refresh_outputs(&mut self) {
-        let mut ds = std::mem::take(&mut self.k[0]);
-        evaluate(&self.ctx, &self.wind, &self.controls, self.time, &self.state, &mut ds, &mut self.scratch, Some(&mut self.outputs));
-        self.k[0] = ds;
+        let ds = &mut self.rk.k1;
+        evaluate(
+            &self.ctx,
+            &self.wind,
+            &self.controls,
+            self.time,
+            &self.state,
+            ds,
+            &mut self.scratch,
+            Some(&mut self.outputs),
+        );
         self.clamp_events += self.outputs.iter().filter(|o| o.table_clamped).count() as u64;
     }
 
@@ -534,15 +703,137 @@ impl FarmModel {
     /// the current wakes, point value of the Gaussian profiles combined by eq 4) [m/s].
     pub fn velocity_at(&self, x: f64, y: f64) -> [f64; 2] {
         let w = self.wind.at(self.time);
-        inflow(&self.ctx, &self.state, &self.scratch.boundary, None, [x, y], 0.0, usize::MAX, &w)
+        inflow(
+            &self.ctx,
+            &self.state,
+            &self.scratch.boundary,
+            None,
+            [x, y],
+            0.0,
+            usize::MAX,
+            &w,
+        )
     }
 }
 
-#[inline]
-fn axpy(out: &mut [f64], s: &[f64], a: f64, k: &[f64]) {
-    for ((o, x), y) in out.iter_mut().zip(s).zip(k) {
-        *o = x + a * y;
+/// Whether every value is finite: `v - v` is 0 for finite `v` and NaN otherwise, and NaN
+/// survives the sums. Branch-free over independent lanes, so it vectorises.
+#[allow(clippy::eq_op)] // `x - x` is the point: it is NaN exactly when `x` is not finite.
+fn all_finite(v: &[f64]) -> bool {
+    let mut acc = [0.0f64; 8];
+    let mut chunks = v.chunks_exact(8);
+    for c in &mut chunks {
+        for (a, x) in acc.iter_mut().zip(c) {
+            *a += x - x;
+        }
     }
+    acc.iter().chain(chunks.remainder()).all(|a| a.is_finite())
+}
+
+/// Folds the derivative `d` of one stage into the RK4 registers over one block of the state
+/// (`x0` the step's initial state, `tmp` the next stage's input). The arithmetic is that of
+/// `tmp = x0 + a k` and `x0 += dt/6 (k1 + 2 (k2 + k3) + k4)`, element by element.
+#[inline]
+fn rk_fold(
+    stage: Stage,
+    dt: f64,
+    d: &[f64],
+    x0: &mut [f64],
+    tmp: &mut [f64],
+    k1: &mut [f64],
+    k23: &mut [f64],
+) {
+    let n = d.len();
+    let (x0, tmp, k1, k23) = (&mut x0[..n], &mut tmp[..n], &mut k1[..n], &mut k23[..n]);
+    match stage {
+        Stage::K1 => {
+            let a = 0.5 * dt;
+            for j in 0..n {
+                k1[j] = d[j];
+                tmp[j] = x0[j] + a * d[j];
+            }
+        }
+        Stage::K2 => {
+            let a = 0.5 * dt;
+            for j in 0..n {
+                k23[j] = d[j];
+                tmp[j] = x0[j] + a * d[j];
+            }
+        }
+        Stage::K3 => {
+            for j in 0..n {
+                k23[j] += d[j];
+                tmp[j] = x0[j] + dt * d[j];
+            }
+        }
+        Stage::K4 => {
+            let c = dt / 6.0;
+            for j in 0..n {
+                x0[j] += c * (k1[j] + 2.0 * k23[j] + d[j]);
+            }
+        }
+    }
+}
+
+/// One RK4 stage: evaluates the right-hand side at the stage input (`state` for `K1`, else
+/// `rk.tmp`) and folds it into the registers wake by wake (see [`RkBuffers`]).
+///
+/// Overwriting `rk.tmp` (or, in `K4`, `state`) block by block is safe: the rotor inflows, the
+/// only coupling between blocks, are all computed before the first wake is advanced, a wake's
+/// derivative reads only its own block and its turbine's states, and the turbine block is
+/// folded last.
+#[allow(clippy::too_many_arguments)]
+fn rk_stage(
+    ctx: &Context,
+    wind: &WindField,
+    controls: &[Controls],
+    t: f64,
+    dt: f64,
+    stage: Stage,
+    state: &mut [f64],
+    rk: &mut RkBuffers,
+    sc: &mut Scratch,
+) {
+    let nt = TURBINE_STATES * ctx.neutral.len();
+    let w = {
+        let input: &[f64] = if stage == Stage::K1 { state } else { &rk.tmp };
+        evaluate_turbines(ctx, wind, controls, t, input, &mut rk.dturb, sc, None)
+    };
+    for i in 0..ctx.neutral.len() {
+        let off = ctx.wake_offset[i];
+        let m = 4 * ctx.grids[i].nodes();
+        let work = &mut rk.work[..m];
+        {
+            let input: &[f64] = if stage == Stage::K1 { state } else { &rk.tmp };
+            let forcing = wake_forcing(ctx, &w, input, sc, i);
+            wake::wake_rhs(
+                &ctx.grids[i],
+                &input[off..off + m],
+                &sc.boundary[i],
+                &forcing,
+                work,
+            );
+        }
+        let r = off..off + m;
+        rk_fold(
+            stage,
+            dt,
+            &rk.work[..m],
+            &mut state[r.clone()],
+            &mut rk.tmp[r.clone()],
+            &mut rk.k1[r.clone()],
+            &mut rk.k23[r],
+        );
+    }
+    rk_fold(
+        stage,
+        dt,
+        &rk.dturb,
+        &mut state[..nt],
+        &mut rk.tmp[..nt],
+        &mut rk.k1[..nt],
+        &mut rk.k23[..nt],
+    );
 }
 
 fn rebuild_candidates(ctx: &Context, s: &[f64], sc: &mut Scratch, culling: bool) {
@@ -556,13 +847,17 @@ fn rebuild_candidates(ctx: &Context, s: &[f64], sc: &mut Scratch, culling: bool)
     }
     let rr = 0.5 * ctx.params.rotor.diameter;
     const MARGIN: f64 = 25.0;
-    let extents: Vec<(f64, f64)> = (0..n)
-        .map(|q| {
-            let off = ctx.wake_offset[q];
-            let m = ctx.grids[q].nodes();
-            WakeView { grid: &ctx.grids[q], state: &s[off..off + 4 * m], boundary: sc.boundary[q] }.lateral_extent()
-        })
-        .collect();
+    for (q, e) in sc.extents.iter_mut().enumerate() {
+        let off = ctx.wake_offset[q];
+        let m = ctx.grids[q].nodes();
+        *e = WakeView {
+            grid: &ctx.grids[q],
+            state: &s[off..off + 4 * m],
+            boundary: sc.boundary[q],
+        }
+        .lateral_extent();
+    }
+    let extents = &sc.extents;
     for i in 0..n {
         let (xi, yi) = (s[TURBINE_STATES * i], s[TURBINE_STATES * i + 1]);
         let list = &mut sc.candidates[i];
@@ -604,7 +899,11 @@ fn inflow(
     }
     let n_inf = [w.u / speed, w.v / speed];
     let p = &ctx.params;
-    let trunc_r = if rotor_radius > 0.0 { rotor_radius } else { 0.5 * p.rotor.diameter };
+    let trunc_r = if rotor_radius > 0.0 {
+        rotor_radius
+    } else {
+        0.5 * p.rotor.diameter
+    };
     let mut sum = 0.0;
     let all: Vec<usize>;
     let list: &[usize] = match candidates {
@@ -625,8 +924,14 @@ fn inflow(
         }
         let off = ctx.wake_offset[q];
         let m = ctx.grids[q].nodes();
-        let view = WakeView { grid: &ctx.grids[q], state: &s[off..off + 4 * m], boundary: boundary[q] };
-        let Some([yw, vwx, vwy, dw]) = view.sample(dx) else { continue };
+        let view = WakeView {
+            grid: &ctx.grids[q],
+            state: &s[off..off + 4 * m],
+            boundary: boundary[q],
+        };
+        let Some([yw, vwx, vwy, dw]) = view.sample(dx) else {
+            continue;
+        };
         let d = (yq + yw - at[1]).abs();
         if d >= trunc_r + 0.5 * dw {
             continue;
@@ -666,8 +971,56 @@ fn evaluate(
     s: &[f64],
     ds: &mut [f64],
     sc: &mut Scratch,
-    mut outputs: Option<&mut [TurbineOutputs]>,
+    outputs: Option<&mut [TurbineOutputs]>,
 ) {
+    let nt = TURBINE_STATES * ctx.neutral.len();
+    let w = evaluate_turbines(ctx, wind, controls, t, s, &mut ds[..nt], sc, outputs);
+    for i in 0..ctx.neutral.len() {
+        let forcing = wake_forcing(ctx, &w, s, sc, i);
+        let off = ctx.wake_offset[i];
+        let m = 4 * ctx.grids[i].nodes();
+        wake::wake_rhs(
+            &ctx.grids[i],
+            &s[off..off + m],
+            &sc.boundary[i],
+            &forcing,
+            &mut ds[off..off + m],
+        );
+    }
+}
+
+/// Forcing of turbine `i`'s wake equations (after [`evaluate_turbines`] filled the scratch).
+#[inline]
+fn wake_forcing(ctx: &Context, w: &WindSample, s: &[f64], sc: &Scratch, i: usize) -> WakeForcing {
+    let (du, dv) = if ctx.params.wake.freestream_acceleration {
+        (w.du, w.dv)
+    } else {
+        (0.0, 0.0)
+    };
+    let b = TURBINE_STATES * i;
+    let (vx, vy) = (s[b + 2], s[b + 3]);
+    WakeForcing {
+        advection: w.u - vx,
+        acceleration: [du - sc.accel[i][0], dv - sc.accel[i][1]],
+        recovery_target: [w.u - vx, w.v - vy],
+        expansion_rate: ctx.expansion_rate,
+    }
+}
+
+/// The turbine part of an evaluation: inflows, rotors and platforms, upstream first. Writes the
+/// turbine-state derivatives `ds` (`TURBINE_STATES` per turbine), the scratch boundary values
+/// and accelerations, and (when given) the outputs; returns the free stream at `t`.
+#[allow(clippy::too_many_arguments)]
+fn evaluate_turbines(
+    ctx: &Context,
+    wind: &WindField,
+    controls: &[Controls],
+    t: f64,
+    s: &[f64],
+    ds: &mut [f64],
+    sc: &mut Scratch,
+    mut outputs: Option<&mut [TurbineOutputs]>,
+) -> WindSample {
     let w = wind.at(t);
     let p = &ctx.params;
     let rr = 0.5 * p.rotor.diameter;
@@ -676,7 +1029,16 @@ fn evaluate(
     for &i in &ctx.order {
         let b = TURBINE_STATES * i;
         let (x, y, vx, vy, omega) = (s[b], s[b + 1], s[b + 2], s[b + 3], s[b + 4]);
-        let v_in = inflow(ctx, s, &sc.boundary, Some(&sc.candidates[i]), [x, y], rr, i, &w);
+        let v_in = inflow(
+            ctx,
+            s,
+            &sc.boundary,
+            Some(&sc.candidates[i]),
+            [x, y],
+            rr,
+            i,
+            &w,
+        );
         let c = controls[i];
         let v_rel = [v_in[0] - vx, v_in[1] - vy];
         let speed2 = v_rel[0] * v_rel[0] + v_rel[1] * v_rel[1];
@@ -686,7 +1048,11 @@ fn evaluate(
         let v_perp = speed * yaw_rel.cos();
         let (ct, cp, omega_dot, power, aero_power, tsr, clamped) = match p.actuation {
             ActuationMode::AxialInduction => {
-                let a = if v_in[0] > p.rotor.cut_in_speed { c.axial_induction } else { 0.0 };
+                let a = if v_in[0] > p.rotor.cut_in_speed {
+                    c.axial_induction
+                } else {
+                    0.0
+                };
                 let (ct, cp) = p.rotor.actuator_disc.coefficients(a, yaw_rel);
                 let pw = half_rho_a * cp * speed2 * speed;
                 (ct, cp, 0.0, pw, pw, 0.0, false)
@@ -698,11 +1064,15 @@ fn evaluate(
                 let co = ctx.table.lookup(tsr, c.pitch);
                 let aero = half_rho_a * vp * vp * vp * co.cp;
                 let torque = aero / wr;
-                let mut wdot = (torque - p.rotor.gearbox_ratio * c.generator_torque) / p.rotor.drivetrain_inertia;
+                let mut wdot = (torque - p.rotor.gearbox_ratio * c.generator_torque)
+                    / p.rotor.drivetrain_inertia;
                 if omega <= 0.0 && wdot < 0.0 {
                     wdot = 0.0;
                 }
-                let pw = c.generator_torque * p.rotor.gearbox_ratio * omega.max(0.0) * p.rotor.generator_efficiency;
+                let pw = c.generator_torque
+                    * p.rotor.gearbox_ratio
+                    * omega.max(0.0)
+                    * p.rotor.generator_efficiency;
                 (co.ct, co.cp, wdot, pw, aero, tsr, co.clamped)
             }
         };
@@ -729,7 +1099,14 @@ fn evaluate(
         ds[b + 3] = accel[1];
         ds[b + 4] = omega_dot;
         sc.accel[i] = accel;
-        sc.boundary[i] = wake::rotor_boundary(&p.wake, p.rotor.diameter, v_rel, yaw_rel, ct);
+        sc.boundary[i] = wake::rotor_boundary_with_direction(
+            &p.wake,
+            p.rotor.diameter,
+            v_rel,
+            theta_rel,
+            yaw_rel,
+            ct,
+        );
         if let Some(out) = outputs.as_deref_mut() {
             out[i] = TurbineOutputs {
                 position: [x, y],
@@ -743,28 +1120,23 @@ fn evaluate(
                 thrust,
                 power,
                 aero_power,
-                rotor_speed: if p.actuation == ActuationMode::Rotor { omega } else { 0.0 },
-                generator_speed: if p.actuation == ActuationMode::Rotor { omega * p.rotor.gearbox_ratio } else { 0.0 },
+                rotor_speed: if p.actuation == ActuationMode::Rotor {
+                    omega
+                } else {
+                    0.0
+                },
+                generator_speed: if p.actuation == ActuationMode::Rotor {
+                    omega * p.rotor.gearbox_ratio
+                } else {
+                    0.0
+                },
                 tip_speed_ratio: tsr,
                 mooring_force: moor,
                 table_clamped: clamped,
             };
         }
     }
-    let (du, dv) = if p.wake.freestream_acceleration { (w.du, w.dv) } else { (0.0, 0.0) };
-    for i in 0..ctx.neutral.len() {
-        let b = TURBINE_STATES * i;
-        let (vx, vy) = (s[b + 2], s[b + 3]);
-        let forcing = WakeForcing {
-            advection: w.u - vx,
-            acceleration: [du - sc.accel[i][0], dv - sc.accel[i][1]],
-            recovery_target: [w.u - vx, w.v - vy],
-            expansion_rate: ctx.expansion_rate,
-        };
-        let off = ctx.wake_offset[i];
-        let m = 4 * ctx.grids[i].nodes();
-        wake::wake_rhs(&ctx.grids[i], &s[off..off + m], &sc.boundary[i], &forcing, &mut ds[off..off + m]);
-    }
+    w
 }
 
 #[cfg(test)]
@@ -772,18 +1144,33 @@ mod tests {
     use super::*;
 
     fn model(params: FarmParams, wind: WindField) -> FarmModel {
-        let mut m = FarmModel::new(&Layout::paper_1x3(), params, wind, Arc::new(CpCtTable::fowfsim())).unwrap();
+        let mut m = FarmModel::new(
+            &Layout::paper_1x3(),
+            params,
+            wind,
+            Arc::new(CpCtTable::fowfsim()),
+        )
+        .unwrap();
         m.initialize(0.0).unwrap();
         m
     }
 
     fn fixed() -> FarmParams {
-        FarmParams { platform: PlatformParams { fixed: true, ..Default::default() }, ..Default::default() }
+        FarmParams {
+            platform: PlatformParams {
+                fixed: true,
+                ..Default::default()
+            },
+            ..Default::default()
+        }
     }
 
     #[test]
     fn grid_sizes_match_fowfsim() {
-        let m = model(FarmParams::default(), WindField::Constant { u: 14.0, v: 0.0 });
+        let m = model(
+            FarmParams::default(),
+            WindField::Constant { u: 14.0, v: 0.0 },
+        );
         let sizes: Vec<usize> = (0..3).map(|i| m.wake_grid(i).nodes()).collect();
         assert_eq!(sizes, vec![39, 32, 25]);
         assert!((m.wake_grid(0).length() - 4528.125).abs() < 1e-9);
@@ -817,7 +1204,10 @@ mod tests {
 
     #[test]
     fn v7_free_floating_turbine_settles_at_the_surge_equilibrium() {
-        let mut m = model(FarmParams::default(), WindField::Constant { u: 14.0, v: 0.0 });
+        let mut m = model(
+            FarmParams::default(),
+            WindField::Constant { u: 14.0, v: 0.0 },
+        );
         for k in 0..900 {
             m.step(4.0 * k as f64, 4.0).unwrap();
         }
@@ -830,7 +1220,10 @@ mod tests {
     #[test]
     fn results_do_not_depend_on_the_communication_step() {
         let run = |h: f64| {
-            let mut m = model(FarmParams::default(), WindField::Constant { u: 14.0, v: 0.0 });
+            let mut m = model(
+                FarmParams::default(),
+                WindField::Constant { u: 14.0, v: 0.0 },
+            );
             let n = (200.0 / h).round() as usize;
             for k in 0..n {
                 m.step(k as f64 * h, h).unwrap();
@@ -844,8 +1237,18 @@ mod tests {
 
     #[test]
     fn yaw_pushes_the_platform_toward_positive_y_and_deflects_the_wake_negative() {
-        let mut m = model(FarmParams::default(), WindField::Constant { u: 14.0, v: 0.0 });
-        m.set_controls(0, Controls { yaw: 10f64.to_radians(), ..Controls::default() }).unwrap();
+        let mut m = model(
+            FarmParams::default(),
+            WindField::Constant { u: 14.0, v: 0.0 },
+        );
+        m.set_controls(
+            0,
+            Controls {
+                yaw: 10f64.to_radians(),
+                ..Controls::default()
+            },
+        )
+        .unwrap();
         for k in 0..1500 {
             m.step(2.0 * k as f64, 2.0).unwrap();
         }
@@ -857,8 +1260,25 @@ mod tests {
 
     #[test]
     fn rotor_mode_holds_the_stall_trim_briefly() {
-        let p = FarmParams { actuation: ActuationMode::Rotor, ..fixed() };
-        let mut m = FarmModel::new(&Layout::grid(&crate::GridLayout { rows: 1, columns: 1, spacing_x: 882.0, spacing_y: 882.0, initial_offset_x: 0.0, initial_offset_y: 0.0 }).unwrap(), p, WindField::Constant { u: 14.0, v: 0.0 }, Arc::new(CpCtTable::fowfsim())).unwrap();
+        let p = FarmParams {
+            actuation: ActuationMode::Rotor,
+            ..fixed()
+        };
+        let mut m = FarmModel::new(
+            &Layout::grid(&crate::GridLayout {
+                rows: 1,
+                columns: 1,
+                spacing_x: 882.0,
+                spacing_y: 882.0,
+                initial_offset_x: 0.0,
+                initial_offset_y: 0.0,
+            })
+            .unwrap(),
+            p,
+            WindField::Constant { u: 14.0, v: 0.0 },
+            Arc::new(CpCtTable::fowfsim()),
+        )
+        .unwrap();
         m.initialize(0.0).unwrap();
         let o = *m.outputs(0);
         assert!((o.power - 5.0e6).abs() < 2e4, "{}", o.power);
@@ -869,22 +1289,129 @@ mod tests {
 
     #[test]
     fn bad_inputs_are_rejected() {
-        let mut m = model(FarmParams::default(), WindField::Constant { u: 14.0, v: 0.0 });
-        let e = m.set_controls(1, Controls { yaw: f64::NAN, ..Controls::default() }).unwrap_err();
+        let mut m = model(
+            FarmParams::default(),
+            WindField::Constant { u: 14.0, v: 0.0 },
+        );
+        let e = m
+            .set_controls(
+                1,
+                Controls {
+                    yaw: f64::NAN,
+                    ..Controls::default()
+                },
+            )
+            .unwrap_err();
         assert!(e.to_string().contains("turbine 2: yaw = NaN"), "{e}");
         assert!(m.step(0.0, 0.0).is_err());
         assert!(m.step(0.0, -1.0).is_err());
         let mut p = FarmParams::default();
         p.mooring.line_length = -1.0;
-        assert!(FarmModel::new(&Layout::paper_1x3(), p, WindField::Constant { u: 14.0, v: 0.0 }, Arc::new(CpCtTable::fowfsim())).is_err());
+        assert!(
+            FarmModel::new(
+                &Layout::paper_1x3(),
+                p,
+                WindField::Constant { u: 14.0, v: 0.0 },
+                Arc::new(CpCtTable::fowfsim())
+            )
+            .is_err()
+        );
+    }
+
+    #[test]
+    fn fused_rk4_is_classical_rk4() {
+        // The stage-by-stage fold must give exactly the textbook sequence of full evaluations.
+        let mut m = model(
+            FarmParams::default(),
+            WindField::Constant { u: 14.0, v: 0.5 },
+        );
+        m.set_controls(
+            0,
+            Controls {
+                yaw: 0.2,
+                ..Controls::default()
+            },
+        )
+        .unwrap();
+        m.step(0.0, 20.0).unwrap();
+        let mut r = m.clone();
+        let (t, dt) = (20.0, 0.5);
+        rebuild_candidates(&m.ctx, &m.state, &mut m.scratch, true);
+        m.rk4(t, dt);
+        let s0 = r.state.clone();
+        let len = s0.len();
+        let mut k = vec![vec![0.0; len]; 4];
+        let mut tmp = s0.clone();
+        rebuild_candidates(&r.ctx, &r.state, &mut r.scratch, true);
+        for (stage, (ts, a)) in [
+            (t, 0.5 * dt),
+            (t + 0.5 * dt, 0.5 * dt),
+            (t + 0.5 * dt, dt),
+            (t + dt, 0.0),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let input = if stage == 0 { s0.clone() } else { tmp.clone() };
+            evaluate(
+                &r.ctx,
+                &r.wind,
+                &r.controls,
+                ts,
+                &input,
+                &mut k[stage],
+                &mut r.scratch,
+                None,
+            );
+            for i in 0..len {
+                tmp[i] = s0[i] + a * k[stage][i];
+            }
+        }
+        let c = dt / 6.0;
+        for i in 0..len {
+            assert_eq!(
+                m.state[i],
+                s0[i] + c * (k[0][i] + 2.0 * (k[1][i] + k[2][i]) + k[3][i]),
+                "state {i}"
+            );
+        }
+    }
+
+    #[test]
+    fn all_finite_finds_any_bad_value() {
+        for len in [0, 1, 7, 8, 9, 23] {
+            let v = vec![1.5; len];
+            assert!(all_finite(&v));
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                for at in 0..len {
+                    let mut w = v.clone();
+                    w[at] = bad;
+                    assert!(!all_finite(&w), "len {len}, {bad} at {at}");
+                }
+            }
+        }
     }
 
     #[test]
     fn culling_changes_no_number() {
         // A 3x3 grid whose rows are 3D apart: the candidate lists keep every pair that the
         // truncation test can accept, so a scan over all wakes gives the same inflow.
-        let l = Layout::grid(&crate::GridLayout { rows: 3, columns: 3, spacing_x: 882.0, spacing_y: 378.0, initial_offset_x: 84.0, initial_offset_y: 0.0 }).unwrap();
-        let mut m = FarmModel::new(&l, FarmParams::default(), WindField::Constant { u: 14.0, v: 0.5 }, Arc::new(CpCtTable::fowfsim())).unwrap();
+        let l = Layout::grid(&crate::GridLayout {
+            rows: 3,
+            columns: 3,
+            spacing_x: 882.0,
+            spacing_y: 378.0,
+            initial_offset_x: 84.0,
+            initial_offset_y: 0.0,
+        })
+        .unwrap();
+        let mut m = FarmModel::new(
+            &l,
+            FarmParams::default(),
+            WindField::Constant { u: 14.0, v: 0.5 },
+            Arc::new(CpCtTable::fowfsim()),
+        )
+        .unwrap();
         m.initialize(0.0).unwrap();
         for k in 0..100 {
             m.step(k as f64, 1.0).unwrap();
@@ -892,7 +1419,16 @@ mod tests {
         let w = m.freestream();
         for i in 0..9 {
             let o = m.outputs(i);
-            let full = inflow(&m.ctx, &m.state, &m.scratch.boundary, None, o.position, 63.0, i, &w);
+            let full = inflow(
+                &m.ctx,
+                &m.state,
+                &m.scratch.boundary,
+                None,
+                o.position,
+                63.0,
+                i,
+                &w,
+            );
             assert!((full[0] - o.inflow[0]).abs() < 1e-12 && (full[1] - o.inflow[1]).abs() < 1e-12);
         }
     }

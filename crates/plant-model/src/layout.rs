@@ -82,8 +82,15 @@ impl Layout {
 
     /// The paper's 1x3 row: 7D = 882 m spacing, platforms starting 84 m downwind of neutral.
     pub fn paper_1x3() -> Self {
-        Self::grid(&GridLayout { rows: 1, columns: 3, spacing_x: 882.0, spacing_y: 882.0, initial_offset_x: 84.0, initial_offset_y: 0.0 })
-            .expect("valid")
+        Self::grid(&GridLayout {
+            rows: 1,
+            columns: 3,
+            spacing_x: 882.0,
+            spacing_y: 882.0,
+            initial_offset_x: 84.0,
+            initial_offset_y: 0.0,
+        })
+        .expect("valid")
     }
 
     /// A grid layout.
@@ -99,7 +106,10 @@ impl Layout {
         }
         let n = g.rows.saturating_mul(g.columns);
         if n > Self::MAX_TURBINES {
-            return Err(ModelError::Parameter(format!("layout: {n} turbines exceed the limit of {}", Self::MAX_TURBINES)));
+            return Err(ModelError::Parameter(format!(
+                "layout: {n} turbines exceed the limit of {}",
+                Self::MAX_TURBINES
+            )));
         }
         crate::check_range("layout.grid.spacing_x", g.spacing_x, 1.0, 1e5, "m")?;
         crate::check_range("layout.grid.spacing_y", g.spacing_y, 1.0, 1e5, "m")?;
@@ -107,7 +117,13 @@ impl Layout {
         for r in 0..g.rows {
             for c in 0..g.columns {
                 let neutral = [c as f64 * g.spacing_x, r as f64 * g.spacing_y];
-                sites.push(Site { neutral, initial: Some([neutral[0] + g.initial_offset_x, neutral[1] + g.initial_offset_y]) });
+                sites.push(Site {
+                    neutral,
+                    initial: Some([
+                        neutral[0] + g.initial_offset_x,
+                        neutral[1] + g.initial_offset_y,
+                    ]),
+                });
             }
         }
         let l = Self { sites };
@@ -120,10 +136,15 @@ impl Layout {
     /// # Errors
     /// TOML syntax errors (with line and column), unknown keys, both or neither form, bad values.
     pub fn from_toml(text: &str) -> Result<Self, ModelError> {
-        let f: LayoutFile = toml::from_str(text).map_err(|e| ModelError::Data(format!("farm layout: {e}")))?;
+        let f: LayoutFile =
+            toml::from_str(text).map_err(|e| ModelError::Data(format!("farm layout: {e}")))?;
         match (f.grid, f.turbine.is_empty()) {
-            (Some(_), false) => Err(ModelError::Data("farm layout: give either [grid] or [[turbine]] entries, not both".into())),
-            (None, true) => Err(ModelError::Parameter("farm layout: no turbine (need a [grid] or at least one [[turbine]])".into())),
+            (Some(_), false) => Err(ModelError::Data(
+                "farm layout: give either [grid] or [[turbine]] entries, not both".into(),
+            )),
+            (None, true) => Err(ModelError::Parameter(
+                "farm layout: no turbine (need a [grid] or at least one [[turbine]])".into(),
+            )),
             (Some(g), true) => Self::grid(&g),
             (None, false) => {
                 if f.turbine.len() > Self::MAX_TURBINES {
@@ -142,7 +163,9 @@ impl Layout {
 
     /// Writes the layout back as an explicit TOML list.
     pub fn to_toml(&self) -> String {
-        let mut s = String::from("# Farm layout: neutral (anchor-pattern centre) and initial platform positions [m], x downwind.\n");
+        let mut s = String::from(
+            "# Farm layout: neutral (anchor-pattern centre) and initial platform positions [m], x downwind.\n",
+        );
         for site in &self.sites {
             let i = site.initial_position();
             s.push_str(&format!(
@@ -169,11 +192,18 @@ impl Layout {
     /// The offending turbines and distance.
     pub fn validate(&self, min_spacing: f64) -> Result<(), ModelError> {
         if self.sites.is_empty() {
-            return Err(ModelError::Parameter("farm layout: no turbine (N = 0, need N >= 1)".into()));
+            return Err(ModelError::Parameter(
+                "farm layout: no turbine (N = 0, need N >= 1)".into(),
+            ));
         }
         for (i, s) in self.sites.iter().enumerate() {
             let p = s.initial_position();
-            if !(s.neutral.iter().chain(p.iter()).all(|v| v.is_finite() && v.abs() < 1e6)) {
+            if !(s
+                .neutral
+                .iter()
+                .chain(p.iter())
+                .all(|v| v.is_finite() && v.abs() < 1e6))
+            {
                 return Err(ModelError::Parameter(format!(
                     "farm layout: turbine {} position {:?} / {:?} is not finite or beyond 1e6 m",
                     i + 1,
@@ -219,20 +249,34 @@ mod tests {
         assert_eq!(e.len(), 2);
         let back = Layout::from_toml(&e.to_toml()).unwrap();
         for (a, b) in back.sites.iter().zip(&e.sites) {
-            assert_eq!((a.neutral, a.initial_position()), (b.neutral, b.initial_position()));
+            assert_eq!(
+                (a.neutral, a.initial_position()),
+                (b.neutral, b.initial_position())
+            );
         }
-        assert_eq!(Layout::paper_1x3().sites[2].initial_position(), [1848.0, 0.0]);
+        assert_eq!(
+            Layout::paper_1x3().sites[2].initial_position(),
+            [1848.0, 0.0]
+        );
     }
 
     #[test]
     fn bad_layouts_are_named() {
-        let e = Layout::from_toml("[grid]\nrows = 0\ncolumns = 3\nspacing_x = 882\nspacing_y = 882\n").unwrap_err();
+        let e =
+            Layout::from_toml("[grid]\nrows = 0\ncolumns = 3\nspacing_x = 882\nspacing_y = 882\n")
+                .unwrap_err();
         assert!(e.to_string().contains("no turbine"), "{e}");
         let e = Layout::from_toml("").unwrap_err();
         assert!(e.to_string().contains("no turbine"), "{e}");
-        let e = Layout::from_toml("[[turbine]]\nneutral = [0, 0]\n[[turbine]]\nneutral = [50, 0]\n").unwrap();
+        let e =
+            Layout::from_toml("[[turbine]]\nneutral = [0, 0]\n[[turbine]]\nneutral = [50, 0]\n")
+                .unwrap();
         let e = e.validate(126.0).unwrap_err();
-        assert!(e.to_string().contains("turbines 1 and 2 are 50.000 m apart"), "{e}");
+        assert!(
+            e.to_string()
+                .contains("turbines 1 and 2 are 50.000 m apart"),
+            "{e}"
+        );
         let e = Layout::from_toml("[[turbine]]\nneutral = [0, 0]\ncolour = 3\n").unwrap_err();
         assert!(e.to_string().contains("colour"), "{e}");
         let e = Layout::from_toml("[grid\nrows=1").unwrap_err();

@@ -27,7 +27,9 @@ pub mod trim;
 pub mod wake;
 pub mod wind;
 
-pub use farm::{ActuationMode, Controls, FarmModel, FarmParams, PlatformParams, RotorParams, TurbineOutputs};
+pub use farm::{
+    ActuationMode, Controls, FarmModel, FarmParams, PlatformParams, RotorParams, TurbineOutputs,
+};
 pub use layout::{GridLayout, Layout, Site};
 
 /// Errors of the plant model. Outcomes of a simulation (e.g. a diverged state) are errors too,
@@ -54,7 +56,9 @@ pub enum ModelError {
 /// [`ModelError::Parameter`] naming `name`, the value, the range and the unit.
 pub fn check_range(name: &str, value: f64, lo: f64, hi: f64, unit: &str) -> Result<(), ModelError> {
     if !value.is_finite() || value < lo || value > hi {
-        return Err(ModelError::Parameter(format!("{name} = {value} {unit} outside [{lo}, {hi}] {unit}")));
+        return Err(ModelError::Parameter(format!(
+            "{name} = {value} {unit} outside [{lo}, {hi}] {unit}"
+        )));
     }
     Ok(())
 }

@@ -80,13 +80,55 @@ impl MooringParams {
     pub fn validate(&self) -> Result<(), ModelError> {
         let span = self.anchor_radius - self.fairlead_radius;
         let chord = (span * span + self.vertical_span * self.vertical_span).sqrt();
-        crate::check_range("mooring.line_length", self.line_length, self.vertical_span + 1.0, 3.0 * chord, "m")?;
-        crate::check_range("mooring.weight_per_length", self.weight_per_length, 1.0, 1e5, "N/m")?;
-        crate::check_range("mooring.axial_stiffness", self.axial_stiffness, 1e5, 1e12, "N")?;
-        crate::check_range("mooring.seabed_friction", self.seabed_friction, 0.0, 10.0, "-")?;
-        crate::check_range("mooring.vertical_span", self.vertical_span, 1.0, 5000.0, "m")?;
-        crate::check_range("mooring.fairlead_radius", self.fairlead_radius, 0.0, 500.0, "m")?;
-        crate::check_range("mooring.anchor_radius", self.anchor_radius, self.fairlead_radius + 1.0, 1e4, "m")?;
+        crate::check_range(
+            "mooring.line_length",
+            self.line_length,
+            self.vertical_span + 1.0,
+            3.0 * chord,
+            "m",
+        )?;
+        crate::check_range(
+            "mooring.weight_per_length",
+            self.weight_per_length,
+            1.0,
+            1e5,
+            "N/m",
+        )?;
+        crate::check_range(
+            "mooring.axial_stiffness",
+            self.axial_stiffness,
+            1e5,
+            1e12,
+            "N",
+        )?;
+        crate::check_range(
+            "mooring.seabed_friction",
+            self.seabed_friction,
+            0.0,
+            10.0,
+            "-",
+        )?;
+        crate::check_range(
+            "mooring.vertical_span",
+            self.vertical_span,
+            1.0,
+            5000.0,
+            "m",
+        )?;
+        crate::check_range(
+            "mooring.fairlead_radius",
+            self.fairlead_radius,
+            0.0,
+            500.0,
+            "m",
+        )?;
+        crate::check_range(
+            "mooring.anchor_radius",
+            self.anchor_radius,
+            self.fairlead_radius + 1.0,
+            1e4,
+            "m",
+        )?;
         if self.headings.is_empty() || self.headings.len() > 16 {
             return Err(ModelError::Parameter(format!(
                 "mooring.headings: {} lines outside [1, 16]",
@@ -115,7 +157,13 @@ pub struct CatenaryLine {
 impl CatenaryLine {
     /// The line of the given parameters.
     pub fn new(p: &MooringParams) -> Self {
-        Self { length: p.line_length, w: p.weight_per_length, ea: p.axial_stiffness, cb: p.seabed_friction, h: p.vertical_span }
+        Self {
+            length: p.line_length,
+            w: p.weight_per_length,
+            ea: p.axial_stiffness,
+            cb: p.seabed_friction,
+            h: p.vertical_span,
+        }
     }
 
     /// `(H_T, V_T, X_T)` at which the anchor end just lifts off.
@@ -170,8 +218,18 @@ impl CatenaryLine {
 
     /// V solving the span equation for a given H (monotone in V), by bracketed Newton.
     fn vertical_for(&self, hh: f64, suspended: bool, guess: f64) -> f64 {
-        let f = |v: f64| if suspended { self.span_suspended(hh, v) } else { self.span_touchdown(hh, v) };
-        let (mut lo, mut hi) = if suspended { (self.w * self.length * 0.0 - 1e3 * self.w * self.length, 0.0) } else { (0.0, self.w * self.length) };
+        let f = |v: f64| {
+            if suspended {
+                self.span_suspended(hh, v)
+            } else {
+                self.span_touchdown(hh, v)
+            }
+        };
+        let (mut lo, mut hi) = if suspended {
+            (self.w * self.length * 0.0 - 1e3 * self.w * self.length, 0.0)
+        } else {
+            (0.0, self.w * self.length)
+        };
         if suspended {
             // Upper bracket: grow until the span exceeds h.
             hi = self.w * self.length;
@@ -180,13 +238,25 @@ impl CatenaryLine {
             }
             lo = lo.min(-hi);
         }
-        solve_bracketed(|v| { let (z, dz) = f(v); (z - self.h, dz) }, lo, hi, guess)
+        solve_bracketed(
+            |v| {
+                let (z, dz) = f(v);
+                (z - self.h, dz)
+            },
+            lo,
+            hi,
+            guess,
+        )
     }
 
     /// Horizontal distance X for a given H, with its V.
     fn x_of_h(&self, hh: f64, suspended: bool, vguess: f64) -> (f64, f64) {
         let v = self.vertical_for(hh, suspended, vguess);
-        let x = if suspended { self.x_suspended(hh, v) } else { self.x_touchdown(hh, v) };
+        let x = if suspended {
+            self.x_suspended(hh, v)
+        } else {
+            self.x_touchdown(hh, v)
+        };
         (x, v)
     }
 
@@ -206,13 +276,21 @@ impl CatenaryLine {
         }
         // Outer: X(H) is monotone increasing; bracketed secant/bisection on H.
         let mut v = if suspended { vt } else { self.w * self.h };
-        let mut flo = if suspended { self.x_of_h(lo, true, v).0 - x } else { (self.length - self.h) - x };
+        let mut flo = if suspended {
+            self.x_of_h(lo, true, v).0 - x
+        } else {
+            (self.length - self.h) - x
+        };
         let mut fhi = self.x_of_h(hi, suspended, v).0 - x;
         let mut hh = 0.5 * (lo + hi);
         for _ in 0..200 {
             // Illinois-style regula falsi keeps superlinear speed with a guaranteed bracket.
             let cand = hi - fhi * (hi - lo) / (fhi - flo);
-            hh = if cand.is_finite() && cand > lo && cand < hi { cand } else { 0.5 * (lo + hi) };
+            hh = if cand.is_finite() && cand > lo && cand < hi {
+                cand
+            } else {
+                0.5 * (lo + hi)
+            };
             let (xv, vv) = self.x_of_h(hh, suspended, v);
             v = vv;
             let fm = xv - x;
@@ -235,15 +313,27 @@ impl CatenaryLine {
 
 /// Safeguarded Newton for an increasing function on [lo, hi] with f(lo) <= 0 <= f(hi).
 fn solve_bracketed(f: impl Fn(f64) -> (f64, f64), mut lo: f64, mut hi: f64, guess: f64) -> f64 {
-    let mut x = if guess > lo && guess < hi { guess } else { 0.5 * (lo + hi) };
+    let mut x = if guess > lo && guess < hi {
+        guess
+    } else {
+        0.5 * (lo + hi)
+    };
     for _ in 0..200 {
         let (fx, dfx) = f(x);
         if fx.abs() < 1e-11 * (1.0 + x.abs()) {
             return x;
         }
-        if fx < 0.0 { lo = x } else { hi = x }
+        if fx < 0.0 {
+            lo = x
+        } else {
+            hi = x
+        }
         let newton = x - fx / dfx;
-        x = if newton.is_finite() && newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
+        x = if newton.is_finite() && newton > lo && newton < hi {
+            newton
+        } else {
+            0.5 * (lo + hi)
+        };
         if hi - lo < 1e-13 * (1.0 + hi.abs()) {
             return x;
         }
@@ -273,9 +363,17 @@ impl TensionTable {
         let x_end = (1.5 * (line.length * line.length - line.h * line.h).sqrt()).max(x0 + 10.0);
         let dx = Self::SPACING;
         let n = ((x_end - x0) / dx).ceil() as usize + 1;
-        let h: Vec<f64> = (0..n).map(|i| line.tensions(x0 + i as f64 * dx).0).collect();
+        let h: Vec<f64> = (0..n)
+            .map(|i| line.tensions(x0 + i as f64 * dx).0)
+            .collect();
         let slope = monotone_slopes(&h, dx);
-        Self { x0, dx, h, slope, x_end: x0 + (n - 1) as f64 * dx }
+        Self {
+            x0,
+            dx,
+            h,
+            slope,
+            x_end: x0 + (n - 1) as f64 * dx,
+        }
     }
 
     /// H [N] at horizontal distance `x` [m].
@@ -295,7 +393,10 @@ impl TensionTable {
         let (m0, m1) = (self.slope[i] * self.dx, self.slope[i + 1] * self.dx);
         let t2 = t * t;
         let t3 = t2 * t;
-        (2.0 * t3 - 3.0 * t2 + 1.0) * h0 + (t3 - 2.0 * t2 + t) * m0 + (-2.0 * t3 + 3.0 * t2) * h1 + (t3 - t2) * m1
+        (2.0 * t3 - 3.0 * t2 + 1.0) * h0
+            + (t3 - 2.0 * t2 + t) * m0
+            + (-2.0 * t3 + 3.0 * t2) * h1
+            + (t3 - t2) * m1
     }
 }
 
@@ -306,7 +407,11 @@ fn monotone_slopes(y: &[f64], dx: f64) -> Vec<f64> {
     m[0] = d[0];
     m[n - 1] = d[n - 2];
     for i in 1..n - 1 {
-        m[i] = if d[i - 1] * d[i] <= 0.0 { 0.0 } else { 0.5 * (d[i - 1] + d[i]) };
+        m[i] = if d[i - 1] * d[i] <= 0.0 {
+            0.0
+        } else {
+            0.5 * (d[i - 1] + d[i])
+        };
     }
     for i in 0..n - 1 {
         if d[i] == 0.0 {
@@ -347,9 +452,21 @@ impl MooringSystem {
 
     /// Builds the system around an existing table (shared by identical platforms).
     pub fn with_table(p: &MooringParams, table: std::sync::Arc<TensionTable>) -> Self {
-        let fairleads = p.headings.iter().map(|a| [p.fairlead_radius * a.cos(), p.fairlead_radius * a.sin()]).collect();
-        let anchors = p.headings.iter().map(|a| [p.anchor_radius * a.cos(), p.anchor_radius * a.sin()]).collect();
-        Self { table, fairleads, anchors }
+        let fairleads = p
+            .headings
+            .iter()
+            .map(|a| [p.fairlead_radius * a.cos(), p.fairlead_radius * a.sin()])
+            .collect();
+        let anchors = p
+            .headings
+            .iter()
+            .map(|a| [p.anchor_radius * a.cos(), p.anchor_radius * a.sin()])
+            .collect();
+        Self {
+            table,
+            fairleads,
+            anchors,
+        }
     }
 
     /// The shared tension table.
@@ -386,12 +503,18 @@ impl MooringSystem {
             let e = 1e-4;
             let fx = self.force(p[0] + e, p[1]);
             let fy = self.force(p[0], p[1] + e);
-            let j = [[(fx[0] - f[0]) / e, (fy[0] - f[0]) / e], [(fx[1] - f[1]) / e, (fy[1] - f[1]) / e]];
+            let j = [
+                [(fx[0] - f[0]) / e, (fy[0] - f[0]) / e],
+                [(fx[1] - f[1]) / e, (fy[1] - f[1]) / e],
+            ];
             let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
             if det.abs() < 1e-300 {
                 break;
             }
-            let mut step = [(j[1][1] * r[0] - j[0][1] * r[1]) / det, (-j[1][0] * r[0] + j[0][0] * r[1]) / det];
+            let mut step = [
+                (j[1][1] * r[0] - j[0][1] * r[1]) / det,
+                (-j[1][0] * r[0] + j[0][0] * r[1]) / det,
+            ];
             let n = step[0].hypot(step[1]);
             if n > 20.0 {
                 step = [step[0] * 20.0 / n, step[1] * 20.0 / n];
@@ -407,7 +530,10 @@ mod tests {
     use super::*;
 
     fn line(l: f64) -> CatenaryLine {
-        CatenaryLine::new(&MooringParams { line_length: l, ..Default::default() })
+        CatenaryLine::new(&MooringParams {
+            line_length: l,
+            ..Default::default()
+        })
     }
 
     fn rel(a: f64, b: f64) -> f64 {
@@ -417,9 +543,15 @@ mod tests {
     #[test]
     fn v1_v2_single_line_tensions() {
         let (h, v) = line(920.0).tensions(796.73);
-        assert!(rel(h, 46_237.7) < 1e-4 && rel(v, 239_998.8) < 1e-4, "{h} {v}");
+        assert!(
+            rel(h, 46_237.7) < 1e-4 && rel(v, 239_998.8) < 1e-4,
+            "{h} {v}"
+        );
         let (h, v) = line(835.5).tensions(796.73);
-        assert!(rel(h, 902_771.0) < 1e-4 && rel(v, 629_754.0) < 1e-4, "{h} {v}");
+        assert!(
+            rel(h, 902_771.0) < 1e-4 && rel(v, 629_754.0) < 1e-4,
+            "{h} {v}"
+        );
     }
 
     #[test]
@@ -439,17 +571,31 @@ mod tests {
     }
 
     fn sys(l: f64) -> MooringSystem {
-        MooringSystem::new(&MooringParams { line_length: l, ..Default::default() }).unwrap()
+        MooringSystem::new(&MooringParams {
+            line_length: l,
+            ..Default::default()
+        })
+        .unwrap()
     }
 
     #[test]
     fn v4_v5_v6_platform_forces() {
         let s = sys(920.0);
-        for (y, fy) in [(50.0, -157.91e3), (100.0, -970.14e3), (150.0, -20_446.15e3), (10.0, -24.02e3)] {
+        for (y, fy) in [
+            (50.0, -157.91e3),
+            (100.0, -970.14e3),
+            (150.0, -20_446.15e3),
+            (10.0, -24.02e3),
+        ] {
             let f = s.force(0.0, y);
             assert!(rel(f[1], fy) < 1e-3, "sway {y}: {} vs {fy}", f[1]);
         }
-        for (x, fx) in [(50.0, -207.60e3), (100.0, -2_180.98e3), (10.0, -25.35e3), (150.0, -36_052.49e3)] {
+        for (x, fx) in [
+            (50.0, -207.60e3),
+            (100.0, -2_180.98e3),
+            (10.0, -25.35e3),
+            (150.0, -36_052.49e3),
+        ] {
             let f = s.force(x, 0.0);
             assert!(rel(f[0], fx) < 1e-3, "surge {x}: {} vs {fx}", f[0]);
             assert!(f[1].abs() < 1e-6 * fx.abs());
@@ -484,13 +630,20 @@ mod tests {
         for x in [734.5, 760.3, 796.73, 850.1, 897.0, 898.5, 950.0, 1100.0] {
             let direct = l.tensions(x).0;
             let tab = t.horizontal_tension(x);
-            assert!((tab - direct).abs() <= 1e-4 * direct.max(1e3), "x {x}: {tab} vs {direct}");
+            assert!(
+                (tab - direct).abs() <= 1e-4 * direct.max(1e3),
+                "x {x}: {tab} vs {direct}"
+            );
         }
     }
 
     #[test]
     fn invalid_parameters_name_the_limit() {
-        let e = MooringSystem::new(&MooringParams { line_length: -5.0, ..Default::default() }).unwrap_err();
+        let e = MooringSystem::new(&MooringParams {
+            line_length: -5.0,
+            ..Default::default()
+        })
+        .unwrap_err();
         let m = e.to_string();
         assert!(m.contains("mooring.line_length") && m.contains("-5"), "{m}");
     }

@@ -6,10 +6,10 @@
 //!   and the platform's surge equilibrium under that thrust.
 //! * [`amode_equilibrium`]: the platform equilibrium of the axial-induction mode for a yaw.
 
+use crate::ModelError;
 use crate::aero::CpCtTable;
 use crate::farm::FarmParams;
 use crate::mooring::MooringSystem;
-use crate::ModelError;
 
 /// Which side of the power-coefficient ridge to trim on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -72,7 +72,11 @@ pub fn rotor_trim(
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
         let f = residual(mid);
-        if (f < 0.0) == increasing { lo = mid } else { hi = mid }
+        if (f < 0.0) == increasing {
+            lo = mid
+        } else {
+            hi = mid
+        }
         if hi - lo < 1e-12 {
             break;
         }
@@ -98,7 +102,12 @@ pub fn rotor_trim(
 ///
 /// # Errors
 /// Invalid mooring parameters.
-pub fn amode_equilibrium(params: &FarmParams, wind: f64, a: f64, yaw: f64) -> Result<(f64, f64, [f64; 2]), ModelError> {
+pub fn amode_equilibrium(
+    params: &FarmParams,
+    wind: f64,
+    a: f64,
+    yaw: f64,
+) -> Result<(f64, f64, [f64; 2]), ModelError> {
     let (ct, cp) = params.rotor.actuator_disc.coefficients(a, yaw);
     let t = 0.5 * params.rotor.air_density * params.rotor.area() * ct * wind * wind;
     let moor = MooringSystem::new(&params.mooring)?;
@@ -114,8 +123,20 @@ mod tests {
     #[test]
     fn e1_stall_branch_rated_point() {
         let p = FarmParams::default();
-        let t = rotor_trim(&p, &CpCtTable::fowfsim(), 14.0, WR, 5.0e6, PitchBranch::Stall).unwrap();
-        assert!((t.pitch.to_degrees() + 7.358).abs() < 0.01, "{}", t.pitch.to_degrees());
+        let t = rotor_trim(
+            &p,
+            &CpCtTable::fowfsim(),
+            14.0,
+            WR,
+            5.0e6,
+            PitchBranch::Stall,
+        )
+        .unwrap();
+        assert!(
+            (t.pitch.to_degrees() + 7.358).abs() < 0.01,
+            "{}",
+            t.pitch.to_degrees()
+        );
         assert!((t.ct - 0.6961).abs() < 1e-4, "{}", t.ct);
         assert!((t.thrust - 1_042.0e3).abs() < 0.1e3, "{}", t.thrust);
         assert!((t.surge_offset - 87.49).abs() < 0.02, "{}", t.surge_offset);
@@ -124,8 +145,20 @@ mod tests {
     #[test]
     fn e2_feather_branch_rated_point() {
         let p = FarmParams::default();
-        let t = rotor_trim(&p, &CpCtTable::fowfsim(), 14.0, WR, 5.0e6, PitchBranch::Feather).unwrap();
-        assert!((t.pitch.to_degrees() - 8.875).abs() < 0.01, "{}", t.pitch.to_degrees());
+        let t = rotor_trim(
+            &p,
+            &CpCtTable::fowfsim(),
+            14.0,
+            WR,
+            5.0e6,
+            PitchBranch::Feather,
+        )
+        .unwrap();
+        assert!(
+            (t.pitch.to_degrees() - 8.875).abs() < 0.01,
+            "{}",
+            t.pitch.to_degrees()
+        );
         assert!((t.ct - 0.3032).abs() < 1e-4);
         assert!((t.thrust - 453.8e3).abs() < 0.1e3, "{}", t.thrust);
         assert!((t.surge_offset - 69.77).abs() < 0.02, "{}", t.surge_offset);
@@ -134,15 +167,33 @@ mod tests {
     #[test]
     fn amode_reference_map() {
         let p = FarmParams::default();
-        for (deg, x, y) in [(0.0, 90.92, 0.0), (10.0, 87.99, 75.83), (20.0, 85.12, 105.18), (30.0, 83.08, 118.41)] {
+        for (deg, x, y) in [
+            (0.0, 90.92, 0.0),
+            (10.0, 87.99, 75.83),
+            (20.0, 85.12, 105.18),
+            (30.0, 83.08, 118.41),
+        ] {
             let (_, _, eq) = amode_equilibrium(&p, 14.0, 0.3, f64::to_radians(deg)).unwrap();
-            assert!((eq[0] - x).abs() < 0.05 && (eq[1] - y).abs() < 0.05, "yaw {deg}: {eq:?}");
+            assert!(
+                (eq[0] - x).abs() < 0.05 && (eq[1] - y).abs() < 0.05,
+                "yaw {deg}: {eq:?}"
+            );
         }
     }
 
     #[test]
     fn impossible_power_is_an_error() {
         let p = FarmParams::default();
-        assert!(rotor_trim(&p, &CpCtTable::fowfsim(), 5.0, WR, 5.0e6, PitchBranch::Stall).is_err());
+        assert!(
+            rotor_trim(
+                &p,
+                &CpCtTable::fowfsim(),
+                5.0,
+                WR,
+                5.0e6,
+                PitchBranch::Stall
+            )
+            .is_err()
+        );
     }
 }

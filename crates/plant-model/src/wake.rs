@@ -141,11 +141,29 @@ impl WakeParams {
     /// # Errors
     /// The first parameter out of range.
     pub fn validate(&self) -> Result<(), crate::ModelError> {
-        crate::check_range("wake.expansion_constant", self.expansion_constant, 1e-4, 1.0, "-")?;
-        crate::check_range("wake.reference_speed", self.reference_speed, 1.0, 60.0, "m/s")?;
+        crate::check_range(
+            "wake.expansion_constant",
+            self.expansion_constant,
+            1e-4,
+            1.0,
+            "-",
+        )?;
+        crate::check_range(
+            "wake.reference_speed",
+            self.reference_speed,
+            1.0,
+            60.0,
+            "m/s",
+        )?;
         crate::check_range("wake.sigma_slope", self.sigma_slope, 0.0, 1.0, "-")?;
         crate::check_range("wake.sigma_intercept", self.sigma_intercept, 0.01, 5.0, "-")?;
-        crate::check_range("wake.rotor_points", self.rotor_points as f64, 2.0, 10_000.0, "-")?;
+        crate::check_range(
+            "wake.rotor_points",
+            self.rotor_points as f64,
+            2.0,
+            10_000.0,
+            "-",
+        )?;
         crate::check_range("wake.cell_diameters", self.cell_diameters, 0.05, 10.0, "-")?;
         crate::check_range("wake.end_cells", self.end_cells as f64, 0.0, 10.0, "-")?;
         Ok(())
@@ -168,10 +186,15 @@ impl WakeParams {
 pub struct WakeGrid {
     /// Node positions including the rotor node 0: `xe[0] = 0`, states at `xe[1..]`.
     pub xe: Vec<f64>,
-    /// Per state node j: coefficients of `f[j-1], f[j], f[j+1]` (extended indices) in df/dx.
-    coef: Vec<[f64; 3]>,
+    /// Per state node j: coefficients of `f[j-1]`, `f[j]`, `f[j+1]` (extended indices) in df/dx,
+    /// stored as three separate arrays so the right-hand-side loops run over plain slices.
+    coef: [Vec<f64>; 3],
     /// Interpolation slopes' weights per extended node: (w_left, w_right) for a 3-point slope.
     slope_w: Vec<(f64, f64)>,
+    /// `1 / dx` of the uniform main cells: a first guess of the segment holding a point.
+    inv_cell: f64,
+    /// The centre coefficient is zero at every interior node (central differences).
+    interior_mid_zero: bool,
 }
 
 impl WakeGrid {
@@ -190,17 +213,23 @@ impl WakeGrid {
             h /= 2.0;
         }
         let m = xe.len() - 1;
-        let coef = (1..=m)
-            .map(|je| {
-                if stencil == Stencil::Upwind || je == m {
-                    let inv = 1.0 / (xe[je] - xe[je - 1]);
-                    [-inv, inv, 0.0]
-                } else {
-                    let inv = 1.0 / (xe[je + 1] - xe[je - 1]);
-                    [-inv, 0.0, inv]
-                }
-            })
-            .collect();
+        let mut coef = [
+            Vec::with_capacity(m),
+            Vec::with_capacity(m),
+            Vec::with_capacity(m),
+        ];
+        for je in 1..=m {
+            let k = if stencil == Stencil::Upwind || je == m {
+                let inv = 1.0 / (xe[je] - xe[je - 1]);
+                [-inv, inv, 0.0]
+            } else {
+                let inv = 1.0 / (xe[je + 1] - xe[je - 1]);
+                [-inv, 0.0, inv]
+            };
+            for (c, v) in coef.iter_mut().zip(k) {
+                c.push(v);
+            }
+        }
         let slope_w = (0..xe.len())
             .map(|j| {
                 if j == 0 || j == xe.len() - 1 {
@@ -212,7 +241,18 @@ impl WakeGrid {
                 }
             })
             .collect();
-        Self { xe, coef, slope_w }
+        let interior_mid_zero = coef[1]
+            .iter()
+            .take(m.saturating_sub(1))
+            .skip(1)
+            .all(|k| *k == 0.0);
+        Self {
+            xe,
+            coef,
+            slope_w,
+            inv_cell: 1.0 / dx,
+            interior_mid_zero,
+        }
     }
 
     /// Number of state nodes (without the rotor node).
@@ -223,6 +263,25 @@ impl WakeGrid {
     /// Downstream end of the grid [m].
     pub fn length(&self) -> f64 {
         *self.xe.last().expect("non-empty")
+    }
+
+    /// The segment `i` with `xe[i] <= x < xe[i + 1]` (the last segment for `x = xe[last]`), for
+    /// `0 <= x <= xe[last]`. The uniform main cells give a guess that the comparisons then
+    /// correct, so the answer is exactly that of a binary search, without its unpredictable
+    /// branches.
+    #[inline]
+    fn segment(&self, x: f64) -> usize {
+        let xe = &self.xe;
+        let last = xe.len() - 1;
+        // `as usize` saturates (and maps NaN to 0), so the guess is always an index.
+        let mut i = ((x * self.inv_cell) as usize).min(last - 1);
+        while i > 0 && xe[i] > x {
+            i -= 1;
+        }
+        while i + 1 < last && xe[i + 1] <= x {
+            i += 1;
+        }
+        i
     }
 }
 
@@ -241,9 +300,21 @@ pub struct WakeView<'a> {
 }
 
 impl WakeView<'_> {
+    /// The four fields at extended node `je` (node 0 is the rotor boundary).
     #[inline]
-    fn value(&self, field: usize, je: usize) -> f64 {
-        if je == 0 { self.boundary[field] } else { self.state[field * self.grid.nodes() + je - 1] }
+    fn node(&self, je: usize) -> [f64; 4] {
+        if je == 0 {
+            self.boundary
+        } else {
+            let n = self.grid.nodes();
+            let s = &self.state[..4 * n];
+            [
+                s[je - 1],
+                s[n + je - 1],
+                s[2 * n + je - 1],
+                s[3 * n + je - 1],
+            ]
+        }
     }
 
     /// The four fields at downstream distance `x` (local C1 cubic Hermite), or `None` beyond the
@@ -255,30 +326,54 @@ impl WakeView<'_> {
         if !(0.0..=xe[last]).contains(&x) {
             return None;
         }
-        let i = match xe.binary_search_by(|p| p.total_cmp(&x)) {
-            Ok(i) => i.min(last - 1),
-            Err(i) => i - 1,
-        };
+        let i = self.grid.segment(x);
         let h = xe[i + 1] - xe[i];
         let t = (x - xe[i]) / h;
         let t2 = t * t;
         let t3 = t2 * t;
-        let (h00, h10, h01, h11) = (2.0 * t3 - 3.0 * t2 + 1.0, t3 - 2.0 * t2 + t, -2.0 * t3 + 3.0 * t2, t3 - t2);
+        let (h00, h10, h01, h11) = (
+            2.0 * t3 - 3.0 * t2 + 1.0,
+            t3 - 2.0 * t2 + t,
+            -2.0 * t3 + 3.0 * t2,
+            t3 - t2,
+        );
+        // Node slopes are weighted divided differences of the neighbouring segments (one-sided
+        // at the grid ends); segment i's own difference is shared by both end slopes, so each
+        // field needs at most three divisions. Fields are handled together as [f64; 4] lanes.
+        let v1 = self.node(i);
+        let v2 = self.node(i + 1);
+        let mut mid = [0.0; 4];
+        for f in 0..4 {
+            mid[f] = (v2[f] - v1[f]) / h;
+        }
+        let s1 = if i == 0 {
+            mid
+        } else {
+            let v0 = self.node(i - 1);
+            let hl = xe[i] - xe[i - 1];
+            let (wl, wr) = self.grid.slope_w[i];
+            let mut s = [0.0; 4];
+            for f in 0..4 {
+                s[f] = wl * ((v1[f] - v0[f]) / hl) + wr * mid[f];
+            }
+            s
+        };
+        let s2 = if i + 1 == last {
+            mid
+        } else {
+            let v3 = self.node(i + 2);
+            let hr = xe[i + 2] - xe[i + 1];
+            let (wl, wr) = self.grid.slope_w[i + 1];
+            let mut s = [0.0; 4];
+            for f in 0..4 {
+                s[f] = wl * mid[f] + wr * ((v3[f] - v2[f]) / hr);
+            }
+            s
+        };
+        let (a1, a2) = (h10 * h, h11 * h);
         let mut out = [0.0; 4];
-        for (f, o) in out.iter_mut().enumerate() {
-            let slope = |j: usize| -> f64 {
-                if j == 0 {
-                    (self.value(f, 1) - self.value(f, 0)) / (xe[1] - xe[0])
-                } else if j == last {
-                    (self.value(f, last) - self.value(f, last - 1)) / (xe[last] - xe[last - 1])
-                } else {
-                    let (wl, wr) = self.grid.slope_w[j];
-                    let dl = (self.value(f, j) - self.value(f, j - 1)) / (xe[j] - xe[j - 1]);
-                    let dr = (self.value(f, j + 1) - self.value(f, j)) / (xe[j + 1] - xe[j]);
-                    wl * dl + wr * dr
-                }
-            };
-            *o = h00 * self.value(f, i) + h10 * h * slope(i) + h01 * self.value(f, i + 1) + h11 * h * slope(i + 1);
+        for f in 0..4 {
+            out[f] = h00 * v1[f] + a1 * s1[f] + h01 * v2[f] + a2 * s2[f];
         }
         Some(out)
     }
@@ -286,10 +381,44 @@ impl WakeView<'_> {
     /// Largest |y_w| and D_w over the grid (for culling pairs that cannot interact).
     pub fn lateral_extent(&self) -> (f64, f64) {
         let n = self.grid.nodes();
-        let ymax = self.state[..n].iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let dmax = self.state[3 * n..4 * n].iter().fold(self.boundary[3], |m, v| m.max(*v));
-        (ymax, dmax)
+        (
+            max_abs(&self.state[..n]),
+            max_value(&self.state[3 * n..4 * n]).max(self.boundary[3]),
+        )
     }
+}
+
+/// Largest `|v|` of a slice (0 for an empty one). Eight independent accumulators let the loop
+/// vectorise; `max` is exact, so the grouping does not change the result.
+fn max_abs(v: &[f64]) -> f64 {
+    let mut acc = [0.0f64; 8];
+    let mut chunks = v.chunks_exact(8);
+    for c in &mut chunks {
+        for (a, x) in acc.iter_mut().zip(c) {
+            *a = a.max(x.abs());
+        }
+    }
+    let tail = chunks
+        .remainder()
+        .iter()
+        .fold(0.0f64, |m, x| m.max(x.abs()));
+    acc.iter().fold(tail, |m, a| m.max(*a))
+}
+
+/// Largest value of a slice (-inf for an empty one), vectorisable as [`max_abs`].
+fn max_value(v: &[f64]) -> f64 {
+    let mut acc = [f64::NEG_INFINITY; 8];
+    let mut chunks = v.chunks_exact(8);
+    for c in &mut chunks {
+        for (a, x) in acc.iter_mut().zip(c) {
+            *a = a.max(*x);
+        }
+    }
+    let tail = chunks
+        .remainder()
+        .iter()
+        .fold(f64::NEG_INFINITY, |m, x| m.max(*x));
+    acc.iter().fold(tail, |m, a| m.max(*a))
 }
 
 /// Inputs of one wake's right-hand side.
@@ -305,61 +434,155 @@ pub struct WakeForcing {
     pub expansion_rate: f64,
 }
 
-/// Right-hand side of eqs (1)-(3) for one wake: writes `dstate` (same layout as the state).
-pub fn wake_rhs(grid: &WakeGrid, state: &[f64], boundary: &Boundary, forcing: &WakeForcing, dstate: &mut [f64]) {
+/// Spatial derivative of field `f` at the first and last state nodes (node 0 uses the rotor
+/// boundary value `left`, the last node has no right neighbour).
+#[inline]
+fn end_gradients(grid: &WakeGrid, f: &[f64], left: f64) -> (f64, f64) {
+    let n = f.len();
+    let [k0, k1, k2] = &grid.coef;
+    let right0 = if n > 1 { f[1] } else { 0.0 };
+    let g0 = k0[0] * left + k1[0] * f[0] + k2[0] * right0;
+    let j = n - 1;
+    let lj = if j == 0 { left } else { f[j - 1] };
+    let gl = k0[j] * lj + k1[j] * f[j] + k2[j] * 0.0;
+    (g0, gl)
+}
+
+/// The interior nodes `1..n-1` of [`wake_rhs`]: one branch-free pass over equal-length slices
+/// (so it vectorises) computing all four fields, which share their loads and the recovery rate
+/// `2 k_t / D_w`. `MID = false` drops the centre coefficient, for grids where it is exactly zero
+/// at every interior node (central differences): the term it drops is `0 * f[j]`.
+#[inline(always)]
+fn rhs_interior<const MID: bool>(
+    grid: &WakeGrid,
+    state: &[f64],
+    dstate: &mut [f64],
+    forcing: &WakeForcing,
+) {
     let n = grid.nodes();
+    let m = n - 2;
     let c = forcing.advection;
     let kt = forcing.expansion_rate;
-    let (y, rest) = state.split_at(n);
-    let (vx, rest) = rest.split_at(n);
-    let (vy, dw) = rest.split_at(n);
-    let (dy, drest) = dstate.split_at_mut(n);
-    let (dvx, drest) = drest.split_at_mut(n);
-    let (dvy, ddw) = drest.split_at_mut(n);
-    let fields: [&[f64]; 4] = [y, vx, vy, dw];
-    // Spatial derivatives: node 0 and the last node use the boundary/backward rules, the
-    // interior is a branch-free loop over slices so it vectorises.
-    let grad = |f: usize, j: usize| -> f64 {
-        let k = grid.coef[j];
-        let left = if j == 0 { boundary[f] } else { fields[f][j - 1] };
-        let right = if j + 1 < n { fields[f][j + 1] } else { 0.0 };
-        k[0] * left + k[1] * fields[f][j] + k[2] * right
-    };
+    let two_kt = 2.0 * kt;
     let [ax, ay] = forcing.acceleration;
     let [wx, wy] = forcing.recovery_target;
-    let mut node = |j: usize, g: [f64; 4]| {
-        let rec = 2.0 * kt / dw[j];
-        dy[j] = vy[j] - c * g[0];
-        dvx[j] = ax + rec * (wx - vx[j]) - c * g[1];
-        dvy[j] = ay + rec * (wy - vy[j]) - c * g[2];
-        ddw[j] = kt - c * g[3];
+    let [k0, k1, k2] = &grid.coef;
+    let (k0, k1, k2) = (&k0[1..m + 1], &k1[1..m + 1], &k2[1..m + 1]);
+    // Field f's values at nodes j-1, j, j+1 for interior node j + 1 of the loop below.
+    let shifted = |f: usize| {
+        let x = &state[f * n..(f + 1) * n];
+        (&x[..m], &x[1..m + 1], &x[2..m + 2])
     };
-    node(0, [grad(0, 0), grad(1, 0), grad(2, 0), grad(3, 0)]);
-    if n >= 2 {
-        for j in 1..n - 1 {
-            let k = grid.coef[j];
-            let g = [
-                k[0] * y[j - 1] + k[1] * y[j] + k[2] * y[j + 1],
-                k[0] * vx[j - 1] + k[1] * vx[j] + k[2] * vx[j + 1],
-                k[0] * vy[j - 1] + k[1] * vy[j] + k[2] * vy[j + 1],
-                k[0] * dw[j - 1] + k[1] * dw[j] + k[2] * dw[j + 1],
-            ];
-            node(j, g);
+    let (yl, ym, yr) = shifted(0);
+    let (xl, xm, xr) = shifted(1);
+    let (vl, vm, vr) = shifted(2);
+    let (dl, dm, dr) = shifted(3);
+    let (dy, rest) = dstate[..4 * n].split_at_mut(n);
+    let (dvx, rest) = rest.split_at_mut(n);
+    let (dvy, ddw) = rest.split_at_mut(n);
+    let (dy, dvx, dvy, ddw) = (
+        &mut dy[1..m + 1],
+        &mut dvx[1..m + 1],
+        &mut dvy[1..m + 1],
+        &mut ddw[1..m + 1],
+    );
+    let grad = |j: usize, l: &[f64], mid: &[f64], r: &[f64]| {
+        if MID {
+            k0[j] * l[j] + k1[j] * mid[j] + k2[j] * r[j]
+        } else {
+            k0[j] * l[j] + k2[j] * r[j]
         }
-        let j = n - 1;
-        node(j, [grad(0, j), grad(1, j), grad(2, j), grad(3, j)]);
+    };
+    for j in 0..m {
+        let rec = two_kt / dm[j];
+        dy[j] = vm[j] - c * grad(j, yl, ym, yr);
+        dvx[j] = ax + rec * (wx - xm[j]) - c * grad(j, xl, xm, xr);
+        dvy[j] = ay + rec * (wy - vm[j]) - c * grad(j, vl, vm, vr);
+        ddw[j] = kt - c * grad(j, dl, dm, dr);
+    }
+}
+
+/// Right-hand side of eqs (1)-(3) for one wake: writes `dstate` (same layout as the state).
+pub fn wake_rhs(
+    grid: &WakeGrid,
+    state: &[f64],
+    boundary: &Boundary,
+    forcing: &WakeForcing,
+    dstate: &mut [f64],
+) {
+    let n = grid.nodes();
+    if n >= 3 {
+        if grid.interior_mid_zero {
+            rhs_interior::<false>(grid, state, dstate, forcing);
+        } else {
+            rhs_interior::<true>(grid, state, dstate, forcing);
+        }
+    }
+    // The end nodes use the boundary/backward rules, with the same expressions.
+    let c = forcing.advection;
+    let kt = forcing.expansion_rate;
+    let two_kt = 2.0 * kt;
+    let [ax, ay] = forcing.acceleration;
+    let [wx, wy] = forcing.recovery_target;
+    let (y, rest) = state[..4 * n].split_at(n);
+    let (vx, rest) = rest.split_at(n);
+    let (vy, dw) = rest.split_at(n);
+    let ends = [
+        end_gradients(grid, y, boundary[0]),
+        end_gradients(grid, vx, boundary[1]),
+        end_gradients(grid, vy, boundary[2]),
+        end_gradients(grid, dw, boundary[3]),
+    ];
+    let mut node = |j: usize, g: [f64; 4]| {
+        let rec = two_kt / dw[j];
+        dstate[j] = vy[j] - c * g[0];
+        dstate[n + j] = ax + rec * (wx - vx[j]) - c * g[1];
+        dstate[2 * n + j] = ay + rec * (wy - vy[j]) - c * g[2];
+        dstate[3 * n + j] = kt - c * g[3];
+    };
+    node(0, ends.map(|e| e.0));
+    if n >= 2 {
+        node(n - 1, ends.map(|e| e.1));
     }
 }
 
 /// Rotor boundary values from the rotor's relative wind, relative yaw and thrust coefficient.
-pub fn rotor_boundary(p: &WakeParams, rotor_diameter: f64, v_rel: [f64; 2], yaw_rel: f64, ct: f64) -> Boundary {
+pub fn rotor_boundary(
+    p: &WakeParams,
+    rotor_diameter: f64,
+    v_rel: [f64; 2],
+    yaw_rel: f64,
+    ct: f64,
+) -> Boundary {
+    rotor_boundary_with_direction(
+        p,
+        rotor_diameter,
+        v_rel,
+        v_rel[1].atan2(v_rel[0]),
+        yaw_rel,
+        ct,
+    )
+}
+
+/// [`rotor_boundary`] for a caller that already has the direction `theta_rel = atan2(v_rel)`.
+#[inline]
+pub(crate) fn rotor_boundary_with_direction(
+    p: &WakeParams,
+    rotor_diameter: f64,
+    v_rel: [f64; 2],
+    theta_rel: f64,
+    yaw_rel: f64,
+    ct: f64,
+) -> Boundary {
     let speed = v_rel[0].hypot(v_rel[1]);
-    let theta_rel = v_rel[1].atan2(v_rel[0]);
     let ct_bc = if p.clamp_ct { ct.min(1.0) } else { ct };
     let (mag, skew) = match p.boundary {
         RotorBoundary::Jimenez => {
             let c = yaw_rel.cos();
-            (speed * (1.0 - ct_bc).abs().sqrt(), -c * c * yaw_rel.sin() * ct_bc / 2.0)
+            (
+                speed * (1.0 - ct_bc).abs().sqrt(),
+                -c * c * yaw_rel.sin() * ct_bc / 2.0,
+            )
         }
         RotorBoundary::Bastankhah => {
             let c = yaw_rel.cos();
@@ -389,6 +612,13 @@ pub fn overlap_angle(d: f64, r: f64, rr: f64) -> f64 {
 /// Rotor-averaged Gaussian deficit: `(1/A) int r theta(r) exp(-r^2/(2 b^2)) dr` over
 /// `[max(d - R, 0), d + R]` by the trapezoid rule with `points` nodes (the wake "shape factor";
 /// multiply by the amplitude to get the averaged deficit).
+///
+/// The Gaussian at the equally spaced radii `r_k = lo + k s` is evaluated by the exact identity
+/// `g_{k+1} = g_k rho_k`, `rho_{k+1} = rho_k q` with `rho_0 = exp(-(2 lo s + s^2) a)` and
+/// `q = exp(-2 s^2 a)` (`a = 1/(2 b^2)`): three `exp` instead of one per point. The recurrence
+/// restarts from a direct `exp` every [`GAUSS_RESTART`] points so the rounding it accumulates
+/// stays at a few ulp for any number of points. The products are non-increasing from `g_0`, so
+/// an underflow only ever happens where the exact value is itself below the smallest double.
 #[inline]
 pub fn rotor_shape_factor(d: f64, rr: f64, b: f64, points: usize) -> f64 {
     let lo = (d - rr).max(0.0);
@@ -396,14 +626,27 @@ pub fn rotor_shape_factor(d: f64, rr: f64, b: f64, points: usize) -> f64 {
     let n = points.max(2);
     let step = (hi - lo) / (n - 1) as f64;
     let inv2b2 = 1.0 / (2.0 * b * b);
+    let q = (-2.0 * step * step * inv2b2).exp();
     let mut sum = 0.0;
+    let (mut g, mut rho) = (0.0, 0.0);
     for k in 0..n {
         let r = lo + step * k as f64;
+        if k % GAUSS_RESTART == 0 {
+            g = (-r * r * inv2b2).exp();
+            rho = (-(2.0 * r * step + step * step) * inv2b2).exp();
+        } else {
+            g *= rho;
+            rho *= q;
+        }
         let w = if k == 0 || k == n - 1 { 0.5 } else { 1.0 };
-        sum += w * r * overlap_angle(d, r, rr) * (-r * r * inv2b2).exp();
+        sum += w * r * overlap_angle(d, r, rr) * g;
     }
     sum * step / (std::f64::consts::PI * rr * rr)
 }
+
+/// Points between direct `exp` evaluations in [`rotor_shape_factor`]'s Gaussian recurrence (the
+/// FOWFSim-Dyn rule has 10 points, so it uses three `exp` per rotor).
+const GAUSS_RESTART: usize = 16;
 
 /// Same quadrature applied to a constant (the free-stream part): equals 1 up to quadrature error.
 #[inline]
@@ -423,7 +666,14 @@ pub fn rotor_unit_factor(d: f64, rr: f64, points: usize) -> f64 {
 
 /// Analytic steady state of eqs (1)-(3) for a fixed turbine: fills `state` with the wake of a
 /// rotor with boundary `bc` in a steady free stream `(u, v)`.
-pub fn steady_wake(grid: &WakeGrid, bc: &Boundary, u: f64, v: f64, expansion_rate: f64, state: &mut [f64]) {
+pub fn steady_wake(
+    grid: &WakeGrid,
+    bc: &Boundary,
+    u: f64,
+    v: f64,
+    expansion_rate: f64,
+    state: &mut [f64],
+) {
     let n = grid.nodes();
     let d0 = bc[3];
     let s = expansion_rate / u;
@@ -439,7 +689,13 @@ pub fn steady_wake(grid: &WakeGrid, bc: &Boundary, u: f64, v: f64, expansion_rat
 }
 
 /// FOWFSim-Dyn initial wake: no deficit, linear expansion.
-pub fn freestream_wake(grid: &WakeGrid, d0: f64, rel_wind: [f64; 2], expansion_rate: f64, state: &mut [f64]) {
+pub fn freestream_wake(
+    grid: &WakeGrid,
+    d0: f64,
+    rel_wind: [f64; 2],
+    expansion_rate: f64,
+    state: &mut [f64],
+) {
     let n = grid.nodes();
     let speed = rel_wind[0].hypot(rel_wind[1]).max(1e-6);
     for j in 0..n {
@@ -470,13 +726,20 @@ mod tests {
         let bc = rotor_boundary(&p, D, [U, 0.0], 0.0, 0.84);
         let mut s = vec![0.0; 4 * grid.nodes()];
         steady_wake(&grid, &bc, U, 0.0, p.expansion_rate(), &mut s);
-        let view = WakeView { grid: &grid, state: &s, boundary: bc };
+        let view = WakeView {
+            grid: &grid,
+            state: &s,
+            boundary: bc,
+        };
         let f = view.sample(7.0 * D).unwrap();
         let b = p.gauss_width(7.0 * D, D);
         let ax = amplitude(&p, 7.0 * D, f[3], f[1]);
         assert!((f[1] - 10.5483).abs() < 1e-3, "v_wx {}", f[1]);
         assert!((f[3] - 196.56).abs() < 1e-2, "D_w {}", f[3]);
-        assert!((b - 72.01).abs() < 1e-2 && (ax - 3.2151).abs() < 1e-3, "b {b} a {ax}");
+        assert!(
+            (b - 72.01).abs() < 1e-2 && (ax - 3.2151).abs() < 1e-3,
+            "b {b} a {ax}"
+        );
         let v10 = U - ax * rotor_shape_factor(0.0, D / 2.0, b, 10);
         let v400 = U - ax * rotor_shape_factor(0.0, D / 2.0, b, 400);
         assert!((v10 - 11.3342).abs() < 1e-3, "{v10}");
@@ -488,24 +751,43 @@ mod tests {
     }
 
     fn march(stencil: Stencil, yaw: f64, t_end: f64) -> (WakeGrid, Vec<f64>, Boundary) {
-        let p = WakeParams { stencil, ..Default::default() };
+        let p = WakeParams {
+            stencil,
+            ..Default::default()
+        };
         let grid = WakeGrid::new(4410.0, D, 4, stencil);
         let (ct, _) = crate::aero::ActuatorDisc::Vortex.coefficients(0.3, yaw);
         let bc = rotor_boundary(&p, D, [U, 0.0], yaw, ct);
         let n = grid.nodes();
         let mut s = vec![0.0; 4 * n];
         freestream_wake(&grid, D, [U, 0.0], p.expansion_rate(), &mut s);
-        let forcing = WakeForcing { advection: U, acceleration: [0.0, 0.0], recovery_target: [U, 0.0], expansion_rate: p.expansion_rate() };
+        let forcing = WakeForcing {
+            advection: U,
+            acceleration: [0.0, 0.0],
+            recovery_target: [U, 0.0],
+            expansion_rate: p.expansion_rate(),
+        };
         let dt = 0.5;
-        let mut k = [vec![0.0; 4 * n], vec![0.0; 4 * n], vec![0.0; 4 * n], vec![0.0; 4 * n]];
+        let mut k = [
+            vec![0.0; 4 * n],
+            vec![0.0; 4 * n],
+            vec![0.0; 4 * n],
+            vec![0.0; 4 * n],
+        ];
         let mut tmp = vec![0.0; 4 * n];
         for _ in 0..(t_end / dt) as usize {
             wake_rhs(&grid, &s, &bc, &forcing, &mut k[0]);
-            for i in 0..s.len() { tmp[i] = s[i] + 0.5 * dt * k[0][i]; }
+            for i in 0..s.len() {
+                tmp[i] = s[i] + 0.5 * dt * k[0][i];
+            }
             wake_rhs(&grid, &tmp, &bc, &forcing, &mut k[1]);
-            for i in 0..s.len() { tmp[i] = s[i] + 0.5 * dt * k[1][i]; }
+            for i in 0..s.len() {
+                tmp[i] = s[i] + 0.5 * dt * k[1][i];
+            }
             wake_rhs(&grid, &tmp, &bc, &forcing, &mut k[2]);
-            for i in 0..s.len() { tmp[i] = s[i] + dt * k[2][i]; }
+            for i in 0..s.len() {
+                tmp[i] = s[i] + dt * k[2][i];
+            }
             wake_rhs(&grid, &tmp, &bc, &forcing, &mut k[3]);
             for i in 0..s.len() {
                 s[i] += dt / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
@@ -518,12 +800,20 @@ mod tests {
     fn w4_method_of_lines_converges_to_the_reference() {
         let (grid, s, bc) = march(Stencil::Central, 0.0, 1500.0);
         let n = grid.nodes();
-        let view = WakeView { grid: &grid, state: &s, boundary: bc };
+        let view = WakeView {
+            grid: &grid,
+            state: &s,
+            boundary: bc,
+        };
         assert!((s[n + 6] - 10.5229).abs() < 5e-3, "7D {}", s[n + 6]);
         assert!((s[n + 13] - 12.1128).abs() < 5e-3, "14D {}", s[n + 13]);
         assert!((view.sample(7.0 * D).unwrap()[3] - 196.56).abs() < 1e-6);
         let (_, su, _) = march(Stencil::Upwind, 0.0, 1500.0);
-        assert!((su[n + 6] - 10.2693).abs() < 5e-3, "upwind 7D {}", su[n + 6]);
+        assert!(
+            (su[n + 6] - 10.2693).abs() < 5e-3,
+            "upwind 7D {}",
+            su[n + 6]
+        );
     }
 
     #[test]
@@ -536,12 +826,24 @@ mod tests {
             let bc = rotor_boundary(&p, D, [U, 0.0], g, ct);
             let mut s = vec![0.0; 4 * grid.nodes()];
             steady_wake(&grid, &bc, U, 0.0, p.expansion_rate(), &mut s);
-            let y = WakeView { grid: &grid, state: &s, boundary: bc }.sample(7.0 * D).unwrap()[0];
+            let y = WakeView {
+                grid: &grid,
+                state: &s,
+                boundary: bc,
+            }
+            .sample(7.0 * D)
+            .unwrap()[0];
             assert!((y - y7).abs() < 0.05, "yaw {deg}: {y} vs {y7}");
         }
         // The dynamic solution reaches the same deflection.
         let (grid, s, bc) = march(Stencil::Central, 20f64.to_radians(), 1500.0);
-        let y = WakeView { grid: &grid, state: &s, boundary: bc }.sample(7.0 * D).unwrap()[0];
+        let y = WakeView {
+            grid: &grid,
+            state: &s,
+            boundary: bc,
+        }
+        .sample(7.0 * D)
+        .unwrap()[0];
         assert!((y + 28.74).abs() < 0.5, "dynamic yaw 20: {y}");
     }
 
@@ -561,7 +863,10 @@ mod tests {
         let f = rotor_shape_factor(150.0, 63.0, 20.0, 10);
         assert!(f.abs() < 1e-6);
         let unit = rotor_unit_factor(100.0, 63.0, 10);
-        assert!((unit - 1.0).abs() > 1e-3, "the 10-point rule is inexact off-centre: {unit}");
+        assert!(
+            (unit - 1.0).abs() > 1e-3,
+            "the 10-point rule is inexact off-centre: {unit}"
+        );
         let unit_fine = rotor_unit_factor(100.0, 63.0, 4000);
         assert!((unit_fine - 1.0).abs() < 1e-3, "{unit_fine}");
     }
@@ -579,6 +884,23 @@ mod tests {
                 proptest::prop_assert!(s[n + j] >= s[n + j - 1] - 1e-12);
                 proptest::prop_assert!(s[n + j] <= U + 1e-12);
             }
+        }
+
+        #[test]
+        fn shape_factor_recurrence_matches_direct_exp(d in 0.0f64..400.0, b in 5.0f64..200.0, points in 2usize..100) {
+            // The reference: the same trapezoid rule with one exp per point.
+            let rr = 63.0;
+            let lo = (d - rr).max(0.0);
+            let step = (d + rr - lo) / (points - 1) as f64;
+            let mut sum = 0.0;
+            for k in 0..points {
+                let r = lo + step * k as f64;
+                let w = if k == 0 || k == points - 1 { 0.5 } else { 1.0 };
+                sum += w * r * overlap_angle(d, r, rr) * (-r * r / (2.0 * b * b)).exp();
+            }
+            let direct = sum * step / (std::f64::consts::PI * rr * rr);
+            let f = rotor_shape_factor(d, rr, b, points);
+            proptest::prop_assert!((f - direct).abs() <= 1e-13 * direct.abs() + 1e-300, "{f} vs {direct}");
         }
 
         #[test]

@@ -53,7 +53,15 @@ pub struct VonKarmanParams {
 
 impl Default for VonKarmanParams {
     fn default() -> Self {
-        Self { mean_u: 14.0, mean_v: 0.0, turbulence_intensity: 0.036, length_scale: 170.0, seed: 1, duration: 3600.0, dt: 0.5 }
+        Self {
+            mean_u: 14.0,
+            mean_v: 0.0,
+            turbulence_intensity: 0.036,
+            length_scale: 170.0,
+            seed: 1,
+            duration: 3600.0,
+            dt: 0.5,
+        }
     }
 }
 
@@ -65,10 +73,22 @@ impl VonKarmanParams {
     pub fn validate(&self) -> Result<(), ModelError> {
         crate::check_range("wind.mean_u", self.mean_u, 1.0, 60.0, "m/s")?;
         crate::check_range("wind.mean_v", self.mean_v, -20.0, 20.0, "m/s")?;
-        crate::check_range("wind.turbulence_intensity", self.turbulence_intensity, 0.0, 0.5, "-")?;
+        crate::check_range(
+            "wind.turbulence_intensity",
+            self.turbulence_intensity,
+            0.0,
+            0.5,
+            "-",
+        )?;
         crate::check_range("wind.length_scale", self.length_scale, 1.0, 1e4, "m")?;
         crate::check_range("wind.dt", self.dt, 0.01, 10.0, "s")?;
-        crate::check_range("wind.duration", self.duration, 10.0 * self.dt, 86_400.0, "s")?;
+        crate::check_range(
+            "wind.duration",
+            self.duration,
+            10.0 * self.dt,
+            86_400.0,
+            "s",
+        )?;
         Ok(())
     }
 
@@ -83,7 +103,8 @@ impl VonKarmanParams {
     pub fn spectrum_v(&self, f: f64) -> f64 {
         let sig = self.turbulence_intensity * self.mean_u;
         let n = f * self.length_scale / self.mean_u;
-        2.0 * sig * sig * (self.length_scale / self.mean_u) * (1.0 + 188.4 * n * n) / (1.0 + 70.8 * n * n).powf(11.0 / 6.0)
+        2.0 * sig * sig * (self.length_scale / self.mean_u) * (1.0 + 188.4 * n * n)
+            / (1.0 + 70.8 * n * n).powf(11.0 / 6.0)
     }
 
     /// Synthesises the periodic series.
@@ -176,10 +197,17 @@ impl WindSeries {
                 .collect::<Result<_, _>>()
                 .map_err(|e| ModelError::Data(format!("wind series line {}: {e}", lineno + 1)))?;
             if f.len() < 3 || f.iter().any(|x| !x.is_finite()) {
-                return Err(ModelError::Data(format!("wind series line {}: need finite t,u,v", lineno + 1)));
+                return Err(ModelError::Data(format!(
+                    "wind series line {}: need finite t,u,v",
+                    lineno + 1
+                )));
             }
             if f[1] < 0.0 || f[1] > 80.0 {
-                return Err(ModelError::Data(format!("wind series line {}: u = {} m/s outside [0, 80]", lineno + 1, f[1])));
+                return Err(ModelError::Data(format!(
+                    "wind series line {}: u = {} m/s outside [0, 80]",
+                    lineno + 1,
+                    f[1]
+                )));
             }
             t.push(f[0]);
             u.push(f[1]);
@@ -196,11 +224,16 @@ impl WindSeries {
         }
         let dt = t[1] - t[0];
         if dt <= 0.0 || t[0].abs() > 1e-9 {
-            return Err(ModelError::Data("wind series must start at t = 0 with increasing time".into()));
+            return Err(ModelError::Data(
+                "wind series must start at t = 0 with increasing time".into(),
+            ));
         }
         for k in 1..t.len() {
             if ((t[k] - t[k - 1]) - dt).abs() > 1e-6 * dt.max(1.0) {
-                return Err(ModelError::Data(format!("wind series: non-uniform sampling at t = {}", t[k])));
+                return Err(ModelError::Data(format!(
+                    "wind series: non-uniform sampling at t = {}",
+                    t[k]
+                )));
             }
         }
         // Drop the duplicate end point of a periodic series.
@@ -216,7 +249,11 @@ impl WindSeries {
         }
         if !has_derivatives {
             let m = u.len();
-            let diff = |x: &[f64]| (0..m).map(|k| (x[(k + 1) % m] - x[(k + m - 1) % m]) / (2.0 * dt)).collect::<Vec<_>>();
+            let diff = |x: &[f64]| {
+                (0..m)
+                    .map(|k| (x[(k + 1) % m] - x[(k + m - 1) % m]) / (2.0 * dt))
+                    .collect::<Vec<_>>()
+            };
             du = diff(&u);
             dv = diff(&v);
         }
@@ -237,7 +274,12 @@ impl WindSeries {
         let j = (i + 1) % n;
         let f = s - i as f64;
         let lerp = |x: &[f64]| x[i] + f * (x[j] - x[i]);
-        WindSample { u: lerp(&self.u), v: lerp(&self.v), du: lerp(&self.du), dv: lerp(&self.dv) }
+        WindSample {
+            u: lerp(&self.u),
+            v: lerp(&self.v),
+            du: lerp(&self.du),
+            dv: lerp(&self.dv),
+        }
     }
 
     /// Sample mean and standard deviation of U and V over one period.
@@ -262,7 +304,13 @@ impl WindSeries {
         let mut integral = 0.0;
         let mut prev = 1.0;
         for lag in 1..n {
-            let ac = d[..n - lag].iter().zip(&d[lag..]).map(|(a, b)| a * b).sum::<f64>() / (n - lag) as f64 / var;
+            let ac = d[..n - lag]
+                .iter()
+                .zip(&d[lag..])
+                .map(|(a, b)| a * b)
+                .sum::<f64>()
+                / (n - lag) as f64
+                / var;
             if ac <= 0.0 {
                 break;
             }
@@ -294,7 +342,12 @@ impl WindField {
     #[inline]
     pub fn at(&self, t: f64) -> WindSample {
         match self {
-            WindField::Constant { u, v } => WindSample { u: *u, v: *v, du: 0.0, dv: 0.0 },
+            WindField::Constant { u, v } => WindSample {
+                u: *u,
+                v: *v,
+                du: 0.0,
+                dv: 0.0,
+            },
             WindField::Series(s) => s.at(t),
             WindField::External(s) => *s,
         }
@@ -308,9 +361,21 @@ mod tests {
     #[test]
     fn k1_spectra_and_their_integral() {
         let p = VonKarmanParams::default();
-        for (f, su, sv) in [(0.001, 12.232, 6.2208), (0.01, 6.8002, 6.2846), (0.1, 0.25443, 0.33651)] {
-            assert!(((p.spectrum_u(f) - su) / su).abs() < 1e-3, "S_u({f}) = {}", p.spectrum_u(f));
-            assert!(((p.spectrum_v(f) - sv) / sv).abs() < 1e-3, "S_v({f}) = {}", p.spectrum_v(f));
+        for (f, su, sv) in [
+            (0.001, 12.232, 6.2208),
+            (0.01, 6.8002, 6.2846),
+            (0.1, 0.25443, 0.33651),
+        ] {
+            assert!(
+                ((p.spectrum_u(f) - su) / su).abs() < 1e-3,
+                "S_u({f}) = {}",
+                p.spectrum_u(f)
+            );
+            assert!(
+                ((p.spectrum_v(f) - sv) / sv).abs() < 1e-3,
+                "S_v({f}) = {}",
+                p.spectrum_v(f)
+            );
         }
         // Integral over [0, inf) by substitution f = tan(theta), midpoint rule.
         let n = 200_000;
@@ -327,7 +392,11 @@ mod tests {
             }
         }
         assert!((total - 0.25398).abs() / 0.25398 < 1e-3, "{total}");
-        assert!((captured / total - 0.9539).abs() < 1e-3, "{}", captured / total);
+        assert!(
+            (captured / total - 0.9539).abs() < 1e-3,
+            "{}",
+            captured / total
+        );
     }
 
     #[test]
@@ -336,7 +405,10 @@ mod tests {
         let s = p.synthesise(true).unwrap();
         assert_eq!(s.u.len(), 7200);
         let [(mu, su), (mv, sv)] = s.statistics();
-        assert!((mu - 14.0).abs() < 1e-9 && (su - 0.504).abs() < 1e-9, "{mu} {su}");
+        assert!(
+            (mu - 14.0).abs() < 1e-9 && (su - 0.504).abs() < 1e-9,
+            "{mu} {su}"
+        );
         assert!(mv.abs() < 1e-9 && (sv - 0.504).abs() < 1e-9);
         // The unrescaled standard deviation is fixed by the deterministic amplitudes.
         let raw = p.synthesise(false).unwrap();
@@ -346,7 +418,9 @@ mod tests {
         let mut lu = 0.0;
         let mut lv = 0.0;
         for seed in 0..8 {
-            let s = VonKarmanParams { seed, ..p.clone() }.synthesise(true).unwrap();
+            let s = VonKarmanParams { seed, ..p.clone() }
+                .synthesise(true)
+                .unwrap();
             lu += s.integral_length(false) / 8.0;
             lv += s.integral_length(true) / 8.0;
         }
@@ -360,7 +434,9 @@ mod tests {
         // Compare the analytic derivative with a centred difference of a low-passed signal:
         // correlation, since the top frequencies dominate the derivative.
         let n = s.u.len();
-        let fd: Vec<f64> = (0..n).map(|k| (s.u[(k + 1) % n] - s.u[(k + n - 1) % n]) / (2.0 * s.dt)).collect();
+        let fd: Vec<f64> = (0..n)
+            .map(|k| (s.u[(k + 1) % n] - s.u[(k + n - 1) % n]) / (2.0 * s.dt))
+            .collect();
         let dot: f64 = fd.iter().zip(&s.du).map(|(a, b)| a * b).sum();
         let na: f64 = fd.iter().map(|a| a * a).sum::<f64>().sqrt();
         let nb: f64 = s.du.iter().map(|a| a * a).sum::<f64>().sqrt();
@@ -371,13 +447,17 @@ mod tests {
     fn same_seed_same_series_other_seed_other_series() {
         let p = VonKarmanParams::default();
         assert_eq!(p.synthesise(true).unwrap(), p.synthesise(true).unwrap());
-        let q = VonKarmanParams { seed: 2, ..p.clone() };
+        let q = VonKarmanParams {
+            seed: 2,
+            ..p.clone()
+        };
         assert_ne!(p.synthesise(true).unwrap().u, q.synthesise(true).unwrap().u);
     }
 
     #[test]
     fn reference_file_round_trip_and_interpolation() {
-        let s = WindSeries::from_csv(include_str!("../data/vonkarman_u14_ti036_L170_seed1.csv")).unwrap();
+        let s = WindSeries::from_csv(include_str!("../data/vonkarman_u14_ti036_L170_seed1.csv"))
+            .unwrap();
         assert_eq!(s.u.len(), 7200);
         let [(mu, su), (_, sv)] = s.statistics();
         assert!((mu - 14.0).abs() < 1e-3 && (su - 0.504).abs() < 1e-3 && (sv - 0.504).abs() < 1e-3);
@@ -385,12 +465,22 @@ mod tests {
         assert!((w.u - 0.5 * (13.876086 + 13.635083)).abs() < 1e-9);
         assert!((s.at(3600.0).u - s.at(0.0).u).abs() < 1e-12, "periodic");
         assert!(WindSeries::from_csv("t,u,v\n0,1,0\n0.5,x,0\n").is_err());
-        assert!(WindSeries::from_csv("t,u,v\n0,-3,0\n0.5,1,0\n1,1,0\n").unwrap_err().to_string().contains("-3"));
+        assert!(
+            WindSeries::from_csv("t,u,v\n0,-3,0\n0.5,1,0\n1,1,0\n")
+                .unwrap_err()
+                .to_string()
+                .contains("-3")
+        );
     }
 
     #[test]
     fn negative_ti_is_rejected() {
-        let e = VonKarmanParams { turbulence_intensity: -0.1, ..Default::default() }.synthesise(true).unwrap_err();
+        let e = VonKarmanParams {
+            turbulence_intensity: -0.1,
+            ..Default::default()
+        }
+        .synthesise(true)
+        .unwrap_err();
         assert!(e.to_string().contains("wind.turbulence_intensity"), "{e}");
     }
 }
