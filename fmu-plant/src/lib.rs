@@ -87,6 +87,7 @@ impl Plant {
         }
     }
 
+    #[allow(clippy::field_reassign_with_default)]
     fn params(&self) -> FarmParams {
         let mut p = FarmParams::default();
         p.actuation = if self.value(vr::ACTUATION_MODE) as i32 == 1 {
@@ -209,7 +210,7 @@ impl Plant {
                 .map_err(|e| ModelError::error(e.to_string()))?;
         }
         if external {
-            if !(wind.u > 0.0) {
+            if wind.u <= 0.0 || wind.u.is_nan() {
                 return Err(ModelError::error(format!(
                     "wind_in.u = {} m/s must be positive",
                     wind.u
