@@ -489,10 +489,22 @@ impl TurbineController {
                 target_op.inputs[1] - op.inputs[1],
             ],
             pitch_limits: [p.pitch_min - op.inputs[0], p.pitch_max - op.inputs[0]],
-            yaw_limits: [-p.yaw_max - op.inputs[1], p.yaw_max - op.inputs[1]],
+            yaw_limits: {
+                let lo = (target_op.inputs[1] - p.yaw_excursion_max)
+                    .min(self.last.yaw)
+                    .max(-p.yaw_max);
+                let hi = (target_op.inputs[1] + p.yaw_excursion_max)
+                    .max(self.last.yaw)
+                    .min(p.yaw_max);
+                [lo - op.inputs[1], hi - op.inputs[1]]
+            },
+            // The QP keeps a margin inside the speed range (`speed_margin`), so that turbulence
+            // between samples and the soft constraint's residual slack stay inside the range.
             speed_limits: [
-                p.generator_speed_min - self.model.generator_speed(&op.state),
-                p.generator_speed_max - self.model.generator_speed(&op.state),
+                p.generator_speed_min * (1.0 + p.speed_margin)
+                    - self.model.generator_speed(&op.state),
+                p.generator_speed_max * (1.0 - p.speed_margin)
+                    - self.model.generator_speed(&op.state),
             ],
             surge_limits: [p.surge_min - op.state[l.x], p.surge_max - op.state[l.x]],
             pitch_rate_max: p.pitch_rate_max,

@@ -112,6 +112,7 @@ pub struct Mpc {
     b: Vec<f64>,
     hx: Vec<DVector<f64>>,
     solver: DefaultSolver<f64>,
+    slack_linear: f64,
     /// Pitch-input rows a_b,k of the constraint/cost algebra (k = 0..Np-1) and yaw rows.
     pitch_rows: DMatrix<f64>,
     yaw_rows: DMatrix<f64>,
@@ -286,10 +287,22 @@ impl Mpc {
             } else {
                 pitch_rows.row(k - 1).transpose()
             };
-            a_rows.push(cur.clone());
-            a_rows.push(-cur.clone());
-            a_rows.push(&cur - &prev);
-            a_rows.push(-(&cur - &prev));
+            // Beyond the first move the pitch depends on predicted states through the
+            // pre-stabilising feedback: soften those rows, or a disturbed prediction can make the
+            // QP infeasible. The first move is always feasible (its block offset is free).
+            let soft = if k == 0 { 0.0 } else { -1.0 };
+            let mut r = cur.clone();
+            r[nz - 1] = soft;
+            a_rows.push(r);
+            let mut r = -cur.clone();
+            r[nz - 1] = soft;
+            a_rows.push(r);
+            let mut r = &cur - &prev;
+            r[nz - 1] = soft;
+            a_rows.push(r);
+            let mut r = -(&cur - &prev);
+            r[nz - 1] = soft;
+            a_rows.push(r);
             let sk = (k + 1).min(np);
             let mut r = state_rows[sk].transpose() * &c_speed;
             r[nz - 1] = -1.0;
@@ -354,6 +367,7 @@ impl Mpc {
             b,
             hx: vec![DVector::zeros(nx); np + 1],
             solver,
+            slack_linear: p.slack_weight * 0.1,
             pitch_rows,
             yaw_rows,
         })
@@ -382,6 +396,8 @@ impl Mpc {
         let pitch_c = |k: usize, hx: &[DVector<f64>], kp: &DVector<f64>| -> f64 { kp.dot(&hx[k]) };
         // Linear cost term.
         self.q.iter_mut().for_each(|v| *v = 0.0);
+        // Exact-penalty part of the slack cost: a constraint is only softened when it must be.
+        self.q[nz - 1] = self.slack_linear;
         for (i, (kind, k, w)) in self.cost.iter().enumerate() {
             let c = match kind {
                 CostKind::Y => self.c_y.dot(&self.hx[*k]) - inp.y_ref,

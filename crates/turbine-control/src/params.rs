@@ -50,6 +50,10 @@ pub struct ControllerParams {
     pub yaw_max: f64,
     /// Yaw rate limit [rad/s] (0.3 deg/s).
     pub yaw_rate_max: f64,
+    /// Largest planned yaw excursion beyond the target trim yaw [rad] (8 deg): large yaw costs
+    /// rotor-normal wind (cos^3) that the linear prediction does not see, so the plan may
+    /// overshoot the trim only this much.
+    pub yaw_excursion_max: f64,
     /// Generator torque limit [N m] (47,402.9).
     pub torque_max: f64,
     /// Generator torque rate limit [N m/s] (15,000).
@@ -58,9 +62,12 @@ pub struct ControllerParams {
     pub generator_speed_min: f64,
     /// Upper generator speed limit [rad/s].
     pub generator_speed_max: f64,
-    /// Generator speed reference [rad/s] (1160 rpm: 1.2 % below the upper limit, so turbulence
+    /// Generator speed reference [rad/s] (1150 rpm: 2 % below the upper limit, so turbulence
     /// does not push the speed over it while tracking).
     pub generator_speed_ref: f64,
+    /// Relative margin the QP keeps inside the generator-speed range (0.015: the planned speed
+    /// stays within 679-1156 rpm, so gusts between samples do not leave 669.3-1173.7 rpm).
+    pub speed_margin: f64,
     /// Surge offset limits from neutral [m] (0..95, physics.md 7.2 item 10).
     pub surge_min: f64,
     /// Upper surge offset limit [m].
@@ -97,7 +104,7 @@ impl Default for ControllerParams {
             prediction_horizon: 150,
             control_horizon: 10,
             weight_y: 1.0,
-            weight_generator_speed: 1.0 / (20.0 * rpm),
+            weight_generator_speed: 1.0 / (2.5 * rpm),
             weight_pitch_rate: 1.0 / 2f64.to_radians(),
             weight_yaw_rate: 1.0 / 0.1f64.to_radians(),
             weight_pitch: 1.0 / 5f64.to_radians(),
@@ -108,11 +115,13 @@ impl Default for ControllerParams {
             pitch_rate_max: 8f64.to_radians(),
             yaw_max: 60f64.to_radians(),
             yaw_rate_max: 0.3f64.to_radians(),
+            yaw_excursion_max: 8f64.to_radians(),
             torque_max: 47_402.91,
             torque_rate_max: 15_000.0,
             generator_speed_min: 669.3 * rpm,
             generator_speed_max: 1173.7 * rpm,
-            generator_speed_ref: 1160.0 * rpm,
+            generator_speed_ref: 1150.0 * rpm,
+            speed_margin: 0.015,
             surge_min: 0.0,
             surge_max: 95.0,
             sway_max: 150.0,
@@ -189,6 +198,13 @@ impl ControllerParams {
             "rad",
         )?;
         check_range("yaw_rate_max", self.yaw_rate_max, 1e-5, 0.2, "rad/s")?;
+        check_range(
+            "yaw_excursion_max",
+            self.yaw_excursion_max,
+            1e-3,
+            self.yaw_max,
+            "rad",
+        )?;
         check_range("torque_max", self.torque_max, 1.0, 1e6, "N.m")?;
         check_range("torque_rate_max", self.torque_rate_max, 1.0, 1e7, "N.m/s")?;
         check_range(
