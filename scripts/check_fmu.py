@@ -162,7 +162,9 @@ def illegal_calls(md, unzipdir):
     s.exitInitializationMode()
     inputs = [v for v in md.modelVariables if v.causality == "input" and v.type == "Real"]
     if inputs:
-        v = inputs[0]
+        # The last input: for the controller the first ones are measurements, which accept NaN
+        # by design (dropout handling, checked by the controller profile).
+        v = inputs[-1]
         log.clear()
         try:
             s.setReal([v.valueReference], [float("nan")])
@@ -213,10 +215,64 @@ def plant_checks(fmu, md):
     check("negative mooring line length is refused naming the parameter", ok, detail)
 
 
+def controller_checks(fmu, md, unzipdir):
+    log = []
+    s = make_slave(md, unzipdir, "nan", log)
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    s.doStep(0.0, 1.0)
+    s.setReal([vr["x"]], [float("nan")])
+    warned = False
+    failed_at = None
+    for k in range(1, 8):
+        try:
+            s.doStep(float(k), 1.0)
+            warned = warned or any("not finite" in m for _, _, m in log)
+        except FMICallException:
+            failed_at = k
+            break
+    check("a NaN measurement holds the plan with a warning", warned, (log[-1][2] if log else "no log"))
+    check("persistent NaN measurements end in fmi2Error", failed_at is not None and failed_at >= 3,
+          f"error at sample {failed_at}: " + (log[-1][2] if log else ""))
+    s.freeInstance()
+    log = []
+    s = make_slave(md, unzipdir, "bad", log)
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    s.setInteger([vr["control_horizon"]], [500])
+    try:
+        s.exitInitializationMode()
+        ok = False
+    except FMICallException:
+        ok = any("control_horizon = 500" in m for _, _, m in log)
+    check("an inconsistent horizon fails at exitInitializationMode naming the parameter", ok, (log[-1][2] if log else "no log"))
+    s.freeInstance()
+    # Several instances from one library, one per turbine, with different targets.
+    slaves = []
+    for i, y in enumerate((30.0, -30.0, 0.0)):
+        sl = make_slave(md, unzipdir, f"t{i}", [])
+        sl.setupExperiment(startTime=0.0)
+        sl.enterInitializationMode()
+        sl.exitInitializationMode()
+        sl.setReal([vr["target_y"]], [y])
+        slaves.append(sl)
+    yaws = []
+    for k in range(30):
+        for sl in slaves:
+            sl.doStep(float(k), 1.0)
+    yaws = [sl.getReal([vr["yaw"]])[0] for sl in slaves]
+    check("three instances with different targets yaw apart", yaws[0] > 0.01 and yaws[1] < -0.01 and abs(yaws[2]) < 1e-3,
+          "yaw = " + ", ".join(f"{math.degrees(y):.2f} deg" for y in yaws))
+    for sl in slaves:
+        sl.freeInstance()
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("fmu")
-    ap.add_argument("--profile", default="generic", choices=["generic", "plant"])
+    ap.add_argument("--profile", default="generic", choices=["generic", "plant", "controller"])
     ap.add_argument("--stop", type=float, default=200.0, help="duration of the two-instance run [s]")
     args = ap.parse_args()
     fmu = os.path.abspath(args.fmu)
@@ -229,6 +285,12 @@ def main():
     generic_checks(fmu, md, args.stop)
     if args.profile == "plant":
         plant_checks(fmu, md)
+    if args.profile == "controller":
+        unzipdir = extract(fmu)
+        try:
+            controller_checks(fmu, md, unzipdir)
+        finally:
+            shutil.rmtree(unzipdir, ignore_errors=True)
     passed = sum(RESULTS)
     failed = len(RESULTS) - passed
     print(f"fmpy: {passed} passed, {failed} failed")

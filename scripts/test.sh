@@ -18,4 +18,5 @@ cargo xtask package all
 echo "== fmpy checks"
 ensure_venv
 "$VENV/bin/python" scripts/check_fmu.py target/fmu/plant.fmu --profile plant
+"$VENV/bin/python" scripts/check_fmu.py target/fmu/controller.fmu --profile controller
 echo "== all tests passed"

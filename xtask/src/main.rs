@@ -5,6 +5,7 @@
 //! * `cargo xtask package plant [--farm FILE] [--out FILE]`: build the plant cdylib in release
 //!   mode and write `target/fmu/plant.fmu` (modelDescription.xml, `binaries/linux64/plant.so`,
 //!   resources with the layout, the Cp/Ct table and the reference wind, documentation).
+//! * `cargo xtask package controller [--out FILE]`: `target/fmu/controller.fmu`.
 //! * `cargo xtask package all`: every FMU of the workspace with its default layout.
 #![forbid(unsafe_code)]
 
@@ -33,7 +34,7 @@ enum Cmd {
     },
     /// Build and package an FMU.
     Package {
-        /// `plant` or `all`.
+        /// `plant`, `controller` or `all`.
         which: String,
         /// Farm layout file (grid or explicit list) for the plant.
         #[arg(long)]
@@ -99,9 +100,15 @@ fn describe_plant(farm: Option<&Path>, layout_out: Option<&Path>) -> Result<Stri
     String::from_utf8(run(&mut cmd)?).map_err(|e| e.to_string())
 }
 
+fn describe_controller() -> Result<String, String> {
+    let exe = target_dir().join("release").join("controller-describe");
+    String::from_utf8(run(&mut Command::new(&exe))?).map_err(|e| e.to_string())
+}
+
 fn md(check: bool) -> Result<(), String> {
     build_release("fmu-plant")?;
-    let files = [("plant.xml", describe_plant(None, None)?)];
+    build_release("fmu-controller")?;
+    let files = [("plant.xml", describe_plant(None, None)?), ("controller.xml", describe_controller()?)];
     let dir = root().join("modelDescription");
     std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
     let mut drift = Vec::new();
@@ -226,6 +233,35 @@ wind, mooring, platform and wake options. The layout is <code>resources/farm.tom
     Ok(out)
 }
 
+fn package_controller(out: Option<&Path>) -> Result<PathBuf, String> {
+    build_release("fmu-controller")?;
+    let xml = describe_controller()?;
+    let so = target_dir().join("release").join("libfmu_controller.so");
+    let data = std::fs::read(&so).map_err(|e| format!("{}: {e}", so.display()))?;
+    let entries = vec![
+        Entry { path: "modelDescription.xml".into(), data: xml.into_bytes(), executable: false },
+        Entry { path: "binaries/linux64/controller.so".into(), data, executable: true },
+        Entry {
+            path: "documentation/index.html".into(),
+            data: documentation(
+                "controller: floating wind turbine MPC",
+                "<p>FMI 2.0 Co-Simulation FMU of one floating wind turbine's controller (instantiate it once per turbine): \
+a constant-power regulator (generator torque, eq 12 of Jard &amp; Snaiki) and a gain-scheduled model predictive controller \
+(Clarabel QP, move blocking, Table 1 limits) that moves the platform to <code>target_y</code> with collective pitch and nacelle yaw.</p>\n\
+<p>Inputs: measured <code>x, y, vx, vy, rotor_speed, generator_speed, wind_speed</code> and the targets \
+<code>target_x, target_y, power_target</code>. Outputs (discrete, updated at the sample instants): <code>pitch, generator_torque, yaw</code> \
+and diagnostics (<code>solver_status, solve_iterations, solve_time, fallback_count</code>).</p>\n\
+<p>Parameters: <code>model</code> (0 reduced 5-state, 1 15-state), <code>sample_time</code>, horizons, weights, limits, \
+<code>start_delay</code>, <code>neutral_x/neutral_y</code>.</p>",
+            ),
+            executable: false,
+        },
+    ];
+    let out = out.map(Path::to_path_buf).unwrap_or_else(|| target_dir().join("fmu").join("controller.fmu"));
+    write_zip(&out, &entries)?;
+    Ok(out)
+}
+
 fn main() {
     let cli = Cli::parse();
     let result = match cli.cmd {
@@ -233,8 +269,11 @@ fn main() {
         Cmd::Package { which, farm, out } => match which.as_str() {
             "plant" => package_plant(farm.as_deref(), out.as_deref())
                 .map(|p| println!("wrote {}", p.display())),
-            "all" => package_plant(None, None).map(|p| println!("wrote {}", p.display())),
-            other => Err(format!("unknown FMU '{other}' (expected plant or all)")),
+            "controller" => package_controller(out.as_deref()).map(|p| println!("wrote {}", p.display())),
+            "all" => package_plant(None, None)
+                .map(|p| println!("wrote {}", p.display()))
+                .and_then(|()| package_controller(None).map(|p| println!("wrote {}", p.display()))),
+            other => Err(format!("unknown FMU '{other}' (expected plant, controller or all)")),
         },
     };
     if let Err(e) = result {

@@ -610,9 +610,20 @@ impl<M: CoSimModel> Instance<M> {
     }
 
     pub(crate) fn set_real(&mut self, vrs: &[u32], values: &[f64]) {
-        self.set_values(ScalarType::Real, vrs, values, check_real, |m, vr, v| {
-            m.set_real(vr, v)
-        });
+        self.set_values(
+            ScalarType::Real,
+            vrs,
+            values,
+            |spec, v| {
+                if !v.is_finite() && M::accepts_non_finite(spec.vr) {
+                    // The model handles this input's invalid values itself (e.g. a controller
+                    // that holds its plan through a measurement dropout).
+                    return Ok(());
+                }
+                check_real(spec, v)
+            },
+            |m, vr, v| m.set_real(vr, v),
+        );
     }
 
     pub(crate) fn set_integer(&mut self, vrs: &[u32], values: &[i32]) {

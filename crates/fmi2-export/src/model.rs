@@ -113,6 +113,13 @@ pub trait CoSimModel: Sized + Send + Clone + 'static {
     /// Any [`ModelError`]: `fmi2Instantiate` returns NULL, `fmi2Reset` returns `fmi2Error`.
     fn instantiate(resources: Option<&Path>, table: &VarTable) -> Result<Self, ModelError>;
 
+    /// True when the Real input `vr` may receive NaN or infinity: the runtime then passes such a
+    /// value to [`set_real`](CoSimModel::set_real) instead of refusing it (default: never).
+    fn accepts_non_finite(vr: u32) -> bool {
+        let _ = vr;
+        false
+    }
+
     /// Sets a Real variable.
     ///
     /// # Errors
