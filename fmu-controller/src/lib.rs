@@ -20,7 +20,9 @@ use plant_model::farm::FarmParams;
 use std::collections::HashMap;
 use std::path::Path;
 use std::sync::Arc;
-use turbine_control::{Commands, ControllerParams, Measurements, PredictionModelKind, Targets, TurbineController};
+use turbine_control::{
+    Commands, ControllerParams, Measurements, PredictionModelKind, Targets, TurbineController,
+};
 use variables::vr;
 
 /// The controller instance.
@@ -36,7 +38,13 @@ impl Clone for Controller {
     /// The FMU declares `canGetAndSetFMUstate="false"`, so the runtime never clones a running
     /// instance; a clone carries the values but not the controller (it re-initialises).
     fn clone(&self) -> Self {
-        Self { values: self.values.clone(), controller: None, commands: self.commands, start_time: self.start_time, next_sample: 0 }
+        Self {
+            values: self.values.clone(),
+            controller: None,
+            commands: self.commands,
+            start_time: self.start_time,
+            next_sample: 0,
+        }
     }
 }
 
@@ -47,7 +55,11 @@ impl Controller {
 
     fn params(&self) -> ControllerParams {
         ControllerParams {
-            model: if self.value(vr::MODEL) as i32 == 1 { PredictionModelKind::Floating15 } else { PredictionModelKind::Reduced },
+            model: if self.value(vr::MODEL) as i32 == 1 {
+                PredictionModelKind::Floating15
+            } else {
+                PredictionModelKind::Reduced
+            },
             sample_time: self.value(vr::SAMPLE_TIME),
             prediction_horizon: self.value(vr::NP).max(0.0) as usize,
             control_horizon: self.value(vr::NM).max(0.0) as usize,
@@ -90,7 +102,11 @@ impl Controller {
     }
 
     fn targets(&self) -> Targets {
-        Targets { x: self.value(vr::TARGET_X), y: self.value(vr::TARGET_Y), power: self.value(vr::POWER_TARGET) }
+        Targets {
+            x: self.value(vr::TARGET_X),
+            y: self.value(vr::TARGET_Y),
+            power: self.value(vr::POWER_TARGET),
+        }
     }
 }
 
@@ -100,13 +116,23 @@ impl CoSimModel for Controller {
     }
 
     fn instantiate(_resources: Option<&Path>, table: &VarTable) -> Result<Self, ModelError> {
-        let values: HashMap<u32, f64> = table.variables.iter().filter_map(|v| v.start_as_f64().map(|s| (v.vr, s))).collect();
+        let values: HashMap<u32, f64> = table
+            .variables
+            .iter()
+            .filter_map(|v| v.start_as_f64().map(|s| (v.vr, s)))
+            .collect();
         let commands = Commands {
             pitch: values[&vr::INITIAL_PITCH],
             generator_torque: values[&vr::INITIAL_TORQUE],
             yaw: values[&vr::INITIAL_YAW],
         };
-        Ok(Self { values, controller: None, commands, start_time: 0.0, next_sample: 0 })
+        Ok(Self {
+            values,
+            controller: None,
+            commands,
+            start_time: 0.0,
+            next_sample: 0,
+        })
     }
 
     fn accepts_non_finite(vr: u32) -> bool {
@@ -125,10 +151,26 @@ impl CoSimModel for Controller {
             vr::TORQUE => self.commands.generator_torque,
             vr::YAW => self.commands.yaw,
             vr::SOLVE_TIME => d.map_or(0.0, |d| d.solve_time),
-            vr::TARGET_Y_USED => d.map_or(self.value(vr::TARGET_Y), |d| if d.target_y.is_finite() { d.target_y } else { self.value(vr::TARGET_Y) }),
-            vr::POWER_TARGET_USED => d.map_or(self.value(vr::POWER_TARGET), |d| if d.power_target > 0.0 { d.power_target } else { self.value(vr::POWER_TARGET) }),
+            vr::TARGET_Y_USED => d.map_or(self.value(vr::TARGET_Y), |d| {
+                if d.target_y.is_finite() {
+                    d.target_y
+                } else {
+                    self.value(vr::TARGET_Y)
+                }
+            }),
+            vr::POWER_TARGET_USED => d.map_or(self.value(vr::POWER_TARGET), |d| {
+                if d.power_target > 0.0 {
+                    d.power_target
+                } else {
+                    self.value(vr::POWER_TARGET)
+                }
+            }),
             vr::SLACK => d.map_or(0.0, |d| d.slack),
-            _ => self.values.get(&vr).copied().ok_or_else(|| ModelError::error(format!("unknown value reference {vr}")))?,
+            _ => self
+                .values
+                .get(&vr)
+                .copied()
+                .ok_or_else(|| ModelError::error(format!("unknown value reference {vr}")))?,
         })
     }
 
@@ -140,15 +182,26 @@ impl CoSimModel for Controller {
     fn get_integer(&self, vr: u32) -> Result<i32, ModelError> {
         let d = self.controller.as_ref().map(|c| c.diagnostics());
         Ok(match vr {
-            vr::SOLVER_STATUS => d.map_or(turbine_control::controller::status::HOLD, |d| d.solver_status),
+            vr::SOLVER_STATUS => d.map_or(turbine_control::controller::status::HOLD, |d| {
+                d.solver_status
+            }),
             vr::ITERATIONS => d.map_or(0, |d| d.iterations as i32),
             vr::FALLBACKS => d.map_or(0, |d| d.fallback_count.min(i32::MAX as u64) as i32),
             vr::SCHEDULE_INDEX => d.map_or(0, |d| d.schedule_index as i32),
-            _ => self.values.get(&vr).map(|v| *v as i32).ok_or_else(|| ModelError::error(format!("unknown value reference {vr}")))?,
+            _ => self
+                .values
+                .get(&vr)
+                .map(|v| *v as i32)
+                .ok_or_else(|| ModelError::error(format!("unknown value reference {vr}")))?,
         })
     }
 
-    fn enter_initialization(&mut self, start_time: f64, _stop_time: Option<f64>, _log: &mut Log) -> Result<(), ModelError> {
+    fn enter_initialization(
+        &mut self,
+        start_time: f64,
+        _stop_time: Option<f64>,
+        _log: &mut Log,
+    ) -> Result<(), ModelError> {
         self.start_time = start_time;
         Ok(())
     }
@@ -159,8 +212,14 @@ impl CoSimModel for Controller {
         plant.mooring.line_length = self.value(vr::LINE_LENGTH);
         plant.platform.linear_damping = self.value(vr::LINEAR_DAMPING);
         let neutral = [self.value(vr::NEUTRAL_X), self.value(vr::NEUTRAL_Y)];
-        let c = TurbineController::new(params, plant, Arc::new(CpCtTable::fowfsim()), neutral, self.commands)
-            .map_err(|e| ModelError::error(e.to_string()))?;
+        let c = TurbineController::new(
+            params,
+            plant,
+            Arc::new(CpCtTable::fowfsim()),
+            neutral,
+            self.commands,
+        )
+        .map_err(|e| ModelError::error(e.to_string()))?;
         log.info("logEvents", format!("controller initialised: {:?}", c));
         self.controller = Some(c);
         self.next_sample = 0;
@@ -178,13 +237,20 @@ impl CoSimModel for Controller {
             }
             let m = self.measurements();
             let targets = self.targets();
-            let c = self.controller.as_mut().ok_or_else(|| ModelError::error("do_step before initialisation"))?;
+            let c = self
+                .controller
+                .as_mut()
+                .ok_or_else(|| ModelError::error("do_step before initialisation"))?;
             match c.step(s, &m, &targets) {
                 Ok(cmd) => self.commands = cmd,
                 Err(e) => return Err(ModelError::error(format!("t = {s} s: {e}"))),
             }
             for e in &c.diagnostics().events {
-                if e.contains("not finite") || e.contains("fallback") || e.contains("clipped") || e.contains("above the") {
+                if e.contains("not finite")
+                    || e.contains("fallback")
+                    || e.contains("clipped")
+                    || e.contains("above the")
+                {
                     log.warning(e.clone());
                 } else {
                     log.info("logEvents", e.clone());

@@ -72,10 +72,29 @@ pub mod vr {
 }
 
 /// The measured inputs (they may carry NaN: the controller holds its plan and counts).
-pub const MEASUREMENTS: [u32; 7] = [vr::X, vr::Y, vr::VX, vr::VY, vr::ROTOR_SPEED, vr::GENERATOR_SPEED, vr::WIND_SPEED];
+pub const MEASUREMENTS: [u32; 7] = [
+    vr::X,
+    vr::Y,
+    vr::VX,
+    vr::VY,
+    vr::ROTOR_SPEED,
+    vr::GENERATOR_SPEED,
+    vr::WIND_SPEED,
+];
 
-fn real_param(name: &str, vr: u32, start: f64, unit: Option<(&'static str, Option<&'static str>)>, lo: f64, hi: f64, desc: &str) -> VarSpec {
-    let v = VarSpec::real(name, vr, C::Parameter, V::Fixed).start_real(start).range(Some(lo), Some(hi)).describe(desc);
+fn real_param(
+    name: &str,
+    vr: u32,
+    start: f64,
+    unit: Option<(&'static str, Option<&'static str>)>,
+    lo: f64,
+    hi: f64,
+    desc: &str,
+) -> VarSpec {
+    let v = VarSpec::real(name, vr, C::Parameter, V::Fixed)
+        .start_real(start)
+        .range(Some(lo), Some(hi))
+        .describe(desc);
     match unit {
         Some((u, d)) => v.unit(u, d),
         None => v,
@@ -83,7 +102,10 @@ fn real_param(name: &str, vr: u32, start: f64, unit: Option<(&'static str, Optio
 }
 
 fn int_param(name: &str, vr: u32, start: i32, lo: i32, hi: i32, desc: &str) -> VarSpec {
-    VarSpec::integer(name, vr, C::Parameter, V::Fixed).start(Start::Integer(start)).range(Some(f64::from(lo)), Some(f64::from(hi))).describe(desc)
+    VarSpec::integer(name, vr, C::Parameter, V::Fixed)
+        .start(Start::Integer(start))
+        .range(Some(f64::from(lo)), Some(f64::from(hi)))
+        .describe(desc)
 }
 
 /// The table. Start values are the library defaults and the stall-side trim at 14 m/s.
@@ -92,83 +114,440 @@ pub fn variables() -> VarTable {
     let ang = Some(("rad", Some("deg")));
     let rate = Some(("rad/s", Some("deg/s")));
     let speed = Some(("rad/s", Some("rpm")));
-    let meas = |name: &str, vr: u32, start: f64, unit: Option<(&'static str, Option<&'static str>)>, desc: &str| {
-        let v = VarSpec::real(name, vr, C::Input, V::Continuous).start_real(start).describe(desc);
+    let meas = |name: &str,
+                vr: u32,
+                start: f64,
+                unit: Option<(&'static str, Option<&'static str>)>,
+                desc: &str| {
+        let v = VarSpec::real(name, vr, C::Input, V::Continuous)
+            .start_real(start)
+            .describe(desc);
         match unit {
             Some((u, d)) => v.unit(u, d),
             None => v,
         }
     };
-    let inputs: Vec<u32> = vec![vr::X, vr::Y, vr::VX, vr::VY, vr::ROTOR_SPEED, vr::GENERATOR_SPEED, vr::WIND_SPEED, vr::TARGET_X, vr::TARGET_Y, vr::POWER_TARGET];
-    let out = |name: &str, vr: u32, unit: Option<(&'static str, Option<&'static str>)>, desc: &str| {
-        let v = VarSpec::real(name, vr, C::Output, V::Discrete).describe(desc).depends_on(inputs.clone());
-        match unit {
-            Some((u, d)) => v.unit(u, d),
-            None => v,
-        }
+    let inputs: Vec<u32> = vec![
+        vr::X,
+        vr::Y,
+        vr::VX,
+        vr::VY,
+        vr::ROTOR_SPEED,
+        vr::GENERATOR_SPEED,
+        vr::WIND_SPEED,
+        vr::TARGET_X,
+        vr::TARGET_Y,
+        vr::POWER_TARGET,
+    ];
+    let out =
+        |name: &str, vr: u32, unit: Option<(&'static str, Option<&'static str>)>, desc: &str| {
+            let v = VarSpec::real(name, vr, C::Output, V::Discrete)
+                .describe(desc)
+                .depends_on(inputs.clone());
+            match unit {
+                Some((u, d)) => v.unit(u, d),
+                None => v,
+            }
+        };
+    let iout = |name: &str, vr: u32, desc: &str| {
+        VarSpec::integer(name, vr, C::Output, V::Discrete)
+            .describe(desc)
+            .depends_on(inputs.clone())
     };
-    let iout = |name: &str, vr: u32, desc: &str| VarSpec::integer(name, vr, C::Output, V::Discrete).describe(desc).depends_on(inputs.clone());
     let rated_speed = 1173.7 * std::f64::consts::TAU / 60.0;
     let init = plant_model::Controls::default();
     let variables = vec![
         meas("x", vr::X, 84.0, Some(("m", None)), "Measured platform x"),
         meas("y", vr::Y, 0.0, Some(("m", None)), "Measured platform y"),
-        meas("vx", vr::VX, 0.0, Some(("m/s", None)), "Measured platform velocity x"),
-        meas("vy", vr::VY, 0.0, Some(("m/s", None)), "Measured platform velocity y"),
-        meas("rotor_speed", vr::ROTOR_SPEED, rated_speed / 97.0, speed, "Measured rotor speed"),
-        meas("generator_speed", vr::GENERATOR_SPEED, rated_speed, speed, "Measured generator speed"),
-        meas("wind_speed", vr::WIND_SPEED, 14.0, Some(("m/s", None)), "Incident wind speed at the rotor (plant turbine[i].wind_speed)"),
-        meas("target_x", vr::TARGET_X, 84.0, Some(("m", None)), "Target x (constrained, not tracked)"),
+        meas(
+            "vx",
+            vr::VX,
+            0.0,
+            Some(("m/s", None)),
+            "Measured platform velocity x",
+        ),
+        meas(
+            "vy",
+            vr::VY,
+            0.0,
+            Some(("m/s", None)),
+            "Measured platform velocity y",
+        ),
+        meas(
+            "rotor_speed",
+            vr::ROTOR_SPEED,
+            rated_speed / 97.0,
+            speed,
+            "Measured rotor speed",
+        ),
+        meas(
+            "generator_speed",
+            vr::GENERATOR_SPEED,
+            rated_speed,
+            speed,
+            "Measured generator speed",
+        ),
+        meas(
+            "wind_speed",
+            vr::WIND_SPEED,
+            14.0,
+            Some(("m/s", None)),
+            "Incident wind speed at the rotor (plant turbine[i].wind_speed)",
+        ),
+        meas(
+            "target_x",
+            vr::TARGET_X,
+            84.0,
+            Some(("m", None)),
+            "Target x (constrained, not tracked)",
+        ),
         meas("target_y", vr::TARGET_Y, 0.0, Some(("m", None)), "Target y"),
-        meas("power_target", vr::POWER_TARGET, 5.0e6, Some(("W", Some("MW"))), "Electrical power target"),
+        meas(
+            "power_target",
+            vr::POWER_TARGET,
+            5.0e6,
+            Some(("W", Some("MW"))),
+            "Electrical power target",
+        ),
         out("pitch", vr::PITCH, ang, "Collective pitch command"),
-        out("generator_torque", vr::TORQUE, Some(("N.m", Some("kN.m"))), "Generator torque command (HSS, eq 12)"),
+        out(
+            "generator_torque",
+            vr::TORQUE,
+            Some(("N.m", Some("kN.m"))),
+            "Generator torque command (HSS, eq 12)",
+        ),
         out("yaw", vr::YAW, ang, "Nacelle yaw command"),
-        iout("solver_status", vr::SOLVER_STATUS, "0 solved, 1 almost solved, 2 fallback, 3 holding, 4 invalid measurement"),
-        iout("solve_iterations", vr::ITERATIONS, "Interior-point iterations of the last QP"),
+        iout(
+            "solver_status",
+            vr::SOLVER_STATUS,
+            "0 solved, 1 almost solved, 2 fallback, 3 holding, 4 invalid measurement",
+        ),
+        iout(
+            "solve_iterations",
+            vr::ITERATIONS,
+            "Interior-point iterations of the last QP",
+        ),
         // Wall time is not reproducible, so it is a local (readable) variable, not an output:
         // outputs must be deterministic for masters that compare runs.
         VarSpec::real("solve_time", vr::SOLVE_TIME, C::Local, V::Discrete)
             .unit("s", None)
             .describe("Wall time of estimator + QP at the last sample (local: not reproducible)"),
         iout("fallback_count", vr::FALLBACKS, "QPs not solved so far"),
-        iout("schedule_index", vr::SCHEDULE_INDEX, "Active linearisation point (0 = start position)"),
-        out("target_y_used", vr::TARGET_Y_USED, Some(("m", None)), "Target y after clipping to the reachable range"),
-        out("power_target_used", vr::POWER_TARGET_USED, Some(("W", Some("MW"))), "Power target after limiting to the available power"),
-        out("slack", vr::SLACK, None, "Soft-constraint slack of the last QP"),
-        int_param("model", vr::MODEL, 0, 0, 1, "Prediction model: 0 reduced 5-state (plant-consistent), 1 15-state floating turbine"),
-        real_param("sample_time", vr::SAMPLE_TIME, p.sample_time, Some(("s", None)), 0.05, 10.0, "Controller sample time T_s"),
-        int_param("prediction_horizon", vr::NP, p.prediction_horizon as i32, 2, 2000, "Prediction horizon N_p [samples]"),
-        int_param("control_horizon", vr::NM, p.control_horizon as i32, 1, 2000, "Control horizon N_m [blocks, move blocking]"),
-        real_param("weight_y", vr::W_Y, p.weight_y, None, 0.0, 1e8, "Q: sway weight [1/m]"),
-        real_param("weight_generator_speed", vr::W_SPEED, p.weight_generator_speed, None, 0.0, 1e8, "Q: generator-speed weight [1/(rad/s)]"),
-        real_param("weight_pitch_rate", vr::W_PITCH_RATE, p.weight_pitch_rate, None, 0.0, 1e8, "R: pitch-rate weight [1/(rad/s)]"),
-        real_param("weight_yaw_rate", vr::W_YAW_RATE, p.weight_yaw_rate, None, 0.0, 1e8, "R: yaw-rate weight [1/(rad/s)]"),
-        real_param("weight_pitch", vr::W_PITCH, p.weight_pitch, None, 0.0, 1e8, "S: pitch deviation weight [1/rad]"),
-        real_param("weight_yaw", vr::W_YAW, p.weight_yaw, None, 0.0, 1e8, "S: yaw deviation weight [1/rad]"),
-        real_param("pitch_min", vr::PITCH_MIN, p.pitch_min, ang, -std::f64::consts::FRAC_PI_2, 0.0, "Pitch lower limit (Table 1: -30 deg)"),
-        real_param("pitch_max", vr::PITCH_MAX, p.pitch_max, ang, -std::f64::consts::FRAC_PI_2, 1.0, "Pitch upper limit (Table 1: 0 deg, stall side only)"),
-        real_param("pitch_rate_max", vr::PITCH_RATE_MAX, p.pitch_rate_max, rate, 0.0, 1.0, "Pitch rate limit (8 deg/s)"),
-        real_param("yaw_max", vr::YAW_MAX, p.yaw_max, ang, 0.0, std::f64::consts::FRAC_PI_2, "Yaw limit (60 deg)"),
-        real_param("yaw_rate_max", vr::YAW_RATE_MAX, p.yaw_rate_max, rate, 0.0, 0.2, "Yaw rate limit (0.3 deg/s)"),
-        real_param("yaw_excursion_max", vr::YAW_EXCURSION_MAX, p.yaw_excursion_max, ang, 0.0, std::f64::consts::FRAC_PI_2, "Largest planned yaw beyond the target trim yaw"),
-        real_param("torque_max", vr::TORQUE_MAX, p.torque_max, Some(("N.m", Some("kN.m"))), 0.0, 1e6, "Generator torque limit (47.402 kN m)"),
-        real_param("torque_rate_max", vr::TORQUE_RATE_MAX, p.torque_rate_max, Some(("N.m/s", Some("kN.m/s"))), 0.0, 1e7, "Generator torque rate limit (15 kN m/s)"),
-        real_param("generator_speed_min", vr::SPEED_MIN, p.generator_speed_min, speed, 0.0, 1000.0, "Generator speed lower limit (669.3 rpm)"),
-        real_param("generator_speed_max", vr::SPEED_MAX, p.generator_speed_max, speed, 0.0, 1000.0, "Generator speed upper limit (1173.7 rpm)"),
-        real_param("generator_speed_ref", vr::SPEED_REF, p.generator_speed_ref, speed, 0.0, 1000.0, "Generator speed reference (1150 rpm)"),
-        real_param("surge_min", vr::SURGE_MIN, p.surge_min, Some(("m", None)), -500.0, 500.0, "Surge offset lower limit from neutral"),
-        real_param("surge_max", vr::SURGE_MAX, p.surge_max, Some(("m", None)), -500.0, 500.0, "Surge offset upper limit from neutral"),
-        real_param("start_delay", vr::START_DELAY, 0.0, Some(("s", None)), 0.0, 1e6, "Hold the start position until this time (paper: 500 s for turbine 3)"),
-        real_param("neutral_x", vr::NEUTRAL_X, 0.0, Some(("m", None)), -1e6, 1e6, "Neutral position x of this turbine (anchor-pattern centre)"),
-        real_param("neutral_y", vr::NEUTRAL_Y, 0.0, Some(("m", None)), -1e6, 1e6, "Neutral position y"),
-        real_param("initial_pitch", vr::INITIAL_PITCH, init.pitch, ang, -std::f64::consts::FRAC_PI_2, 1.0, "Pitch output before the first sample"),
-        real_param("initial_generator_torque", vr::INITIAL_TORQUE, init.generator_torque, Some(("N.m", Some("kN.m"))), 0.0, 1e6, "Torque output before the first sample"),
-        real_param("initial_yaw", vr::INITIAL_YAW, 0.0, ang, -std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2, "Yaw output before the first sample"),
-        real_param("mooring_line_length", vr::LINE_LENGTH, 920.0, Some(("m", None)), 187.0, 3000.0, "Mooring line length of the prediction model"),
-        real_param("platform_linear_damping", vr::LINEAR_DAMPING, 1.0e6, Some(("N.s/m", None)), 0.0, 1e10, "Linear damper of the prediction model"),
-        int_param("schedule_points", vr::SCHEDULE_POINTS, p.schedule_points as i32, 2, 20, "Linearisation points from the start to the target position"),
-        int_param("max_invalid_samples", vr::MAX_INVALID, p.max_invalid_samples as i32, 0, 1000, "Consecutive non-finite measurements tolerated before fmi2Error"),
+        iout(
+            "schedule_index",
+            vr::SCHEDULE_INDEX,
+            "Active linearisation point (0 = start position)",
+        ),
+        out(
+            "target_y_used",
+            vr::TARGET_Y_USED,
+            Some(("m", None)),
+            "Target y after clipping to the reachable range",
+        ),
+        out(
+            "power_target_used",
+            vr::POWER_TARGET_USED,
+            Some(("W", Some("MW"))),
+            "Power target after limiting to the available power",
+        ),
+        out(
+            "slack",
+            vr::SLACK,
+            None,
+            "Soft-constraint slack of the last QP",
+        ),
+        int_param(
+            "model",
+            vr::MODEL,
+            0,
+            0,
+            1,
+            "Prediction model: 0 reduced 5-state (plant-consistent), 1 15-state floating turbine",
+        ),
+        real_param(
+            "sample_time",
+            vr::SAMPLE_TIME,
+            p.sample_time,
+            Some(("s", None)),
+            0.05,
+            10.0,
+            "Controller sample time T_s",
+        ),
+        int_param(
+            "prediction_horizon",
+            vr::NP,
+            p.prediction_horizon as i32,
+            2,
+            2000,
+            "Prediction horizon N_p [samples]",
+        ),
+        int_param(
+            "control_horizon",
+            vr::NM,
+            p.control_horizon as i32,
+            1,
+            2000,
+            "Control horizon N_m [blocks, move blocking]",
+        ),
+        real_param(
+            "weight_y",
+            vr::W_Y,
+            p.weight_y,
+            None,
+            0.0,
+            1e8,
+            "Q: sway weight [1/m]",
+        ),
+        real_param(
+            "weight_generator_speed",
+            vr::W_SPEED,
+            p.weight_generator_speed,
+            None,
+            0.0,
+            1e8,
+            "Q: generator-speed weight [1/(rad/s)]",
+        ),
+        real_param(
+            "weight_pitch_rate",
+            vr::W_PITCH_RATE,
+            p.weight_pitch_rate,
+            None,
+            0.0,
+            1e8,
+            "R: pitch-rate weight [1/(rad/s)]",
+        ),
+        real_param(
+            "weight_yaw_rate",
+            vr::W_YAW_RATE,
+            p.weight_yaw_rate,
+            None,
+            0.0,
+            1e8,
+            "R: yaw-rate weight [1/(rad/s)]",
+        ),
+        real_param(
+            "weight_pitch",
+            vr::W_PITCH,
+            p.weight_pitch,
+            None,
+            0.0,
+            1e8,
+            "S: pitch deviation weight [1/rad]",
+        ),
+        real_param(
+            "weight_yaw",
+            vr::W_YAW,
+            p.weight_yaw,
+            None,
+            0.0,
+            1e8,
+            "S: yaw deviation weight [1/rad]",
+        ),
+        real_param(
+            "pitch_min",
+            vr::PITCH_MIN,
+            p.pitch_min,
+            ang,
+            -std::f64::consts::FRAC_PI_2,
+            0.0,
+            "Pitch lower limit (Table 1: -30 deg)",
+        ),
+        real_param(
+            "pitch_max",
+            vr::PITCH_MAX,
+            p.pitch_max,
+            ang,
+            -std::f64::consts::FRAC_PI_2,
+            1.0,
+            "Pitch upper limit (Table 1: 0 deg, stall side only)",
+        ),
+        real_param(
+            "pitch_rate_max",
+            vr::PITCH_RATE_MAX,
+            p.pitch_rate_max,
+            rate,
+            0.0,
+            1.0,
+            "Pitch rate limit (8 deg/s)",
+        ),
+        real_param(
+            "yaw_max",
+            vr::YAW_MAX,
+            p.yaw_max,
+            ang,
+            0.0,
+            std::f64::consts::FRAC_PI_2,
+            "Yaw limit (60 deg)",
+        ),
+        real_param(
+            "yaw_rate_max",
+            vr::YAW_RATE_MAX,
+            p.yaw_rate_max,
+            rate,
+            0.0,
+            0.2,
+            "Yaw rate limit (0.3 deg/s)",
+        ),
+        real_param(
+            "yaw_excursion_max",
+            vr::YAW_EXCURSION_MAX,
+            p.yaw_excursion_max,
+            ang,
+            0.0,
+            std::f64::consts::FRAC_PI_2,
+            "Largest planned yaw beyond the target trim yaw",
+        ),
+        real_param(
+            "torque_max",
+            vr::TORQUE_MAX,
+            p.torque_max,
+            Some(("N.m", Some("kN.m"))),
+            0.0,
+            1e6,
+            "Generator torque limit (47.402 kN m)",
+        ),
+        real_param(
+            "torque_rate_max",
+            vr::TORQUE_RATE_MAX,
+            p.torque_rate_max,
+            Some(("N.m/s", Some("kN.m/s"))),
+            0.0,
+            1e7,
+            "Generator torque rate limit (15 kN m/s)",
+        ),
+        real_param(
+            "generator_speed_min",
+            vr::SPEED_MIN,
+            p.generator_speed_min,
+            speed,
+            0.0,
+            1000.0,
+            "Generator speed lower limit (669.3 rpm)",
+        ),
+        real_param(
+            "generator_speed_max",
+            vr::SPEED_MAX,
+            p.generator_speed_max,
+            speed,
+            0.0,
+            1000.0,
+            "Generator speed upper limit (1173.7 rpm)",
+        ),
+        real_param(
+            "generator_speed_ref",
+            vr::SPEED_REF,
+            p.generator_speed_ref,
+            speed,
+            0.0,
+            1000.0,
+            "Generator speed reference (1150 rpm)",
+        ),
+        real_param(
+            "surge_min",
+            vr::SURGE_MIN,
+            p.surge_min,
+            Some(("m", None)),
+            -500.0,
+            500.0,
+            "Surge offset lower limit from neutral",
+        ),
+        real_param(
+            "surge_max",
+            vr::SURGE_MAX,
+            p.surge_max,
+            Some(("m", None)),
+            -500.0,
+            500.0,
+            "Surge offset upper limit from neutral",
+        ),
+        real_param(
+            "start_delay",
+            vr::START_DELAY,
+            0.0,
+            Some(("s", None)),
+            0.0,
+            1e6,
+            "Hold the start position until this time (paper: 500 s for turbine 3)",
+        ),
+        real_param(
+            "neutral_x",
+            vr::NEUTRAL_X,
+            0.0,
+            Some(("m", None)),
+            -1e6,
+            1e6,
+            "Neutral position x of this turbine (anchor-pattern centre)",
+        ),
+        real_param(
+            "neutral_y",
+            vr::NEUTRAL_Y,
+            0.0,
+            Some(("m", None)),
+            -1e6,
+            1e6,
+            "Neutral position y",
+        ),
+        real_param(
+            "initial_pitch",
+            vr::INITIAL_PITCH,
+            init.pitch,
+            ang,
+            -std::f64::consts::FRAC_PI_2,
+            1.0,
+            "Pitch output before the first sample",
+        ),
+        real_param(
+            "initial_generator_torque",
+            vr::INITIAL_TORQUE,
+            init.generator_torque,
+            Some(("N.m", Some("kN.m"))),
+            0.0,
+            1e6,
+            "Torque output before the first sample",
+        ),
+        real_param(
+            "initial_yaw",
+            vr::INITIAL_YAW,
+            0.0,
+            ang,
+            -std::f64::consts::FRAC_PI_2,
+            std::f64::consts::FRAC_PI_2,
+            "Yaw output before the first sample",
+        ),
+        real_param(
+            "mooring_line_length",
+            vr::LINE_LENGTH,
+            920.0,
+            Some(("m", None)),
+            187.0,
+            3000.0,
+            "Mooring line length of the prediction model",
+        ),
+        real_param(
+            "platform_linear_damping",
+            vr::LINEAR_DAMPING,
+            1.0e6,
+            Some(("N.s/m", None)),
+            0.0,
+            1e10,
+            "Linear damper of the prediction model",
+        ),
+        int_param(
+            "schedule_points",
+            vr::SCHEDULE_POINTS,
+            p.schedule_points as i32,
+            2,
+            20,
+            "Linearisation points from the start to the target position",
+        ),
+        int_param(
+            "max_invalid_samples",
+            vr::MAX_INVALID,
+            p.max_invalid_samples as i32,
+            0,
+            1000,
+            "Consecutive non-finite measurements tolerated before fmi2Error",
+        ),
     ];
     VarTable {
         model_name: "controller".into(),

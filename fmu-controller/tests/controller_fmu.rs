@@ -3,8 +3,8 @@
 //! (both FMU crates' models, no C ABI; the C ABI is exercised by fmpy in scripts/check_fmu.py).
 
 use fmi2_export::{CoSimModel, Log};
-use fmu_controller::variables::{self, vr};
 use fmu_controller::Controller;
+use fmu_controller::variables::{self, vr};
 use std::path::Path;
 
 #[test]
@@ -14,8 +14,12 @@ fn committed_model_description_matches_the_variable_table() {
     if std::env::var_os("BLESS").is_some() {
         std::fs::write(&path, &xml).unwrap();
     }
-    let committed = std::fs::read_to_string(&path).expect("modelDescription/controller.xml is committed");
-    assert!(committed == xml, "modelDescription/controller.xml drifted from the Rust table: run `cargo xtask md`");
+    let committed =
+        std::fs::read_to_string(&path).expect("modelDescription/controller.xml is committed");
+    assert!(
+        committed == xml,
+        "modelDescription/controller.xml drifted from the Rust table: run `cargo xtask md`"
+    );
 }
 
 #[test]

@@ -108,7 +108,10 @@ fn describe_controller() -> Result<String, String> {
 fn md(check: bool) -> Result<(), String> {
     build_release("fmu-plant")?;
     build_release("fmu-controller")?;
-    let files = [("plant.xml", describe_plant(None, None)?), ("controller.xml", describe_controller()?)];
+    let files = [
+        ("plant.xml", describe_plant(None, None)?),
+        ("controller.xml", describe_controller()?),
+    ];
     let dir = root().join("modelDescription");
     std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
     let mut drift = Vec::new();
@@ -239,8 +242,16 @@ fn package_controller(out: Option<&Path>) -> Result<PathBuf, String> {
     let so = target_dir().join("release").join("libfmu_controller.so");
     let data = std::fs::read(&so).map_err(|e| format!("{}: {e}", so.display()))?;
     let entries = vec![
-        Entry { path: "modelDescription.xml".into(), data: xml.into_bytes(), executable: false },
-        Entry { path: "binaries/linux64/controller.so".into(), data, executable: true },
+        Entry {
+            path: "modelDescription.xml".into(),
+            data: xml.into_bytes(),
+            executable: false,
+        },
+        Entry {
+            path: "binaries/linux64/controller.so".into(),
+            data,
+            executable: true,
+        },
         Entry {
             path: "documentation/index.html".into(),
             data: documentation(
@@ -257,7 +268,9 @@ and diagnostics (<code>solver_status, solve_iterations, solve_time, fallback_cou
             executable: false,
         },
     ];
-    let out = out.map(Path::to_path_buf).unwrap_or_else(|| target_dir().join("fmu").join("controller.fmu"));
+    let out = out
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| target_dir().join("fmu").join("controller.fmu"));
     write_zip(&out, &entries)?;
     Ok(out)
 }
@@ -269,11 +282,15 @@ fn main() {
         Cmd::Package { which, farm, out } => match which.as_str() {
             "plant" => package_plant(farm.as_deref(), out.as_deref())
                 .map(|p| println!("wrote {}", p.display())),
-            "controller" => package_controller(out.as_deref()).map(|p| println!("wrote {}", p.display())),
+            "controller" => {
+                package_controller(out.as_deref()).map(|p| println!("wrote {}", p.display()))
+            }
             "all" => package_plant(None, None)
                 .map(|p| println!("wrote {}", p.display()))
                 .and_then(|()| package_controller(None).map(|p| println!("wrote {}", p.display()))),
-            other => Err(format!("unknown FMU '{other}' (expected plant, controller or all)")),
+            other => Err(format!(
+                "unknown FMU '{other}' (expected plant, controller or all)"
+            )),
         },
     };
     if let Err(e) = result {

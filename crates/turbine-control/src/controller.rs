@@ -211,6 +211,11 @@ impl TurbineController {
         &self.diag
     }
 
+    /// The MPC of the active schedule point (for benchmarks and offline replay).
+    pub fn active_mpc(&self) -> Option<&Mpc> {
+        self.schedule.get(self.active).map(|p| &p.mpc)
+    }
+
     /// The commands currently applied.
     pub fn commands(&self) -> Commands {
         self.last

@@ -9,16 +9,17 @@
 //!
 //! Decision vector `z = [p_0..p_(Nm-1), r_0..r_(Nm-1), s]` (`s` >= 0: one slack softening the
 //! generator-speed and surge limits, so the QP is always feasible). Cost (eq 17, summed over the
-//! whole horizon): `Q_y (y - y*)^2 + Q_w (w_g - w*)^2 + R_b (db/dt)^2 + R_g (dg/dt)^2
-//! + S_b (b - b*)^2 + S_g (g - g*)^2 + rho s^2`. Constraints at sampled steps: pitch limits and
-//! rate, generator speed and surge (soft); at every block end: the yaw limits; per block: the yaw
-//! rate.
+//! whole horizon): `Q_y (y - y*)^2 + Q_w (w_g - w*)^2 + R_b (db/dt)^2 + R_g (dg/dt)^2 +
+//! S_b (b - b*)^2 + S_g (g - g*)^2 + rho s^2`. Constraints at sampled steps: pitch limits and
+//! rate, generator speed and surge (soft); at every block end: the yaw limits; per block: the
+//! yaw rate.
 //!
 //! Everything that multiplies `z` depends only on the operating point, so `P` and `A` of the QP
 //! are built once per operating point; each sample only updates `q` and `b` in place (Clarabel's
 //! `update_q`/`update_b`, presolve off, structural zeros kept), with no allocation in the solve
 //! path beyond Clarabel's own.
-#![allow(non_snake_case)]
+// Index loops mirror the horizon algebra (k = sample, j = block) more clearly than iterators.
+#![allow(non_snake_case, clippy::needless_range_loop)]
 
 use crate::ControlError;
 use crate::linear::DiscreteModel;
@@ -112,6 +113,8 @@ pub struct Mpc {
     b: Vec<f64>,
     hx: Vec<DVector<f64>>,
     solver: DefaultSolver<f64>,
+    hess: DMatrix<f64>,
+    amat: DMatrix<f64>,
     slack_linear: f64,
     /// Pitch-input rows a_b,k of the constraint/cost algebra (k = 0..Np-1) and yaw rows.
     pitch_rows: DMatrix<f64>,
@@ -137,6 +140,7 @@ fn settings(p: &ControllerParams) -> Result<DefaultSettings<f64>, ControlError> 
         .tol_gap_abs(p.tolerance)
         .tol_gap_rel(p.tolerance)
         .tol_feas(p.tolerance)
+        .iterative_refinement_enable(false)
         .build()
         .map_err(|e| ControlError::Parameter(format!("Clarabel settings: {e}")))
 }
@@ -270,8 +274,11 @@ impl Mpc {
         let scale = 1.0 / np as f64;
         hess *= scale;
         // Constraint rows.
-        let mut sampled: Vec<usize> = (0..np.min(10)).collect();
-        for k in (10..np).step_by(10) {
+        // Pitch, speed and surge limits are imposed at the first samples (where the applied move
+        // is decided), at every block end and every 25 samples: enough to shape the plan while
+        // keeping the QP small (the applied input is clipped to Table 1 regardless).
+        let mut sampled: Vec<usize> = (0..np.min(3)).collect();
+        for k in (25..np).step_by(25) {
             sampled.push(k);
         }
         for e in &block_end {
@@ -367,10 +374,28 @@ impl Mpc {
             b,
             hx: vec![DVector::zeros(nx); np + 1],
             solver,
+            hess,
+            amat,
             slack_linear: p.slack_weight * 0.1,
             pitch_rows,
             yaw_rows,
         })
+    }
+
+    /// The QP of the last solve, dense: `(P (upper and lower), q, A, b)` for `min 1/2 z'Pz + q'z`
+    /// s.t. `A z <= b` (for baselines and offline replay).
+    pub fn qp_data(&self) -> (DMatrix<f64>, Vec<f64>, DMatrix<f64>, Vec<f64>) {
+        (
+            self.hess.clone(),
+            self.q.clone(),
+            self.amat.clone(),
+            self.b.clone(),
+        )
+    }
+
+    /// Length of the sample step [s] and the number of blocks (the first yaw rate is `z[nm]`).
+    pub fn first_move_indices(&self) -> (usize, usize) {
+        (0, self.nm)
     }
 
     /// Number of QP constraint rows.

@@ -133,7 +133,7 @@ impl Default for ControllerParams {
             max_invalid_samples: 3,
             fallback_hold: 10,
             max_iterations: 60,
-            tolerance: 1e-7,
+            tolerance: 1e-6,
         }
     }
 }

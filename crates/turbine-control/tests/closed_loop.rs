@@ -18,16 +18,25 @@ use turbine_control::{
 
 /// What one closed-loop run reports.
 #[derive(Debug, Clone)]
-pub struct Report {
-    pub time_to_target: Option<f64>,
-    pub rmse_after: f64,
-    pub max_error_after: f64,
-    pub worst_margin: f64,
-    pub worst_violation: String,
-    pub power_error_max: f64,
-    pub fallbacks: u64,
-    pub max_speed_rpm: f64,
-    pub min_speed_rpm: f64,
+struct Report {
+    /// First time within 2 m of the target [s].
+    time_to_target: Option<f64>,
+    /// RMSE of the sway after arrival [m].
+    rmse_after: f64,
+    /// Largest sway error after arrival [m].
+    max_error_after: f64,
+    /// Smallest margin to any Table 1 / speed limit (negative: violated), SI.
+    worst_margin: f64,
+    /// Which limit had the smallest margin, and when.
+    worst_violation: String,
+    /// Largest relative electrical power error after 120 s.
+    power_error_max: f64,
+    /// QPs not solved.
+    fallbacks: u64,
+    /// Largest generator speed seen [rpm].
+    max_speed_rpm: f64,
+    /// Smallest generator speed seen [rpm].
+    min_speed_rpm: f64,
 }
 
 fn run(target_y: f64, turbulent: bool, kind: PredictionModelKind, duration: f64) -> Report {
@@ -176,6 +185,17 @@ fn check(target: f64, turbulent: bool, kind: PredictionModelKind) {
     let t = r.time_to_target.expect("reaches the target");
     assert!(t <= 900.0, "time to target {t} s > 900 s");
     assert!(r.rmse_after <= 2.0, "RMSE after arrival {} m", r.rmse_after);
+    assert!(
+        r.max_error_after <= 2.0,
+        "left the 2 m band after arrival: {} m",
+        r.max_error_after
+    );
+    assert!(
+        r.max_speed_rpm <= 1173.7 + 1e-9 && r.min_speed_rpm >= 669.3,
+        "speed {}..{} rpm",
+        r.min_speed_rpm,
+        r.max_speed_rpm
+    );
     assert!(
         r.worst_margin >= -1e-9,
         "constraint violated: {} ({})",
