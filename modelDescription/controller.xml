@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="controller" guid="{db1f4e86-ede0-5a8e-9928-95056ef371e3}" description="Floating wind turbine controller: constant-power regulator (eq 12) and gain-scheduled MPC on Clarabel moving the platform with pitch and yaw (eq 17, Table 1)" version="0.1.0" generationTool="fowf-fmu fmi2 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="controller" guid="{edd327c2-b32d-5a19-b4c2-f66d7aa4b8ae}" description="Floating wind turbine controller: constant-power regulator (eq 12) and gain-scheduled MPC on Clarabel moving the platform with pitch and yaw (eq 17, Table 1)" version="0.1.0" generationTool="fowf-fmu fmi2 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="controller" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="false" canSerializeFMUstate="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -145,7 +145,7 @@
     </ScalarVariable>
     <!-- index 25 -->
     <ScalarVariable name="control_horizon" valueReference="103" description="Control horizon N_m [blocks, move blocking]" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="1" max="2000" start="10"/>
+      <Integer min="1" max="2000" start="6"/>
     </ScalarVariable>
     <!-- index 26 -->
     <ScalarVariable name="weight_y" valueReference="104" description="Q: sway weight [1/m]" causality="parameter" variability="fixed" initial="exact">

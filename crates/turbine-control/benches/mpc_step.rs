@@ -88,6 +88,8 @@ fn main() {
         power: 5.0e6,
     };
     let mut times = Vec::new();
+    let mut qp_times = Vec::new();
+    let mut iters = Vec::new();
     let mut unsolved = 0;
     let mut qps = Vec::new();
     let mut moves = Vec::new();
@@ -107,6 +109,8 @@ fn main() {
         let d = ctl.diagnostics();
         if d.events.iter().all(|e| !e.starts_with("schedule")) {
             times.push(d.solve_time);
+            qp_times.push(d.qp_time);
+            iters.push(f64::from(d.iterations));
         }
         if d.solver_status >= 2 {
             unsolved += 1;
@@ -136,7 +140,12 @@ fn main() {
         plant.outputs(0).position[1]
     );
     println!(
-        "Clarabel (estimator + QP, tol 1e-6, no refinement): median {:.1} us, p99 {:.1} us",
+        "  of which the QP (free response, update, Clarabel): median {:.1} us; iterations median {}",
+        pct(&mut qp_times.clone(), 0.5) * 1e6,
+        pct(&mut iters.clone(), 0.5)
+    );
+    println!(
+        "Clarabel (estimator + QP, tol 1e-5, no refinement): median {:.1} us, p99 {:.1} us",
         med * 1e6,
         p99 * 1e6
     );

@@ -115,6 +115,7 @@ pub struct Mpc {
     solver: DefaultSolver<f64>,
     hess: DMatrix<f64>,
     amat: DMatrix<f64>,
+    drive: DVector<f64>,
     slack_linear: f64,
     /// Pitch-input rows a_b,k of the constraint/cost algebra (k = 0..Np-1) and yaw rows.
     pitch_rows: DMatrix<f64>,
@@ -275,14 +276,13 @@ impl Mpc {
         hess *= scale;
         // Constraint rows.
         // Pitch, speed and surge limits are imposed at the first samples (where the applied move
-        // is decided), at every block end and every 25 samples: enough to shape the plan while
-        // keeping the QP small (the applied input is clipped to Table 1 regardless).
+        // is decided) and at every other block end: enough to shape the plan while keeping the
+        // QP small (the applied input is clipped to Table 1 regardless).
         let mut sampled: Vec<usize> = (0..np.min(3)).collect();
-        for k in (25..np).step_by(25) {
-            sampled.push(k);
-        }
-        for e in &block_end {
-            sampled.push(*e);
+        for (j, e) in block_end.iter().enumerate() {
+            if j % 2 == 0 || j + 1 == block_end.len() {
+                sampled.push(*e);
+            }
         }
         sampled.sort_unstable();
         sampled.dedup();
@@ -376,6 +376,7 @@ impl Mpc {
             solver,
             hess,
             amat,
+            drive: DVector::zeros(nx),
             slack_linear: p.slack_weight * 0.1,
             pitch_rows,
             yaw_rows,
@@ -413,10 +414,15 @@ impl Mpc {
         let nz = self.nz;
         // Free response h_k.
         self.hx[0].copy_from(&inp.x0);
-        let drive = &self.b_yaw * inp.yaw_prev + &self.e * inp.wind + &self.bd * &inp.disturbance;
+        // drive = B_g g0 + E dv + B_d d, then h_(k+1) = A_K h_k + drive, in preallocated buffers.
+        self.drive.copy_from(&self.e);
+        self.drive *= inp.wind;
+        self.drive.axpy(inp.yaw_prev, &self.b_yaw, 1.0);
+        self.drive.gemv(1.0, &self.bd, &inp.disturbance, 1.0);
         for k in 0..self.np {
-            let next = &self.ak * &self.hx[k] + &drive;
-            self.hx[k + 1] = next;
+            let (done, rest) = self.hx.split_at_mut(k + 1);
+            rest[0].copy_from(&self.drive);
+            rest[0].gemv(1.0, &self.ak, &done[k], 1.0);
         }
         let pitch_c = |k: usize, hx: &[DVector<f64>], kp: &DVector<f64>| -> f64 { kp.dot(&hx[k]) };
         // Linear cost term.
@@ -503,17 +509,23 @@ impl Mpc {
         }
     }
 
-    /// The planned pitch and yaw deviations over the horizon for the last solution (used by the
-    /// fallback to keep following a plan when a later solve fails).
-    pub fn plan(&self, inp: &MpcInputs) -> Vec<[f64; 2]> {
-        let z = DVector::from_column_slice(&self.solver.solution.x);
-        (0..self.np)
-            .map(|k| {
-                let p = self.pitch_rows.row(k).dot(&z.transpose()) + self.k_pitch.dot(&self.hx[k]);
-                let g = self.yaw_rows.row(k).dot(&z.transpose()) + inp.yaw_prev;
-                [p, g]
-            })
-            .collect()
+    /// Writes the planned pitch and yaw deviations over the horizon of the last solution into
+    /// `out` (used by the fallback to keep following a plan when a later solve fails); `out`
+    /// keeps its allocation from sample to sample.
+    pub fn plan_into(&self, inp: &MpcInputs, out: &mut Vec<[f64; 2]>) {
+        let z = &self.solver.solution.x;
+        out.clear();
+        for k in 0..self.np {
+            let pr = self.pitch_rows.row(k);
+            let yr = self.yaw_rows.row(k);
+            let mut p = self.k_pitch.dot(&self.hx[k]);
+            let mut g = inp.yaw_prev;
+            for j in 0..self.nz {
+                p += pr[j] * z[j];
+                g += yr[j] * z[j];
+            }
+            out.push([p, g]);
+        }
     }
 
     /// Index of the block of step `k`.

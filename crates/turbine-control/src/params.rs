@@ -102,7 +102,7 @@ impl Default for ControllerParams {
             model: PredictionModelKind::Reduced,
             sample_time: 1.0,
             prediction_horizon: 150,
-            control_horizon: 10,
+            control_horizon: 6,
             weight_y: 1.0,
             weight_generator_speed: 1.0 / (2.5 * rpm),
             weight_pitch_rate: 1.0 / 2f64.to_radians(),
@@ -133,7 +133,7 @@ impl Default for ControllerParams {
             max_invalid_samples: 3,
             fallback_hold: 10,
             max_iterations: 60,
-            tolerance: 1e-6,
+            tolerance: 1e-5,
         }
     }
 }

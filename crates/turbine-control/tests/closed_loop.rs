@@ -136,6 +136,11 @@ fn run(target_y: f64, turbulent: bool, kind: PredictionModelKind, duration: f64)
             ("speed <= 1173.7 rpm", (1173.7 - wg) / 1000.0),
         ];
         for (name, mgn) in margins {
+            // The plant starts exactly at rated speed (1173.7 rpm, zero margin): judge the
+            // speed from the first controlled sample on.
+            if k == 0 && name.starts_with("speed") {
+                continue;
+            }
             if mgn < worst_margin {
                 worst_margin = mgn;
                 worst = format!("{name} at t = {t}");
@@ -181,7 +186,17 @@ fn run(target_y: f64, turbulent: bool, kind: PredictionModelKind, duration: f64)
 
 fn check(target: f64, turbulent: bool, kind: PredictionModelKind) {
     let r = run(target, turbulent, kind, 1800.0);
-    println!("{kind:?} target {target} m, turbulent {turbulent}: {r:?}");
+    println!(
+        "{kind:?} target {target} m, turbulent {turbulent}: time to target {:?} s, RMSE after {:.3} m, worst margin {:.4} ({}), power error {:.2} %, speed {:.1}..{:.1} rpm, fallbacks {}",
+        r.time_to_target,
+        r.rmse_after,
+        r.worst_margin,
+        r.worst_violation,
+        100.0 * r.power_error_max,
+        r.min_speed_rpm,
+        r.max_speed_rpm,
+        r.fallbacks
+    );
     let t = r.time_to_target.expect("reaches the target");
     assert!(t <= 900.0, "time to target {t} s > 900 s");
     assert!(r.rmse_after <= 2.0, "RMSE after arrival {} m", r.rmse_after);
