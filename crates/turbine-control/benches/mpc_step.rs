@@ -9,14 +9,9 @@ use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
 };
 use nalgebra::DMatrix;
-use plant_model::aero::CpCtTable;
-use plant_model::farm::{ActuationMode, Controls, FarmModel, FarmParams};
-use plant_model::wind::{VonKarmanParams, WindField};
-use plant_model::{GridLayout, Layout};
-use std::sync::Arc;
 use std::time::Instant;
-use turbine_control::{Commands, ControllerParams, Measurements, Targets, TurbineController};
-
+use turbine_control::testbed::SingleTurbine;
+use turbine_control::{ControllerParams, Targets};
 fn pct(v: &mut [f64], p: f64) -> f64 {
     v.sort_by(f64::total_cmp);
     v[((v.len() - 1) as f64 * p).round() as usize]
@@ -47,41 +42,10 @@ fn dense(m: &DMatrix<f64>) -> ClCsc<f64> {
 }
 
 fn main() {
-    let table = Arc::new(CpCtTable::fowfsim());
-    let layout = Layout::grid(&GridLayout {
-        rows: 1,
-        columns: 1,
-        spacing_x: 882.0,
-        spacing_y: 882.0,
-        initial_offset_x: 84.0,
-        initial_offset_y: 0.0,
-    })
-    .unwrap();
-    let pp = FarmParams {
-        actuation: ActuationMode::Rotor,
-        ..FarmParams::default()
-    };
-    let wind = WindField::Series(Arc::new(
-        VonKarmanParams::default().synthesise(true).unwrap(),
-    ));
-    let mut plant = FarmModel::new(&layout, pp.clone(), wind, table.clone()).unwrap();
-    plant.initialize(0.0).unwrap();
-    let init = Controls::default();
     let params = ControllerParams::default();
     let nm = params.control_horizon;
     let ts = params.sample_time;
-    let mut ctl = TurbineController::new(
-        params,
-        pp,
-        table,
-        [0.0, 0.0],
-        Commands {
-            pitch: init.pitch,
-            generator_torque: init.generator_torque,
-            yaw: init.yaw,
-        },
-    )
-    .unwrap();
+    let mut tb = SingleTurbine::new(params, true).unwrap();
     let targets = Targets {
         x: 84.0,
         y: 72.0,
@@ -92,21 +56,10 @@ fn main() {
     let mut iters = Vec::new();
     let mut unsolved = 0;
     let mut qps = Vec::new();
-    let mut moves = Vec::new();
-    for k in 0..3600 {
-        let t = k as f64;
-        let o = *plant.outputs(0);
-        let m = Measurements {
-            x: o.position[0],
-            y: o.position[1],
-            vx: o.velocity[0],
-            vy: o.velocity[1],
-            rotor_speed: o.rotor_speed,
-            generator_speed: o.generator_speed,
-            wind_speed: o.inflow[0].hypot(o.inflow[1]),
-        };
-        let c = ctl.step(t, &m, &targets).unwrap();
-        let d = ctl.diagnostics();
+    for _ in 0..3600 {
+        tb.step(&targets).unwrap();
+        let d = tb.controller.diagnostics();
+        // Samples that (re)built the schedule include trims and linearisations: not a QP step.
         if d.events.iter().all(|e| !e.starts_with("schedule")) {
             times.push(d.solve_time);
             qp_times.push(d.qp_time);
@@ -115,30 +68,17 @@ fn main() {
         if d.solver_status >= 2 {
             unsolved += 1;
         }
-        if let Some(mpc) = ctl.active_mpc() {
+        if let Some(mpc) = tb.controller.active_mpc() {
             qps.push(mpc.qp_data());
         }
-        moves.push((c.pitch, c.yaw));
-        plant
-            .set_controls(
-                0,
-                Controls {
-                    axial_induction: 0.3,
-                    pitch: c.pitch,
-                    generator_torque: c.generator_torque,
-                    yaw: c.yaw,
-                },
-            )
-            .unwrap();
-        plant.step(t, ts).unwrap();
     }
-    let med = pct(&mut times.clone(), 0.5);
-    let p99 = pct(&mut times.clone(), 0.99);
     println!(
         "closed-loop hour: {} samples, final y = {:.2} m, unsolved QPs: {unsolved}",
         times.len(),
-        plant.outputs(0).position[1]
+        tb.outputs().position[1]
     );
+    let med = pct(&mut times.clone(), 0.5);
+    let p99 = pct(&mut times.clone(), 0.99);
     println!(
         "  of which the QP (free response, update, Clarabel): median {:.1} us; iterations median {}",
         pct(&mut qp_times.clone(), 0.5) * 1e6,
@@ -270,5 +210,4 @@ fn main() {
         "ratio OSQP / Clarabel (QP only, medians): {:.2}",
         os_med / pct(&mut cl_times.clone(), 0.5)
     );
-    let _ = moves;
 }

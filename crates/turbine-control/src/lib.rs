@@ -21,6 +21,7 @@ pub mod linear;
 pub mod mpc;
 pub mod params;
 pub mod prediction;
+pub mod testbed;
 pub mod trim;
 
 pub use controller::{Commands, Diagnostics, Measurements, Targets, TurbineController};

@@ -7,14 +7,8 @@
 //! speed within 669.3-1173.7 rpm; electrical power within 2 % of its target whenever the wind
 //! allows.
 
-use plant_model::aero::CpCtTable;
-use plant_model::farm::{ActuationMode, Controls, FarmModel, FarmParams};
-use plant_model::wind::{VonKarmanParams, WindField};
-use plant_model::{GridLayout, Layout};
-use std::sync::Arc;
-use turbine_control::{
-    Commands, ControllerParams, Measurements, PredictionModelKind, Targets, TurbineController,
-};
+use turbine_control::testbed::SingleTurbine;
+use turbine_control::{ControllerParams, PredictionModelKind, Targets};
 
 /// What one closed-loop run reports.
 #[derive(Debug, Clone)]
@@ -40,50 +34,19 @@ struct Report {
 }
 
 fn run(target_y: f64, turbulent: bool, kind: PredictionModelKind, duration: f64) -> Report {
-    let table = Arc::new(CpCtTable::fowfsim());
-    let layout = Layout::grid(&GridLayout {
-        rows: 1,
-        columns: 1,
-        spacing_x: 882.0,
-        spacing_y: 882.0,
-        initial_offset_x: 84.0,
-        initial_offset_y: 0.0,
-    })
-    .unwrap();
-    let plant_params = FarmParams {
-        actuation: ActuationMode::Rotor,
-        ..FarmParams::default()
-    };
-    let wind = if turbulent {
-        WindField::Series(Arc::new(
-            VonKarmanParams::default().synthesise(true).unwrap(),
-        ))
-    } else {
-        WindField::Constant { u: 14.0, v: 0.0 }
-    };
-    let mut plant = FarmModel::new(&layout, plant_params.clone(), wind, table.clone()).unwrap();
-    let init = Controls::default();
-    plant.set_controls(0, init).unwrap();
-    plant.initialize(0.0).unwrap();
     let params = ControllerParams {
         model: kind,
         ..ControllerParams::default()
     };
     let ts = params.sample_time;
-    let initial = Commands {
-        pitch: init.pitch,
-        generator_torque: init.generator_torque,
-        yaw: init.yaw,
-    };
-    let mut ctl =
-        TurbineController::new(params.clone(), plant_params, table, [0.0, 0.0], initial).unwrap();
+    let mut tb = SingleTurbine::new(params, turbulent).unwrap();
     let targets = Targets {
         x: 84.0,
         y: target_y,
         power: 5.0e6,
     };
     let n = (duration / ts).round() as usize;
-    let mut prev = initial;
+    let mut prev = tb.controller.commands();
     let mut arrived: Option<f64> = None;
     let mut errs_after = Vec::new();
     let mut worst_margin = f64::INFINITY;
@@ -92,17 +55,8 @@ fn run(target_y: f64, turbulent: bool, kind: PredictionModelKind, duration: f64)
     let mut speeds = (f64::INFINITY, f64::NEG_INFINITY);
     let rpm = 60.0 / std::f64::consts::TAU;
     for k in 0..n {
-        let t = k as f64 * ts;
-        let o = *plant.outputs(0);
-        let m = Measurements {
-            x: o.position[0],
-            y: o.position[1],
-            vx: o.velocity[0],
-            vy: o.velocity[1],
-            rotor_speed: o.rotor_speed,
-            generator_speed: o.generator_speed,
-            wind_speed: o.inflow[0].hypot(o.inflow[1]),
-        };
+        let t = tb.time();
+        let o = *tb.outputs();
         let err = (o.position[1] - target_y).abs();
         if arrived.is_none() && err <= 2.0 {
             arrived = Some(t);
@@ -112,7 +66,11 @@ fn run(target_y: f64, turbulent: bool, kind: PredictionModelKind, duration: f64)
         }
         let wg = o.generator_speed * rpm;
         speeds = (speeds.0.min(wg), speeds.1.max(wg));
-        let c = ctl.step(t, &m, &targets).unwrap();
+        if t > 120.0 {
+            let target = tb.controller.diagnostics().power_target.max(1.0);
+            power_err = power_err.max((o.power - target).abs() / target);
+        }
+        let c = tb.step(&targets).unwrap();
         // Table 1 at every sample, and the generator speed range.
         let margins = [
             ("pitch <= 0 deg", -c.pitch),
@@ -146,24 +104,6 @@ fn run(target_y: f64, turbulent: bool, kind: PredictionModelKind, duration: f64)
                 worst = format!("{name} at t = {t}");
             }
         }
-        if t > 120.0 {
-            power_err = power_err.max(
-                (o.power - ctl.diagnostics().power_target).abs()
-                    / ctl.diagnostics().power_target.max(1.0),
-            );
-        }
-        plant
-            .set_controls(
-                0,
-                Controls {
-                    axial_induction: 0.3,
-                    pitch: c.pitch,
-                    generator_torque: c.generator_torque,
-                    yaw: c.yaw,
-                },
-            )
-            .unwrap();
-        plant.step(t, ts).unwrap();
         prev = c;
     }
     let rmse = if errs_after.is_empty() {
@@ -178,7 +118,7 @@ fn run(target_y: f64, turbulent: bool, kind: PredictionModelKind, duration: f64)
         worst_margin,
         worst_violation: worst,
         power_error_max: power_err,
-        fallbacks: ctl.diagnostics().fallback_count,
+        fallbacks: tb.controller.diagnostics().fallback_count,
         max_speed_rpm: speeds.1,
         min_speed_rpm: speeds.0,
     }
@@ -263,87 +203,4 @@ fn floating15_to_72_turbulent() {
 #[test]
 fn floating15_to_minus_89_turbulent() {
     check(-89.0, true, PredictionModelKind::Floating15);
-}
-
-#[test]
-#[ignore]
-fn trace_first_900_s() {
-    let table = Arc::new(CpCtTable::fowfsim());
-    let layout = Layout::grid(&GridLayout {
-        rows: 1,
-        columns: 1,
-        spacing_x: 882.0,
-        spacing_y: 882.0,
-        initial_offset_x: 84.0,
-        initial_offset_y: 0.0,
-    })
-    .unwrap();
-    let plant_params = FarmParams {
-        actuation: ActuationMode::Rotor,
-        ..FarmParams::default()
-    };
-    let mut plant = FarmModel::new(
-        &layout,
-        plant_params.clone(),
-        WindField::Constant { u: 14.0, v: 0.0 },
-        table.clone(),
-    )
-    .unwrap();
-    let init = Controls::default();
-    plant.initialize(0.0).unwrap();
-    let params = ControllerParams::default();
-    let initial = Commands {
-        pitch: init.pitch,
-        generator_torque: init.generator_torque,
-        yaw: init.yaw,
-    };
-    let mut ctl = TurbineController::new(params, plant_params, table, [0.0, 0.0], initial).unwrap();
-    let targets = Targets {
-        x: 84.0,
-        y: 72.0,
-        power: 5.0e6,
-    };
-    for k in 0..900 {
-        let t = k as f64;
-        let o = *plant.outputs(0);
-        let m = Measurements {
-            x: o.position[0],
-            y: o.position[1],
-            vx: o.velocity[0],
-            vy: o.velocity[1],
-            rotor_speed: o.rotor_speed,
-            generator_speed: o.generator_speed,
-            wind_speed: o.inflow[0].hypot(o.inflow[1]),
-        };
-        let c = ctl.step(t, &m, &targets).unwrap();
-        let d = ctl.diagnostics();
-        if k % 20 == 0 || d.solver_status != 0 {
-            println!(
-                "t {t:5.0} x {:7.2} y {:7.2} wg {:7.1} | pitch {:7.3} yaw {:6.3} tau {:8.0} | st {} it {} slack {:.3e} sched {} {:?}",
-                o.position[0],
-                o.position[1],
-                o.generator_speed * 60.0 / std::f64::consts::TAU,
-                c.pitch.to_degrees(),
-                c.yaw.to_degrees(),
-                c.generator_torque,
-                d.solver_status,
-                d.iterations,
-                d.slack,
-                d.schedule_index,
-                d.events
-            );
-        }
-        plant
-            .set_controls(
-                0,
-                Controls {
-                    axial_induction: 0.3,
-                    pitch: c.pitch,
-                    generator_torque: c.generator_torque,
-                    yaw: c.yaw,
-                },
-            )
-            .unwrap();
-        plant.step(t, 1.0).unwrap();
-    }
 }
