@@ -1,7 +1,8 @@
 //! The controller FMU's variable table (one instance per turbine).
 
+use fmi2::table::Unit;
 use fmi2::table::{standard_log_categories, standard_units};
-use fmi2::{Causality as C, DefaultExperiment, Start, VarSpec, VarTable, Variability as V};
+use fmi2::{Causality as C, DefaultExperiment, VarSpec, VarTable, Variability as V};
 use turbine_control::ControllerParams;
 
 /// `modelIdentifier` (binary `controller.so`).
@@ -82,50 +83,14 @@ pub const MEASUREMENTS: [u32; 7] = [
     vr::WIND_SPEED,
 ];
 
-fn real_param(
-    name: &str,
-    vr: u32,
-    start: f64,
-    unit: Option<(&'static str, Option<&'static str>)>,
-    lo: f64,
-    hi: f64,
-    desc: &str,
-) -> VarSpec {
-    let v = VarSpec::real(name, vr, C::Parameter, V::Fixed)
-        .start_real(start)
-        .range(Some(lo), Some(hi))
-        .describe(desc);
-    match unit {
-        Some((u, d)) => v.unit(u, d),
-        None => v,
-    }
-}
-
-fn int_param(name: &str, vr: u32, start: i32, lo: i32, hi: i32, desc: &str) -> VarSpec {
-    VarSpec::integer(name, vr, C::Parameter, V::Fixed)
-        .start(Start::Integer(start))
-        .range(Some(f64::from(lo)), Some(f64::from(hi)))
-        .describe(desc)
-}
-
 /// The table. Start values are the library defaults and the stall-side trim at 14 m/s.
 pub fn variables() -> VarTable {
     let p = ControllerParams::default();
     let ang = Some(("rad", Some("deg")));
     let rate = Some(("rad/s", Some("deg/s")));
     let speed = Some(("rad/s", Some("rpm")));
-    let meas = |name: &str,
-                vr: u32,
-                start: f64,
-                unit: Option<(&'static str, Option<&'static str>)>,
-                desc: &str| {
-        let v = VarSpec::real(name, vr, C::Input, V::Continuous)
-            .start_real(start)
-            .describe(desc);
-        match unit {
-            Some((u, d)) => v.unit(u, d),
-            None => v,
-        }
+    let meas = |name: &str, vr: u32, start: f64, unit: Unit, desc: &str| {
+        VarSpec::real_input(name, vr, start, unit, desc)
     };
     let inputs: Vec<u32> = vec![
         vr::X,
@@ -139,16 +104,12 @@ pub fn variables() -> VarTable {
         vr::TARGET_Y,
         vr::POWER_TARGET,
     ];
-    let out =
-        |name: &str, vr: u32, unit: Option<(&'static str, Option<&'static str>)>, desc: &str| {
-            let v = VarSpec::real(name, vr, C::Output, V::Discrete)
-                .describe(desc)
-                .depends_on(inputs.clone());
-            match unit {
-                Some((u, d)) => v.unit(u, d),
-                None => v,
-            }
-        };
+    let out = |name: &str, vr: u32, unit: Unit, desc: &str| {
+        VarSpec::real(name, vr, C::Output, V::Discrete)
+            .describe(desc)
+            .depends_on(inputs.clone())
+            .with_unit(unit)
+    };
     let iout = |name: &str, vr: u32, desc: &str| {
         VarSpec::integer(name, vr, C::Output, V::Discrete)
             .describe(desc)
@@ -256,7 +217,7 @@ pub fn variables() -> VarTable {
             None,
             "Soft-constraint slack of the last QP",
         ),
-        int_param(
+        VarSpec::integer_parameter(
             "model",
             vr::MODEL,
             0,
@@ -264,7 +225,7 @@ pub fn variables() -> VarTable {
             1,
             "Prediction model: 0 reduced 5-state (plant-consistent), 1 15-state floating turbine",
         ),
-        real_param(
+        VarSpec::real_parameter(
             "sample_time",
             vr::SAMPLE_TIME,
             p.sample_time,
@@ -273,7 +234,7 @@ pub fn variables() -> VarTable {
             10.0,
             "Controller sample time T_s",
         ),
-        int_param(
+        VarSpec::integer_parameter(
             "prediction_horizon",
             vr::NP,
             p.prediction_horizon as i32,
@@ -281,7 +242,7 @@ pub fn variables() -> VarTable {
             2000,
             "Prediction horizon N_p [samples]",
         ),
-        int_param(
+        VarSpec::integer_parameter(
             "control_horizon",
             vr::NM,
             p.control_horizon as i32,
@@ -289,7 +250,7 @@ pub fn variables() -> VarTable {
             2000,
             "Control horizon N_m [blocks, move blocking]",
         ),
-        real_param(
+        VarSpec::real_parameter(
             "weight_y",
             vr::W_Y,
             p.weight_y,
@@ -298,7 +259,7 @@ pub fn variables() -> VarTable {
             1e8,
             "Q: sway weight [1/m]",
         ),
-        real_param(
+        VarSpec::real_parameter(
             "weight_generator_speed",
             vr::W_SPEED,
             p.weight_generator_speed,
@@ -307,7 +268,7 @@ pub fn variables() -> VarTable {
             1e8,
             "Q: generator-speed weight [1/(rad/s)]",
         ),
-        real_param(
+        VarSpec::real_parameter(
             "weight_pitch_rate",
             vr::W_PITCH_RATE,
             p.weight_pitch_rate,
@@ -316,7 +277,7 @@ pub fn variables() -> VarTable {
             1e8,
             "R: pitch-rate weight [1/(rad/s)]",
         ),
-        real_param(
+        VarSpec::real_parameter(
             "weight_yaw_rate",
             vr::W_YAW_RATE,
             p.weight_yaw_rate,
@@ -325,7 +286,7 @@ pub fn variables() -> VarTable {
             1e8,
             "R: yaw-rate weight [1/(rad/s)]",
         ),
-        real_param(
+        VarSpec::real_parameter(
             "weight_pitch",
             vr::W_PITCH,
             p.weight_pitch,
@@ -334,7 +295,7 @@ pub fn variables() -> VarTable {
             1e8,
             "S: pitch deviation weight [1/rad]",
         ),
-        real_param(
+        VarSpec::real_parameter(
             "weight_yaw",
             vr::W_YAW,
             p.weight_yaw,
@@ -343,7 +304,7 @@ pub fn variables() -> VarTable {
             1e8,
             "S: yaw deviation weight [1/rad]",
         ),
-        real_param(
+        VarSpec::real_parameter(
             "pitch_min",
             vr::PITCH_MIN,
             p.pitch_min,
@@ -352,7 +313,7 @@ pub fn variables() -> VarTable {
             0.0,
             "Pitch lower limit (Table 1: -30 deg)",
         ),
-        real_param(
+        VarSpec::real_parameter(
             "pitch_max",
             vr::PITCH_MAX,
             p.pitch_max,
@@ -361,7 +322,7 @@ pub fn variables() -> VarTable {
             1.0,
             "Pitch upper limit (Table 1: 0 deg, stall side only)",
         ),
-        real_param(
+        VarSpec::real_parameter(
             "pitch_rate_max",
             vr::PITCH_RATE_MAX,
             p.pitch_rate_max,
@@ -370,7 +331,7 @@ pub fn variables() -> VarTable {
             1.0,
             "Pitch rate limit (8 deg/s)",
         ),
-        real_param(
+        VarSpec::real_parameter(
             "yaw_max",
             vr::YAW_MAX,
             p.yaw_max,
@@ -379,7 +340,7 @@ pub fn variables() -> VarTable {
             std::f64::consts::FRAC_PI_2,
             "Yaw limit (60 deg)",
         ),
-        real_param(
+        VarSpec::real_parameter(
             "yaw_rate_max",
             vr::YAW_RATE_MAX,
             p.yaw_rate_max,
@@ -388,7 +349,7 @@ pub fn variables() -> VarTable {
             0.2,
             "Yaw rate limit (0.3 deg/s)",
         ),
-        real_param(
+        VarSpec::real_parameter(
             "yaw_excursion_max",
             vr::YAW_EXCURSION_MAX,
             p.yaw_excursion_max,
@@ -397,7 +358,7 @@ pub fn variables() -> VarTable {
             std::f64::consts::FRAC_PI_2,
             "Largest planned yaw beyond the target trim yaw",
         ),
-        real_param(
+        VarSpec::real_parameter(
             "torque_max",
             vr::TORQUE_MAX,
             p.torque_max,
@@ -406,7 +367,7 @@ pub fn variables() -> VarTable {
             1e6,
             "Generator torque limit (47.402 kN m)",
         ),
-        real_param(
+        VarSpec::real_parameter(
             "torque_rate_max",
             vr::TORQUE_RATE_MAX,
             p.torque_rate_max,
@@ -415,7 +376,7 @@ pub fn variables() -> VarTable {
             1e7,
             "Generator torque rate limit (15 kN m/s)",
         ),
-        real_param(
+        VarSpec::real_parameter(
             "generator_speed_min",
             vr::SPEED_MIN,
             p.generator_speed_min,
@@ -424,7 +385,7 @@ pub fn variables() -> VarTable {
             1000.0,
             "Generator speed lower limit (669.3 rpm)",
         ),
-        real_param(
+        VarSpec::real_parameter(
             "generator_speed_max",
             vr::SPEED_MAX,
             p.generator_speed_max,
@@ -433,7 +394,7 @@ pub fn variables() -> VarTable {
             1000.0,
             "Generator speed upper limit (1173.7 rpm)",
         ),
-        real_param(
+        VarSpec::real_parameter(
             "generator_speed_ref",
             vr::SPEED_REF,
             p.generator_speed_ref,
@@ -442,7 +403,7 @@ pub fn variables() -> VarTable {
             1000.0,
             "Generator speed reference (1150 rpm)",
         ),
-        real_param(
+        VarSpec::real_parameter(
             "surge_min",
             vr::SURGE_MIN,
             p.surge_min,
@@ -451,7 +412,7 @@ pub fn variables() -> VarTable {
             500.0,
             "Surge offset lower limit from neutral",
         ),
-        real_param(
+        VarSpec::real_parameter(
             "surge_max",
             vr::SURGE_MAX,
             p.surge_max,
@@ -460,7 +421,7 @@ pub fn variables() -> VarTable {
             500.0,
             "Surge offset upper limit from neutral",
         ),
-        real_param(
+        VarSpec::real_parameter(
             "start_delay",
             vr::START_DELAY,
             0.0,
@@ -469,7 +430,7 @@ pub fn variables() -> VarTable {
             1e6,
             "Hold the start position until this time (paper: 500 s for turbine 3)",
         ),
-        real_param(
+        VarSpec::real_parameter(
             "neutral_x",
             vr::NEUTRAL_X,
             0.0,
@@ -478,7 +439,7 @@ pub fn variables() -> VarTable {
             1e6,
             "Neutral position x of this turbine (anchor-pattern centre)",
         ),
-        real_param(
+        VarSpec::real_parameter(
             "neutral_y",
             vr::NEUTRAL_Y,
             0.0,
@@ -487,7 +448,7 @@ pub fn variables() -> VarTable {
             1e6,
             "Neutral position y",
         ),
-        real_param(
+        VarSpec::real_parameter(
             "initial_pitch",
             vr::INITIAL_PITCH,
             init.pitch,
@@ -496,7 +457,7 @@ pub fn variables() -> VarTable {
             1.0,
             "Pitch output before the first sample",
         ),
-        real_param(
+        VarSpec::real_parameter(
             "initial_generator_torque",
             vr::INITIAL_TORQUE,
             init.generator_torque,
@@ -505,7 +466,7 @@ pub fn variables() -> VarTable {
             1e6,
             "Torque output before the first sample",
         ),
-        real_param(
+        VarSpec::real_parameter(
             "initial_yaw",
             vr::INITIAL_YAW,
             0.0,
@@ -514,7 +475,7 @@ pub fn variables() -> VarTable {
             std::f64::consts::FRAC_PI_2,
             "Yaw output before the first sample",
         ),
-        real_param(
+        VarSpec::real_parameter(
             "mooring_line_length",
             vr::LINE_LENGTH,
             920.0,
@@ -523,7 +484,7 @@ pub fn variables() -> VarTable {
             3000.0,
             "Mooring line length of the prediction model",
         ),
-        real_param(
+        VarSpec::real_parameter(
             "platform_linear_damping",
             vr::LINEAR_DAMPING,
             1.0e6,
@@ -532,7 +493,7 @@ pub fn variables() -> VarTable {
             1e10,
             "Linear damper of the prediction model",
         ),
-        int_param(
+        VarSpec::integer_parameter(
             "schedule_points",
             vr::SCHEDULE_POINTS,
             p.schedule_points as i32,
@@ -540,7 +501,7 @@ pub fn variables() -> VarTable {
             20,
             "Linearisation points from the start to the target position",
         ),
-        int_param(
+        VarSpec::integer_parameter(
             "max_invalid_samples",
             vr::MAX_INVALID,
             p.max_invalid_samples as i32,

@@ -4,8 +4,9 @@
 //! file) uses `1000 i + offset`. Names are structured (`turbine[2].yaw`), units SI with
 //! display units (deg, rpm, kN, kN.m, MW).
 
+use fmi2::table::Unit;
 use fmi2::table::{standard_log_categories, standard_units};
-use fmi2::{Causality as C, DefaultExperiment, Start, VarSpec, VarTable, Variability as V};
+use fmi2::{Causality as C, DefaultExperiment, VarSpec, VarTable, Variability as V};
 use plant_model::Layout;
 
 /// `modelIdentifier` (binary name `plant.so`).
@@ -97,58 +98,18 @@ fn param(
     hi: f64,
     desc: &str,
 ) -> VarSpec {
-    VarSpec::real(name, vr, C::Parameter, V::Fixed)
-        .start_real(start)
-        .unit(unit, None)
-        .range(Some(lo), Some(hi))
-        .describe(desc)
+    VarSpec::real_parameter(name, vr, start, Some((unit, None)), lo, hi, desc)
 }
 
-fn iparam(name: &str, vr: u32, start: i32, lo: i32, hi: i32, desc: &str) -> VarSpec {
-    VarSpec::integer(name, vr, C::Parameter, V::Fixed)
-        .start(Start::Integer(start))
-        .range(Some(f64::from(lo)), Some(f64::from(hi)))
+fn output(name: &str, vr: u32, unit: Unit, desc: &str) -> VarSpec {
+    VarSpec::real(name, vr, C::Output, V::Continuous)
         .describe(desc)
+        .depends_on(vec![])
+        .with_unit(unit)
 }
 
-fn bparam(name: &str, vr: u32, start: bool, desc: &str) -> VarSpec {
-    VarSpec::boolean(name, vr, C::Parameter, V::Fixed)
-        .start(Start::Boolean(start))
-        .describe(desc)
-}
-
-fn output(
-    name: &str,
-    vr: u32,
-    unit: Option<(&'static str, Option<&'static str>)>,
-    desc: &str,
-) -> VarSpec {
-    let v = VarSpec::real(name, vr, C::Output, V::Continuous)
-        .describe(desc)
-        .depends_on(vec![]);
-    match unit {
-        Some((u, d)) => v.unit(u, d),
-        None => v,
-    }
-}
-
-fn input(
-    name: &str,
-    vr: u32,
-    start: f64,
-    unit: Option<(&'static str, Option<&'static str>)>,
-    lo: f64,
-    hi: f64,
-    desc: &str,
-) -> VarSpec {
-    let v = VarSpec::real(name, vr, C::Input, V::Continuous)
-        .start_real(start)
-        .range(Some(lo), Some(hi))
-        .describe(desc);
-    match unit {
-        Some((u, d)) => v.unit(u, d),
-        None => v,
-    }
+fn input(name: &str, vr: u32, start: f64, unit: Unit, lo: f64, hi: f64, desc: &str) -> VarSpec {
+    VarSpec::real_input(name, vr, start, unit, desc).range(Some(lo), Some(hi))
 }
 
 /// Start value of the generator-torque input: rated torque 5 MW / (0.944 * 1173.7 rpm).
@@ -203,7 +164,7 @@ pub fn variables(layout: &Layout) -> VarTable {
         )
         .describe("Count of Cp/Ct lookups clamped to the table range (rotor mode)")
         .depends_on(vec![]),
-        iparam(
+        VarSpec::integer_parameter(
             "actuation_mode",
             vr::ACTUATION_MODE,
             0,
@@ -211,7 +172,7 @@ pub fn variables(layout: &Layout) -> VarTable {
             1,
             "0: axial induction and yaw (FOWFSim-Dyn, default); 1: rotor (pitch, generator torque, yaw; Cp/Ct table)",
         ),
-        iparam(
+        VarSpec::integer_parameter(
             "wind.source",
             vr::WIND_SOURCE,
             wind_source::VON_KARMAN,
@@ -255,7 +216,7 @@ pub fn variables(layout: &Layout) -> VarTable {
             1e4,
             "Longitudinal integral length scale (Von Karman)",
         ),
-        iparam(
+        VarSpec::integer_parameter(
             "wind.seed",
             vr::WIND_SEED,
             1,
@@ -299,7 +260,7 @@ pub fn variables(layout: &Layout) -> VarTable {
             1e10,
             "Linear surge/sway damper of FOWFSim-Dyn",
         ),
-        bparam(
+        VarSpec::boolean_parameter(
             "platform.fixed",
             vr::PLATFORM_FIXED,
             false,
@@ -341,13 +302,13 @@ pub fn variables(layout: &Layout) -> VarTable {
             5.0,
             "Gaussian width intercept",
         ),
-        bparam(
+        VarSpec::boolean_parameter(
             "wake.central_differences",
             vr::WAKE_CENTRAL,
             true,
             "Central (true) or first-order upwind (false) advection stencil",
         ),
-        iparam(
+        VarSpec::integer_parameter(
             "wake.rotor_points",
             vr::WAKE_ROTOR_POINTS,
             10,
@@ -355,19 +316,19 @@ pub fn variables(layout: &Layout) -> VarTable {
             10_000,
             "Radial quadrature points of the rotor average (10 = FOWFSim-Dyn)",
         ),
-        bparam(
+        VarSpec::boolean_parameter(
             "wake.fowfsim_rotor_average",
             vr::WAKE_FOWFSIM_AVERAGE,
             false,
             "Integrate the whole profile with the quadrature, as FOWFSim-Dyn (false: the deficit only)",
         ),
-        bparam(
+        VarSpec::boolean_parameter(
             "wake.clamp_ct",
             vr::WAKE_CLAMP_CT,
             true,
             "Clamp Ct <= 1 in the rotor boundary condition",
         ),
-        iparam(
+        VarSpec::integer_parameter(
             "wake.boundary_model",
             vr::WAKE_BOUNDARY,
             0,
@@ -375,13 +336,13 @@ pub fn variables(layout: &Layout) -> VarTable {
             1,
             "Rotor boundary condition: 0 Jimenez (FOWFSim-Dyn default), 1 Bastankhah",
         ),
-        bparam(
+        VarSpec::boolean_parameter(
             "wake.steady_initial",
             vr::WAKE_STEADY_INITIAL,
             true,
             "Start from the analytic steady wakes (false: FOWFSim-Dyn free-stream start)",
         ),
-        bparam(
+        VarSpec::boolean_parameter(
             "wake.freestream_acceleration",
             vr::WAKE_FREESTREAM_ACCEL,
             false,

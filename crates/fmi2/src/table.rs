@@ -120,6 +120,9 @@ pub enum Start {
     String(String),
 }
 
+/// An optional (unit, display unit) pair, e.g. `Some(("rad", Some("deg")))`.
+pub type Unit = Option<(&'static str, Option<&'static str>)>;
+
 /// One scalar variable of the table.
 #[derive(Debug, Clone, PartialEq)]
 pub struct VarSpec {
@@ -201,6 +204,62 @@ impl VarSpec {
         Self {
             ty: ScalarType::Boolean,
             ..Self::real(name, vr, causality, variability)
+        }
+    }
+
+    /// A fixed Real parameter with start value, optional (unit, display unit), range and
+    /// description.
+    pub fn real_parameter(
+        name: &str,
+        vr: u32,
+        start: f64,
+        unit: Unit,
+        lo: f64,
+        hi: f64,
+        description: &str,
+    ) -> Self {
+        Self::real(name, vr, Causality::Parameter, Variability::Fixed)
+            .start_real(start)
+            .with_unit(unit)
+            .range(Some(lo), Some(hi))
+            .describe(description)
+    }
+
+    /// A fixed Integer parameter with start value, range and description.
+    pub fn integer_parameter(
+        name: &str,
+        vr: u32,
+        start: i32,
+        lo: i32,
+        hi: i32,
+        description: &str,
+    ) -> Self {
+        Self::integer(name, vr, Causality::Parameter, Variability::Fixed)
+            .start(Start::Integer(start))
+            .range(Some(f64::from(lo)), Some(f64::from(hi)))
+            .describe(description)
+    }
+
+    /// A fixed Boolean parameter.
+    pub fn boolean_parameter(name: &str, vr: u32, start: bool, description: &str) -> Self {
+        Self::boolean(name, vr, Causality::Parameter, Variability::Fixed)
+            .start(Start::Boolean(start))
+            .describe(description)
+    }
+
+    /// A continuous Real input with start value, optional unit and description.
+    pub fn real_input(name: &str, vr: u32, start: f64, unit: Unit, description: &str) -> Self {
+        Self::real(name, vr, Causality::Input, Variability::Continuous)
+            .start_real(start)
+            .with_unit(unit)
+            .describe(description)
+    }
+
+    /// Sets an optional (unit, display unit).
+    pub fn with_unit(self, unit: Unit) -> Self {
+        match unit {
+            Some((u, d)) => self.unit(u, d),
+            None => self,
         }
     }
 
