@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="controller" guid="{edd327c2-b32d-5a19-b4c2-f66d7aa4b8ae}" description="Floating wind turbine controller: constant-power regulator (eq 12) and gain-scheduled MPC on Clarabel moving the platform with pitch and yaw (eq 17, Table 1)" version="0.1.0" generationTool="fowf-fmu fmi2 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="controller" guid="{8ad58336-fb40-5b72-b468-70409e9cd515}" description="Floating wind turbine controller: constant-power regulator (eq 12) and gain-scheduled MPC on Clarabel moving the platform with pitch and yaw (eq 17, Table 1)" version="0.1.0" generationTool="fowf-fmu fmi2 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="controller" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="false" canSerializeFMUstate="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -212,8 +212,8 @@
       <Real unit="rad/s" displayUnit="rpm" min="0" max="1000" start="122.90957658394467"/>
     </ScalarVariable>
     <!-- index 42 -->
-    <ScalarVariable name="generator_speed_ref" valueReference="120" description="Generator speed reference (1150 rpm)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" displayUnit="rpm" min="0" max="1000" start="120.42771838760873"/>
+    <ScalarVariable name="generator_speed_ref" valueReference="120" description="Generator speed reference (1130 rpm)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" displayUnit="rpm" min="0" max="1000" start="118.33332328521554"/>
     </ScalarVariable>
     <!-- index 43 -->
     <ScalarVariable name="surge_min" valueReference="121" description="Surge offset lower limit from neutral" causality="parameter" variability="fixed" initial="exact">

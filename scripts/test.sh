@@ -9,12 +9,12 @@ echo "== cargo fmt --check"
 cargo fmt --all --check
 echo "== cargo clippy (all targets, -D warnings)"
 cargo clippy --workspace --all-targets --quiet -- -D warnings
-echo "== cargo test (release)"
-cargo test --workspace --release
+echo "== package FMUs (the importer and end-to-end tests load them)"
+cargo xtask package all
 echo "== modelDescription drift"
 cargo xtask md --check
-echo "== package FMUs"
-cargo xtask package all
+echo "== cargo test (release)"
+cargo test --workspace --release
 echo "== fmpy checks"
 ensure_venv
 "$VENV/bin/python" scripts/check_fmu.py target/fmu/plant.fmu --profile plant

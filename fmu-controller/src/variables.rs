@@ -401,7 +401,7 @@ pub fn variables() -> VarTable {
             speed,
             0.0,
             1000.0,
-            "Generator speed reference (1150 rpm)",
+            "Generator speed reference (1130 rpm)",
         ),
         VarSpec::real_parameter(
             "surge_min",

@@ -148,6 +148,8 @@ pub struct TurbineController {
     invalid_run: usize,
     posterior: Option<DVector<f64>>,
     diag: Diagnostics,
+    power_demand: f64,
+    yaw_power_limit: f64,
 }
 
 impl std::fmt::Debug for TurbineController {
@@ -200,6 +202,8 @@ impl TurbineController {
             invalid_run: 0,
             posterior: None,
             diag: Diagnostics::default(),
+            power_demand: f64::NAN,
+            yaw_power_limit: f64::INFINITY,
         })
     }
 
@@ -317,6 +321,29 @@ impl TurbineController {
             y_t = lo;
         }
         self.diag.events.extend(events);
+        // Yawing costs rotor-normal wind: lower the power until the target's trim yaw leaves a
+        // 2 deg margin of available power (a waked turbine moving far may not make 5 MW).
+        let mut power = power;
+        for _ in 0..5 {
+            let Ok(op) = trim(model, y_t, w_ref, wind, power) else {
+                break;
+            };
+            let yaw = op.inputs[1].abs() + 2f64.to_radians();
+            let at_yaw = 0.97 * available_power(&self.data, wind * yaw.cos(), w_ref);
+            if at_yaw >= power {
+                break;
+            }
+            self.diag.events.push(format!(
+                "power target {:.3} MW above the {:.3} MW available at the target's {:.1} deg yaw: using it",
+                power / 1e6,
+                at_yaw / 1e6,
+                op.inputs[1].to_degrees()
+            ));
+            power = at_yaw;
+        }
+        // Largest yaw at which the rotor still gives this power (bounds the planned yaw).
+        let ratio = (power / (0.97 * avail)).clamp(0.0, 1.0);
+        self.yaw_power_limit = ratio.cbrt().acos();
         let n = self.params.schedule_points;
         let mut points = Vec::with_capacity(n);
         for i in 0..n {
@@ -497,12 +524,17 @@ impl TurbineController {
             ],
             pitch_limits: [p.pitch_min - op.inputs[0], p.pitch_max - op.inputs[0]],
             yaw_limits: {
+                // Within the excursion around the target trim yaw and the power limit, but always
+                // containing the current and the target yaw (so the bounds are feasible).
+                let lim = p.yaw_max.min(self.yaw_power_limit);
                 let lo = (target_op.inputs[1] - p.yaw_excursion_max)
-                    .min(self.last.yaw)
-                    .max(-p.yaw_max);
+                    .max(-lim)
+                    .min(target_op.inputs[1])
+                    .min(self.last.yaw);
                 let hi = (target_op.inputs[1] + p.yaw_excursion_max)
-                    .max(self.last.yaw)
-                    .min(p.yaw_max);
+                    .min(lim)
+                    .max(target_op.inputs[1])
+                    .max(self.last.yaw);
                 [lo - op.inputs[1], hi - op.inputs[1]]
             },
             // The QP keeps a margin inside the speed range (`speed_margin`), so that turbulence
@@ -560,7 +592,7 @@ impl TurbineController {
             m.wind_speed - op.wind,
         );
         self.posterior = Some(post);
-        self.diag.power_target = self.schedule_power;
+        self.diag.power_target = self.power_demand;
         self.diag.solve_time = started.elapsed().as_secs_f64();
         Ok(out)
     }
@@ -606,8 +638,17 @@ impl TurbineController {
             .clamp(-p.yaw_max, p.yaw_max);
         let eta = self.data.params.rotor.generator_efficiency;
         let wg = generator_speed.max(p.generator_speed_min * 0.5);
-        let tau = if power.is_finite() {
-            power / (eta * wg)
+        // The power the rotor can give at the current yaw (rotor-normal wind ~ wind cos(yaw),
+        // physics.md 7.2 item 8): demanding more under constant power would pull the rotor
+        // into stall. Below 97 % of the speed reference the demand falls with the speed
+        // squared, which makes the torque law stabilising instead of destabilising.
+        let wind = self.wind_filtered.unwrap_or(0.0) * yaw.cos();
+        let available = 0.97 * available_power(&self.data, wind.max(0.1), self.rotor_ref());
+        let speed_factor = (wg / (0.97 * p.generator_speed_ref)).min(1.0).powi(2);
+        let demand = power.min(available) * speed_factor;
+        self.power_demand = demand;
+        let tau = if demand.is_finite() {
+            demand / (eta * wg)
         } else {
             self.last.generator_torque
         };

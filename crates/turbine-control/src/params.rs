@@ -62,11 +62,11 @@ pub struct ControllerParams {
     pub generator_speed_min: f64,
     /// Upper generator speed limit [rad/s].
     pub generator_speed_max: f64,
-    /// Generator speed reference [rad/s] (1150 rpm: 2 % below the upper limit, so turbulence
+    /// Generator speed reference [rad/s] (1130 rpm: 3.7 % below the upper limit, so turbulence
     /// does not push the speed over it while tracking).
     pub generator_speed_ref: f64,
-    /// Relative margin the QP keeps inside the generator-speed range (0.015: the planned speed
-    /// stays within 679-1156 rpm, so gusts between samples do not leave 669.3-1173.7 rpm).
+    /// Relative margin the QP keeps inside the generator-speed range (0.03: the planned speed
+    /// stays within 689-1138 rpm, so gusts between samples do not leave 669.3-1173.7 rpm).
     pub speed_margin: f64,
     /// Surge offset limits from neutral [m] (0..95, physics.md 7.2 item 10).
     pub surge_min: f64,
@@ -120,8 +120,8 @@ impl Default for ControllerParams {
             torque_rate_max: 15_000.0,
             generator_speed_min: 669.3 * rpm,
             generator_speed_max: 1173.7 * rpm,
-            generator_speed_ref: 1150.0 * rpm,
-            speed_margin: 0.015,
+            generator_speed_ref: 1130.0 * rpm,
+            speed_margin: 0.03,
             surge_min: 0.0,
             surge_max: 95.0,
             sway_max: 150.0,

@@ -1,0 +1,102 @@
+//! The Rust FMI 2.0 master of the floating-wind-farm toolkit: it co-simulates the plant FMU with
+//! one controller FMU per turbine (or any FMI 2.0 CS FMUs), reaching them only through the C ABI
+//! ([`fmi2_host`]).
+//!
+//! * [`scenario`]: TOML scenario files (FMUs, instances, parameters, connections, events,
+//!   recording), checked with file and line;
+//! * [`master`]: the resolved plan (names to value references and bus slots) and the
+//!   fixed-step Jacobi / Gauss-Seidel loop;
+//! * [`record`]: the CSV recorder and a progress line;
+//! * [`summary`]: the farm summary (`summary.json`);
+//! * [`plot`]: PNG figures of a run.
+#![forbid(unsafe_code)]
+
+pub mod master;
+pub mod plot;
+pub mod record;
+pub mod scenario;
+pub mod summary;
+
+use std::path::Path;
+
+/// Outcome of [`run_scenario`].
+#[derive(Debug)]
+pub struct RunReport {
+    /// Ticks completed.
+    pub ticks: u64,
+    /// CSV rows written.
+    pub rows: u64,
+    /// Wall time [s].
+    pub wall_time: f64,
+    /// Simulated time [s].
+    pub simulated: f64,
+}
+
+/// Errors of a whole run.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// Before the run.
+    #[error(transparent)]
+    Plan(#[from] master::PlanError),
+    /// During the run (the files written so far are complete).
+    #[error(transparent)]
+    Run(#[from] master::RunError),
+    /// Output files.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file or folder.
+        path: String,
+        /// Why.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A scenario mistake (file and line).
+    #[error(transparent)]
+    Scenario(#[from] scenario::ScenarioError),
+}
+
+/// Loads, resolves and runs a scenario, writing `timeseries.csv` and `summary.json` into `out`.
+/// `threads` overrides the scenario's `run.threads` when given.
+///
+/// # Errors
+/// Any [`Error`]; after a failure mid-run the CSV holds every completed row.
+pub fn run_scenario(
+    scenario: &Path,
+    out: &Path,
+    threads: Option<usize>,
+    log: fmi2_host::LogSink,
+) -> Result<RunReport, Error> {
+    let mut file = scenario::ScenarioFile::load(scenario)?;
+    if let Some(n) = threads {
+        if n == 0 || n > 256 {
+            return Err(file.error(format!("--threads {n} outside [1, 256]")).into());
+        }
+        file.scenario.run.threads = n;
+    }
+    let mut plan = master::Plan::resolve(file)?;
+    std::fs::create_dir_all(out).map_err(|e| Error::Io {
+        path: out.display().to_string(),
+        source: e,
+    })?;
+    let csv_path = out.join("timeseries.csv");
+    let mut summary = summary::FarmSummary::new(&out.join("summary.json"), &mut plan);
+    let mut csv = record::CsvRecorder::create(&csv_path, &plan).map_err(|e| Error::Io {
+        path: csv_path.display().to_string(),
+        source: e,
+    })?;
+    let mut progress = record::Progress::new(plan.ticks);
+    let started = std::time::Instant::now();
+    let ticks = {
+        let mut observers: Vec<&mut dyn master::Observer> = vec![&mut csv, &mut progress];
+        if let Some(s) = summary.as_mut() {
+            observers.push(s);
+        }
+        master::run(&plan, log, &mut observers)?
+    };
+    Ok(RunReport {
+        ticks,
+        rows: csv.rows(),
+        wall_time: started.elapsed().as_secs_f64(),
+        simulated: ticks as f64 * plan.h,
+    })
+}

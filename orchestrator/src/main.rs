@@ -1,0 +1,165 @@
+//! `orchestrator`: run co-simulation scenarios of FMI 2.0 FMUs, inspect FMUs.
+#![forbid(unsafe_code)]
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "orchestrator",
+    version,
+    about = "FMI 2.0 co-simulation master for floating offshore wind farms"
+)]
+struct Cli {
+    #[command(subcommand)]
+    cmd: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Run a scenario: writes DIR/timeseries.csv and DIR/summary.json.
+    Run {
+        /// The scenario file (TOML; see scenarios/*.toml).
+        scenario: PathBuf,
+        /// Output folder.
+        #[arg(long, default_value = "out/run")]
+        out: PathBuf,
+        /// Worker threads (overrides run.threads; results are identical for any count).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Only errors from the FMUs' logs.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Write PNG figures (positions, inflow, power, control inputs) of DIR/timeseries.csv.
+    Plot {
+        /// A run's output folder.
+        dir: PathBuf,
+    },
+    /// Print an FMU's variables, capabilities and default experiment.
+    Inspect {
+        /// The .fmu file.
+        fmu: PathBuf,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.cmd {
+        Cmd::Run {
+            scenario,
+            out,
+            threads,
+            quiet,
+        } => {
+            let sink: fmi2_host::LogSink = if quiet {
+                let inner = fmi2_host::stderr_sink();
+                std::sync::Arc::new(move |r: &fmi2_host::LogRecord| {
+                    if !matches!(r.status, fmi2_host::Status::Ok | fmi2_host::Status::Warning) {
+                        inner(r);
+                    }
+                })
+            } else {
+                fmi2_host::stderr_sink()
+            };
+            match orchestrator::run_scenario(&scenario, &out, threads, sink) {
+                Ok(r) => {
+                    println!(
+                        "{}: {} steps, {} s simulated in {:.3} s (real-time factor {:.0}); wrote {}/timeseries.csv ({} rows) and summary.json",
+                        scenario.display(),
+                        r.ticks,
+                        r.simulated,
+                        r.wall_time,
+                        r.simulated / r.wall_time.max(1e-9),
+                        out.display(),
+                        r.rows
+                    );
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("orchestrator: {e}");
+                    match e {
+                        orchestrator::Error::Run(_) => ExitCode::from(3),
+                        _ => ExitCode::from(2),
+                    }
+                }
+            }
+        }
+        Cmd::Plot { dir } => match orchestrator::plot::plot_dir(&dir) {
+            Ok(files) => {
+                for f in files {
+                    println!("wrote {}", f.display());
+                }
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("orchestrator: {e}");
+                ExitCode::from(2)
+            }
+        },
+        Cmd::Inspect { fmu } => match fmi2_host::Fmu::open(&fmu) {
+            Ok(f) => {
+                print!("{}", inspect(&f));
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("orchestrator: {e}");
+                ExitCode::from(2)
+            }
+        },
+    }
+}
+
+fn inspect(f: &fmi2_host::Fmu) -> String {
+    use std::fmt::Write;
+    let md = f.model_description();
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{}: {} (FMI {}), GUID {}",
+        f.path().display(),
+        md.model_name,
+        md.fmi_version,
+        md.guid
+    );
+    if let Some(d) = &md.description {
+        let _ = writeln!(s, "  {d}");
+    }
+    if let Some(cs) = &md.co_simulation {
+        let _ = writeln!(
+            s,
+            "  Co-Simulation: modelIdentifier {}, variable step {}, FMU state {}, once per process {}",
+            cs.model_identifier,
+            cs.can_handle_variable_communication_step_size,
+            cs.can_get_and_set_fmu_state,
+            cs.can_be_instantiated_only_once_per_process
+        );
+    }
+    if let Some(de) = &md.default_experiment {
+        let _ = writeln!(
+            s,
+            "  default experiment: start {:?} s, stop {:?} s, step {:?} s",
+            de.start_time, de.stop_time, de.step_size
+        );
+    }
+    let _ = writeln!(
+        s,
+        "  {:<40} {:<12} {:<11} {:<10} {:>14} description",
+        "variable", "causality", "variability", "unit", "start"
+    );
+    for v in &md.model_variables {
+        let start = v.start_real().map(|x| format!("{x}")).unwrap_or_default();
+        let _ = writeln!(
+            s,
+            "  {:<40} {:<12} {:<11} {:<10} {:>14} {}",
+            v.name,
+            format!("{:?}", v.causality).to_lowercase(),
+            format!("{:?}", v.variability).to_lowercase(),
+            v.unit().unwrap_or(""),
+            start,
+            v.description.as_deref().unwrap_or("")
+        );
+    }
+    s
+}

@@ -1,0 +1,275 @@
+//! The farm summary (`summary.json`): energy per turbine and farm, mean and final positions,
+//! time to target and RMSE per turbine, controller fallbacks and the worst margins to the
+//! paper's Table 1 limits and generator-speed range.
+//!
+//! The farm is recognised from the variable names: the plant instance exposes
+//! `turbine[i].power`, `.x`, `.y`, `.generator_speed`; turbine i's controller is the instance
+//! whose input is connected from `turbine[i].y`, and offers `pitch`, `yaw`, `generator_torque`,
+//! `fallback_count` and `target_y_used`.
+
+use crate::master::{Observer, Plan};
+use serde_json::json;
+
+const DEG: f64 = std::f64::consts::PI / 180.0;
+const RPM: f64 = std::f64::consts::TAU / 60.0;
+
+struct Turbine {
+    power: usize,
+    x: usize,
+    y: usize,
+    speed: Option<usize>,
+    ctl: Option<Ctl>,
+    energy: f64,
+    sum_x: f64,
+    sum_y: f64,
+    n: u64,
+    last: (f64, f64, f64),
+    target: f64,
+    target_since: f64,
+    arrived: Option<f64>,
+    sq_after: f64,
+    n_after: u64,
+    margins: Vec<(&'static str, f64, f64)>,
+    prev_cmd: Option<(f64, [f64; 3], [f64; 3])>,
+}
+
+struct Ctl {
+    name: String,
+    pitch: usize,
+    yaw: usize,
+    torque: usize,
+    fallbacks: Option<usize>,
+    target: Option<usize>,
+}
+
+/// The summary observer.
+pub struct FarmSummary {
+    path: std::path::PathBuf,
+    turbines: Vec<Turbine>,
+    t_prev: f64,
+    t0: f64,
+    bus_prev: Vec<f64>,
+    band: f64,
+}
+
+impl FarmSummary {
+    /// Finds the farm in the plan (registering the reads it needs); `None` when the scenario has
+    /// no plant with `turbine[i].power` outputs.
+    pub fn new(path: &std::path::Path, plan: &mut Plan) -> Option<Self> {
+        let plant = plan
+            .instances
+            .iter()
+            .find(|i| {
+                plan.fmus[i.fmu]
+                    .1
+                    .model_description()
+                    .variable("turbine[1].power")
+                    .is_some()
+            })?
+            .name
+            .clone();
+        let mut turbines = Vec::new();
+        for i in 1.. {
+            let p = |v: &str| format!("{plant}.turbine[{i}].{v}");
+            let Some(power) = plan.read(&p("power")) else {
+                break;
+            };
+            let x = plan.read(&p("x"))?;
+            let y = plan.read(&p("y"))?;
+            let speed = plan.read(&p("generator_speed"));
+            let ctl = plan
+                .instances
+                .iter()
+                .position(|inst| inst.input_slots.contains(&y))
+                .map(|ci| plan.instances[ci].name.clone());
+            let ctl = ctl.and_then(|c| {
+                Some(Ctl {
+                    pitch: plan.read(&format!("{c}.pitch"))?,
+                    yaw: plan.read(&format!("{c}.yaw"))?,
+                    torque: plan.read(&format!("{c}.generator_torque"))?,
+                    fallbacks: plan.read(&format!("{c}.fallback_count")),
+                    target: plan.read(&format!("{c}.target_y_used")),
+                    name: c,
+                })
+            });
+            turbines.push(Turbine {
+                power,
+                x,
+                y,
+                speed,
+                ctl,
+                energy: 0.0,
+                sum_x: 0.0,
+                sum_y: 0.0,
+                n: 0,
+                last: (0.0, 0.0, 0.0),
+                target: f64::NAN,
+                target_since: plan.t0,
+                arrived: None,
+                sq_after: 0.0,
+                n_after: 0,
+                margins: vec![
+                    ("pitch <= 0 deg", f64::INFINITY, f64::NAN),
+                    ("pitch >= -30 deg", f64::INFINITY, f64::NAN),
+                    ("pitch rate <= 8 deg/s", f64::INFINITY, f64::NAN),
+                    ("yaw within +-60 deg", f64::INFINITY, f64::NAN),
+                    ("yaw rate <= 0.3 deg/s", f64::INFINITY, f64::NAN),
+                    ("torque within 0..47.4029 kN m", f64::INFINITY, f64::NAN),
+                    ("torque rate <= 15 kN m/s", f64::INFINITY, f64::NAN),
+                    (
+                        "generator speed within 669.3..1173.7 rpm",
+                        f64::INFINITY,
+                        f64::NAN,
+                    ),
+                ],
+                prev_cmd: None,
+            });
+        }
+        if turbines.is_empty() {
+            return None;
+        }
+        Some(Self {
+            path: path.to_path_buf(),
+            turbines,
+            t_prev: plan.t0,
+            t0: plan.t0,
+            bus_prev: Vec::new(),
+            band: 2.0,
+        })
+    }
+}
+
+fn worst(m: &mut (&'static str, f64, f64), value: f64, t: f64) {
+    if value < m.1 {
+        m.1 = value;
+        m.2 = t;
+    }
+}
+
+impl Observer for FarmSummary {
+    fn observe(&mut self, tick: u64, t: f64, bus: &[f64]) -> std::io::Result<()> {
+        let dt = t - self.t_prev;
+        for tb in &mut self.turbines {
+            let (p, x, y) = (bus[tb.power], bus[tb.x], bus[tb.y]);
+            if tick > 0 {
+                tb.energy += 0.5 * (p + self.bus_prev[tb.power]) * dt;
+            }
+            tb.sum_x += x;
+            tb.sum_y += y;
+            tb.n += 1;
+            tb.last = (p, x, y);
+            if let Some(c) = &tb.ctl {
+                let target = c.target.map_or(f64::NAN, |s| bus[s]);
+                if target.is_finite() && (tb.target.is_nan() || (target - tb.target).abs() > 1e-9) {
+                    tb.target = target;
+                    tb.target_since = t;
+                    tb.arrived = None;
+                    tb.sq_after = 0.0;
+                    tb.n_after = 0;
+                }
+                if tb.target.is_finite() {
+                    let err = (y - tb.target).abs();
+                    if tb.arrived.is_none() && err <= self.band {
+                        tb.arrived = Some(t - tb.target_since);
+                    }
+                    if tb.arrived.is_some() {
+                        tb.sq_after += err * err;
+                        tb.n_after += 1;
+                    }
+                }
+                let cmd = [bus[c.pitch], bus[c.yaw], bus[c.torque]];
+                worst(&mut tb.margins[0], -cmd[0] / DEG, t);
+                worst(&mut tb.margins[1], cmd[0] / DEG + 30.0, t);
+                worst(&mut tb.margins[3], 60.0 - cmd[1].abs() / DEG, t);
+                worst(
+                    &mut tb.margins[5],
+                    cmd[2].min(47_402.91 - cmd[2]) / 1000.0,
+                    t,
+                );
+                // Rates between changes of the (discrete) commands.
+                match tb.prev_cmd {
+                    Some((tc, prev, _)) if tick > 0 => {
+                        if cmd != prev {
+                            let span = (t - tc).max(1e-9);
+                            worst(
+                                &mut tb.margins[2],
+                                8.0 - (cmd[0] - prev[0]).abs() / DEG / span,
+                                t,
+                            );
+                            worst(
+                                &mut tb.margins[4],
+                                0.3 - (cmd[1] - prev[1]).abs() / DEG / span,
+                                t,
+                            );
+                            worst(
+                                &mut tb.margins[6],
+                                15.0 - (cmd[2] - prev[2]).abs() / 1000.0 / span,
+                                t,
+                            );
+                            tb.prev_cmd = Some((t - dt, cmd, cmd));
+                        }
+                    }
+                    _ => tb.prev_cmd = Some((t, cmd, cmd)),
+                }
+            }
+            if let Some(s) = tb.speed {
+                let w = bus[s] / RPM;
+                // Rotor mode only (axial-induction mode has no rotor speed: 0).
+                if w > 0.0 && tick > 0 {
+                    worst(&mut tb.margins[7], (w - 669.3).min(1173.7 - w), t);
+                }
+            }
+        }
+        self.bus_prev.clear();
+        self.bus_prev.extend_from_slice(bus);
+        self.t_prev = t;
+        Ok(())
+    }
+
+    fn finish(&mut self, t: f64, completed: bool) -> std::io::Result<()> {
+        let mut farm_energy = 0.0;
+        let turbines: Vec<serde_json::Value> = self
+            .turbines
+            .iter()
+            .enumerate()
+            .map(|(i, tb)| {
+                farm_energy += tb.energy;
+                let margins: serde_json::Map<String, serde_json::Value> = tb
+                    .margins
+                    .iter()
+                    .filter(|m| m.1.is_finite())
+                    .map(|m| (m.0.to_string(), json!({"margin": m.1, "at_s": m.2})))
+                    .collect();
+                json!({
+                    "turbine": i + 1,
+                    "controller": tb.ctl.as_ref().map(|c| c.name.clone()),
+                    "energy_MWh": tb.energy / 3.6e9,
+                    "mean_power_MW": if t > self.t0 { tb.energy / (t - self.t0) / 1e6 } else { 0.0 },
+                    "mean_x_m": tb.sum_x / tb.n.max(1) as f64,
+                    "mean_y_m": tb.sum_y / tb.n.max(1) as f64,
+                    "final_x_m": tb.last.1,
+                    "final_y_m": tb.last.2,
+                    "target_y_m": if tb.target.is_finite() { json!(tb.target) } else { json!(null) },
+                    "time_to_target_s": tb.arrived,
+                    "rmse_after_arrival_m": if tb.n_after > 0 { json!((tb.sq_after / tb.n_after as f64).sqrt()) } else { json!(null) },
+                    "fallbacks": tb.ctl.as_ref().and_then(|c| c.fallbacks.map(|s| self.bus_prev.get(s).copied().unwrap_or(0.0))),
+                    "worst_margins": margins,
+                })
+            })
+            .collect();
+        let doc = json!({
+            "completed": completed,
+            "end_time_s": t,
+            "farm_energy_MWh": farm_energy / 3.6e9,
+            "farm_mean_power_MW": if t > self.t0 { farm_energy / (t - self.t0) / 1e6 } else { 0.0 },
+            "arrival_band_m": self.band,
+            "turbines": turbines,
+        });
+        let tmp = self.path.with_extension("json.partial");
+        std::fs::write(
+            &tmp,
+            serde_json::to_string_pretty(&doc).map_err(std::io::Error::other)? + "\n",
+        )?;
+        std::fs::rename(&tmp, &self.path)
+    }
+}

@@ -1,0 +1,198 @@
+//! End-to-end: the packaged plant and controller FMUs (run `cargo xtask package all` first; the
+//! test script does) co-simulated by the orchestrator through the C ABI.
+
+use std::path::{Path, PathBuf};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
+}
+
+fn require_fmus() {
+    for f in ["plant.fmu", "controller.fmu"] {
+        let p = root().join("target/fmu").join(f);
+        assert!(
+            p.exists(),
+            "{} is missing: run `cargo xtask package all` first",
+            p.display()
+        );
+    }
+}
+
+fn quiet() -> fmi2_host::LogSink {
+    std::sync::Arc::new(|_r: &fmi2_host::LogRecord| {})
+}
+
+/// A copy of a shipped scenario with some lines replaced, written next to the shipped ones (so
+/// its relative FMU paths still resolve).
+fn variant(name: &str, edits: &[(&str, &str)], tag: &str) -> PathBuf {
+    let src = root().join("scenarios").join(name);
+    let mut text = std::fs::read_to_string(&src).unwrap();
+    for (from, to) in edits {
+        assert!(text.contains(from), "{from} not in {name}");
+        text = text.replace(from, to);
+    }
+    let dst = root()
+        .join("target")
+        .join("e2e-scenarios")
+        .join(format!("{tag}-{name}"));
+    std::fs::create_dir_all(dst.parent().unwrap()).unwrap();
+    // FMU paths are relative to the scenario file.
+    let text = text.replace("../target/fmu/", "../fmu/");
+    std::fs::write(&dst, text).unwrap();
+    dst
+}
+
+fn out_dir(tag: &str) -> PathBuf {
+    let d = root().join("target").join("e2e-out").join(tag);
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn summary(dir: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
+}
+
+#[test]
+fn fixed_targets_are_reached_through_the_fmus() {
+    require_fmus();
+    let out = out_dir("fixed");
+    let sc = root().join("scenarios/paper_1x3_fixed_targets.toml");
+    let r = orchestrator::run_scenario(&sc, &out, None, quiet()).unwrap();
+    assert_eq!(r.ticks, 3600);
+    let s = summary(&out);
+    assert_eq!(s["completed"], true);
+    for (i, target) in [72.0, -89.0, 70.0].iter().enumerate() {
+        let t = &s["turbines"][i];
+        let ttt = t["time_to_target_s"].as_f64().unwrap_or(f64::INFINITY);
+        let rmse = t["rmse_after_arrival_m"].as_f64().unwrap_or(f64::INFINITY);
+        println!(
+            "turbine {}: target {target} m, time to target {ttt} s, RMSE {rmse} m, final y {}",
+            i + 1,
+            t["final_y_m"]
+        );
+        assert!(ttt <= 900.0, "turbine {}: time to target {ttt} s", i + 1);
+        assert!(rmse <= 2.0, "turbine {}: RMSE {rmse} m", i + 1);
+        for (name, m) in t["worst_margins"].as_object().unwrap() {
+            assert!(
+                m["margin"].as_f64().unwrap() >= -1e-6,
+                "turbine {}: {name} violated: {m}",
+                i + 1
+            );
+        }
+        assert_eq!(t["fallbacks"].as_f64().unwrap(), 0.0);
+    }
+}
+
+#[test]
+fn without_repositioning_the_platforms_stay_put() {
+    require_fmus();
+    let out = out_dir("static");
+    let sc = variant(
+        "paper_1x3_static.toml",
+        &[("stop_time = 3600.0", "stop_time = 1200.0")],
+        "static",
+    );
+    orchestrator::run_scenario(&sc, &out, None, quiet()).unwrap();
+    let s = summary(&out);
+    for i in 0..3 {
+        let y = s["turbines"][i]["final_y_m"].as_f64().unwrap();
+        assert!(y.abs() < 2.0, "turbine {}: y = {y} m", i + 1);
+    }
+}
+
+#[test]
+fn the_run_is_deterministic_for_any_thread_count() {
+    require_fmus();
+    let edits = [
+        ("stop_time = 3600.0", "stop_time = 300.0"),
+        ("algorithm = \"gauss_seidel\"", "algorithm = \"jacobi\""),
+    ];
+    let sc = variant("paper_1x3_fixed_targets.toml", &edits, "det");
+    let a = out_dir("det1");
+    let b = out_dir("det2");
+    orchestrator::run_scenario(&sc, &a, Some(1), quiet()).unwrap();
+    orchestrator::run_scenario(&sc, &b, Some(2), quiet()).unwrap();
+    let ca = std::fs::read(a.join("timeseries.csv")).unwrap();
+    let cb = std::fs::read(b.join("timeseries.csv")).unwrap();
+    assert!(
+        ca.len() > 1000 && ca == cb,
+        "CSV differs between 1 and 2 threads"
+    );
+}
+
+#[test]
+fn a_misspelt_variable_fails_before_the_first_step() {
+    require_fmus();
+    let sc = variant(
+        "paper_1x3_static.toml",
+        &[(
+            "from = \"plant.turbine[{i}].vx\"",
+            "from = \"plant.turbine[{i}].v_x\"",
+        )],
+        "typo",
+    );
+    let out = out_dir("typo");
+    let e = orchestrator::run_scenario(&sc, &out, None, quiet())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("typo-paper_1x3_static.toml:")
+            && e.contains("plant.turbine[1].v_x")
+            && e.contains("no variable"),
+        "{e}"
+    );
+    assert!(
+        !out.join("timeseries.csv").exists(),
+        "nothing runs before the names resolve"
+    );
+}
+
+#[test]
+fn an_fmu_error_mid_run_leaves_a_complete_csv() {
+    require_fmus();
+    // At t = 20 s the plant gets an infinite wind input: it refuses, and the run stops.
+    let edits = [
+        ("stop_time = 3600.0", "stop_time = 60.0"),
+        ("\"wind.source\" = 3", "\"wind.source\" = 2"),
+        (
+            "[[connection]]\nfrom = \"plant.turbine[{i}].x\"",
+            "[[event]]\ntime = 20.0\nset = { \"plant.wind_in.u\" = inf }\n\n[[connection]]\nfrom = \"plant.turbine[{i}].x\"",
+        ),
+    ];
+    let sc = variant("paper_1x3_static.toml", &edits, "fault");
+    let out = out_dir("fault");
+    let e = orchestrator::run_scenario(&sc, &out, None, quiet())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("plant") && e.contains("wind_in.u"), "{e}");
+    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    let cols = lines[0].split(',').count();
+    assert!(lines.len() >= 20, "{} rows", lines.len());
+    assert!(
+        lines.iter().all(|l| l.split(',').count() == cols),
+        "every row complete"
+    );
+    assert!(csv.ends_with('\n'));
+    let s = summary(&out);
+    assert_eq!(s["completed"], false);
+}
+
+#[test]
+fn a_missing_fmu_is_named() {
+    let sc = variant(
+        "paper_1x3_static.toml",
+        &[(
+            "path = \"../target/fmu/plant.fmu\"",
+            "path = \"../target/fmu/nope.fmu\"",
+        )],
+        "missing",
+    );
+    let e = orchestrator::run_scenario(&sc, &out_dir("missing"), None, quiet())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("nope.fmu") && e.contains("plant"), "{e}");
+}
