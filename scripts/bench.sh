@@ -7,3 +7,6 @@ cd "$ROOT"
 ensure_venv
 cargo bench -p plant-model --bench plant_hour
 PATH="$VENV/bin:$PATH" CMAKE_POLICY_VERSION_MINIMUM=3.5 cargo bench -p turbine-control --features osqp-baseline --bench mpc_step
+cargo xtask package all
+cargo bench -p orchestrator --bench overhead
+"$VENV/bin/python" scripts/bench_fmpy_overhead.py

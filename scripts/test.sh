@@ -11,12 +11,14 @@ echo "== cargo clippy (all targets, -D warnings)"
 cargo clippy --workspace --all-targets --quiet -- -D warnings
 echo "== package FMUs (the importer and end-to-end tests load them)"
 cargo xtask package all
+ensure_venv
+echo "== build a third-party FMU with pythonfmu (importer test of another exporter)"
+"$VENV/bin/pythonfmu" build -f scripts/thirdparty/Gain.py -d target/fmu > /dev/null
 echo "== modelDescription drift"
 cargo xtask md --check
 echo "== cargo test (release)"
 cargo test --workspace --release
 echo "== fmpy checks"
-ensure_venv
 "$VENV/bin/python" scripts/check_fmu.py target/fmu/plant.fmu --profile plant
 "$VENV/bin/python" scripts/check_fmu.py target/fmu/controller.fmu --profile controller
 echo "== all tests passed"

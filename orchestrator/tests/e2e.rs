@@ -196,3 +196,90 @@ fn a_missing_fmu_is_named() {
         .to_string();
     assert!(e.contains("nope.fmu") && e.contains("plant"), "{e}");
 }
+
+#[test]
+fn an_fmu_from_another_exporter_runs_in_the_loop() {
+    // target/fmu/Gain.fmu is built by scripts/test.sh with pythonfmu (scripts/thirdparty/Gain.py).
+    let gain = root().join("target/fmu/Gain.fmu");
+    assert!(
+        gain.exists(),
+        "{} is missing: run `.venv/bin/pythonfmu build -f scripts/thirdparty/Gain.py -d target/fmu` (scripts/test.sh does)",
+        gain.display()
+    );
+    require_fmus();
+    let text = r#"
+[run]
+stop_time = 20.0
+step = 1.0
+
+[[fmu]]
+name = "plant"
+path = "../fmu/plant.fmu"
+
+[[fmu]]
+name = "gain"
+path = "../fmu/Gain.fmu"
+
+[[instance]]
+name = "plant"
+fmu = "plant"
+parameters = { "wind.source" = 0 }
+
+[[instance]]
+name = "gain"
+fmu = "gain"
+parameters = { k = 0.5 }
+
+[[connection]]
+from = "plant.farm.power"
+to = "gain.u"
+
+[record]
+variables = ["plant.farm.power", "gain.y", "gain.steps"]
+"#;
+    let sc = root().join("target/e2e-scenarios/thirdparty.toml");
+    std::fs::create_dir_all(sc.parent().unwrap()).unwrap();
+    std::fs::write(&sc, text).unwrap();
+    let out = out_dir("thirdparty");
+    // pythonfmu binaries take the Python runtime from the host process: preload libpython into
+    // a CLI run (which also checks the command line and its exit code).
+    let python = root().join(".venv/bin/python");
+    let libdir = std::process::Command::new(&python)
+        .args(["-c", "import sysconfig; print(sysconfig.get_config_var('LIBDIR') + '/' + sysconfig.get_config_var('LDLIBRARY'))"])
+        .output()
+        .expect("the project venv (scripts/test.sh creates it)");
+    let libpython = String::from_utf8(libdir.stdout).unwrap().trim().to_string();
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_orchestrator"))
+        .args([
+            "run",
+            sc.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+        ])
+        .env("LD_PRELOAD", &libpython)
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "orchestrator failed: {}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    let rows: Vec<Vec<f64>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 21);
+    // Jacobi: the gain at t_(k+1) saw the plant's power of t_k.
+    for k in 1..rows.len() {
+        let (power_prev, y, steps) = (rows[k - 1][1], rows[k][2], rows[k][3]);
+        assert!(
+            (y - 0.5 * power_prev).abs() <= 1e-9 * power_prev,
+            "row {k}: {y} vs {}",
+            0.5 * power_prev
+        );
+        assert_eq!(steps, k as f64);
+    }
+}

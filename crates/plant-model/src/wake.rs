@@ -900,7 +900,8 @@ mod tests {
             }
             let direct = sum * step / (std::f64::consts::PI * rr * rr);
             let f = rotor_shape_factor(d, rr, b, points);
-            proptest::prop_assert!((f - direct).abs() <= 1e-13 * direct.abs() + 1e-300, "{f} vs {direct}");
+            // Rounding of the product recurrence accumulates over up to 100 points: 1e-12 relative.
+            proptest::prop_assert!((f - direct).abs() <= 1e-12 * direct.abs() + 1e-300, "{f} vs {direct}");
         }
 
         #[test]
