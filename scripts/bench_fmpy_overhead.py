@@ -44,5 +44,10 @@ for k in range(steps):
 per = (time.perf_counter() - t0) / (2 * steps)
 floor, master = bench["floor_s"], bench["master_s"]
 print(f"fmpy FMU2Slave loop: {per * 1e6:.3f} us per instance step; overhead over the floor {(per - floor) * 1e6:.3f} us")
-ours = max(master - floor, 1e-12)
-print(f"master overhead ratio fmpy / orchestrator: {(per - floor) / ours:.1f}x (bar: >= 20x)")
+ours = master - floor
+RESOLUTION = 0.1e-6  # run-to-run spread of the floor loop on this VM is about this large
+if ours < RESOLUTION:
+    print(f"master overhead {ours * 1e6:.3f} us is below the {RESOLUTION * 1e6:.1f} us resolution: "
+          f"ratio fmpy / orchestrator >= {(per - floor) / RESOLUTION:.0f}x (bar: >= 20x)")
+else:
+    print(f"master overhead ratio fmpy / orchestrator: {(per - floor) / ours:.1f}x (bar: >= 20x)")

@@ -13,19 +13,12 @@
 use std::path::Path;
 use std::time::Instant;
 
-const STEPS: u64 = 20_000;
+const STEPS: u64 = 50_000;
+const REPEATS: usize = 3;
 const H: f64 = 0.001;
 
-fn main() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .unwrap()
-        .to_path_buf();
-    let fmu_path = root.join("target/fmu/controller.fmu");
-    assert!(fmu_path.exists(), "run `cargo xtask package all` first");
-    let quiet: fmi2_host::LogSink = std::sync::Arc::new(|_r: &fmi2_host::LogRecord| {});
-    // Floor: direct calls.
-    let fmu = fmi2_host::Fmu::open(&fmu_path).unwrap();
+fn floor_run(fmu_path: &Path, quiet: &fmi2_host::LogSink) -> f64 {
+    let fmu = fmi2_host::Fmu::open(fmu_path).unwrap();
     let md = fmu.model_description();
     let vr = |n: &str| md.variable(n).unwrap().value_reference;
     let ins = [vr("x"), vr("y"), vr("vx")];
@@ -54,8 +47,17 @@ fn main() {
         a.get_real(&outs, &mut ya).unwrap();
         b.get_real(&outs, &mut yb).unwrap();
     }
-    let floor = t0.elapsed().as_secs_f64() / (2 * STEPS) as f64;
-    drop((a, b, fmu));
+    t0.elapsed().as_secs_f64() / (2 * STEPS) as f64
+}
+
+fn main() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf();
+    let fmu_path = root.join("target/fmu/controller.fmu");
+    assert!(fmu_path.exists(), "run `cargo xtask package all` first");
+    let quiet: fmi2_host::LogSink = std::sync::Arc::new(|_r: &fmi2_host::LogRecord| {});
     // Orchestrator.
     let text = format!(
         r#"
@@ -107,10 +109,16 @@ variables = ["a.pitch"]
     std::fs::create_dir_all(&dir).unwrap();
     let sc = dir.join("overhead.toml");
     std::fs::write(&sc, text).unwrap();
-    let t0 = Instant::now();
-    let r =
-        orchestrator::run_scenario(&sc, &dir.join("overhead-out"), None, quiet.clone()).unwrap();
-    let master = t0.elapsed().as_secs_f64() / (2 * r.ticks) as f64;
+    // Alternate the two measurements and keep the fastest of each (the VM is shared and noisy).
+    let mut floor = f64::INFINITY;
+    let mut master = f64::INFINITY;
+    for _ in 0..REPEATS {
+        floor = floor.min(floor_run(&fmu_path, &quiet));
+        let r = orchestrator::run_scenario(&sc, &dir.join("overhead-out"), None, quiet.clone())
+            .unwrap();
+        // The stepping loop only (loading and initialisation excluded, as in the floor loop).
+        master = master.min(r.loop_time / (2 * r.ticks) as f64);
+    }
     println!(
         "per instance step: direct fmi2-host calls (floor) {:.3} us, orchestrator {:.3} us, master overhead {:.3} us",
         floor * 1e6,

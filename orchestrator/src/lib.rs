@@ -28,6 +28,8 @@ pub struct RunReport {
     pub rows: u64,
     /// Wall time [s].
     pub wall_time: f64,
+    /// Wall time of the stepping loop alone, after loading and initialisation [s].
+    pub loop_time: f64,
     /// Simulated time [s].
     pub simulated: f64,
 }
@@ -86,7 +88,7 @@ pub fn run_scenario(
     })?;
     let mut progress = record::Progress::new(plan.ticks);
     let started = std::time::Instant::now();
-    let ticks = {
+    let (ticks, loop_time) = {
         let mut observers: Vec<&mut dyn master::Observer> = vec![&mut csv, &mut progress];
         if let Some(s) = summary.as_mut() {
             observers.push(s);
@@ -97,6 +99,7 @@ pub fn run_scenario(
         ticks,
         rows: csv.rows(),
         wall_time: started.elapsed().as_secs_f64(),
+        loop_time,
         simulated: ticks as f64 * plan.h,
     })
 }

@@ -556,8 +556,9 @@ fn set_value(inst: &mut Instance, v: &VarRef, val: &Value) -> Result<(), Stop> {
     }
 }
 
-/// Runs a plan to its stop time. Observers see every tick; on failure they are finished (files
-/// flushed, last row complete) before the error returns.
+/// Runs a plan to its stop time and returns the ticks done and the wall time of the stepping
+/// loop alone (after initialisation) [s]. Observers see every tick; on failure they are finished
+/// (files flushed, last row complete) before the error returns.
 ///
 /// # Errors
 /// The first FMU failure, named with the instance, the function and its message.
@@ -565,7 +566,7 @@ pub fn run(
     plan: &Plan,
     log: LogSink,
     observers: &mut [&mut dyn Observer],
-) -> Result<u64, RunError> {
+) -> Result<(u64, f64), RunError> {
     let sc = &plan.file.scenario;
     let stop_time = sc.run.stop_time;
     let mut live: Vec<Live> = Vec::with_capacity(plan.instances.len());
@@ -582,6 +583,7 @@ pub fn run(
     }
     let mut bus = vec![0.0; plan.signals];
     let fail = |t: f64, stop: Stop| RunError::Fmu { t, stop };
+    let mut loop_time = 0.0;
     let result = (|| -> Result<u64, RunError> {
         for (l, ip) in live.iter_mut().zip(&plan.instances) {
             l.inst
@@ -614,6 +616,7 @@ pub fn run(
             None
         };
         let mut next_event = 0;
+        let loop_started = std::time::Instant::now();
         for k in 0..plan.ticks {
             let t = plan.t0 + k as f64 * plan.h;
             while next_event < plan.events.len() && plan.events[next_event].0 == k {
@@ -699,6 +702,7 @@ pub fn run(
                 o.observe(k + 1, tn, &bus)?;
             }
         }
+        loop_time = loop_started.elapsed().as_secs_f64();
         for l in live.iter_mut() {
             let _ = l.inst.terminate();
         }
@@ -712,7 +716,7 @@ pub fn run(
     for o in observers.iter_mut() {
         o.finish(t_end, result.is_ok())?;
     }
-    result
+    result.map(|ticks| (ticks, loop_time))
 }
 
 fn read_outputs(l: &mut Live, ip: &InstancePlan, bus: &mut [f64]) -> Result<(), Stop> {

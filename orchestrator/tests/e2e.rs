@@ -283,3 +283,28 @@ variables = ["plant.farm.power", "gain.y", "gain.steps"]
         assert_eq!(steps, k as f64);
     }
 }
+
+#[test]
+fn the_command_line_reports_bad_scenarios_with_exit_code_2() {
+    let sc = variant(
+        "paper_1x3_static.toml",
+        &[("step = 1.0", "step = 1.0\ncolour = \"red\"")],
+        "cli",
+    );
+    let out = out_dir("cli");
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_orchestrator"))
+        .args(["run", sc.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(run.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        err.contains("cli-paper_1x3_static.toml:") && err.contains("colour"),
+        "{err}"
+    );
+    let help = std::process::Command::new(env!("CARGO_BIN_EXE_orchestrator"))
+        .arg("--help")
+        .output()
+        .unwrap();
+    assert!(help.status.success() && String::from_utf8_lossy(&help.stdout).contains("inspect"));
+}
