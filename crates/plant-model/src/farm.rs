@@ -350,6 +350,22 @@ impl FarmModel {
         wind: WindField,
         table: Arc<CpCtTable>,
     ) -> Result<Self, ModelError> {
+        Self::with_tension_table(layout, params, wind, table, None)
+    }
+
+    /// As [`FarmModel::new`], reusing a mooring tension table built for the same line
+    /// parameters ([`FarmModel::tension_table`] of another model): many short runs (optimiser
+    /// episodes) then skip rebuilding it.
+    ///
+    /// # Errors
+    /// As [`FarmModel::new`].
+    pub fn with_tension_table(
+        layout: &Layout,
+        params: FarmParams,
+        wind: WindField,
+        table: Arc<CpCtTable>,
+        tension: Option<Arc<crate::mooring::TensionTable>>,
+    ) -> Result<Self, ModelError> {
         params.validate()?;
         layout.validate(params.rotor.diameter)?;
         let n = layout.len();
@@ -387,7 +403,10 @@ impl FarmModel {
         }
         let mut order: Vec<usize> = (0..n).collect();
         order.sort_by(|a, b| neutral[*a][0].total_cmp(&neutral[*b][0]));
-        let mooring = MooringSystem::new(&params.mooring)?;
+        let mooring = match tension {
+            Some(t) => MooringSystem::with_table(&params.mooring, t),
+            None => MooringSystem::new(&params.mooring)?,
+        };
         let expansion_rate = params.wake.expansion_rate();
         let mut state = vec![0.0; len];
         for (i, s) in layout.sites.iter().enumerate() {
@@ -439,6 +458,11 @@ impl FarmModel {
     /// same; this exists for benchmarks and tests.
     pub fn set_pair_culling(&mut self, on: bool) {
         self.culling = on;
+    }
+
+    /// The mooring tension table (shareable with models of the same line parameters).
+    pub fn tension_table(&self) -> Arc<crate::mooring::TensionTable> {
+        self.ctx.mooring.table().clone()
     }
 
     /// Number of turbines.

@@ -1,0 +1,158 @@
+//! One optimiser episode: the farm model in axial-induction mode with fixed yaws under a constant
+//! free stream, run long enough for the platforms to settle; the outputs are averaged over the
+//! last part of the episode.
+
+use crate::LayoutError;
+use plant_model::Layout;
+use plant_model::aero::CpCtTable;
+use plant_model::farm::{ActuationMode, Controls, FarmModel, FarmParams};
+use plant_model::mooring::{CatenaryLine, TensionTable};
+use plant_model::wind::WindField;
+use std::sync::Arc;
+
+/// Episode settings (defaults: physics.md 7.2 item 5).
+#[derive(Debug, Clone)]
+pub struct Episode {
+    /// The farm.
+    pub layout: Layout,
+    /// Plant parameters (the actuation mode is forced to axial induction).
+    pub params: FarmParams,
+    /// Free stream U [m/s] (constant: a deterministic objective).
+    pub wind: f64,
+    /// Axial induction of every turbine (0.3).
+    pub axial_induction: f64,
+    /// Episode length [s] (2000).
+    pub duration: f64,
+    /// Averaging window at the end [s] (200).
+    pub average: f64,
+    /// Communication step of the episode [s].
+    pub step: f64,
+    /// Cp/Ct table (unused in axial-induction mode, required by the model).
+    pub table: Arc<CpCtTable>,
+    /// Mooring tension table for `params.mooring`, built once for all episodes.
+    pub tension: Arc<TensionTable>,
+}
+
+/// What an episode reports (averages over the window).
+#[derive(Debug, Clone, PartialEq)]
+pub struct EpisodeResult {
+    /// Yaws [rad].
+    pub yaw: Vec<f64>,
+    /// Mean positions [m].
+    pub position: Vec<[f64; 2]>,
+    /// Mean rotor-normal wind V_perp [m/s].
+    pub wind_normal: Vec<f64>,
+    /// Mean incident wind speed |V_i| [m/s].
+    pub wind_speed: Vec<f64>,
+}
+
+impl Episode {
+    /// The paper's optimiser episode for a layout with the stock parameters.
+    ///
+    /// # Panics
+    /// Never for valid mooring parameters (they are validated when an episode runs).
+    pub fn paper(layout: Layout, params: FarmParams) -> Self {
+        let tension = Arc::new(TensionTable::new(&CatenaryLine::new(&params.mooring)));
+        Self {
+            layout,
+            params,
+            wind: 14.0,
+            axial_induction: 0.3,
+            duration: 2000.0,
+            average: 200.0,
+            step: 2.0,
+            table: Arc::new(CpCtTable::fowfsim()),
+            tension,
+        }
+    }
+
+    /// Checks the settings.
+    ///
+    /// # Errors
+    /// Out-of-range values, an empty layout.
+    pub fn validate(&self) -> Result<(), LayoutError> {
+        if self.layout.is_empty() {
+            return Err(LayoutError::Parameter(
+                "layout has no turbine (N = 0, need N >= 1)".into(),
+            ));
+        }
+        let chk = |n: &str, v: f64, lo: f64, hi: f64| {
+            if v.is_finite() && v >= lo && v <= hi {
+                Ok(())
+            } else {
+                Err(LayoutError::Parameter(format!(
+                    "episode {n} = {v} outside [{lo}, {hi}]"
+                )))
+            }
+        };
+        chk("wind", self.wind, 3.0, 40.0)?;
+        chk("axial_induction", self.axial_induction, 0.0, 0.5)?;
+        chk("step", self.step, 0.1, 60.0)?;
+        chk("duration", self.duration, 10.0 * self.step, 1e5)?;
+        chk("average", self.average, self.step, self.duration)?;
+        Ok(())
+    }
+
+    /// Runs the episode with the given yaws [rad].
+    ///
+    /// # Errors
+    /// Invalid settings or a model failure.
+    pub fn run(&self, yaw: &[f64]) -> Result<EpisodeResult, LayoutError> {
+        self.validate()?;
+        let n = self.layout.len();
+        if yaw.len() != n {
+            return Err(LayoutError::Parameter(format!(
+                "{} yaw angles for {n} turbines",
+                yaw.len()
+            )));
+        }
+        let params = FarmParams {
+            actuation: ActuationMode::AxialInduction,
+            ..self.params.clone()
+        };
+        let wind = WindField::Constant {
+            u: self.wind,
+            v: 0.0,
+        };
+        let mut m = FarmModel::with_tension_table(
+            &self.layout,
+            params,
+            wind,
+            self.table.clone(),
+            Some(self.tension.clone()),
+        )?;
+        for (i, g) in yaw.iter().enumerate() {
+            m.set_controls(
+                i,
+                Controls {
+                    axial_induction: self.axial_induction,
+                    yaw: *g,
+                    ..Controls::default()
+                },
+            )?;
+        }
+        m.initialize(0.0)?;
+        let steps = (self.duration / self.step).round() as usize;
+        let window = (self.average / self.step).round().max(1.0) as usize;
+        let mut pos = vec![[0.0; 2]; n];
+        let mut vn = vec![0.0; n];
+        let mut vs = vec![0.0; n];
+        for k in 0..steps {
+            m.step(k as f64 * self.step, self.step)?;
+            if k + window >= steps {
+                for (i, o) in m.all_outputs().iter().enumerate() {
+                    pos[i][0] += o.position[0] / window as f64;
+                    pos[i][1] += o.position[1] / window as f64;
+                    vn[i] += o.wind_normal / window as f64;
+                    vs[i] += o.inflow[0].hypot(o.inflow[1]) / window as f64;
+                }
+            }
+        }
+        Ok(EpisodeResult {
+            yaw: yaw.to_vec(),
+            position: pos,
+            wind_normal: vn,
+            wind_speed: vs,
+        })
+    }
+}

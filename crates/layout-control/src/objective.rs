@@ -1,0 +1,87 @@
+//! The objectives of the two scenarios, evaluated on an episode's averages.
+//!
+//! * Scenario 1, power maximisation: maximise `sum_i V_perp,i` (the paper's alternative
+//!   formulation; maximising a-mode power would overweight the free-stream turbine, whose a-mode
+//!   power is not capped at rated).
+//! * Scenario 2, power tracking: minimise `sum_i gamma_i^2` (deg^2) subject to
+//!   `sum_i min(P_rated, P_avail,i) >= P_demand`, `P_avail,i = eta_g 0.5 rho A V_perp,i^3 Cp*`
+//!   with `Cp* = 0.482` (physics.md 7.2 item 7); the constraint enters as a quadratic penalty
+//!   weighted so that a 1 kW shortfall outweighs any yaw.
+
+use crate::episode::EpisodeResult;
+
+/// Rotor constants for the available power.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PowerModel {
+    /// Generator efficiency.
+    pub efficiency: f64,
+    /// Air density [kg/m^3].
+    pub air_density: f64,
+    /// Rotor diameter [m].
+    pub diameter: f64,
+    /// Peak power coefficient (NREL 5-MW: 0.482).
+    pub cp_max: f64,
+    /// Rated electrical power [W].
+    pub rated: f64,
+}
+
+impl Default for PowerModel {
+    fn default() -> Self {
+        Self {
+            efficiency: 0.944,
+            air_density: 1.225,
+            diameter: 126.0,
+            cp_max: 0.482,
+            rated: 5.0e6,
+        }
+    }
+}
+
+impl PowerModel {
+    /// Available electrical power at rotor-normal wind `v` [W], capped at rated.
+    pub fn available(&self, v: f64) -> f64 {
+        let a = std::f64::consts::PI * 0.25 * self.diameter * self.diameter;
+        (self.efficiency * 0.5 * self.air_density * a * v.max(0.0).powi(3) * self.cp_max)
+            .min(self.rated)
+    }
+}
+
+/// An objective to minimise.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Objective {
+    /// Scenario 1: maximise the sum of rotor-normal winds (cost = -sum V_perp).
+    MaxWind,
+    /// Scenario 2: meet `demand` [W] with the least yaw.
+    PowerTracking {
+        /// Farm power demand [W].
+        demand: f64,
+        /// Rotor constants.
+        power: PowerModel,
+    },
+}
+
+impl Objective {
+    /// The cost of an episode (lower is better).
+    pub fn cost(&self, r: &EpisodeResult) -> f64 {
+        match self {
+            Objective::MaxWind => -r.wind_normal.iter().sum::<f64>(),
+            Objective::PowerTracking { demand, power } => {
+                let yaw2: f64 = r.yaw.iter().map(|g| g.to_degrees().powi(2)).sum();
+                let supplied: f64 = r.wind_normal.iter().map(|v| power.available(*v)).sum();
+                let shortfall_kw = ((demand - supplied) / 1e3).max(0.0);
+                yaw2 + 1e6 * shortfall_kw * shortfall_kw
+                    + if shortfall_kw > 0.0 { 1e6 } else { 0.0 }
+            }
+        }
+    }
+
+    /// Farm power the objective can supply for an episode [W] (scenario 2's constraint).
+    pub fn supplied(&self, r: &EpisodeResult) -> f64 {
+        match self {
+            Objective::MaxWind => PowerModel::default().rated * r.wind_normal.len() as f64,
+            Objective::PowerTracking { power, .. } => {
+                r.wind_normal.iter().map(|v| power.available(*v)).sum()
+            }
+        }
+    }
+}
