@@ -108,6 +108,17 @@ impl PatternSearch {
         self.validate()?;
         episode.validate()?;
         let n = episode.layout.len();
+        if let Objective::PowerTracking { demand, power } = objective {
+            let most = power.rated * n as f64;
+            if !(demand.is_finite() && *demand > 0.0 && *demand <= most) {
+                return Err(LayoutError::Parameter(format!(
+                    "power demand {:.3} MW is impossible for {n} turbines of {:.3} MW (limit {:.3} MW)",
+                    demand / 1e6,
+                    power.rated / 1e6,
+                    most / 1e6
+                )));
+            }
+        }
         if start.len() != n || start.iter().any(|g| !g.is_finite() || g.abs() > self.bound) {
             return Err(LayoutError::Parameter(format!(
                 "start point {start:?} must have {n} yaws within +-{} rad",
@@ -250,6 +261,65 @@ mod tests {
             "{y:?}"
         );
         assert!(r.episodes <= 120);
+    }
+
+    #[test]
+    fn scenario_2_meets_the_demand_with_less_yaw() {
+        // The stock FOWFSim-Dyn wake is too shallow for the paper's premise (its static row
+        // already makes 14 MW available); a deeper wake (Gaussian width intercept 0.246,
+        // physics.md 7.2 item 1) gives the paper's situation of a static row short of 13 MW.
+        let mut params = FarmParams::default();
+        params.wake.sigma_intercept = 0.246;
+        let deep = Episode {
+            params,
+            ..episode()
+        };
+        let episode = || deep.clone();
+        let obj = Objective::PowerTracking {
+            demand: 13.0e6,
+            power: crate::objective::PowerModel::default(),
+        };
+        let gps = PatternSearch {
+            max_episodes: 120,
+            ..PatternSearch::default()
+        };
+        let static_row = episode().run(&[0.0; 3]).unwrap();
+        assert!(
+            obj.supplied(&static_row) < 13.0e6,
+            "the static row cannot make 13 MW: {}",
+            obj.supplied(&static_row)
+        );
+        let r = gps.run(&episode(), &obj, &[0.0, 0.0, 0.0]).unwrap();
+        let supplied = obj.supplied(&r.best);
+        let yaw: Vec<f64> = r.best.yaw.iter().map(|g| g.to_degrees()).collect();
+        println!(
+            "yaw {yaw:?} deg, y {:?} m, supplied {:.3} MW",
+            r.best.position.iter().map(|p| p[1]).collect::<Vec<_>>(),
+            supplied / 1e6
+        );
+        assert!(supplied >= 13.0e6 - 1.0, "{supplied}");
+        let max_wind = gps.run(&episode(), &Objective::MaxWind, &[0.0; 3]).unwrap();
+        let sq = |v: &[f64]| v.iter().map(|g| g * g).sum::<f64>();
+        assert!(
+            sq(&r.best.yaw) < sq(&max_wind.best.yaw),
+            "tracking needs less yaw than maximisation"
+        );
+    }
+
+    #[test]
+    fn an_impossible_demand_is_refused() {
+        let obj = Objective::PowerTracking {
+            demand: 16.0e6,
+            power: crate::objective::PowerModel::default(),
+        };
+        let e = PatternSearch::default()
+            .run(&episode(), &obj, &[0.0; 3])
+            .unwrap_err();
+        assert!(
+            e.to_string().contains("16.000 MW is impossible")
+                && e.to_string().contains("15.000 MW"),
+            "{e}"
+        );
     }
 
     #[test]
