@@ -8,10 +8,14 @@
 //!   fixed-step Jacobi / Gauss-Seidel loop;
 //! * [`record`]: the CSV recorder and a progress line;
 //! * [`summary`]: the farm summary (`summary.json`);
-//! * [`plot`]: PNG figures of a run.
+//! * [`plot`]: PNG figures of a run;
+//! * [`optimize`]: the wind farm controller's set-points ([`layout_control`]).
 #![forbid(unsafe_code)]
 
+pub use layout_control;
+
 pub mod master;
+pub mod optimize;
 pub mod plot;
 pub mod record;
 pub mod scenario;

@@ -32,6 +32,14 @@ enum Cmd {
         #[arg(long)]
         quiet: bool,
     },
+    /// Find target positions and power targets by pattern search (the wind farm controller).
+    Optimize {
+        /// The optimisation file (see scenarios/optimize_s1.toml).
+        file: PathBuf,
+        /// Write the set-points as JSON here.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Write PNG figures (positions, inflow, power, control inputs) of DIR/timeseries.csv.
     Plot {
         /// A run's output folder.
@@ -86,6 +94,45 @@ fn main() -> ExitCode {
                 }
             }
         }
+        Cmd::Optimize { file, out } => match orchestrator::optimize::optimize_file(&file) {
+            Ok(sp) => {
+                println!(
+                    "{}: {} ({} episodes, cost {:.4})",
+                    file.display(),
+                    sp.objective,
+                    sp.episodes,
+                    sp.cost
+                );
+                println!(
+                    "{:>7} {:>9} {:>10} {:>10} {:>11} {:>13}",
+                    "turbine", "yaw [deg]", "x [m]", "y [m]", "P_tar [MW]", "V_perp [m/s]"
+                );
+                for i in 0..sp.yaw_deg.len() {
+                    println!(
+                        "{:>7} {:>9.2} {:>10.2} {:>10.2} {:>11.3} {:>13.3}",
+                        i + 1,
+                        sp.yaw_deg[i],
+                        sp.target_x[i],
+                        sp.target_y[i],
+                        sp.power_target[i] / 1e6,
+                        sp.wind_normal[i]
+                    );
+                }
+                if let Some(out) = out {
+                    let json = serde_json::to_string_pretty(&sp).expect("serialisable");
+                    if let Err(e) = std::fs::write(&out, json + "\n") {
+                        eprintln!("orchestrator: {}: {e}", out.display());
+                        return ExitCode::from(2);
+                    }
+                    println!("wrote {}", out.display());
+                }
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("orchestrator: {e}");
+                ExitCode::from(2)
+            }
+        },
         Cmd::Plot { dir } => match orchestrator::plot::plot_dir(&dir) {
             Ok(files) => {
                 for f in files {

@@ -1,0 +1,240 @@
+//! `orchestrator optimize FILE`: the wind farm controller's set-points (target positions and
+//! power targets) by pattern search over plant-model episodes ([`layout_control`]).
+//!
+//! ```toml
+//! preset = "fowfsim"            # wake parameters: the stock FOWFSim-Dyn set
+//! objective = "max_wind"        # scenario 1; or "power_tracking" (scenario 2) with `demand`
+//! demand = 13.0e6               # W, farm power demand (power_tracking)
+//! line_length = 920.0           # m, mooring line length
+//!
+//! [layout]                      # a farm file's content: [grid] or [[turbine]] entries
+//! [layout.grid]
+//! rows = 1
+//! columns = 3
+//! spacing_x = 882.0
+//! spacing_y = 882.0
+//! initial_offset_x = 84.0
+//!
+//! [episode]                     # optional, defaults of physics.md 7.2 items 5-6
+//! wind = 14.0                   # m/s
+//! axial_induction = 0.3
+//! duration = 2000.0             # s
+//! average = 200.0               # s
+//! step = 2.0                    # s
+//!
+//! [search]                      # optional
+//! initial_mesh_deg = 4.0
+//! tolerance_deg = 0.05
+//! max_episodes = 200
+//! bound_deg = 30.0
+//! threads = 0                   # 0: all cores (the result is the same)
+//! ```
+
+use layout_control::objective::PowerModel;
+use layout_control::{Episode, Objective, PatternSearch};
+use plant_model::Layout;
+use plant_model::farm::FarmParams;
+use serde::Deserialize;
+use std::path::Path;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct EpisodeSection {
+    #[serde(default = "d_wind")]
+    wind: f64,
+    #[serde(default = "d_a")]
+    axial_induction: f64,
+    #[serde(default = "d_duration")]
+    duration: f64,
+    #[serde(default = "d_average")]
+    average: f64,
+    #[serde(default = "d_step")]
+    step: f64,
+}
+
+fn d_wind() -> f64 {
+    14.0
+}
+fn d_a() -> f64 {
+    0.3
+}
+fn d_duration() -> f64 {
+    2000.0
+}
+fn d_average() -> f64 {
+    200.0
+}
+fn d_step() -> f64 {
+    2.0
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SearchSection {
+    #[serde(default = "d_mesh")]
+    initial_mesh_deg: f64,
+    #[serde(default = "d_tol")]
+    tolerance_deg: f64,
+    #[serde(default = "d_budget")]
+    max_episodes: usize,
+    #[serde(default = "d_bound")]
+    bound_deg: f64,
+    #[serde(default)]
+    threads: usize,
+}
+
+fn d_mesh() -> f64 {
+    4.0
+}
+fn d_tol() -> f64 {
+    0.05
+}
+fn d_budget() -> usize {
+    200
+}
+fn d_bound() -> f64 {
+    30.0
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct OptimizeFile {
+    #[serde(default = "d_preset")]
+    preset: String,
+    objective: String,
+    #[serde(default)]
+    demand: Option<f64>,
+    #[serde(default = "d_line")]
+    line_length: f64,
+    layout: toml::Value,
+    #[serde(default)]
+    episode: Option<EpisodeSection>,
+    #[serde(default)]
+    search: Option<SearchSection>,
+}
+
+fn d_preset() -> String {
+    "fowfsim".into()
+}
+fn d_line() -> f64 {
+    920.0
+}
+
+/// The set-points found.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Setpoints {
+    /// Objective used.
+    pub objective: String,
+    /// Yaw per turbine [deg] (in the a-mode episode).
+    pub yaw_deg: Vec<f64>,
+    /// Target positions [m] (the episode's equilibrium).
+    pub target_x: Vec<f64>,
+    /// Target y [m].
+    pub target_y: Vec<f64>,
+    /// Power targets [W]: min(rated, available at the target's rotor-normal wind) for
+    /// scenario 1, an equal share of the demand for scenario 2.
+    pub power_target: Vec<f64>,
+    /// Rotor-normal wind at the targets [m/s].
+    pub wind_normal: Vec<f64>,
+    /// Episodes run.
+    pub episodes: usize,
+    /// Final cost.
+    pub cost: f64,
+}
+
+/// Reads an optimisation file and runs the pattern search.
+///
+/// # Errors
+/// Unknown keys, presets or objectives, impossible demands, a layout with no turbine.
+pub fn optimize_file(path: &Path) -> Result<Setpoints, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let f: OptimizeFile = toml::from_str(&text).map_err(|e| {
+        let line = e
+            .span()
+            .map_or(0, |s| crate::scenario::line_of(&text, s.start));
+        format!("{}:{line}: {}", path.display(), e.message())
+    })?;
+    let layout_text =
+        toml::to_string(&f.layout).map_err(|e| format!("{}: layout: {e}", path.display()))?;
+    let layout = Layout::from_toml(&layout_text).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut params = FarmParams::default();
+    match f.preset.as_str() {
+        "fowfsim" => {}
+        other => {
+            return Err(format!(
+                "{}: unknown preset '{other}' (known: fowfsim)",
+                path.display()
+            ));
+        }
+    }
+    params.mooring.line_length = f.line_length;
+    let mut episode = Episode::paper(layout, params);
+    if let Some(e) = &f.episode {
+        episode.wind = e.wind;
+        episode.axial_induction = e.axial_induction;
+        episode.duration = e.duration;
+        episode.average = e.average;
+        episode.step = e.step;
+    }
+    let power = PowerModel::default();
+    let objective = match (f.objective.as_str(), f.demand) {
+        ("max_wind", None) => Objective::MaxWind,
+        ("max_wind", Some(_)) => {
+            return Err(format!(
+                "{}: 'demand' is only for objective = \"power_tracking\"",
+                path.display()
+            ));
+        }
+        ("power_tracking", Some(d)) => Objective::PowerTracking { demand: d, power },
+        ("power_tracking", None) => {
+            return Err(format!(
+                "{}: objective = \"power_tracking\" needs 'demand' [W]",
+                path.display()
+            ));
+        }
+        (other, _) => {
+            return Err(format!(
+                "{}: unknown objective '{other}' (known: max_wind, power_tracking)",
+                path.display()
+            ));
+        }
+    };
+    let s = f.search.unwrap_or(SearchSection {
+        initial_mesh_deg: d_mesh(),
+        tolerance_deg: d_tol(),
+        max_episodes: d_budget(),
+        bound_deg: d_bound(),
+        threads: 0,
+    });
+    let gps = PatternSearch {
+        initial_mesh: s.initial_mesh_deg.to_radians(),
+        tolerance: s.tolerance_deg.to_radians(),
+        max_episodes: s.max_episodes,
+        bound: s.bound_deg.to_radians(),
+        threads: s.threads,
+        ..PatternSearch::default()
+    };
+    let n = episode.layout.len();
+    let r = gps
+        .run(&episode, &objective, &vec![0.0; n])
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    let power_target = match objective {
+        Objective::MaxWind => r
+            .best
+            .wind_normal
+            .iter()
+            .map(|v| power.available(*v))
+            .collect(),
+        Objective::PowerTracking { demand, .. } => vec![demand / n as f64; n],
+    };
+    Ok(Setpoints {
+        objective: f.objective,
+        yaw_deg: r.best.yaw.iter().map(|g| g.to_degrees()).collect(),
+        target_x: r.best.position.iter().map(|p| p[0]).collect(),
+        target_y: r.best.position.iter().map(|p| p[1]).collect(),
+        power_target,
+        wind_normal: r.best.wind_normal.clone(),
+        episodes: r.episodes,
+        cost: r.cost,
+    })
+}
