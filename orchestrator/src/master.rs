@@ -290,29 +290,7 @@ impl Plan {
         let mut signals = 0usize;
         let mut slot_of: HashMap<String, usize> = HashMap::new();
         let mut connected: HashMap<String, String> = HashMap::new();
-        let add_read = |v: &VarRef,
-                        instances: &mut Vec<InstancePlan>,
-                        slot_of: &mut HashMap<String, usize>,
-                        signals: &mut usize|
-         -> usize {
-            if let Some(s) = slot_of.get(&v.name) {
-                return *s;
-            }
-            let s = *signals;
-            *signals += 1;
-            slot_of.insert(v.name.clone(), s);
-            match v.kind {
-                Kind::Real => {
-                    instances[v.instance].output_vrs.push(v.vr);
-                    instances[v.instance].output_slots.push(s);
-                }
-                _ => {
-                    instances[v.instance].int_vrs.push(v.vr);
-                    instances[v.instance].int_slots.push(s);
-                }
-            }
-            s
-        };
+        let add_read = register_read;
         for c in &sc.connection {
             let froms = expand(c.from.get_ref(), &c.for_each);
             let tos = expand(c.to.get_ref(), &c.for_each);
@@ -487,21 +465,49 @@ impl Plan {
         if v.causality != Causality::Output {
             return None;
         }
-        let s = self.signals;
-        self.signals += 1;
-        self.slot_of.insert(full.to_string(), s);
-        match kind_of(&v.ty) {
-            Kind::Real => {
-                self.instances[ii].output_vrs.push(v.value_reference);
-                self.instances[ii].output_slots.push(s);
-            }
-            _ => {
-                self.instances[ii].int_vrs.push(v.value_reference);
-                self.instances[ii].int_slots.push(s);
-            }
-        }
+        let var = VarRef {
+            instance: ii,
+            vr: v.value_reference,
+            kind: kind_of(&v.ty),
+            name: full.to_string(),
+            unit: v.unit().map(str::to_string),
+            causality: v.causality,
+        };
+        let s = register_read(
+            &var,
+            &mut self.instances,
+            &mut self.slot_of,
+            &mut self.signals,
+        );
         Some(s)
     }
+}
+
+/// Gives an output a bus slot and adds it to its instance's read lists (once per name).
+fn register_read(
+    v: &VarRef,
+    instances: &mut [InstancePlan],
+    slot_of: &mut HashMap<String, usize>,
+    signals: &mut usize,
+) -> usize {
+    if let Some(s) = slot_of.get(&v.name) {
+        return *s;
+    }
+    let s = *signals;
+    *signals += 1;
+    slot_of.insert(v.name.clone(), s);
+    let ip = &mut instances[v.instance];
+    match v.kind {
+        Kind::Real => {
+            ip.output_vrs.push(v.vr);
+            ip.output_slots.push(s);
+        }
+        _ => {
+            ip.int_vrs.push(v.vr);
+            ip.int_slots.push(s);
+        }
+    }
+    s
 }
 
 /// Sees the bus after initialisation and after every tick.

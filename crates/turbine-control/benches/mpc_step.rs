@@ -4,41 +4,17 @@
 //!
 //! `bash scripts/bench.sh` (OSQP's C build needs cmake, which the venv provides).
 
-use clarabel::algebra::CscMatrix as ClCsc;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
 };
 use nalgebra::DMatrix;
 use std::time::Instant;
+use turbine_control::mpc::{dense_csc, upper_csc};
 use turbine_control::testbed::SingleTurbine;
 use turbine_control::{ControllerParams, Targets};
 fn pct(v: &mut [f64], p: f64) -> f64 {
     v.sort_by(f64::total_cmp);
     v[((v.len() - 1) as f64 * p).round() as usize]
-}
-
-fn upper(m: &DMatrix<f64>) -> ClCsc<f64> {
-    let n = m.nrows();
-    let (mut cp, mut rv, mut nz) = (vec![0], Vec::new(), Vec::new());
-    for j in 0..n {
-        for i in 0..=j {
-            rv.push(i);
-            nz.push(m[(i, j)]);
-        }
-        cp.push(rv.len());
-    }
-    ClCsc::new(n, n, cp, rv, nz)
-}
-
-fn dense(m: &DMatrix<f64>) -> ClCsc<f64> {
-    let (r, c) = m.shape();
-    ClCsc::new(
-        r,
-        c,
-        (0..=c).map(|j| j * r).collect(),
-        (0..c).flat_map(|_| 0..r).collect(),
-        m.as_slice().to_vec(),
-    )
 }
 
 fn main() {
@@ -105,9 +81,9 @@ fn main() {
             .build()
             .unwrap();
         let mut s = DefaultSolver::new(
-            &upper(p),
+            &upper_csc(p),
             q,
-            &dense(a),
+            &dense_csc(a),
             b,
             &[NonnegativeConeT(b.len())],
             settings,
@@ -125,9 +101,9 @@ fn main() {
             .build()
             .unwrap();
         let mut s2 = DefaultSolver::new(
-            &upper(p),
+            &upper_csc(p),
             q,
-            &dense(a),
+            &dense_csc(a),
             b,
             &[NonnegativeConeT(b.len())],
             settings,

@@ -146,7 +146,8 @@ fn settings(p: &ControllerParams) -> Result<DefaultSettings<f64>, ControlError> 
         .map_err(|e| ControlError::Parameter(format!("Clarabel settings: {e}")))
 }
 
-fn dense_csc(m: &DMatrix<f64>) -> CscMatrix<f64> {
+/// A dense matrix as a CSC matrix with every entry stored (a fixed pattern for in-place updates).
+pub fn dense_csc(m: &DMatrix<f64>) -> CscMatrix<f64> {
     let (r, c) = m.shape();
     let colptr = (0..=c).map(|j| j * r).collect();
     let rowval = (0..c).flat_map(|_| 0..r).collect();
@@ -154,7 +155,8 @@ fn dense_csc(m: &DMatrix<f64>) -> CscMatrix<f64> {
     CscMatrix::new(r, c, colptr, rowval, nzval)
 }
 
-fn upper_csc(m: &DMatrix<f64>) -> CscMatrix<f64> {
+/// The upper triangle of a dense symmetric matrix as CSC, every entry stored.
+pub fn upper_csc(m: &DMatrix<f64>) -> CscMatrix<f64> {
     let n = m.nrows();
     let mut colptr = vec![0];
     let mut rowval = Vec::new();
