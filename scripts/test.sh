@@ -4,6 +4,9 @@
 set -euo pipefail
 source "$(dirname "$0")/env.sh"
 cd "$ROOT"
+# Property tests explore a fixed, recorded sequence of cases (no flaky CI); change the seed to
+# explore new ones locally.
+export PROPTEST_RNG_SEED="${PROPTEST_RNG_SEED:-20261213}"
 
 echo "== cargo fmt --check"
 cargo fmt --all --check
