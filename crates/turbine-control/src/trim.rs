@@ -144,20 +144,18 @@ pub fn trim(
 }
 
 /// Largest electrical power [W] the stall branch can deliver at wind `wind` and rotor speed
-/// `rotor_speed` (yaw 0): the best pitch in (-30, 0] deg.
+/// `rotor_speed` (yaw 0): the plant model's [`plant_model::trim::available_power`].
 pub fn available_power(
     model_data: &crate::prediction::TurbineData,
     wind: f64,
     rotor_speed: f64,
 ) -> f64 {
-    let r = &model_data.params.rotor;
-    let tsr = rotor_speed * 0.5 * r.diameter / wind.max(0.1);
-    let mut best: f64 = 0.0;
-    for k in 0..=300 {
-        let beta = (-30.0 + 0.1 * k as f64).min(0.0).to_radians();
-        best = best.max(model_data.table.lookup(tsr, beta).cp);
-    }
-    r.generator_efficiency * 0.5 * r.air_density * r.area() * wind.powi(3) * best
+    plant_model::trim::available_power(
+        &model_data.params.rotor,
+        &model_data.table,
+        wind,
+        rotor_speed,
+    )
 }
 
 #[cfg(test)]
