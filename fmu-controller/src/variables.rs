@@ -92,18 +92,12 @@ pub fn variables() -> VarTable {
     let meas = |name: &str, vr: u32, start: f64, unit: Unit, desc: &str| {
         VarSpec::real_input(name, vr, start, unit, desc)
     };
-    let inputs: Vec<u32> = vec![
-        vr::X,
-        vr::Y,
-        vr::VX,
-        vr::VY,
-        vr::ROTOR_SPEED,
-        vr::GENERATOR_SPEED,
-        vr::WIND_SPEED,
-        vr::TARGET_X,
-        vr::TARGET_Y,
-        vr::POWER_TARGET,
-    ];
+    // Every output depends directly on every input (measurements and targets).
+    let inputs: Vec<u32> = MEASUREMENTS
+        .iter()
+        .copied()
+        .chain([vr::TARGET_X, vr::TARGET_Y, vr::POWER_TARGET])
+        .collect();
     let out = |name: &str, vr: u32, unit: Unit, desc: &str| {
         VarSpec::real(name, vr, C::Output, V::Discrete)
             .describe(desc)
