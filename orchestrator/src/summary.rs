@@ -30,7 +30,8 @@ struct Turbine {
     sq_after: f64,
     n_after: u64,
     margins: Vec<(&'static str, f64, f64)>,
-    prev_cmd: Option<(f64, [f64; 3], [f64; 3])>,
+    /// Last command change: (time it was observed, pitch/yaw/torque).
+    prev_cmd: Option<(f64, [f64; 3])>,
 }
 
 struct Ctl {
@@ -186,30 +187,30 @@ impl Observer for FarmSummary {
                     cmd[2].min(47_402.91 - cmd[2]) / 1000.0,
                     t,
                 );
-                // Rates between changes of the (discrete) commands.
+                // Rates between changes of the (discrete) commands: a controller's outputs hold
+                // between its samples, so the rate is the change over the time since the last one.
                 match tb.prev_cmd {
-                    Some((tc, prev, _)) if tick > 0 => {
-                        if cmd != prev {
-                            let span = (t - tc).max(1e-9);
-                            worst(
-                                &mut tb.margins[2],
-                                8.0 - (cmd[0] - prev[0]).abs() / DEG / span,
-                                t,
-                            );
-                            worst(
-                                &mut tb.margins[4],
-                                0.3 - (cmd[1] - prev[1]).abs() / DEG / span,
-                                t,
-                            );
-                            worst(
-                                &mut tb.margins[6],
-                                15.0 - (cmd[2] - prev[2]).abs() / 1000.0 / span,
-                                t,
-                            );
-                            tb.prev_cmd = Some((t - dt, cmd, cmd));
-                        }
+                    Some((tc, prev)) if cmd != prev => {
+                        let span = (t - tc).max(1e-9);
+                        worst(
+                            &mut tb.margins[2],
+                            8.0 - (cmd[0] - prev[0]).abs() / DEG / span,
+                            t,
+                        );
+                        worst(
+                            &mut tb.margins[4],
+                            0.3 - (cmd[1] - prev[1]).abs() / DEG / span,
+                            t,
+                        );
+                        worst(
+                            &mut tb.margins[6],
+                            15.0 - (cmd[2] - prev[2]).abs() / 1000.0 / span,
+                            t,
+                        );
+                        tb.prev_cmd = Some((t, cmd));
                     }
-                    _ => tb.prev_cmd = Some((t, cmd, cmd)),
+                    Some(_) => {}
+                    None => tb.prev_cmd = Some((t, cmd)),
                 }
             }
             if let Some(s) = tb.speed {
