@@ -66,6 +66,8 @@ pub struct Plant {
     resources_note: String,
     model: Option<FarmModel>,
     last_clamps: u64,
+    snapshot_file: String,
+    snapshot_done: bool,
 }
 
 impl Plant {
@@ -270,6 +272,8 @@ impl CoSimModel for Plant {
             resources_note,
             model: None,
             last_clamps: 0,
+            snapshot_file: String::new(),
+            snapshot_done: false,
         })
     }
 
@@ -362,6 +366,25 @@ impl CoSimModel for Plant {
             .ok_or_else(|| ModelError::error(format!("unknown value reference {vr}")))
     }
 
+    fn set_string(&mut self, vr: u32, value: &str) -> Result<(), ModelError> {
+        if vr != vr::SNAPSHOT_FILE {
+            return Err(ModelError::error(format!(
+                "unknown String value reference {vr}"
+            )));
+        }
+        self.snapshot_file = value.to_string();
+        Ok(())
+    }
+
+    fn get_string(&self, vr: u32) -> Result<String, ModelError> {
+        if vr != vr::SNAPSHOT_FILE {
+            return Err(ModelError::error(format!(
+                "unknown String value reference {vr}"
+            )));
+        }
+        Ok(self.snapshot_file.clone())
+    }
+
     fn exit_initialization(&mut self, log: &mut Log) -> Result<(), ModelError> {
         let params = self.params();
         let wind = self.wind_field()?;
@@ -407,8 +430,68 @@ impl CoSimModel for Plant {
             log.warning(format!("t = {} s: a Cp/Ct lookup left the table range and was clamped (counted in farm.table_clamps)", t + h));
         }
         self.last_clamps = clamps;
+        let when = self.value(vr::SNAPSHOT_TIME);
+        if !self.snapshot_done
+            && when >= 0.0
+            && t + h >= when - 1e-9
+            && !self.snapshot_file.is_empty()
+        {
+            self.snapshot_done = true;
+            let spacing = self.value(vr::SNAPSHOT_SPACING);
+            if let Some(m) = self.model.as_ref() {
+                write_snapshot(m, Path::new(&self.snapshot_file), spacing).map_err(|e| {
+                    ModelError::error(format!("snapshot.file '{}': {e}", self.snapshot_file))
+                })?;
+                log.info(
+                    "logEvents",
+                    format!(
+                        "t = {} s: velocity snapshot written to {}",
+                        t + h,
+                        self.snapshot_file
+                    ),
+                );
+            }
+        }
         Ok(())
     }
+}
+
+/// Writes the farm's velocity field (what a hub at each grid point would see from the current
+/// wakes, eq 4) as `x,y,u,v` rows over the farm extent plus 2 D upstream, 10 D downstream and
+/// 4 D to each side.
+///
+/// # Errors
+/// I/O.
+pub fn write_snapshot(m: &FarmModel, path: &Path, spacing: f64) -> std::io::Result<()> {
+    use std::io::Write;
+    let d = m.params().rotor.diameter;
+    let pos: Vec<[f64; 2]> = m.all_outputs().iter().map(|o| o.position).collect();
+    let (x0, x1) = pos.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
+        (a.0.min(p[0]), a.1.max(p[0]))
+    });
+    let (y0, y1) = pos.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
+        (a.0.min(p[1]), a.1.max(p[1]))
+    });
+    let (xa, xb, ya, yb) = (x0 - 2.0 * d, x1 + 10.0 * d, y0 - 4.0 * d, y1 + 4.0 * d);
+    let nx = ((xb - xa) / spacing).ceil() as usize + 1;
+    let ny = ((yb - ya) / spacing).ceil() as usize + 1;
+    let mut out = std::io::BufWriter::new(std::fs::File::create(path)?);
+    writeln!(
+        out,
+        "# velocity field at t = {} s (plant FMU snapshot); turbines at {:?}",
+        m.time(),
+        pos
+    )?;
+    writeln!(out, "x [m],y [m],u [m/s],v [m/s]")?;
+    for j in 0..ny {
+        let y = ya + j as f64 * spacing;
+        for i in 0..nx {
+            let x = xa + i as f64 * spacing;
+            let [u, v] = m.velocity_at(x, y);
+            writeln!(out, "{x},{y},{u},{v}")?;
+        }
+    }
+    out.flush()
 }
 
 fmi2_export::export_fmu!(Plant);

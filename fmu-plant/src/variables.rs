@@ -45,6 +45,9 @@ pub mod vr {
     pub const WAKE_STEADY_INITIAL: u32 = 39;
     pub const WAKE_FREESTREAM_ACCEL: u32 = 40;
     pub const MAX_STEP: u32 = 50;
+    pub const SNAPSHOT_TIME: u32 = 60;
+    pub const SNAPSHOT_FILE: u32 = 61;
+    pub const SNAPSHOT_SPACING: u32 = 62;
 
     /// Stride between turbines.
     pub const TURBINE: u32 = 1000;
@@ -347,6 +350,30 @@ pub fn variables(layout: &Layout) -> VarTable {
             vr::WAKE_FREESTREAM_ACCEL,
             false,
             "Include dV/dt of the free stream in the wake equation (FOWFSim-Dyn: off)",
+        ),
+        param(
+            "snapshot.time",
+            vr::SNAPSHOT_TIME,
+            -1.0,
+            "s",
+            -1.0,
+            1e7,
+            "Write the farm's velocity field to snapshot.file at the first step ending at or after this time (< 0: never)",
+        ),
+        VarSpec::string_parameter(
+            "snapshot.file",
+            vr::SNAPSHOT_FILE,
+            "",
+            "CSV file for the velocity snapshot (x, y, u, v); empty: none",
+        ),
+        param(
+            "snapshot.spacing",
+            vr::SNAPSHOT_SPACING,
+            10.0,
+            "m",
+            1.0,
+            1000.0,
+            "Grid spacing of the velocity snapshot",
         ),
         param(
             "solver.max_step",

@@ -147,3 +147,43 @@ fn an_absurd_communication_step_is_refused() {
     // The instance is still usable at the model level (the runtime decides the FMI state).
     p.do_step(0.0, 1.0, &mut log).unwrap();
 }
+
+#[test]
+fn a_velocity_snapshot_shows_the_wakes() {
+    let table = Plant::variables(None).unwrap();
+    let mut p = Plant::instantiate(None, &table).unwrap();
+    let path = std::env::temp_dir().join(format!("plant-snapshot-{}.csv", std::process::id()));
+    p.set_integer(vr::WIND_SOURCE, 0).unwrap();
+    p.set_real(vr::SNAPSHOT_TIME, 20.0).unwrap();
+    p.set_real(vr::SNAPSHOT_SPACING, 21.0).unwrap();
+    p.set_string(vr::SNAPSHOT_FILE, path.to_str().unwrap())
+        .unwrap();
+    let mut log = Log::new();
+    p.exit_initialization(&mut log).unwrap();
+    for k in 0..3 {
+        p.do_step(10.0 * k as f64, 10.0, &mut log).unwrap();
+    }
+    let text = std::fs::read_to_string(&path).unwrap();
+    let _ = std::fs::remove_file(&path);
+    assert!(
+        text.starts_with("# velocity field at t = 20 s"),
+        "{}",
+        &text[..80]
+    );
+    let rows: Vec<[f64; 4]> = text
+        .lines()
+        .skip(2)
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+            [v[0], v[1], v[2], v[3]]
+        })
+        .collect();
+    // Behind turbine 1, on the centre line, halfway to turbine 2: waked; far to the side: free.
+    let near = |x: f64, y: f64| {
+        rows.iter()
+            .min_by(|a, b| ((a[0] - x).hypot(a[1] - y)).total_cmp(&(b[0] - x).hypot(b[1] - y)))
+            .unwrap()[2]
+    };
+    assert!(near(525.0, 0.0) < 12.5, "{}", near(525.0, 0.0));
+    assert!((near(525.0, 480.0) - 14.0).abs() < 1e-9);
+}

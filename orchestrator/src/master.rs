@@ -22,6 +22,8 @@ pub enum Kind {
     Integer,
     /// Boolean.
     Boolean,
+    /// String.
+    String,
 }
 
 /// A resolved variable of an instance.
@@ -126,6 +128,7 @@ fn kind_of(t: &VariableType) -> Kind {
     match t {
         VariableType::Real { .. } => Kind::Real,
         VariableType::Boolean { .. } => Kind::Boolean,
+        VariableType::String { .. } => Kind::String,
         _ => Kind::Integer,
     }
 }
@@ -407,11 +410,9 @@ impl Plan {
                 let mut all = Vec::new();
                 for inst in &instances {
                     let md = fmus[inst.fmu].1.model_description();
-                    for v in md
-                        .model_variables
-                        .iter()
-                        .filter(|v| v.causality == Causality::Output)
-                    {
+                    for v in md.model_variables.iter().filter(|v| {
+                        v.causality == Causality::Output && kind_of(&v.ty) != Kind::String
+                    }) {
                         all.push((format!("{}.{}", inst.name, v.name), 0));
                     }
                 }
@@ -420,6 +421,14 @@ impl Plan {
         };
         for (n, off) in names {
             let v = lookup(&n, off)?;
+            if v.kind == Kind::String {
+                return Err(file
+                    .error_at(
+                        off,
+                        format!("'{n}' is a String variable: only numbers can be recorded"),
+                    )
+                    .into());
+            }
             let s = add_read(&v, &mut instances, &mut slot_of, &mut signals);
             let head = match &v.unit {
                 Some(u) => format!("{n} [{u}]"),
@@ -462,7 +471,7 @@ impl Plan {
         let ii = self.instances.iter().position(|i| i.name == iname)?;
         let md = self.fmus[self.instances[ii].fmu].1.model_description();
         let v = md.variable(vname)?;
-        if v.causality != Causality::Output {
+        if v.causality != Causality::Output || kind_of(&v.ty) == Kind::String {
             return None;
         }
         let var = VarRef {
@@ -559,6 +568,12 @@ fn set_value(inst: &mut Instance, v: &VarRef, val: &Value) -> Result<(), Stop> {
         Kind::Boolean => inst
             .set_boolean(&[v.vr], &[val.as_f64() != 0.0])
             .map(|_| ()),
+        Kind::String => match val {
+            Value::Str(s) => inst.set_string(&[v.vr], &[s.as_str()]).map(|_| ()),
+            other => inst
+                .set_string(&[v.vr], &[format!("{}", other.as_f64()).as_str()])
+                .map(|_| ()),
+        },
     }
 }
 

@@ -108,6 +108,8 @@ pub enum Value {
     Int(i64),
     /// Real.
     Real(f64),
+    /// String (String parameters, e.g. a file name).
+    Str(String),
 }
 
 impl Value {
@@ -117,6 +119,7 @@ impl Value {
             Value::Bool(b) => f64::from(u8::from(*b)),
             Value::Int(i) => *i as f64,
             Value::Real(r) => *r,
+            Value::Str(_) => f64::NAN,
         }
     }
 }

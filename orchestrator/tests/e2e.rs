@@ -90,12 +90,24 @@ fn fixed_targets_are_reached_through_the_fmus() {
 fn without_repositioning_the_platforms_stay_put() {
     require_fmus();
     let out = out_dir("static");
+    std::fs::create_dir_all(&out).unwrap();
+    // A String parameter through the master: the plant writes its velocity field at 600 s.
+    let snapshot = out.join("snapshot_600s.csv");
+    let set = format!(
+        "\"mooring.line_length\" = 920.0, \"snapshot.time\" = 600.0, \"snapshot.file\" = \"{}\" }}",
+        snapshot.display()
+    );
     let sc = variant(
         "paper_1x3_static.toml",
-        &[("stop_time = 3600.0", "stop_time = 1200.0")],
+        &[
+            ("stop_time = 3600.0", "stop_time = 1200.0"),
+            ("\"mooring.line_length\" = 920.0 }", set.as_str()),
+        ],
         "static",
     );
     orchestrator::run_scenario(&sc, &out, None, quiet()).unwrap();
+    let field = std::fs::read_to_string(&snapshot).unwrap();
+    assert!(field.starts_with("# velocity field at t = 600 s") && field.lines().count() > 1000);
     let s = summary(&out);
     for i in 0..3 {
         let y = s["turbines"][i]["final_y_m"].as_f64().unwrap();

@@ -289,6 +289,30 @@ impl Instance {
         })
     }
 
+    /// `fmi2SetString` of all `vrs` in one call (parameters and start values; not a hot path:
+    /// the strings are copied into NUL-terminated buffers).
+    pub fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> Result<Outcome, Stop> {
+        if vrs.len() != values.len() {
+            return Err(self.length_mismatch("fmi2SetString", vrs.len(), values.len()));
+        }
+        let owned: Vec<CString> = match values.iter().map(|v| CString::new(*v)).collect() {
+            Ok(o) => o,
+            Err(_) => {
+                return Err(self.length_mismatch(
+                    "fmi2SetString (a value contains NUL)",
+                    vrs.len(),
+                    0,
+                ));
+            }
+        };
+        let ptrs: Vec<*const std::ffi::c_char> = owned.iter().map(|c| c.as_ptr()).collect();
+        self.call("fmi2SetString", |f, c| {
+            // SAFETY: `vrs` and `ptrs` hold `vrs.len()` elements; each pointer is a NUL-terminated
+            // string owned by `owned`, alive for the whole call.
+            unsafe { (f.set_string)(c, vrs.as_ptr(), vrs.len(), ptrs.as_ptr()) }
+        })
+    }
+
     /// `fmi2GetInteger` of all `vrs` in one call into `out` (same length).
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<Outcome, Stop> {
         if vrs.len() != out.len() {

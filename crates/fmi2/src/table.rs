@@ -247,6 +247,16 @@ impl VarSpec {
             .describe(description)
     }
 
+    /// A fixed String parameter.
+    pub fn string_parameter(name: &str, vr: u32, start: &str, description: &str) -> Self {
+        Self {
+            ty: ScalarType::String,
+            ..Self::real(name, vr, Causality::Parameter, Variability::Fixed)
+        }
+        .start(Start::String(start.to_string()))
+        .describe(description)
+    }
+
     /// A continuous Real input with start value, optional unit and description.
     pub fn real_input(name: &str, vr: u32, start: f64, unit: Unit, description: &str) -> Self {
         Self::real(name, vr, Causality::Input, Variability::Continuous)
