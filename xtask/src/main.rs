@@ -164,6 +164,15 @@ fn write_zip(out: &Path, entries: &[Entry]) -> Result<(), String> {
     Ok(())
 }
 
+/// Zips `entries` into `out`, or `target/fmu/<name>.fmu` by default, and returns the path.
+fn write_fmu(name: &str, out: Option<&Path>, entries: &[Entry]) -> Result<PathBuf, String> {
+    let out = out
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| target_dir().join("fmu").join(format!("{name}.fmu")));
+    write_zip(&out, entries)?;
+    Ok(out)
+}
+
 fn documentation(title: &str, body: &str) -> Vec<u8> {
     format!(
         "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{title}</title></head>\n<body>\n<h1>{title}</h1>\n{body}\n</body></html>\n"
@@ -229,11 +238,7 @@ wind, mooring, platform and wake options. The layout is <code>resources/farm.tom
             executable: false,
         },
     ];
-    let out = out
-        .map(Path::to_path_buf)
-        .unwrap_or_else(|| target_dir().join("fmu").join("plant.fmu"));
-    write_zip(&out, &entries)?;
-    Ok(out)
+    write_fmu("plant", out, &entries)
 }
 
 fn package_controller(out: Option<&Path>) -> Result<PathBuf, String> {
@@ -261,18 +266,14 @@ a constant-power regulator (generator torque, eq 12 of Jard &amp; Snaiki) and a 
 (Clarabel QP, move blocking, Table 1 limits) that moves the platform to <code>target_y</code> with collective pitch and nacelle yaw.</p>\n\
 <p>Inputs: measured <code>x, y, vx, vy, rotor_speed, generator_speed, wind_speed</code> and the targets \
 <code>target_x, target_y, power_target</code>. Outputs (discrete, updated at the sample instants): <code>pitch, generator_torque, yaw</code> \
-and diagnostics (<code>solver_status, solve_iterations, solve_time, fallback_count</code>).</p>\n\
+and diagnostics (<code>solver_status, solve_iterations, fallback_count</code>; <code>solve_time</code> is a local variable).</p>\n\
 <p>Parameters: <code>model</code> (0 reduced 5-state, 1 15-state), <code>sample_time</code>, horizons, weights, limits, \
 <code>start_delay</code>, <code>neutral_x/neutral_y</code>.</p>",
             ),
             executable: false,
         },
     ];
-    let out = out
-        .map(Path::to_path_buf)
-        .unwrap_or_else(|| target_dir().join("fmu").join("controller.fmu"));
-    write_zip(&out, &entries)?;
-    Ok(out)
+    write_fmu("controller", out, &entries)
 }
 
 fn main() {

@@ -388,37 +388,29 @@ impl WakeView<'_> {
     }
 }
 
-/// Largest `|v|` of a slice (0 for an empty one). Eight independent accumulators let the loop
-/// vectorise; `max` is exact, so the grouping does not change the result.
-fn max_abs(v: &[f64]) -> f64 {
-    let mut acc = [0.0f64; 8];
+/// Largest `map(v)` over a slice, starting from `init`. Eight independent accumulators let the
+/// loop vectorise; `max` is exact, so the grouping does not change the result.
+#[inline]
+fn chunked_max(v: &[f64], init: f64, map: impl Fn(f64) -> f64) -> f64 {
+    let mut acc = [init; 8];
     let mut chunks = v.chunks_exact(8);
     for c in &mut chunks {
         for (a, x) in acc.iter_mut().zip(c) {
-            *a = a.max(x.abs());
+            *a = a.max(map(*x));
         }
     }
-    let tail = chunks
-        .remainder()
-        .iter()
-        .fold(0.0f64, |m, x| m.max(x.abs()));
+    let tail = chunks.remainder().iter().fold(init, |m, x| m.max(map(*x)));
     acc.iter().fold(tail, |m, a| m.max(*a))
 }
 
-/// Largest value of a slice (-inf for an empty one), vectorisable as [`max_abs`].
+/// Largest `|v|` of a slice (0 for an empty one).
+fn max_abs(v: &[f64]) -> f64 {
+    chunked_max(v, 0.0, f64::abs)
+}
+
+/// Largest value of a slice (-inf for an empty one).
 fn max_value(v: &[f64]) -> f64 {
-    let mut acc = [f64::NEG_INFINITY; 8];
-    let mut chunks = v.chunks_exact(8);
-    for c in &mut chunks {
-        for (a, x) in acc.iter_mut().zip(c) {
-            *a = a.max(*x);
-        }
-    }
-    let tail = chunks
-        .remainder()
-        .iter()
-        .fold(f64::NEG_INFINITY, |m, x| m.max(*x));
-    acc.iter().fold(tail, |m, a| m.max(*a))
+    chunked_max(v, f64::NEG_INFINITY, |x| x)
 }
 
 /// Inputs of one wake's right-hand side.
