@@ -104,6 +104,8 @@ impl Plant {
         p.wake.reference_speed = self.value(vr::WAKE_REFERENCE_SPEED);
         p.wake.sigma_slope = self.value(vr::WAKE_SIGMA_SLOPE);
         p.wake.sigma_intercept = self.value(vr::WAKE_SIGMA_INTERCEPT);
+        p.wake.added_mixing = self.value(vr::WAKE_ADDED_MIXING);
+        p.wake.initial_diameter_factor = self.value(vr::WAKE_INITIAL_DIAMETER);
         p.wake.stencil = if self.flag(vr::WAKE_CENTRAL) {
             Stencil::Central
         } else {

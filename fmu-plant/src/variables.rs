@@ -44,6 +44,8 @@ pub mod vr {
     pub const WAKE_BOUNDARY: u32 = 38;
     pub const WAKE_STEADY_INITIAL: u32 = 39;
     pub const WAKE_FREESTREAM_ACCEL: u32 = 40;
+    pub const WAKE_ADDED_MIXING: u32 = 41;
+    pub const WAKE_INITIAL_DIAMETER: u32 = 42;
     pub const MAX_STEP: u32 = 50;
     pub const SNAPSHOT_TIME: u32 = 60;
     pub const SNAPSHOT_FILE: u32 = 61;
@@ -304,6 +306,24 @@ pub fn variables(layout: &Layout) -> VarTable {
             0.01,
             5.0,
             "Gaussian width intercept",
+        ),
+        param(
+            "wake.added_mixing",
+            vr::WAKE_ADDED_MIXING,
+            0.0,
+            "1",
+            0.0,
+            50.0,
+            "Wake-added mixing k_m: a wake's width slope is slope (1 + k_m deficit of the shedding turbine's inflow); 0 = FOWFSim-Dyn",
+        ),
+        param(
+            "wake.initial_diameter_factor",
+            vr::WAKE_INITIAL_DIAMETER,
+            1.0,
+            "1",
+            0.5,
+            3.0,
+            "Initial wake diameter / D (near-wake expansion; the momentum deficit scales with its square); 1 = FOWFSim-Dyn",
         ),
         VarSpec::boolean_parameter(
             "wake.central_differences",

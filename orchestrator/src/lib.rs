@@ -9,7 +9,9 @@
 //! * [`record`]: the CSV recorder and a progress line;
 //! * [`summary`]: the farm summary (`summary.json`);
 //! * [`plot`]: PNG figures of a run;
-//! * [`optimize`]: the wind farm controller's set-points ([`layout_control`]).
+//! * [`optimize`]: the wind farm controller's set-points ([`layout_control`]);
+//! * [`presets`]: the `fowfsim` and `paper` plant parameter sets;
+//! * [`reproduce`]: the paper's case study end to end.
 #![forbid(unsafe_code)]
 
 pub use layout_control;
@@ -17,7 +19,9 @@ pub use layout_control;
 pub mod master;
 pub mod optimize;
 pub mod plot;
+pub mod presets;
 pub mod record;
+pub mod reproduce;
 pub mod scenario;
 pub mod summary;
 

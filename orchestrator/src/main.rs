@@ -40,6 +40,29 @@ enum Cmd {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Reproduce the paper's 1x3 case study: both scenarios, with and without repositioning,
+    /// for each preset; writes the runs, figures, paper_comparison.csv and REPORT.md into DIR.
+    Reproduce {
+        /// Output folder.
+        #[arg(long, default_value = "out/reproduce")]
+        out: PathBuf,
+        /// Folder with plant.fmu and controller.fmu (cargo xtask package all).
+        #[arg(long, default_value = "target/fmu")]
+        fmu_dir: PathBuf,
+        /// Presets to run (fowfsim: stock FOWFSim-Dyn wake; paper: wake calibrated to the
+        /// paper's (5, 3, 3) MW).
+        #[arg(long, value_delimiter = ',', default_value = "fowfsim,paper")]
+        presets: Vec<String>,
+        /// Simulated time of every run [s].
+        #[arg(long, default_value_t = 3600.0)]
+        stop_time: f64,
+        /// Seed of the Von Karman free stream.
+        #[arg(long, default_value_t = 1)]
+        seed: u32,
+        /// Only errors from the FMUs' logs.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Write PNG figures (positions, inflow, power, control inputs) of DIR/timeseries.csv.
     Plot {
         /// A run's output folder.
@@ -52,25 +75,60 @@ enum Cmd {
     },
 }
 
+fn sink(quiet: bool) -> fmi2_host::LogSink {
+    if quiet {
+        let inner = fmi2_host::stderr_sink();
+        std::sync::Arc::new(move |r: &fmi2_host::LogRecord| {
+            if !matches!(r.status, fmi2_host::Status::Ok | fmi2_host::Status::Warning) {
+                inner(r);
+            }
+        })
+    } else {
+        fmi2_host::stderr_sink()
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.cmd {
+        Cmd::Reproduce {
+            out,
+            fmu_dir,
+            presets,
+            stop_time,
+            seed,
+            quiet,
+        } => {
+            let opts = orchestrator::reproduce::Options {
+                out: out.clone(),
+                fmu_dir,
+                presets,
+                stop_time,
+                seed,
+                quiet,
+            };
+            match orchestrator::reproduce::reproduce(&opts, sink(quiet)) {
+                Ok(_) => {
+                    println!(
+                        "wrote {}/paper_comparison.csv, {}/REPORT.md and the runs and figures of each preset",
+                        out.display(),
+                        out.display()
+                    );
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("orchestrator: {e}");
+                    ExitCode::from(2)
+                }
+            }
+        }
         Cmd::Run {
             scenario,
             out,
             threads,
             quiet,
         } => {
-            let sink: fmi2_host::LogSink = if quiet {
-                let inner = fmi2_host::stderr_sink();
-                std::sync::Arc::new(move |r: &fmi2_host::LogRecord| {
-                    if !matches!(r.status, fmi2_host::Status::Ok | fmi2_host::Status::Warning) {
-                        inner(r);
-                    }
-                })
-            } else {
-                fmi2_host::stderr_sink()
-            };
+            let sink = sink(quiet);
             match orchestrator::run_scenario(&scenario, &out, threads, sink) {
                 Ok(r) => {
                     println!(

@@ -33,7 +33,6 @@
 use layout_control::objective::PowerModel;
 use layout_control::{Episode, Objective, PatternSearch};
 use plant_model::Layout;
-use plant_model::farm::FarmParams;
 use serde::Deserialize;
 use std::path::Path;
 
@@ -81,6 +80,9 @@ struct SearchSection {
     bound_deg: f64,
     #[serde(default)]
     threads: usize,
+    /// Start points [deg] (one yaw per turbine each); the best result over all starts wins.
+    #[serde(default)]
+    starts_deg: Vec<Vec<f64>>,
 }
 
 fn d_mesh() -> f64 {
@@ -157,18 +159,9 @@ pub fn optimize_file(path: &Path) -> Result<Setpoints, String> {
     let layout_text =
         toml::to_string(&f.layout).map_err(|e| format!("{}: layout: {e}", path.display()))?;
     let layout = Layout::from_toml(&layout_text).map_err(|e| format!("{}: {e}", path.display()))?;
-    let mut params = FarmParams::default();
-    match f.preset.as_str() {
-        "fowfsim" => {}
-        other => {
-            return Err(format!(
-                "{}: unknown preset '{other}' (known: fowfsim)",
-                path.display()
-            ));
-        }
-    }
-    params.mooring.line_length = f.line_length;
-    let mut episode = Episode::paper(layout, params);
+    let preset = crate::presets::Preset::resolve(&f.preset, f.line_length)
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut episode = Episode::paper(layout, preset.params);
     if let Some(e) = &f.episode {
         episode.wind = e.wind;
         episode.axial_induction = e.axial_induction;
@@ -176,35 +169,13 @@ pub fn optimize_file(path: &Path) -> Result<Setpoints, String> {
         episode.average = e.average;
         episode.step = e.step;
     }
-    let power = PowerModel::default();
-    let objective = match (f.objective.as_str(), f.demand) {
-        ("max_wind", None) => Objective::MaxWind,
-        ("max_wind", Some(_)) => {
-            return Err(format!(
-                "{}: 'demand' is only for objective = \"power_tracking\"",
-                path.display()
-            ));
-        }
-        ("power_tracking", Some(d)) => Objective::PowerTracking { demand: d, power },
-        ("power_tracking", None) => {
-            return Err(format!(
-                "{}: objective = \"power_tracking\" needs 'demand' [W]",
-                path.display()
-            ));
-        }
-        (other, _) => {
-            return Err(format!(
-                "{}: unknown objective '{other}' (known: max_wind, power_tracking)",
-                path.display()
-            ));
-        }
-    };
     let s = f.search.unwrap_or(SearchSection {
         initial_mesh_deg: d_mesh(),
         tolerance_deg: d_tol(),
         max_episodes: d_budget(),
         bound_deg: d_bound(),
         threads: 0,
+        starts_deg: Vec::new(),
     });
     let gps = PatternSearch {
         initial_mesh: s.initial_mesh_deg.to_radians(),
@@ -214,21 +185,94 @@ pub fn optimize_file(path: &Path) -> Result<Setpoints, String> {
         threads: s.threads,
         ..PatternSearch::default()
     };
+    let starts: Vec<Vec<f64>> = s
+        .starts_deg
+        .iter()
+        .map(|v| v.iter().map(|g| g.to_radians()).collect())
+        .collect();
+    search_from(&episode, &f.objective, f.demand, &gps, &starts)
+        .map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// Runs the wind farm controller's pattern search for an objective by name (`max_wind`, or
+/// `power_tracking` with a `demand` [W]) over the given episodes.
+///
+/// # Errors
+/// Unknown objectives, a missing or misplaced demand, impossible demands, bad episodes.
+pub fn search(
+    episode: &Episode,
+    objective: &str,
+    demand: Option<f64>,
+    gps: &PatternSearch,
+) -> Result<Setpoints, String> {
+    search_from(episode, objective, demand, gps, &[])
+}
+
+/// As [`search`], from each of `starts` (yaws [rad]; empty: zero yaw) in turn, keeping the best
+/// (the first on ties). The objectives have several local optima (which turbine leaves which
+/// wake on which side); more starts find better ones at a proportional cost.
+///
+/// # Errors
+/// As [`search`], and start points of the wrong length or outside the bounds.
+pub fn search_from(
+    episode: &Episode,
+    objective: &str,
+    demand: Option<f64>,
+    gps: &PatternSearch,
+    starts: &[Vec<f64>],
+) -> Result<Setpoints, String> {
+    let power = PowerModel::default();
+    let objective_kind = match (objective, demand) {
+        ("max_wind", None) => Objective::MaxWind,
+        ("max_wind", Some(_)) => {
+            return Err("'demand' is only for objective = \"power_tracking\"".into());
+        }
+        ("power_tracking", Some(d)) => Objective::PowerTracking { demand: d, power },
+        ("power_tracking", None) => {
+            return Err("objective = \"power_tracking\" needs 'demand' [W]".into());
+        }
+        (other, _) => {
+            return Err(format!(
+                "unknown objective '{other}' (known: max_wind, power_tracking)"
+            ));
+        }
+    };
     let n = episode.layout.len();
-    let r = gps
-        .run(&episode, &objective, &vec![0.0; n])
-        .map_err(|e| format!("{}: {e}", path.display()))?;
-    let power_target = match objective {
-        Objective::MaxWind => r
-            .best
-            .wind_normal
-            .iter()
-            .map(|v| power.available(*v))
-            .collect(),
-        Objective::PowerTracking { demand, .. } => vec![demand / n as f64; n],
+    let zero = [vec![0.0; n]];
+    let starts = if starts.is_empty() { &zero[..] } else { starts };
+    let mut best: Option<layout_control::SearchResult> = None;
+    let mut episodes = 0;
+    for start in starts {
+        let r = gps
+            .run(episode, &objective_kind, start)
+            .map_err(|e| e.to_string())?;
+        episodes += r.episodes;
+        if best.as_ref().is_none_or(|b| r.cost < b.cost) {
+            best = Some(r);
+        }
+    }
+    let mut r = best.expect("at least one start");
+    r.episodes = episodes;
+    if let Objective::PowerTracking { demand, power } = objective_kind {
+        let supplied = objective_kind.supplied(&r.best);
+        let needed = demand * (1.0 + power.headroom);
+        if supplied < needed - 1.0 {
+            return Err(format!(
+                "power demand {:.3} MW cannot be met: the best layout found ({} episodes) supplies {:.3} MW",
+                demand / 1e6,
+                r.episodes,
+                supplied / 1e6
+            ));
+        }
+    }
+    let power_target = match objective_kind {
+        // Scenario 1 asks for rated power: the turbine controller limits the demand to what its
+        // rotor can give, online (physics.md 7.2 item 8).
+        Objective::MaxWind => vec![power.rated; n],
+        Objective::PowerTracking { .. } => objective_kind.dispatch(&r.best),
     };
     Ok(Setpoints {
-        objective: f.objective,
+        objective: objective.to_string(),
         yaw_deg: r.best.yaw.iter().map(|g| g.to_degrees()).collect(),
         target_x: r.best.position.iter().map(|p| p[0]).collect(),
         target_y: r.best.position.iter().map(|p| p[1]).collect(),

@@ -13,6 +13,7 @@
 //!   result does not depend on the thread count (complete polls, ties broken by direction order).
 #![forbid(unsafe_code)]
 
+pub mod calibrate;
 pub mod episode;
 pub mod objective;
 pub mod search;

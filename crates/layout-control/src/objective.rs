@@ -4,9 +4,14 @@
 //!   formulation; maximising a-mode power would overweight the free-stream turbine, whose a-mode
 //!   power is not capped at rated).
 //! * Scenario 2, power tracking: minimise `sum_i gamma_i^2` (deg^2) subject to
-//!   `sum_i min(P_rated, P_avail,i) >= P_demand`, `P_avail,i = eta_g 0.5 rho A V_perp,i^3 Cp*`
-//!   with `Cp* = 0.482` (physics.md 7.2 item 7); the constraint enters as a quadratic penalty
-//!   weighted so that a 1 kW shortfall outweighs any yaw.
+//!   `sum_i A_i >= (1 + h) P_demand`, `A_i = min(P_rated, m eta_g 0.5 rho A V_perp,i^3 Cp*)`
+//!   with `Cp* = 0.482` (physics.md 7.2 item 7), `m = 0.97` the share of the available power
+//!   the turbine controller's regulator demands at most, and `h = 0.05` headroom so that the
+//!   turbines can hold their targets through the turbulence; the constraint enters as a
+//!   quadratic penalty weighted so that a 1 kW shortfall outweighs any yaw. The demand is
+//!   dispatched in proportion to the capacities `A_i` ([`Objective::dispatch`]): every turbine
+//!   keeps the same relative headroom (an equal split would ask a waked turbine for more than
+//!   it has).
 
 use crate::episode::EpisodeResult;
 
@@ -23,6 +28,10 @@ pub struct PowerModel {
     pub cp_max: f64,
     /// Rated electrical power [W].
     pub rated: f64,
+    /// Share of the available power the turbine controller demands at most.
+    pub regulator_margin: f64,
+    /// Capacity headroom over the demand in scenario 2.
+    pub headroom: f64,
 }
 
 impl Default for PowerModel {
@@ -33,15 +42,24 @@ impl Default for PowerModel {
             diameter: 126.0,
             cp_max: 0.482,
             rated: 5.0e6,
+            regulator_margin: 0.97,
+            headroom: 0.0,
         }
     }
 }
 
 impl PowerModel {
-    /// Available electrical power at rotor-normal wind `v` [W], capped at rated.
+    /// Power a turbine controller can deliver at rotor-normal wind `v` [W]: the regulator's
+    /// share of the available power, capped at rated.
     pub fn available(&self, v: f64) -> f64 {
         let a = std::f64::consts::PI * 0.25 * self.diameter * self.diameter;
-        (self.efficiency * 0.5 * self.air_density * a * v.max(0.0).powi(3) * self.cp_max)
+        (self.regulator_margin
+            * self.efficiency
+            * 0.5
+            * self.air_density
+            * a
+            * v.max(0.0).powi(3)
+            * self.cp_max)
             .min(self.rated)
     }
 }
@@ -68,9 +86,30 @@ impl Objective {
             Objective::PowerTracking { demand, power } => {
                 let yaw2: f64 = r.yaw.iter().map(|g| g.to_degrees().powi(2)).sum();
                 let supplied: f64 = r.wind_normal.iter().map(|v| power.available(*v)).sum();
-                let shortfall_kw = ((demand - supplied) / 1e3).max(0.0);
+                let needed = demand * (1.0 + power.headroom);
+                let shortfall_kw = ((needed - supplied) / 1e3).max(0.0);
                 yaw2 + 1e6 * shortfall_kw * shortfall_kw
                     + if shortfall_kw > 0.0 { 1e6 } else { 0.0 }
+            }
+        }
+    }
+
+    /// Power targets per turbine [W] for an episode's operating point: scenario 1 the capacity
+    /// of each turbine, scenario 2 the demand in proportion to the capacities.
+    pub fn dispatch(&self, r: &EpisodeResult) -> Vec<f64> {
+        match self {
+            Objective::MaxWind => {
+                let p = PowerModel::default();
+                r.wind_normal.iter().map(|v| p.available(*v)).collect()
+            }
+            Objective::PowerTracking { demand, power } => {
+                let cap: Vec<f64> = r.wind_normal.iter().map(|v| power.available(*v)).collect();
+                let total: f64 = cap.iter().sum();
+                if total > 0.0 {
+                    cap.iter().map(|c| c * demand / total).collect()
+                } else {
+                    vec![demand / cap.len().max(1) as f64; cap.len()]
+                }
             }
         }
     }

@@ -109,12 +109,13 @@ impl PatternSearch {
         episode.validate()?;
         let n = episode.layout.len();
         if let Objective::PowerTracking { demand, power } = objective {
-            let most = power.rated * n as f64;
+            let most = power.rated * n as f64 / (1.0 + power.headroom);
             if !(demand.is_finite() && *demand > 0.0 && *demand <= most) {
                 return Err(LayoutError::Parameter(format!(
-                    "power demand {:.3} MW is impossible for {n} turbines of {:.3} MW (limit {:.3} MW)",
+                    "power demand {:.3} MW is impossible for {n} turbines of {:.3} MW with {:.0} % headroom (limit {:.3} MW)",
                     demand / 1e6,
                     power.rated / 1e6,
+                    100.0 * power.headroom,
                     most / 1e6
                 )));
             }

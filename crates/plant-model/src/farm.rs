@@ -292,6 +292,9 @@ const TURBINE_STATES: usize = 5;
 #[derive(Debug, Clone)]
 struct Scratch {
     boundary: Vec<Boundary>,
+    /// Per turbine: inflow deficit fraction `max(0, 1 - |V_i|/|V_inf|)` of the last evaluation
+    /// (sets the width of the wake it sheds, [`WakeParams::added_mixing`]).
+    source_deficit: Vec<f64>,
     accel: Vec<[f64; 2]>,
     candidates: Vec<Vec<usize>>,
     /// Per wake: largest |y_w| and D_w (rebuilt with the candidate lists).
@@ -427,6 +430,7 @@ impl FarmModel {
         };
         let scratch = Scratch {
             boundary: vec![[0.0, 0.0, 0.0, d]; n],
+            source_deficit: vec![0.0; n],
             accel: vec![[0.0; 2]; n],
             candidates: vec![Vec::new(); n],
             extents: vec![(0.0, 0.0); n],
@@ -731,6 +735,7 @@ impl FarmModel {
             &self.ctx,
             &self.state,
             &self.scratch.boundary,
+            &self.scratch.source_deficit,
             None,
             [x, y],
             0.0,
@@ -911,6 +916,7 @@ fn inflow(
     ctx: &Context,
     s: &[f64],
     boundary: &[Boundary],
+    source_deficit: &[f64],
     candidates: Option<&[usize]>,
     at: [f64; 2],
     rotor_radius: f64,
@@ -960,7 +966,9 @@ fn inflow(
         if d >= trunc_r + 0.5 * dw {
             continue;
         }
-        let b = p.wake.gauss_width(dx, p.rotor.diameter);
+        let b = p
+            .wake
+            .gauss_width_mixed(dx, p.rotor.diameter, source_deficit[q]);
         let f = 0.5 * (0.5 * dw / b) * (0.5 * dw / b);
         let ax = f * (w.u - (s[TURBINE_STATES * q + 2] + vwx));
         let ay = f * (w.v - (s[TURBINE_STATES * q + 3] + vwy));
@@ -1057,12 +1065,19 @@ fn evaluate_turbines(
             ctx,
             s,
             &sc.boundary,
+            &sc.source_deficit,
             Some(&sc.candidates[i]),
             [x, y],
             rr,
             i,
             &w,
         );
+        let free = w.u.hypot(w.v);
+        sc.source_deficit[i] = if free > 0.0 {
+            (1.0 - v_in[0].hypot(v_in[1]) / free).max(0.0)
+        } else {
+            0.0
+        };
         let c = controls[i];
         let v_rel = [v_in[0] - vx, v_in[1] - vy];
         let speed2 = v_rel[0] * v_rel[0] + v_rel[1] * v_rel[1];
@@ -1447,6 +1462,7 @@ mod tests {
                 &m.ctx,
                 &m.state,
                 &m.scratch.boundary,
+                &m.scratch.source_deficit,
                 None,
                 o.position,
                 63.0,

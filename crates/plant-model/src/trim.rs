@@ -52,6 +52,24 @@ pub fn rotor_trim(
     power: f64,
     branch: PitchBranch,
 ) -> Result<RotorTrim, ModelError> {
+    let moor = MooringSystem::new(&params.mooring)?;
+    rotor_trim_moored(params, table, &moor, wind, rotor_speed, power, branch)
+}
+
+/// As [`rotor_trim`], with the mooring system given (built once for many trims: building one
+/// tabulates the catenary).
+///
+/// # Errors
+/// As [`rotor_trim`].
+pub fn rotor_trim_moored(
+    params: &FarmParams,
+    table: &CpCtTable,
+    moor: &MooringSystem,
+    wind: f64,
+    rotor_speed: f64,
+    power: f64,
+    branch: PitchBranch,
+) -> Result<RotorTrim, ModelError> {
     let r = &params.rotor;
     let half_rho_a = 0.5 * r.air_density * r.area();
     let tsr = rotor_speed * 0.5 * r.diameter / wind;
@@ -84,7 +102,6 @@ pub fn rotor_trim(
     let pitch = 0.5 * (lo + hi);
     let c = table.lookup(tsr, pitch);
     let thrust = half_rho_a * c.ct * wind * wind;
-    let moor = MooringSystem::new(&params.mooring)?;
     let eq = moor.equilibrium([thrust, 0.0]);
     Ok(RotorTrim {
         pitch,

@@ -31,9 +31,15 @@
 //! [`RotorAverage::FowfsimFullProfile`] restores the reference behaviour. Wake interpolation
 //! between nodes uses a local C1 cubic (three-point slopes) instead of MATLAB's global spline.
 //!
+//! Two calibration knobs, both neutral by default (the `paper` preset sets them): the initial
+//! wake diameter `e D` (the shed momentum deficit scales with `e^2`) and the wake-added mixing
+//! `k_m`, which widens the wake of a waked rotor: `b_q(dx) = D (s (1 + k_m delta_q) dx/D + c)`
+//! with `delta_q` the shedding rotor's inflow deficit fraction (evaluated at the current time).
+//!
 //! # References
 //! Kheirabadi & Nagamune (2021), Ocean Eng. 234:109313; Jimenez et al. (2010), Wind Energy 13;
-//! Bastankhah & Porte-Agel (2016), JFM 806.
+//! Bastankhah & Porte-Agel (2016), JFM 806; Crespo & Hernandez (1996), JWEIA 61;
+//! Niayifar & Porte-Agel (2016), Energies 9:741.
 
 use serde::{Deserialize, Serialize};
 
@@ -94,6 +100,17 @@ pub struct WakeParams {
     pub sigma_slope: f64,
     /// Intercept c of the Gaussian width [-].
     pub sigma_intercept: f64,
+    /// Wake-added mixing `k_m` [-]: the width slope of turbine q's wake is
+    /// `s (1 + k_m delta_q)`, with `delta_q = max(0, 1 - |V_q| / |V_inf|)` the inflow deficit
+    /// of the turbine shedding it. A waked rotor sheds a wake into turbulent flow, which spreads
+    /// faster (the wake-added turbulence of Crespo & Hernandez 1996, used for Gaussian widths by
+    /// Niayifar & Porte-Agel 2016). 0 is FOWFSim-Dyn (one width law for every wake).
+    pub added_mixing: f64,
+    /// Initial wake diameter as a multiple of D [-]: the top-hat wake leaves the rotor with
+    /// diameter `factor D` (a near-wake expansion; momentum theory's fully expanded wake is
+    /// `sqrt((1 - a) / (1 - 2a)) D`, 1.31 D at a = 0.3). The wake's momentum deficit, and so
+    /// its steady Gaussian deficit, scales with the factor squared. 1 is FOWFSim-Dyn.
+    pub initial_diameter_factor: f64,
     /// Advection stencil.
     pub stencil: Stencil,
     /// Rotor boundary condition.
@@ -122,6 +139,8 @@ impl Default for WakeParams {
             reference_speed: 14.0,
             sigma_slope: 0.0250176061678923,
             sigma_intercept: 0.396350723166689,
+            added_mixing: 0.0,
+            initial_diameter_factor: 1.0,
             stencil: Stencil::Central,
             boundary: RotorBoundary::Jimenez,
             clamp_ct: true,
@@ -157,6 +176,14 @@ impl WakeParams {
         )?;
         crate::check_range("wake.sigma_slope", self.sigma_slope, 0.0, 1.0, "-")?;
         crate::check_range("wake.sigma_intercept", self.sigma_intercept, 0.01, 5.0, "-")?;
+        crate::check_range("wake.added_mixing", self.added_mixing, 0.0, 50.0, "-")?;
+        crate::check_range(
+            "wake.initial_diameter_factor",
+            self.initial_diameter_factor,
+            0.5,
+            3.0,
+            "-",
+        )?;
         crate::check_range(
             "wake.rotor_points",
             self.rotor_points as f64,
@@ -178,6 +205,14 @@ impl WakeParams {
     #[inline]
     pub fn gauss_width(&self, dx: f64, d: f64) -> f64 {
         d * (self.sigma_slope * dx / d + self.sigma_intercept)
+    }
+
+    /// Gaussian standard deviation b [m] of a wake shed by a turbine whose inflow deficit
+    /// fraction is `source_deficit` (see [`WakeParams::added_mixing`]).
+    #[inline]
+    pub fn gauss_width_mixed(&self, dx: f64, d: f64, source_deficit: f64) -> f64 {
+        let slope = self.sigma_slope * (1.0 + self.added_mixing * source_deficit);
+        d * (slope * dx / d + self.sigma_intercept)
     }
 }
 
@@ -584,7 +619,12 @@ pub(crate) fn rotor_boundary_with_direction(
         }
     };
     let dir = theta_rel + skew;
-    [0.0, mag * dir.cos(), mag * dir.sin(), rotor_diameter]
+    [
+        0.0,
+        mag * dir.cos(),
+        mag * dir.sin(),
+        rotor_diameter * p.initial_diameter_factor,
+    ]
 }
 
 /// Angle of the circle of radius `r` about the wake centre that lies inside a rotor of radius

@@ -299,12 +299,35 @@ impl TurbineController {
             ));
             y_t = c;
         }
-        // The target must have a trim with moderate yaw; bisect toward the start otherwise.
+        // The target must have a trim with moderate yaw at a power the yawed rotor can still
+        // give (yawing costs rotor-normal wind: a waked turbine moving far may not make its
+        // power target); bisect toward the start otherwise.
         let model = self.model.as_ref();
         let (w_ref, yaw_lim) = (self.rotor_ref(), self.params.trim_yaw_max);
-        let reachable = |y: f64| -> bool {
-            trim(model, y, w_ref, wind, power).is_ok_and(|op| op.inputs[1].abs() <= yaw_lim)
+        let data = &self.data;
+        let feasible_power = |y: f64| -> Option<(f64, f64)> {
+            let mut p = power;
+            for _ in 0..12 {
+                match trim(model, y, w_ref, wind, p) {
+                    Ok(op) if op.inputs[1].abs() <= yaw_lim => {
+                        // A 2 deg margin of available power at the trim yaw.
+                        let yaw = op.inputs[1].abs() + 2f64.to_radians();
+                        let at_yaw = 0.97 * available_power(data, wind * yaw.cos(), w_ref);
+                        if at_yaw >= p {
+                            return Some((p, op.inputs[1]));
+                        }
+                        p = at_yaw.min(0.98 * p);
+                    }
+                    Ok(_) => return None,
+                    Err(_) => p *= 0.85,
+                }
+                if p < 0.05e6 {
+                    return None;
+                }
+            }
+            None
         };
+        let reachable = |y: f64| feasible_power(y).is_some();
         let mut events = Vec::new();
         if !reachable(y_t) {
             let (mut lo, mut hi) = (y_from, y_t);
@@ -321,25 +344,17 @@ impl TurbineController {
             y_t = lo;
         }
         self.diag.events.extend(events);
-        // Yawing costs rotor-normal wind: lower the power until the target's trim yaw leaves a
-        // 2 deg margin of available power (a waked turbine moving far may not make 5 MW).
         let mut power = power;
-        for _ in 0..5 {
-            let Ok(op) = trim(model, y_t, w_ref, wind, power) else {
-                break;
-            };
-            let yaw = op.inputs[1].abs() + 2f64.to_radians();
-            let at_yaw = 0.97 * available_power(&self.data, wind * yaw.cos(), w_ref);
-            if at_yaw >= power {
-                break;
+        if let Some((p, yaw)) = feasible_power(y_t) {
+            if p < power {
+                self.diag.events.push(format!(
+                    "power target {:.3} MW above what the rotor gives at the target's {:.1} deg yaw: using {:.3} MW",
+                    power / 1e6,
+                    yaw.to_degrees(),
+                    p / 1e6
+                ));
+                power = p;
             }
-            self.diag.events.push(format!(
-                "power target {:.3} MW above the {:.3} MW available at the target's {:.1} deg yaw: using it",
-                power / 1e6,
-                at_yaw / 1e6,
-                op.inputs[1].to_degrees()
-            ));
-            power = at_yaw;
         }
         // Largest yaw at which the rotor still gives this power (bounds the planned yaw).
         let ratio = (power / (0.97 * avail)).clamp(0.0, 1.0);

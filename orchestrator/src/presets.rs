@@ -1,0 +1,82 @@
+//! Plant parameter presets shared by `optimize` and `reproduce`.
+//!
+//! * `fowfsim`: the stock FOWFSim-Dyn parameters (physics.md 2.8), 920 m mooring lines.
+//! * `paper`: the wake calibrated so that the aligned static 1x3 farm's steady powers are the
+//!   paper's (5, 3, 3) MW ([`layout_control::calibrate`]). The calibration runs every time the
+//!   preset is resolved (about 0.2 s): its numbers are never typed in anywhere.
+
+use layout_control::calibrate::{Calibration, CalibrationSpec, SteadyRegulator, calibrate_wake};
+use plant_model::Layout;
+use plant_model::aero::CpCtTable;
+use plant_model::farm::FarmParams;
+use std::sync::Arc;
+
+/// Known preset names.
+pub const PRESETS: [&str; 2] = ["fowfsim", "paper"];
+
+/// A resolved preset.
+#[derive(Debug, Clone)]
+pub struct Preset {
+    /// Its name.
+    pub name: String,
+    /// Plant parameters (mooring line length included).
+    pub params: FarmParams,
+    /// The calibration behind it (`paper`).
+    pub calibration: Option<Calibration>,
+}
+
+impl Preset {
+    /// Resolves a preset by name for the given mooring line length [m]. The `paper` preset is
+    /// calibrated on the paper's aligned 1x3 farm whatever layout it is later used with.
+    ///
+    /// # Errors
+    /// An unknown name (the message lists the known ones) or a failed calibration.
+    pub fn resolve(name: &str, line_length: f64) -> Result<Self, String> {
+        let mut params = FarmParams::default();
+        params.mooring.line_length = line_length;
+        params
+            .validate()
+            .map_err(|e| format!("preset '{name}': {e}"))?;
+        match name {
+            "fowfsim" => Ok(Self {
+                name: name.into(),
+                params,
+                calibration: None,
+            }),
+            "paper" => {
+                let table = Arc::new(CpCtTable::fowfsim());
+                let c = calibrate_wake(
+                    &Layout::paper_1x3(),
+                    &params,
+                    &table,
+                    &SteadyRegulator::default(),
+                    &CalibrationSpec::paper(),
+                )
+                .map_err(|e| format!("preset 'paper': calibration failed: {e}"))?;
+                params.wake.initial_diameter_factor = c.initial_diameter_factor;
+                params.wake.added_mixing = c.added_mixing;
+                Ok(Self {
+                    name: name.into(),
+                    params,
+                    calibration: Some(c),
+                })
+            }
+            other => Err(format!(
+                "unknown preset '{other}' (known: {})",
+                PRESETS.join(", ")
+            )),
+        }
+    }
+
+    /// The plant FMU parameters that make the plant use this preset (name, value).
+    pub fn plant_parameters(&self) -> Vec<(&'static str, f64)> {
+        let w = &self.params.wake;
+        vec![
+            ("mooring.line_length", self.params.mooring.line_length),
+            ("wake.sigma_slope", w.sigma_slope),
+            ("wake.sigma_intercept", w.sigma_intercept),
+            ("wake.added_mixing", w.added_mixing),
+            ("wake.initial_diameter_factor", w.initial_diameter_factor),
+        ]
+    }
+}
