@@ -63,6 +63,17 @@ enum Cmd {
         #[arg(long)]
         quiet: bool,
     },
+    /// Resolve a preset and print its parameters (for `paper`: run the wake calibration against
+    /// the paper's (5, 3, 3) MW and print the fit).
+    Calibrate {
+        /// Preset name.
+        #[arg(default_value = "paper")]
+        preset: String,
+        /// Write the plant parameters as a TOML table here (usable as a scenario's plant
+        /// `parameters`).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Write PNG figures (positions, inflow, power, control inputs) of DIR/timeseries.csv.
     Plot {
         /// A run's output folder.
@@ -191,6 +202,58 @@ fn main() -> ExitCode {
                 ExitCode::from(2)
             }
         },
+        Cmd::Calibrate { preset, out } => {
+            match orchestrator::presets::Preset::resolve(&preset, 920.0) {
+                Ok(p) => {
+                    println!("preset '{}':", p.name);
+                    if let Some(c) = &p.calibration {
+                        let mw = |v: &[f64]| {
+                            v.iter()
+                                .map(|x| format!("{:.3}", x / 1e6))
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        };
+                        let ms = |v: &[f64]| {
+                            v.iter()
+                                .map(|x| format!("{x:.3}"))
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        };
+                        println!(
+                            "  steady aligned static farm, stock wake:  P = ({}) MW, |V| = ({}) m/s",
+                            mw(&c.stock.power),
+                            ms(&c.stock.wind_speed)
+                        );
+                        println!(
+                            "  steady aligned static farm, calibrated: P = ({}) MW, |V| = ({}) m/s",
+                            mw(&c.farm.power),
+                            ms(&c.farm.wind_speed)
+                        );
+                        println!(
+                            "  rms power error {:.3} W after {} static-farm evaluations",
+                            c.rms_error, c.evaluations
+                        );
+                    }
+                    let mut table = String::new();
+                    for (k, v) in p.plant_parameters() {
+                        println!("  {k} = {v:?}");
+                        table.push_str(&format!("\"{k}\" = {v:?}\n"));
+                    }
+                    if let Some(out) = out {
+                        if let Err(e) = std::fs::write(&out, table) {
+                            eprintln!("orchestrator: {}: {e}", out.display());
+                            return ExitCode::from(2);
+                        }
+                        println!("wrote {}", out.display());
+                    }
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("orchestrator: {e}");
+                    ExitCode::from(2)
+                }
+            }
+        }
         Cmd::Plot { dir } => match orchestrator::plot::plot_dir(&dir) {
             Ok(files) => {
                 for f in files {
