@@ -2,7 +2,7 @@
 //! power targets) by pattern search over plant-model episodes ([`layout_control`]).
 //!
 //! ```toml
-//! preset = "fowfsim"            # wake parameters: the stock FOWFSim-Dyn set
+//! preset = "fowfsim"            # "fowfsim" (stock FOWFSim-Dyn) or "paper" (calibrated wake)
 //! objective = "max_wind"        # scenario 1; or "power_tracking" (scenario 2) with `demand`
 //! demand = 13.0e6               # W, farm power demand (power_tracking)
 //! line_length = 920.0           # m, mooring line length
@@ -21,6 +21,7 @@
 //! duration = 2000.0             # s
 //! average = 200.0               # s
 //! step = 2.0                    # s
+//! induction = "constant"        # a = axial_induction, or "regulated"; default: the preset's
 //!
 //! [search]                      # optional
 //! initial_mesh_deg = 4.0
@@ -28,6 +29,7 @@
 //! max_episodes = 200
 //! bound_deg = 30.0
 //! threads = 0                   # 0: all cores (the result is the same)
+//! starts_deg = [[0.0, 0.0, 0.0]] # start points; the best result over all starts wins
 //! ```
 
 use layout_control::objective::PowerModel;
@@ -49,6 +51,9 @@ struct EpisodeSection {
     average: f64,
     #[serde(default = "d_step")]
     step: f64,
+    /// "constant" (a = axial_induction) or "regulated"; default: the preset's.
+    #[serde(default)]
+    induction: Option<String>,
 }
 
 fn d_wind() -> f64 {
@@ -161,8 +166,31 @@ pub fn optimize_file(path: &Path) -> Result<Setpoints, String> {
     let layout = Layout::from_toml(&layout_text).map_err(|e| format!("{}: {e}", path.display()))?;
     let preset = crate::presets::Preset::resolve(&f.preset, f.line_length)
         .map_err(|e| format!("{}: {e}", path.display()))?;
-    let mut episode = Episode::paper(layout, preset.params);
+    let mut episode = preset
+        .episode(layout)
+        .map_err(|e| format!("{}: {e}", path.display()))?;
     if let Some(e) = &f.episode {
+        match e.induction.as_deref() {
+            None => {}
+            Some("constant") => episode.regulated = None,
+            Some("regulated") if episode.regulated.is_none() => {
+                let p = crate::presets::Preset {
+                    regulated_episodes: true,
+                    ..preset.clone()
+                };
+                episode.regulated = p
+                    .episode(episode.layout.clone())
+                    .map_err(|x| format!("{}: {x}", path.display()))?
+                    .regulated;
+            }
+            Some("regulated") => {}
+            Some(other) => {
+                return Err(format!(
+                    "{}: episode.induction '{other}' (known: constant, regulated)",
+                    path.display()
+                ));
+            }
+        }
         episode.wind = e.wind;
         episode.axial_induction = e.axial_induction;
         episode.duration = e.duration;

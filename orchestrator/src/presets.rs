@@ -3,9 +3,18 @@
 //! * `fowfsim`: the stock FOWFSim-Dyn parameters (physics.md 2.8), 920 m mooring lines.
 //! * `paper`: the wake calibrated so that the aligned static 1x3 farm's steady powers are the
 //!   paper's (5, 3, 3) MW ([`layout_control::calibrate`]). The calibration runs every time the
-//!   preset is resolved (about 0.2 s): its numbers are never typed in anywhere.
+//!   preset is resolved (about 0.2 s): its numbers are never typed in anywhere. Its optimiser
+//!   episodes use the regulated induction ([`layout_control::episode::RegulatedInduction`]):
+//!   with a wake calibrated on the controlled rotors' thrust, the paper's constant a = 0.3
+//!   (Ct 0.84 against 0.65 at rated) would make the episodes' wakes far deeper than the
+//!   co-simulated farm's.
+//!
+//! `fowfsim` keeps the paper's constant a = 0.3.
 
-use layout_control::calibrate::{Calibration, CalibrationSpec, SteadyRegulator, calibrate_wake};
+use layout_control::Episode;
+use layout_control::calibrate::{
+    Calibration, CalibrationSpec, SteadyRegulator, calibrate_wake, regulated_induction,
+};
 use plant_model::Layout;
 use plant_model::aero::CpCtTable;
 use plant_model::farm::FarmParams;
@@ -23,6 +32,8 @@ pub struct Preset {
     pub params: FarmParams,
     /// The calibration behind it (`paper`).
     pub calibration: Option<Calibration>,
+    /// Whether the optimiser's episodes use the regulated induction instead of a = 0.3.
+    pub regulated_episodes: bool,
 }
 
 impl Preset {
@@ -42,6 +53,7 @@ impl Preset {
                 name: name.into(),
                 params,
                 calibration: None,
+                regulated_episodes: false,
             }),
             "paper" => {
                 let table = Arc::new(CpCtTable::fowfsim());
@@ -59,6 +71,7 @@ impl Preset {
                     name: name.into(),
                     params,
                     calibration: Some(c),
+                    regulated_episodes: true,
                 })
             }
             other => Err(format!(
@@ -66,6 +79,20 @@ impl Preset {
                 PRESETS.join(", ")
             )),
         }
+    }
+
+    /// The optimiser episode of this preset for a layout.
+    ///
+    /// # Errors
+    /// A failed induction table (invalid mooring parameters).
+    pub fn episode(&self, layout: Layout) -> Result<Episode, String> {
+        let mut e = Episode::paper(layout, self.params.clone());
+        if self.regulated_episodes {
+            let t = regulated_induction(&self.params, &e.table, &SteadyRegulator::default())
+                .map_err(|x| format!("preset '{}': {x}", self.name))?;
+            e.regulated = Some(Arc::new(t));
+        }
+        Ok(e)
     }
 
     /// The plant FMU parameters that make the plant use this preset (name, value).

@@ -4,8 +4,9 @@
 //! scenarios (pattern search over a-mode episodes), then four one-hour co-simulations of the
 //! plant FMU and three controller FMUs run through this master — scenario 1 (power
 //! maximisation, 5 MW targets, turbine 3 held for 500 s) and scenario 2 (13 MW farm demand,
-//! 13/3 MW each), each with repositioning and without (the static layout at its start
-//! position). The plant writes its velocity field at t = 3500 s for the contour figures.
+//! dispatched in proportion to the turbines' capacities), each with repositioning and without
+//! (the static layout at its start position). The plant writes its velocity field at
+//! t = 3500 s for the contour figures.
 //!
 //! Layout of DIR: `<preset>/` holds `calibration.json` (paper), `s1_setpoints.json`,
 //! `s2_setpoints.json`, one folder per run (`scenario.toml`, `timeseries.csv`,
@@ -16,7 +17,7 @@
 use crate::optimize::{Setpoints, search};
 use crate::plot::Series;
 use crate::presets::{PRESETS, Preset};
-use layout_control::{Episode, PatternSearch};
+use layout_control::PatternSearch;
 use plant_model::Layout;
 use plotters::prelude::*;
 use serde_json::json;
@@ -209,7 +210,7 @@ pub fn reproduce(
             write_json(&dir.join("calibration.json"), &doc)?;
         }
         let layout = Layout::paper_1x3();
-        let episode = Episode::paper(layout.clone(), preset.params.clone());
+        let episode = preset.episode(layout.clone())?;
         let gps = PatternSearch::default();
         eprintln!("[{name}] scenario 1: pattern search (max sum of rotor-normal winds)");
         let s1 = search(&episode, "max_wind", None, &gps)
@@ -1125,8 +1126,8 @@ const EXPLANATION: &str = "## Why the numbers differ from the paper
   (5, 3, 3) MW: behind a rated turbine on the stall side (Ct about 0.65 at 1130 rpm) the second
   turbine sees about 12.2 m/s and still makes 5 MW. With so little to gain, the `fowfsim`
   repositioning gains only a few per cent of energy, and in scenario 2 the static farm already
-  supplies 13 MW, so the wind farm controller keeps every yaw at zero (targets 0 m, reached at
-  t = 0, RMSE 0).
+  supplies about 13 MW, so the wind farm controller moves only what the 10 % capacity headroom
+  needs (a turbine whose target is its start position shows time 0 and RMSE 0).
 * **Initial powers (`paper`).** No Gaussian width law reaches (5, 3, 3): a waked turbine's wake
   starts from its reduced inflow and recovers toward the free stream, so behind turbine 2 the
   deficit is larger than behind turbine 1 and turbine 3 always sees less wind than turbine 2
@@ -1135,24 +1136,31 @@ const EXPLANATION: &str = "## Why the numbers differ from the paper
   spreads the wakes of waked rotors faster (`paper/calibration.json`). Its steady powers are
   (5, 3, 3) MW; the turbulent closed-loop means differ by the turbulence and the controllers'
   transients.
-* **Targets and energy gain.** The optimiser's episodes run the farm in axial-induction mode
-  (a = 0.3, Ct 0.84), whose wakes are deeper than the rotor mode's (Ct 0.65 at rated), and the
-  calibrated wake keeps much of its deficit at 14 D. In the `paper` preset, turbine 3 therefore
-  cannot leave turbine 1's far wake within +-30 deg of yaw: the best point of the sum of
-  rotor-normal winds (the same from five different starts) leaves it partly waked at a smaller
-  offset than the paper's 70 m. Its wind gain is small, and the scenario-1 energy gain falls just
-  short of the paper's. In scenario 2 the same far wake pushes turbine 3 further out than the
-  paper's 45 m. The aligned farm is symmetric, so the sign pattern is decided by the first poll:
-  `paper` finds the paper's (+, -, +), `fowfsim` its mirror image (-, +, -).
+* **Targets and energy gain.** The paper's optimiser episodes run the farm in axial-induction
+  mode with a = 0.3 (Ct 0.84) for every turbine. With a wake calibrated on the controlled
+  rotors (Ct 0.65 at rated), that proxy sheds far deeper wakes than the co-simulated farm, and
+  turbine 3 then cannot leave turbine 1's far wake in the episodes. The `paper` preset's
+  episodes therefore use the regulated induction: each turbine's induction follows its
+  rotor-normal wind through the controllers' steady operating point (a = 0.204 at rated, about
+  0.3 below). `fowfsim` keeps the paper's a = 0.3. The aligned farm is symmetric, so the sign
+  pattern is decided by the first poll of the pattern search; the table gives the signs found
+  (the mirror image of the paper's is as good).
+* **Scenario 2 targets.** The least-yaw layout that meets the demand (with 10 % capacity
+  headroom so that the turbines hold their targets through the turbulence) moves turbines 2
+  and 3 and leaves turbine 1 near its start: at rated, turbine 1's own power does not depend on
+  its yaw, and moving turbine 2 clears its wake for less yaw than moving turbine 1. The paper's
+  (45, -82, 45) spreads the motion over all three; its objective is not given in enough detail
+  to tell why.
 * **Times to target** are counted from each turbine's start (turbine 3 of scenario 1 starts at
   500 s) to its first entry into the 2 m band; RMSE is over the samples after that entry. The MPC
   moves the platforms faster than the paper's (the 0.3 deg/s yaw rate limit binds while it
   ramps), so the times are shorter and the RMSEs smaller.
 * **Wind gains** compare the mean rotor-normal wind after the last turbine arrived (the paper:
   from 1335 s) with the static farm over the same interval.
-* **Scenario 2.** The demand is dispatched in proportion to what each turbine can give at its
-  target (an equal 13/3 MW split asks a waked turbine for more than it has); the tracking error
-  is the mean absolute error of the farm power against 13 MW after the last turbine arrived.
+* **Scenario 2 tracking.** The demand is dispatched in proportion to what each turbine can give
+  at its target (an equal 13/3 MW split asks a waked turbine for more than it has); the tracking
+  error is the mean absolute error of the farm power against 13 MW after the last turbine
+  arrived.
   The static farm runs with the same power targets. Peak powers exclude the first 300 s, when
   the plant still runs on its start-value controls.
 ";

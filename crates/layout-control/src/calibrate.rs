@@ -171,6 +171,43 @@ pub fn static_farm(
     Ok(out)
 }
 
+/// The induction table of a regulated rotor ([`crate::episode::RegulatedInduction`]): at each
+/// wind `V` from 3 to 30 m/s, the regulator's steady operating point (power
+/// `min(P_target, f P_available(V))` at the speed reference, stall-side pitch) gives Ct, and
+/// `a = (1 - sqrt(1 - Ct)) / 2` is the momentum-theory induction with that thrust.
+///
+/// # Errors
+/// Invalid mooring parameters.
+pub fn regulated_induction(
+    params: &FarmParams,
+    table: &CpCtTable,
+    regulator: &SteadyRegulator,
+) -> Result<crate::episode::RegulatedInduction, LayoutError> {
+    let moor = MooringSystem::new(&params.mooring)?;
+    let (v0, dv) = (3.0, 0.1);
+    let mut a = Vec::new();
+    for k in 0..=270 {
+        let v = v0 + dv * k as f64;
+        let avail = available_power(&params.rotor, table, v, regulator.rotor_speed);
+        let power = regulator
+            .power_target
+            .min(regulator.available_fraction * avail);
+        let ct = rotor_trim_moored(
+            params,
+            table,
+            &moor,
+            v,
+            regulator.rotor_speed,
+            power,
+            PitchBranch::Stall,
+        )
+        .map_or(0.0, |t| t.ct)
+        .clamp(0.0, 1.0);
+        a.push(0.5 * (1.0 - (1.0 - ct).sqrt()));
+    }
+    crate::episode::RegulatedInduction::new(v0, dv, a)
+}
+
 /// Calibration settings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CalibrationSpec {
@@ -421,6 +458,21 @@ mod tests {
         let wide = static_farm(&layout, &p, &table, None, 14.0, &reg).unwrap();
         let ratio = (14.0 - wide.wind_speed[1]) / (14.0 - base.wind_speed[1]);
         assert!((ratio - 1.44).abs() < 0.02, "{ratio}");
+    }
+
+    #[test]
+    fn regulated_induction_follows_the_regulator() {
+        let (_, p, table) = paper_farm();
+        let t = regulated_induction(&p, &table, &SteadyRegulator::default()).unwrap();
+        // Rated on the stall side at 14 m/s: Ct about 0.65, a = (1 - sqrt(1 - Ct)) / 2 = 0.204.
+        let a14 = t.at(14.0);
+        assert!((a14 - 0.2043).abs() < 0.005, "{a14}");
+        // Below rated the rotor runs at its best Cp with a higher thrust coefficient.
+        assert!(t.at(9.5) > 0.28, "{}", t.at(9.5));
+        // Above rated the induction falls as the rotor sheds the excess power.
+        assert!(t.at(18.0) < t.at(14.0) && t.at(14.0) < t.at(12.0));
+        // Clamped outside the table.
+        assert_eq!(t.at(100.0), t.at(30.0));
     }
 
     #[test]

@@ -1,6 +1,13 @@
 //! One optimiser episode: the farm model in axial-induction mode with fixed yaws under a constant
 //! free stream, run long enough for the platforms to settle; the outputs are averaged over the
 //! last part of the episode.
+//!
+//! The induction is the paper's constant `a = 0.3` by default. With a [`RegulatedInduction`]
+//! table each turbine's induction instead follows its low-passed rotor-normal wind (time constant
+//! 30 s) through the induction of the turbine controller's steady operating point at that wind
+//! (stall-side rated power above rated wind, the regulator's share of the available power
+//! below): the episode then sheds the wakes the controlled rotors shed (Ct 0.65 at rated, about
+//! 0.87 at best Cp, against 0.84 for a = 0.3 everywhere).
 
 use crate::LayoutError;
 use plant_model::Layout;
@@ -31,6 +38,40 @@ pub struct Episode {
     pub table: Arc<CpCtTable>,
     /// Mooring tension table for `params.mooring`, built once for all episodes.
     pub tension: Arc<TensionTable>,
+    /// Induction per rotor-normal wind (overrides `axial_induction` when set).
+    pub regulated: Option<Arc<RegulatedInduction>>,
+}
+
+/// Induction `a(V)` of a regulated rotor at rotor-normal wind `V`, tabulated at 0.1 m/s.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RegulatedInduction {
+    v0: f64,
+    dv: f64,
+    a: Vec<f64>,
+}
+
+impl RegulatedInduction {
+    /// From samples `a[k]` at `v0 + k dv` [m/s].
+    ///
+    /// # Errors
+    /// Fewer than two samples, a non-positive spacing, or an induction outside [0, 0.5].
+    pub fn new(v0: f64, dv: f64, a: Vec<f64>) -> Result<Self, LayoutError> {
+        if a.len() < 2 || !(dv > 0.0) || a.iter().any(|x| !(0.0..=0.5).contains(x)) {
+            return Err(LayoutError::Parameter(format!(
+                "regulated induction table: {} samples at {dv} m/s spacing, need >= 2 samples in [0, 0.5]",
+                a.len()
+            )));
+        }
+        Ok(Self { v0, dv, a })
+    }
+
+    /// Induction at `v` [m/s] (linear, clamped to the table's range).
+    pub fn at(&self, v: f64) -> f64 {
+        let x = ((v - self.v0) / self.dv).clamp(0.0, (self.a.len() - 1) as f64);
+        let k = (x.floor() as usize).min(self.a.len() - 2);
+        let f = x - k as f64;
+        self.a[k] * (1.0 - f) + self.a[k + 1] * f
+    }
 }
 
 /// What an episode reports (averages over the window).
@@ -63,6 +104,7 @@ impl Episode {
             step: 2.0,
             table: Arc::new(CpCtTable::fowfsim()),
             tension,
+            regulated: None,
         }
     }
 
@@ -121,24 +163,45 @@ impl Episode {
             self.table.clone(),
             Some(self.tension.clone()),
         )?;
+        let induction = |v: f64| match &self.regulated {
+            Some(t) => t.at(v),
+            None => self.axial_induction,
+        };
         for (i, g) in yaw.iter().enumerate() {
             m.set_controls(
                 i,
                 Controls {
-                    axial_induction: self.axial_induction,
+                    axial_induction: induction(self.wind),
                     yaw: *g,
                     ..Controls::default()
                 },
             )?;
         }
         m.initialize(0.0)?;
+        let mut filtered: Vec<f64> = m.all_outputs().iter().map(|o| o.wind_normal).collect();
+        let blend = (self.step / 30.0).min(1.0);
         let steps = (self.duration / self.step).round() as usize;
         let window = (self.average / self.step).round().max(1.0) as usize;
         let mut pos = vec![[0.0; 2]; n];
         let mut vn = vec![0.0; n];
         let mut vs = vec![0.0; n];
         for k in 0..steps {
+            if self.regulated.is_some() {
+                for (i, g) in yaw.iter().enumerate() {
+                    m.set_controls(
+                        i,
+                        Controls {
+                            axial_induction: induction(filtered[i]),
+                            yaw: *g,
+                            ..Controls::default()
+                        },
+                    )?;
+                }
+            }
             m.step(k as f64 * self.step, self.step)?;
+            for (f, o) in filtered.iter_mut().zip(m.all_outputs()) {
+                *f += blend * (o.wind_normal - *f);
+            }
             if k + window >= steps {
                 for (i, o) in m.all_outputs().iter().enumerate() {
                     pos[i][0] += o.position[0] / window as f64;

@@ -6,8 +6,10 @@
 //! * Scenario 2, power tracking: minimise `sum_i gamma_i^2` (deg^2) subject to
 //!   `sum_i A_i >= (1 + h) P_demand`, `A_i = min(P_rated, m eta_g 0.5 rho A V_perp,i^3 Cp*)`
 //!   with `Cp* = 0.482` (physics.md 7.2 item 7), `m = 0.97` the share of the available power
-//!   the turbine controller's regulator demands at most, and `h = 0.05` headroom so that the
-//!   turbines can hold their targets through the turbulence; the constraint enters as a
+//!   the turbine controller's regulator demands at most, and `h = 0.1` headroom so that the
+//!   turbines can hold their targets through the turbulence (at TI 0.036 the available power,
+//!   which goes with V^3, varies by about 11 %: without headroom the farm falls 5-6 % short of
+//!   the demand in the closed loop); the constraint enters as a
 //!   quadratic penalty weighted so that a 1 kW shortfall outweighs any yaw. The demand is
 //!   dispatched in proportion to the capacities `A_i` ([`Objective::dispatch`]): every turbine
 //!   keeps the same relative headroom (an equal split would ask a waked turbine for more than
@@ -43,7 +45,7 @@ impl Default for PowerModel {
             cp_max: 0.482,
             rated: 5.0e6,
             regulator_margin: 0.97,
-            headroom: 0.0,
+            headroom: 0.1,
         }
     }
 }

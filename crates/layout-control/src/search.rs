@@ -318,7 +318,7 @@ mod tests {
             .unwrap_err();
         assert!(
             e.to_string().contains("16.000 MW is impossible")
-                && e.to_string().contains("15.000 MW"),
+                && e.to_string().contains("10 % headroom (limit 13.636 MW)"),
             "{e}"
         );
     }
