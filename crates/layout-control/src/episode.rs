@@ -56,7 +56,8 @@ impl RegulatedInduction {
     /// # Errors
     /// Fewer than two samples, a non-positive spacing, or an induction outside [0, 0.5].
     pub fn new(v0: f64, dv: f64, a: Vec<f64>) -> Result<Self, LayoutError> {
-        if a.len() < 2 || !(dv > 0.0) || a.iter().any(|x| !(0.0..=0.5).contains(x)) {
+        let spacing_ok = dv.is_finite() && dv > 0.0;
+        if a.len() < 2 || !spacing_ok || a.iter().any(|x| !(0.0..=0.5).contains(x)) {
             return Err(LayoutError::Parameter(format!(
                 "regulated induction table: {} samples at {dv} m/s spacing, need >= 2 samples in [0, 0.5]",
                 a.len()
