@@ -116,7 +116,6 @@ fn main() -> ExitCode {
                 presets,
                 stop_time,
                 seed,
-                quiet,
             };
             match orchestrator::reproduce::reproduce(&opts, sink(quiet)) {
                 Ok(_) => {
@@ -207,27 +206,21 @@ fn main() -> ExitCode {
                 Ok(p) => {
                     println!("preset '{}':", p.name);
                     if let Some(c) = &p.calibration {
-                        let mw = |v: &[f64]| {
+                        let list = |v: &[f64], scale: f64| {
                             v.iter()
-                                .map(|x| format!("{:.3}", x / 1e6))
-                                .collect::<Vec<_>>()
-                                .join(", ")
-                        };
-                        let ms = |v: &[f64]| {
-                            v.iter()
-                                .map(|x| format!("{x:.3}"))
+                                .map(|x| format!("{:.3}", x * scale))
                                 .collect::<Vec<_>>()
                                 .join(", ")
                         };
                         println!(
                             "  steady aligned static farm, stock wake:  P = ({}) MW, |V| = ({}) m/s",
-                            mw(&c.stock.power),
-                            ms(&c.stock.wind_speed)
+                            list(&c.stock.power, 1e-6),
+                            list(&c.stock.wind_speed, 1.0)
                         );
                         println!(
                             "  steady aligned static farm, calibrated: P = ({}) MW, |V| = ({}) m/s",
-                            mw(&c.farm.power),
-                            ms(&c.farm.wind_speed)
+                            list(&c.farm.power, 1e-6),
+                            list(&c.farm.wind_speed, 1.0)
                         );
                         println!(
                             "  rms power error {:.3} W after {} static-farm evaluations",

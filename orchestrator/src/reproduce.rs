@@ -56,8 +56,6 @@ pub struct Options {
     pub stop_time: f64,
     /// Von Karman seed of the free stream.
     pub seed: u32,
-    /// Only errors from the FMUs' logs.
-    pub quiet: bool,
 }
 
 /// The numbers of one preset.
@@ -79,7 +77,7 @@ impl Metrics {
 }
 
 /// The comparison table's rows: quantity, unit, the paper's value.
-pub const ROWS: [(&str, &str, f64); 28] = [
+pub const ROWS: [(&str, &str, f64); 27] = [
     ("initial_power_1", "MW", 5.0),
     ("initial_power_2", "MW", 3.0),
     ("initial_power_3", "MW", 3.0),
@@ -107,9 +105,10 @@ pub const ROWS: [(&str, &str, f64); 28] = [
     ("s2_rmse_3", "m", 0.64),
     ("s2_tracking_error", "%", f64::NAN),
     ("s2_static_max_power", "MW", f64::NAN),
-    // Not a table row of the list: kept last and written to REPORT.md only.
-    ("s1_settled_at", "s", 1335.0),
 ];
+
+/// Quantities reported in REPORT.md only (after the table's rows).
+const REPORT_ONLY: [(&str, &str, f64); 1] = [("s1_settled_at", "s", 1335.0)];
 
 /// One co-simulation of the study.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -611,7 +610,7 @@ fn write_comparison(path: &Path, results: &[(String, Metrics)]) -> Result<(), St
             .map_or(String::new(), fmt)
     };
     let mut s = String::from("quantity,unit,paper,fowfsim,paper_preset\n");
-    for (q, unit, paper) in &ROWS[..ROWS.len() - 1] {
+    for (q, unit, paper) in &ROWS {
         let _ = writeln!(
             s,
             "{q},{unit},{},{},{}",
@@ -1087,7 +1086,7 @@ fn write_report(path: &Path, out: &Path, results: &[(String, Metrics)]) -> Resul
                 }
             })
     };
-    for (q, unit, paper) in ROWS {
+    for (q, unit, paper) in ROWS.iter().chain(&REPORT_ONLY) {
         let _ = writeln!(
             s,
             "| {q} | {unit} | {} | {} | {} |",

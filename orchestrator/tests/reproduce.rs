@@ -191,42 +191,41 @@ fn paper_preset_reproduces_the_case_study_within_the_bars() {
     assert!(v("s2_static_max_power") < 13.0);
 }
 
+/// Runs `orchestrator reproduce ARGS --out OUT`, expects exit code 2 and returns stderr.
+fn refused(args: &[&str], out: &Path) -> String {
+    let run = orchestrator()
+        .arg("reproduce")
+        .args(args)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap();
+    assert_eq!(run.status.code(), Some(2), "{args:?}");
+    String::from_utf8_lossy(&run.stderr).into_owned()
+}
+
 #[test]
 fn bad_reproduce_input_is_refused_before_anything_runs() {
     let out = root().join("target/e2e-reproduce-bad");
     let _ = std::fs::remove_dir_all(&out);
-    let run = orchestrator()
-        .args(["reproduce", "--presets", "paper,nrel", "--out"])
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert_eq!(run.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&run.stderr);
-    assert!(
-        err.contains("unknown preset 'nrel' (known: fowfsim, paper)"),
-        "{err}"
-    );
-    assert!(!out.exists(), "nothing is written for a refused command");
-    let run = orchestrator()
-        .args(["reproduce", "--fmu-dir", "target/no-such-dir", "--out"])
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert_eq!(run.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&run.stderr);
-    assert!(
-        err.contains("plant.fmu: no such FMU (package the FMUs first"),
-        "{err}"
-    );
-    let run = orchestrator()
-        .args(["reproduce", "--stop-time", "5", "--out"])
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert_eq!(run.status.code(), Some(2));
-    assert!(
-        String::from_utf8_lossy(&run.stderr).contains("--stop-time 5 s outside [100, 86400] s")
-    );
+    for (args, message) in [
+        (
+            &["--presets", "paper,nrel"][..],
+            "unknown preset 'nrel' (known: fowfsim, paper)",
+        ),
+        (
+            &["--fmu-dir", "target/no-such-dir"][..],
+            "plant.fmu: no such FMU (package the FMUs first",
+        ),
+        (
+            &["--stop-time", "5"][..],
+            "--stop-time 5 s outside [100, 86400] s",
+        ),
+    ] {
+        let err = refused(args, &out);
+        assert!(err.contains(message), "{args:?}: {err}");
+        assert!(!out.exists(), "nothing is written for a refused command");
+    }
 }
 
 #[test]
