@@ -487,6 +487,16 @@ fn input_margin(dir: &Path) -> Result<(String, f64), String> {
     Ok(worst)
 }
 
+/// When the last turbine arrived; NaN when one never did (the quantities measured after it are
+/// then "not reached", not computed over a farm that is still moving).
+fn last_arrival(arrivals: &[f64]) -> f64 {
+    if arrivals.iter().all(|t| t.is_finite()) {
+        arrivals.iter().fold(0.0, |m, t| m.max(*t))
+    } else {
+        f64::NAN
+    }
+}
+
 fn metrics(dir: &Path, s1: &Setpoints, s2: &Setpoints, stop: f64) -> Result<Metrics, String> {
     let load = |r: Run| RunData::load(&dir.join(r.name()));
     let (a, b, c, e) = (
@@ -522,7 +532,7 @@ fn metrics(dir: &Path, s1: &Setpoints, s2: &Setpoints, stop: f64) -> Result<Metr
         v.push((format!("s1_rmse_{}", i + 1), *r));
     }
     // Wind gains over the time after the last turbine arrived (paper: from 1335 s).
-    let settled = s1_arrivals.iter().fold(0.0_f64, |m, t| m.max(*t));
+    let settled = last_arrival(&s1_arrivals);
     for i in 2..=3 {
         let name = format!("plant.turbine[{i}].wind_normal");
         let gain = 100.0 * (b.mean_from(&name, settled)? / a.mean_from(&name, settled)? - 1.0);
@@ -559,7 +569,7 @@ fn metrics(dir: &Path, s1: &Setpoints, s2: &Setpoints, stop: f64) -> Result<Metr
     for (i, (_, r)) in s2_pairs.iter().enumerate() {
         v.push((format!("s2_rmse_{}", i + 1), *r));
     }
-    let s2_settled = s2_arrivals.iter().fold(0.0_f64, |m, t| m.max(*t));
+    let s2_settled = last_arrival(&s2_arrivals);
     let tracking = {
         let p = e.col("plant.farm.power")?;
         let (s, n) =
@@ -1163,3 +1173,22 @@ const EXPLANATION: &str = "## Why the numbers differ from the paper
   The static farm runs with the same power targets. Peak powers exclude the first 300 s, when
   the plant still runs on its start-value controls.
 ";
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quantities_after_arrival_need_every_turbine_arrived() {
+        assert_eq!(last_arrival(&[338.0, 391.0, 890.0]), 890.0);
+        assert!(last_arrival(&[338.0, f64::NAN, 390.0]).is_nan());
+        assert_eq!(fmt(f64::NAN), "");
+        assert_eq!(fmt(23.4321), "23.43");
+    }
+
+    #[test]
+    fn the_snapshot_is_at_3500_s_or_the_end_of_a_shorter_study() {
+        assert_eq!(snapshot_time(3600.0), 3500.0);
+        assert_eq!(snapshot_time(200.0), 199.0);
+    }
+}
