@@ -86,6 +86,12 @@ enum Cmd {
     },
 }
 
+/// Reports a refused command (exit code 2).
+fn fail(e: impl std::fmt::Display) -> ExitCode {
+    eprintln!("orchestrator: {e}");
+    ExitCode::from(2)
+}
+
 fn sink(quiet: bool) -> fmi2_host::LogSink {
     if quiet {
         let inner = fmi2_host::stderr_sink();
@@ -126,10 +132,7 @@ fn main() -> ExitCode {
                     );
                     ExitCode::SUCCESS
                 }
-                Err(e) => {
-                    eprintln!("orchestrator: {e}");
-                    ExitCode::from(2)
-                }
+                Err(e) => fail(e),
             }
         }
         Cmd::Run {
@@ -196,10 +199,7 @@ fn main() -> ExitCode {
                 }
                 ExitCode::SUCCESS
             }
-            Err(e) => {
-                eprintln!("orchestrator: {e}");
-                ExitCode::from(2)
-            }
+            Err(e) => fail(e),
         },
         Cmd::Calibrate { preset, out } => {
             match orchestrator::presets::Preset::resolve(&preset, 920.0) {
@@ -241,10 +241,7 @@ fn main() -> ExitCode {
                     }
                     ExitCode::SUCCESS
                 }
-                Err(e) => {
-                    eprintln!("orchestrator: {e}");
-                    ExitCode::from(2)
-                }
+                Err(e) => fail(e),
             }
         }
         Cmd::Plot { dir } => match orchestrator::plot::plot_dir(&dir) {
@@ -254,20 +251,14 @@ fn main() -> ExitCode {
                 }
                 ExitCode::SUCCESS
             }
-            Err(e) => {
-                eprintln!("orchestrator: {e}");
-                ExitCode::from(2)
-            }
+            Err(e) => fail(e),
         },
         Cmd::Inspect { fmu } => match fmi2_host::Fmu::open(&fmu) {
             Ok(f) => {
                 print!("{}", inspect(&f));
                 ExitCode::SUCCESS
             }
-            Err(e) => {
-                eprintln!("orchestrator: {e}");
-                ExitCode::from(2)
-            }
+            Err(e) => fail(e),
         },
     }
 }

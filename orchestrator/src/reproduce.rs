@@ -497,6 +497,32 @@ fn last_arrival(arrivals: &[f64]) -> f64 {
     }
 }
 
+/// Pushes the `{s}_target_y_i`, `{s}_time_to_target_i` and `{s}_rmse_i` rows of a
+/// repositioning run and returns when the last turbine arrived (absolute time).
+fn repositioning_rows(
+    v: &mut Vec<(String, f64)>,
+    s: &str,
+    run: &RunData,
+    sp: &Setpoints,
+    delays: &[f64],
+) -> Result<f64, String> {
+    let mut pairs = Vec::new();
+    for (i, delay) in delays.iter().enumerate() {
+        pairs.push(arrival(run, i + 1, sp.target_y[i], *delay)?);
+    }
+    for (i, y) in sp.target_y.iter().enumerate() {
+        v.push((format!("{s}_target_y_{}", i + 1), *y));
+    }
+    for (i, (t, _)) in pairs.iter().enumerate() {
+        v.push((format!("{s}_time_to_target_{}", i + 1), *t));
+    }
+    for (i, (_, r)) in pairs.iter().enumerate() {
+        v.push((format!("{s}_rmse_{}", i + 1), *r));
+    }
+    let absolute: Vec<f64> = pairs.iter().zip(delays).map(|((t, _), d)| t + d).collect();
+    Ok(last_arrival(&absolute))
+}
+
 fn metrics(dir: &Path, s1: &Setpoints, s2: &Setpoints, stop: f64) -> Result<Metrics, String> {
     let load = |r: Run| RunData::load(&dir.join(r.name()));
     let (a, b, c, e) = (
@@ -514,25 +540,9 @@ fn metrics(dir: &Path, s1: &Setpoints, s2: &Setpoints, stop: f64) -> Result<Metr
             a.mean_from(&format!("plant.turbine[{i}].power"), warm)? / 1e6,
         ));
     }
-    let mut s1_arrivals = Vec::new();
-    let mut s1_rmse = Vec::new();
-    for i in 1..=3 {
-        let delay = if i == 3 { DELAY_T3 } else { 0.0 };
-        let (t, r) = arrival(&b, i, s1.target_y[i - 1], delay)?;
-        s1_arrivals.push(t + delay);
-        s1_rmse.push((t, r));
-    }
-    for i in 1..=3 {
-        v.push((format!("s1_target_y_{i}"), s1.target_y[i - 1]));
-    }
-    for (i, (t, _)) in s1_rmse.iter().enumerate() {
-        v.push((format!("s1_time_to_target_{}", i + 1), *t));
-    }
-    for (i, (_, r)) in s1_rmse.iter().enumerate() {
-        v.push((format!("s1_rmse_{}", i + 1), *r));
-    }
+    let delays = [0.0, 0.0, DELAY_T3];
+    let settled = repositioning_rows(&mut v, "s1", &b, s1, &delays)?;
     // Wind gains over the time after the last turbine arrived (paper: from 1335 s).
-    let settled = last_arrival(&s1_arrivals);
     for i in 2..=3 {
         let name = format!("plant.turbine[{i}].wind_normal");
         let gain = 100.0 * (b.mean_from(&name, settled)? / a.mean_from(&name, settled)? - 1.0);
@@ -553,23 +563,7 @@ fn metrics(dir: &Path, s1: &Setpoints, s2: &Setpoints, stop: f64) -> Result<Metr
         "s1_energy_gain".into(),
         100.0 * (b.integral("plant.farm.power")? / a.integral("plant.farm.power")? - 1.0),
     ));
-    let mut s2_arrivals = Vec::new();
-    let mut s2_pairs = Vec::new();
-    for i in 1..=3 {
-        let (t, r) = arrival(&e, i, s2.target_y[i - 1], 0.0)?;
-        s2_arrivals.push(t);
-        s2_pairs.push((t, r));
-    }
-    for i in 1..=3 {
-        v.push((format!("s2_target_y_{i}"), s2.target_y[i - 1]));
-    }
-    for (i, (t, _)) in s2_pairs.iter().enumerate() {
-        v.push((format!("s2_time_to_target_{}", i + 1), *t));
-    }
-    for (i, (_, r)) in s2_pairs.iter().enumerate() {
-        v.push((format!("s2_rmse_{}", i + 1), *r));
-    }
-    let s2_settled = last_arrival(&s2_arrivals);
+    let s2_settled = repositioning_rows(&mut v, "s2", &e, s2, &[0.0; 3])?;
     let tracking = {
         let p = e.col("plant.farm.power")?;
         let (s, n) =

@@ -50,6 +50,34 @@ pub struct SteadyRegulator {
     pub available_fraction: f64,
 }
 
+impl SteadyRegulator {
+    /// The steady operating point at wind `v` [m/s]: power `min(P_target, f P_available(v))`
+    /// and the stall-side trim delivering it.
+    ///
+    /// # Errors
+    /// No stall-side pitch delivers the power (the wind is too low).
+    pub fn operating_point(
+        &self,
+        params: &FarmParams,
+        table: &CpCtTable,
+        mooring: &MooringSystem,
+        v: f64,
+    ) -> Result<(f64, plant_model::trim::RotorTrim), plant_model::ModelError> {
+        let avail = available_power(&params.rotor, table, v, self.rotor_speed);
+        let power = self.power_target.min(self.available_fraction * avail);
+        let trim = rotor_trim_moored(
+            params,
+            table,
+            mooring,
+            v,
+            self.rotor_speed,
+            power,
+            PitchBranch::Stall,
+        )?;
+        Ok((power, trim))
+    }
+}
+
 impl Default for SteadyRegulator {
     fn default() -> Self {
         Self {
@@ -125,21 +153,9 @@ pub fn static_farm(
     // more confirms convergence.
     for _pass in 0..=n {
         for i in 0..n {
-            let v = speed[i];
-            let avail = available_power(&p.rotor, table, v, regulator.rotor_speed);
-            let power = regulator
-                .power_target
-                .min(regulator.available_fraction * avail);
-            let trim = rotor_trim_moored(
-                &p,
-                table,
-                &moor,
-                v,
-                regulator.rotor_speed,
-                power,
-                PitchBranch::Stall,
-            )
-            .map_err(|e| LayoutError::Parameter(format!("turbine {}: {e}", i + 1)))?;
+            let (power, trim) = regulator
+                .operating_point(&p, table, &moor, speed[i])
+                .map_err(|e| LayoutError::Parameter(format!("turbine {}: {e}", i + 1)))?;
             model.set_controls(
                 i,
                 Controls {
@@ -188,21 +204,10 @@ pub fn regulated_induction(
     let mut a = Vec::new();
     for k in 0..=270 {
         let v = v0 + dv * k as f64;
-        let avail = available_power(&params.rotor, table, v, regulator.rotor_speed);
-        let power = regulator
-            .power_target
-            .min(regulator.available_fraction * avail);
-        let ct = rotor_trim_moored(
-            params,
-            table,
-            &moor,
-            v,
-            regulator.rotor_speed,
-            power,
-            PitchBranch::Stall,
-        )
-        .map_or(0.0, |t| t.ct)
-        .clamp(0.0, 1.0);
+        let ct = regulator
+            .operating_point(params, table, &moor, v)
+            .map_or(0.0, |(_, t)| t.ct)
+            .clamp(0.0, 1.0);
         a.push(0.5 * (1.0 - (1.0 - ct).sqrt()));
     }
     crate::episode::RegulatedInduction::new(v0, dv, a)
@@ -376,17 +381,15 @@ mod tests {
         assert!(f.wind_speed[1] < 13.0 && f.wind_speed[2] < f.wind_speed[1]);
     }
 
+    fn calibrate(layout: &Layout, p: &FarmParams, table: &Arc<CpCtTable>) -> Calibration {
+        let reg = SteadyRegulator::default();
+        calibrate_wake(layout, p, table, &reg, &CalibrationSpec::paper()).unwrap()
+    }
+
     #[test]
     fn paper_calibration_reaches_the_papers_powers() {
         let (layout, p, table) = paper_farm();
-        let c = calibrate_wake(
-            &layout,
-            &p,
-            &table,
-            &SteadyRegulator::default(),
-            &CalibrationSpec::paper(),
-        )
-        .unwrap();
+        let c = calibrate(&layout, &p, &table);
         for (got, want) in c.farm.power.iter().zip([5.0e6, 3.0e6, 3.0e6]) {
             assert!((got - want).abs() < 1.0e3, "{:?}", c.farm.power);
         }
@@ -397,15 +400,7 @@ mod tests {
             "{c:?}"
         );
         // Deterministic: the same numbers twice.
-        let again = calibrate_wake(
-            &layout,
-            &p,
-            &table,
-            &SteadyRegulator::default(),
-            &CalibrationSpec::paper(),
-        )
-        .unwrap();
-        assert_eq!(c, again);
+        assert_eq!(c, calibrate(&layout, &p, &table));
     }
 
     /// The structural limit of the module docs: with one width law for every wake, the third
