@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="controller" guid="{8ad58336-fb40-5b72-b468-70409e9cd515}" description="Floating wind turbine controller: constant-power regulator (eq 12) and gain-scheduled MPC on Clarabel moving the platform with pitch and yaw (eq 17, Table 1)" version="0.1.0" generationTool="fowf-fmu fmi2 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="controller" guid="{04f34104-f5e6-5418-8bc2-4553e37ba510}" description="Floating wind turbine controller: constant-power regulator (eq 12) and gain-scheduled MPC on Clarabel moving the platform with pitch and yaw (eq 17, Table 1)" version="0.1.0" generationTool="fowf-fmu fmi2 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="controller" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="false" canSerializeFMUstate="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -173,35 +173,35 @@
     </ScalarVariable>
     <!-- index 32 -->
     <ScalarVariable name="pitch_min" valueReference="110" description="Pitch lower limit (Table 1: -30 deg)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="-1.5707963267948966" max="0" start="-0.5235987755982988"/>
+      <Real unit="rad" displayUnit="deg" min="-0.5235987755982988" max="0" start="-0.5235987755982988"/>
     </ScalarVariable>
     <!-- index 33 -->
     <ScalarVariable name="pitch_max" valueReference="111" description="Pitch upper limit (Table 1: 0 deg, stall side only)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="-1.5707963267948966" max="1" start="0"/>
+      <Real unit="rad" displayUnit="deg" min="-0.5235987755982988" max="0.5235987755982988" start="0"/>
     </ScalarVariable>
     <!-- index 34 -->
     <ScalarVariable name="pitch_rate_max" valueReference="112" description="Pitch rate limit (8 deg/s)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" displayUnit="deg/s" min="0" max="1" start="0.13962634015954636"/>
+      <Real unit="rad/s" displayUnit="deg/s" min="0.0001" max="1" start="0.13962634015954636"/>
     </ScalarVariable>
     <!-- index 35 -->
     <ScalarVariable name="yaw_max" valueReference="113" description="Yaw limit (60 deg)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="0" max="1.5707963267948966" start="1.0471975511965976"/>
+      <Real unit="rad" displayUnit="deg" min="0.001" max="1.5707963267948966" start="1.0471975511965976"/>
     </ScalarVariable>
     <!-- index 36 -->
     <ScalarVariable name="yaw_rate_max" valueReference="114" description="Yaw rate limit (0.3 deg/s)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" displayUnit="deg/s" min="0" max="0.2" start="0.005235987755982988"/>
+      <Real unit="rad/s" displayUnit="deg/s" min="1e-5" max="0.2" start="0.005235987755982988"/>
     </ScalarVariable>
     <!-- index 37 -->
     <ScalarVariable name="yaw_excursion_max" valueReference="115" description="Largest planned yaw beyond the target trim yaw" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="0" max="1.5707963267948966" start="0.13962634015954636"/>
+      <Real unit="rad" displayUnit="deg" min="0.001" max="1.5707963267948966" start="0.13962634015954636"/>
     </ScalarVariable>
     <!-- index 38 -->
     <ScalarVariable name="torque_max" valueReference="116" description="Generator torque limit (47.402 kN m)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" displayUnit="kN.m" min="0" max="1000000" start="47402.91"/>
+      <Real unit="N.m" displayUnit="kN.m" min="1" max="1000000" start="47402.91"/>
     </ScalarVariable>
     <!-- index 39 -->
     <ScalarVariable name="torque_rate_max" valueReference="117" description="Generator torque rate limit (15 kN m/s)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m/s" displayUnit="kN.m/s" min="0" max="10000000" start="15000"/>
+      <Real unit="N.m/s" displayUnit="kN.m/s" min="1" max="10000000" start="15000"/>
     </ScalarVariable>
     <!-- index 40 -->
     <ScalarVariable name="generator_speed_min" valueReference="118" description="Generator speed lower limit (669.3 rpm)" causality="parameter" variability="fixed" initial="exact">
@@ -209,7 +209,7 @@
     </ScalarVariable>
     <!-- index 41 -->
     <ScalarVariable name="generator_speed_max" valueReference="119" description="Generator speed upper limit (1173.7 rpm)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" displayUnit="rpm" min="0" max="1000" start="122.90957658394467"/>
+      <Real unit="rad/s" displayUnit="rpm" min="1" max="1000" start="122.90957658394467"/>
     </ScalarVariable>
     <!-- index 42 -->
     <ScalarVariable name="generator_speed_ref" valueReference="120" description="Generator speed reference (1130 rpm)" causality="parameter" variability="fixed" initial="exact">
@@ -248,11 +248,11 @@
       <Real unit="rad" displayUnit="deg" min="-1.5707963267948966" max="1.5707963267948966" start="0"/>
     </ScalarVariable>
     <!-- index 51 -->
-    <ScalarVariable name="mooring_line_length" valueReference="129" description="Mooring line length of the prediction model" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="187" max="3000" start="920"/>
+    <ScalarVariable name="mooring.line_length" valueReference="129" description="Mooring line length of the prediction model (the plant&apos;s parameter of the same name)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="187" max="2454.4596627567544" start="920"/>
     </ScalarVariable>
     <!-- index 52 -->
-    <ScalarVariable name="platform_linear_damping" valueReference="130" description="Linear damper of the prediction model" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="platform.linear_damping" valueReference="130" description="Linear damper of the prediction model (the plant&apos;s parameter of the same name)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.s/m" min="0" max="10000000000" start="1000000"/>
     </ScalarVariable>
     <!-- index 53 -->

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="plant" guid="{f92f0a87-9c34-5ffb-adac-cd52ee45745e}" description="FOWFSim-Dyn floating offshore wind farm plant (3 turbines): dynamic wakes, surge/sway platforms on catenary moorings, NREL 5-MW rotors" version="0.1.0" generationTool="fowf-fmu fmi2 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="plant" guid="{eab59ccc-a13f-5bdf-9601-18b102b54f2f}" description="FOWFSim-Dyn floating offshore wind farm plant (3 turbines): dynamic wakes, surge/sway platforms on catenary moorings, NREL 5-MW rotors" version="0.1.0" generationTool="fowf-fmu fmi2 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="plant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -112,7 +112,7 @@
     </ScalarVariable>
     <!-- index 16 -->
     <ScalarVariable name="mooring.line_length" valueReference="20" description="Unstretched mooring line length (paper 920 m, OC4 835.5 m)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="187" max="3000" start="920"/>
+      <Real unit="m" min="187" max="2454.4596627567544" start="920"/>
     </ScalarVariable>
     <!-- index 17 -->
     <ScalarVariable name="platform.linear_damping" valueReference="21" description="Linear surge/sway damper of FOWFSim-Dyn" causality="parameter" variability="fixed" initial="exact">
@@ -139,56 +139,56 @@
       <Real unit="1" min="0.01" max="5" start="0.396350723166689"/>
     </ScalarVariable>
     <!-- index 23 -->
-    <ScalarVariable name="wake.added_mixing" valueReference="41" description="Wake-added mixing k_m: a wake&apos;s width slope is slope (1 + k_m deficit of the shedding turbine&apos;s inflow); 0 = FOWFSim-Dyn" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0" max="50" start="0"/>
-    </ScalarVariable>
-    <!-- index 24 -->
-    <ScalarVariable name="wake.initial_diameter_factor" valueReference="42" description="Initial wake diameter / D (near-wake expansion; the momentum deficit scales with its square); 1 = FOWFSim-Dyn" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0.5" max="3" start="1"/>
-    </ScalarVariable>
-    <!-- index 25 -->
     <ScalarVariable name="wake.central_differences" valueReference="34" description="Central (true) or first-order upwind (false) advection stencil" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <!-- index 26 -->
+    <!-- index 24 -->
     <ScalarVariable name="wake.rotor_points" valueReference="35" description="Radial quadrature points of the rotor average (10 = FOWFSim-Dyn)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="2" max="10000" start="10"/>
     </ScalarVariable>
-    <!-- index 27 -->
+    <!-- index 25 -->
     <ScalarVariable name="wake.fowfsim_rotor_average" valueReference="36" description="Integrate the whole profile with the quadrature, as FOWFSim-Dyn (false: the deficit only)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
-    <!-- index 28 -->
+    <!-- index 26 -->
     <ScalarVariable name="wake.clamp_ct" valueReference="37" description="Clamp Ct &lt;= 1 in the rotor boundary condition" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <!-- index 29 -->
+    <!-- index 27 -->
     <ScalarVariable name="wake.boundary_model" valueReference="38" description="Rotor boundary condition: 0 Jimenez (FOWFSim-Dyn default), 1 Bastankhah" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="1" start="0"/>
     </ScalarVariable>
-    <!-- index 30 -->
+    <!-- index 28 -->
     <ScalarVariable name="wake.steady_initial" valueReference="39" description="Start from the analytic steady wakes (false: FOWFSim-Dyn free-stream start)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <!-- index 31 -->
+    <!-- index 29 -->
     <ScalarVariable name="wake.freestream_acceleration" valueReference="40" description="Include dV/dt of the free stream in the wake equation (FOWFSim-Dyn: off)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
+    <!-- index 30 -->
+    <ScalarVariable name="wake.added_mixing" valueReference="41" description="Wake-added mixing k_m: a wake&apos;s width slope is slope (1 + k_m deficit of the shedding turbine&apos;s inflow); 0 = FOWFSim-Dyn" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" max="50" start="0"/>
+    </ScalarVariable>
+    <!-- index 31 -->
+    <ScalarVariable name="wake.initial_diameter_factor" valueReference="42" description="Initial wake diameter / D (near-wake expansion; the momentum deficit scales with its square); 1 = FOWFSim-Dyn" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.5" max="3" start="1"/>
+    </ScalarVariable>
     <!-- index 32 -->
+    <ScalarVariable name="solver.max_step" valueReference="50" description="Largest internal RK4 step" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.001" max="2" start="0.5"/>
+    </ScalarVariable>
+    <!-- index 33 -->
     <ScalarVariable name="snapshot.time" valueReference="60" description="Write the farm&apos;s velocity field to snapshot.file at the first step ending at or after this time (&lt; 0: never)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="-1" max="10000000" start="-1"/>
     </ScalarVariable>
-    <!-- index 33 -->
+    <!-- index 34 -->
     <ScalarVariable name="snapshot.file" valueReference="61" description="CSV file for the velocity snapshot (x, y, u, v); empty: none" causality="parameter" variability="fixed" initial="exact">
       <String start=""/>
     </ScalarVariable>
-    <!-- index 34 -->
+    <!-- index 35 -->
     <ScalarVariable name="snapshot.spacing" valueReference="62" description="Grid spacing of the velocity snapshot" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="1" max="1000" start="10"/>
-    </ScalarVariable>
-    <!-- index 35 -->
-    <ScalarVariable name="solver.max_step" valueReference="50" description="Largest internal RK4 step" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0.001" max="2" start="0.5"/>
     </ScalarVariable>
     <!-- index 36 -->
     <ScalarVariable name="turbine[1].axial_induction" valueReference="1001" description="Axial induction factor (actuation_mode 0)" causality="input" variability="continuous">
@@ -200,7 +200,7 @@
     </ScalarVariable>
     <!-- index 38 -->
     <ScalarVariable name="turbine[1].generator_torque" valueReference="1003" description="Generator torque on the high-speed shaft (actuation_mode 1)" causality="input" variability="continuous">
-      <Real unit="N.m" displayUnit="kN.m" min="0" max="200000" start="43093.55150917838"/>
+      <Real unit="N.m" displayUnit="kN.m" min="0" max="1000000" start="43093.55150917838"/>
     </ScalarVariable>
     <!-- index 39 -->
     <ScalarVariable name="turbine[1].yaw" valueReference="1004" description="Nacelle yaw from +x, positive toward +y" causality="input" variability="continuous">
@@ -292,7 +292,7 @@
     </ScalarVariable>
     <!-- index 61 -->
     <ScalarVariable name="turbine[2].generator_torque" valueReference="2003" description="Generator torque on the high-speed shaft (actuation_mode 1)" causality="input" variability="continuous">
-      <Real unit="N.m" displayUnit="kN.m" min="0" max="200000" start="43093.55150917838"/>
+      <Real unit="N.m" displayUnit="kN.m" min="0" max="1000000" start="43093.55150917838"/>
     </ScalarVariable>
     <!-- index 62 -->
     <ScalarVariable name="turbine[2].yaw" valueReference="2004" description="Nacelle yaw from +x, positive toward +y" causality="input" variability="continuous">
@@ -384,7 +384,7 @@
     </ScalarVariable>
     <!-- index 84 -->
     <ScalarVariable name="turbine[3].generator_torque" valueReference="3003" description="Generator torque on the high-speed shaft (actuation_mode 1)" causality="input" variability="continuous">
-      <Real unit="N.m" displayUnit="kN.m" min="0" max="200000" start="43093.55150917838"/>
+      <Real unit="N.m" displayUnit="kN.m" min="0" max="1000000" start="43093.55150917838"/>
     </ScalarVariable>
     <!-- index 85 -->
     <ScalarVariable name="turbine[3].yaw" valueReference="3004" description="Nacelle yaw from +x, positive toward +y" causality="input" variability="continuous">

@@ -17,17 +17,24 @@ use fmi2::VarTable;
 use fmi2_export::{CoSimModel, Log, ModelError};
 use plant_model::aero::CpCtTable;
 use plant_model::farm::FarmParams;
-use std::collections::HashMap;
+use plant_model::reference::{
+    GEARBOX_RATIO, GENERATOR_SPEED_MAX_RPM, INITIAL_SURGE_OFFSET, PAPER_MEAN_WIND, RATED_POWER,
+};
 use std::path::Path;
 use std::sync::Arc;
-use turbine_control::{
-    Commands, ControllerParams, Measurements, PredictionModelKind, Targets, TurbineController,
-};
-use variables::vr;
+use turbine_control::{Commands, ControllerParams, Measurements, Targets, TurbineController};
 
-/// The controller instance.
+/// The controller instance: every parameter and input in its library type, mapped to the FMU's
+/// variables by [`variables`].
 pub struct Controller {
-    values: HashMap<u32, f64>,
+    params: ControllerParams,
+    /// The plant parameters of the prediction model (mooring line, linear damper).
+    plant: FarmParams,
+    neutral: [f64; 2],
+    /// Commands before the first sample.
+    initial: Commands,
+    measured: Measurements,
+    targets: Targets,
     controller: Option<TurbineController>,
     commands: Commands,
     start_time: f64,
@@ -39,7 +46,12 @@ impl Clone for Controller {
     /// instance; a clone carries the values but not the controller (it re-initialises).
     fn clone(&self) -> Self {
         Self {
-            values: self.values.clone(),
+            params: self.params.clone(),
+            plant: self.plant.clone(),
+            neutral: self.neutral,
+            initial: self.initial,
+            measured: self.measured,
+            targets: self.targets,
             controller: None,
             commands: self.commands,
             start_time: self.start_time,
@@ -48,65 +60,52 @@ impl Clone for Controller {
     }
 }
 
+impl Default for Controller {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
 impl Controller {
-    fn value(&self, vr: u32) -> f64 {
-        self.values.get(&vr).copied().unwrap_or(f64::NAN)
-    }
-
-    fn params(&self) -> ControllerParams {
-        ControllerParams {
-            model: if self.value(vr::MODEL) as i32 == 1 {
-                PredictionModelKind::Floating15
-            } else {
-                PredictionModelKind::Reduced
+    /// A controller with the library defaults, at the paper's initial condition: the platform
+    /// at its initial surge offset from a neutral position at the origin, the rotor at rated
+    /// speed in the paper's mean wind, the stall-side trim as initial commands.
+    pub fn new() -> Self {
+        let rated_speed = GENERATOR_SPEED_MAX_RPM * std::f64::consts::TAU / 60.0;
+        let trim = plant_model::Controls::default();
+        let initial = Commands {
+            pitch: trim.pitch,
+            generator_torque: trim.generator_torque,
+            yaw: 0.0,
+        };
+        Self {
+            params: ControllerParams::default(),
+            plant: FarmParams::default(),
+            neutral: [0.0, 0.0],
+            initial,
+            measured: Measurements {
+                x: INITIAL_SURGE_OFFSET,
+                y: 0.0,
+                vx: 0.0,
+                vy: 0.0,
+                rotor_speed: rated_speed / GEARBOX_RATIO,
+                generator_speed: rated_speed,
+                wind_speed: PAPER_MEAN_WIND,
             },
-            sample_time: self.value(vr::SAMPLE_TIME),
-            prediction_horizon: self.value(vr::NP).max(0.0) as usize,
-            control_horizon: self.value(vr::NM).max(0.0) as usize,
-            weight_y: self.value(vr::W_Y),
-            weight_generator_speed: self.value(vr::W_SPEED),
-            weight_pitch_rate: self.value(vr::W_PITCH_RATE),
-            weight_yaw_rate: self.value(vr::W_YAW_RATE),
-            weight_pitch: self.value(vr::W_PITCH),
-            weight_yaw: self.value(vr::W_YAW),
-            pitch_min: self.value(vr::PITCH_MIN),
-            pitch_max: self.value(vr::PITCH_MAX),
-            pitch_rate_max: self.value(vr::PITCH_RATE_MAX),
-            yaw_max: self.value(vr::YAW_MAX),
-            yaw_rate_max: self.value(vr::YAW_RATE_MAX),
-            yaw_excursion_max: self.value(vr::YAW_EXCURSION_MAX),
-            torque_max: self.value(vr::TORQUE_MAX),
-            torque_rate_max: self.value(vr::TORQUE_RATE_MAX),
-            generator_speed_min: self.value(vr::SPEED_MIN),
-            generator_speed_max: self.value(vr::SPEED_MAX),
-            generator_speed_ref: self.value(vr::SPEED_REF),
-            surge_min: self.value(vr::SURGE_MIN),
-            surge_max: self.value(vr::SURGE_MAX),
-            start_delay: self.value(vr::START_DELAY),
-            schedule_points: self.value(vr::SCHEDULE_POINTS).max(0.0) as usize,
-            max_invalid_samples: self.value(vr::MAX_INVALID).max(0.0) as usize,
-            ..ControllerParams::default()
+            targets: Targets {
+                x: INITIAL_SURGE_OFFSET,
+                y: 0.0,
+                power: RATED_POWER,
+            },
+            controller: None,
+            commands: initial,
+            start_time: 0.0,
+            next_sample: 0,
         }
     }
 
-    fn measurements(&self) -> Measurements {
-        Measurements {
-            x: self.value(vr::X),
-            y: self.value(vr::Y),
-            vx: self.value(vr::VX),
-            vy: self.value(vr::VY),
-            rotor_speed: self.value(vr::ROTOR_SPEED),
-            generator_speed: self.value(vr::GENERATOR_SPEED),
-            wind_speed: self.value(vr::WIND_SPEED),
-        }
-    }
-
-    fn targets(&self) -> Targets {
-        Targets {
-            x: self.value(vr::TARGET_X),
-            y: self.value(vr::TARGET_Y),
-            power: self.value(vr::POWER_TARGET),
-        }
+    fn diagnostics(&self) -> Option<&turbine_control::Diagnostics> {
+        self.controller.as_ref().map(|c| c.diagnostics())
     }
 }
 
@@ -115,24 +114,8 @@ impl CoSimModel for Controller {
         Ok(variables::variables())
     }
 
-    fn instantiate(_resources: Option<&Path>, table: &VarTable) -> Result<Self, ModelError> {
-        let values: HashMap<u32, f64> = table
-            .variables
-            .iter()
-            .filter_map(|v| v.start_as_f64().map(|s| (v.vr, s)))
-            .collect();
-        let commands = Commands {
-            pitch: values[&vr::INITIAL_PITCH],
-            generator_torque: values[&vr::INITIAL_TORQUE],
-            yaw: values[&vr::INITIAL_YAW],
-        };
-        Ok(Self {
-            values,
-            controller: None,
-            commands,
-            start_time: 0.0,
-            next_sample: 0,
-        })
+    fn instantiate(_resources: Option<&Path>, _table: &VarTable) -> Result<Self, ModelError> {
+        Ok(Self::new())
     }
 
     fn accepts_non_finite(vr: u32) -> bool {
@@ -140,60 +123,19 @@ impl CoSimModel for Controller {
     }
 
     fn set_real(&mut self, vr: u32, value: f64) -> Result<(), ModelError> {
-        self.values.insert(vr, value);
-        Ok(())
+        self.var_set_real(vr, value)
     }
 
     fn get_real(&self, vr: u32) -> Result<f64, ModelError> {
-        let d = self.controller.as_ref().map(|c| c.diagnostics());
-        Ok(match vr {
-            vr::PITCH => self.commands.pitch,
-            vr::TORQUE => self.commands.generator_torque,
-            vr::YAW => self.commands.yaw,
-            vr::SOLVE_TIME => d.map_or(0.0, |d| d.solve_time),
-            vr::TARGET_Y_USED => d.map_or(self.value(vr::TARGET_Y), |d| {
-                if d.target_y.is_finite() {
-                    d.target_y
-                } else {
-                    self.value(vr::TARGET_Y)
-                }
-            }),
-            vr::POWER_TARGET_USED => d.map_or(self.value(vr::POWER_TARGET), |d| {
-                if d.power_target > 0.0 {
-                    d.power_target
-                } else {
-                    self.value(vr::POWER_TARGET)
-                }
-            }),
-            vr::SLACK => d.map_or(0.0, |d| d.slack),
-            _ => self
-                .values
-                .get(&vr)
-                .copied()
-                .ok_or_else(|| ModelError::error(format!("unknown value reference {vr}")))?,
-        })
+        self.var_get_real(vr)
     }
 
     fn set_integer(&mut self, vr: u32, value: i32) -> Result<(), ModelError> {
-        self.values.insert(vr, f64::from(value));
-        Ok(())
+        self.var_set_integer(vr, value)
     }
 
     fn get_integer(&self, vr: u32) -> Result<i32, ModelError> {
-        let d = self.controller.as_ref().map(|c| c.diagnostics());
-        Ok(match vr {
-            vr::SOLVER_STATUS => d.map_or(turbine_control::controller::status::HOLD, |d| {
-                d.solver_status
-            }),
-            vr::ITERATIONS => d.map_or(0, |d| d.iterations as i32),
-            vr::FALLBACKS => d.map_or(0, |d| d.fallback_count.min(i32::MAX as u64) as i32),
-            vr::SCHEDULE_INDEX => d.map_or(0, |d| d.schedule_index as i32),
-            _ => self
-                .values
-                .get(&vr)
-                .map(|v| *v as i32)
-                .ok_or_else(|| ModelError::error(format!("unknown value reference {vr}")))?,
-        })
+        self.var_get_integer(vr)
     }
 
     fn enter_initialization(
@@ -207,16 +149,12 @@ impl CoSimModel for Controller {
     }
 
     fn exit_initialization(&mut self, log: &mut Log) -> Result<(), ModelError> {
-        let params = self.params();
-        let mut plant = FarmParams::default();
-        plant.mooring.line_length = self.value(vr::LINE_LENGTH);
-        plant.platform.linear_damping = self.value(vr::LINEAR_DAMPING);
-        let neutral = [self.value(vr::NEUTRAL_X), self.value(vr::NEUTRAL_Y)];
+        self.commands = self.initial;
         let c = TurbineController::new(
-            params,
-            plant,
+            self.params.clone(),
+            self.plant.clone(),
             Arc::new(CpCtTable::fowfsim()),
-            neutral,
+            self.neutral,
             self.commands,
         )
         .map_err(|e| ModelError::error(e.to_string()))?;
@@ -227,7 +165,7 @@ impl CoSimModel for Controller {
     }
 
     fn do_step(&mut self, t: f64, h: f64, log: &mut Log) -> Result<(), ModelError> {
-        let ts = self.value(vr::SAMPLE_TIME);
+        let ts = self.params.sample_time;
         let end = t + h;
         loop {
             let s = self.start_time + self.next_sample as f64 * ts;
@@ -235,8 +173,8 @@ impl CoSimModel for Controller {
             if s >= end - 1e-9 * ts.max(1.0) {
                 break;
             }
-            let m = self.measurements();
-            let targets = self.targets();
+            let m = self.measured;
+            let targets = self.targets;
             let c = self
                 .controller
                 .as_mut()

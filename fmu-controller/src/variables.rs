@@ -1,76 +1,23 @@
-//! The controller FMU's variable table (one instance per turbine).
+//! The controller FMU's variables (one instance per turbine): the one table of its interface
+//! ([`fmi2_export::variables!`]).
+//!
+//! Start values are read from the default [`Controller`] ([`ControllerParams::default()`], the
+//! plant's [`FarmParams::default()`](plant_model::FarmParams) for the prediction model's
+//! mooring, and the paper's initial condition); ranges come from the validators'
+//! [`Bounds`](plant_model::Bounds). Parameters the plant FMU has too (`mooring.line_length`,
+//! `platform.linear_damping`) carry the plant's names, so one scenario value sets both.
 
-use fmi2::table::Unit;
+use crate::Controller;
 use fmi2::table::{standard_log_categories, standard_units};
-use fmi2::{Causality as C, DefaultExperiment, VarSpec, VarTable, Variability as V};
-use turbine_control::ControllerParams;
+use fmi2::{DefaultExperiment, VarTable};
+use plant_model::PlatformParams;
+use turbine_control::{ControllerParams as P, PredictionModelKind};
 
 /// `modelIdentifier` (binary `controller.so`).
 pub const MODEL_IDENTIFIER: &str = "controller";
 
-/// Value references.
-pub mod vr {
-    #![allow(missing_docs)]
-    // Measurements (inputs).
-    pub const X: u32 = 1;
-    pub const Y: u32 = 2;
-    pub const VX: u32 = 3;
-    pub const VY: u32 = 4;
-    pub const ROTOR_SPEED: u32 = 5;
-    pub const GENERATOR_SPEED: u32 = 6;
-    pub const WIND_SPEED: u32 = 7;
-    // Targets (inputs).
-    pub const TARGET_X: u32 = 10;
-    pub const TARGET_Y: u32 = 11;
-    pub const POWER_TARGET: u32 = 12;
-    // Commands (outputs).
-    pub const PITCH: u32 = 20;
-    pub const TORQUE: u32 = 21;
-    pub const YAW: u32 = 22;
-    // Diagnostics (outputs).
-    pub const SOLVER_STATUS: u32 = 30;
-    pub const ITERATIONS: u32 = 31;
-    pub const SOLVE_TIME: u32 = 32;
-    pub const FALLBACKS: u32 = 33;
-    pub const SCHEDULE_INDEX: u32 = 34;
-    pub const TARGET_Y_USED: u32 = 35;
-    pub const POWER_TARGET_USED: u32 = 36;
-    pub const SLACK: u32 = 37;
-    // Parameters.
-    pub const MODEL: u32 = 100;
-    pub const SAMPLE_TIME: u32 = 101;
-    pub const NP: u32 = 102;
-    pub const NM: u32 = 103;
-    pub const W_Y: u32 = 104;
-    pub const W_SPEED: u32 = 105;
-    pub const W_PITCH_RATE: u32 = 106;
-    pub const W_YAW_RATE: u32 = 107;
-    pub const W_PITCH: u32 = 108;
-    pub const W_YAW: u32 = 109;
-    pub const PITCH_MIN: u32 = 110;
-    pub const PITCH_MAX: u32 = 111;
-    pub const PITCH_RATE_MAX: u32 = 112;
-    pub const YAW_MAX: u32 = 113;
-    pub const YAW_RATE_MAX: u32 = 114;
-    pub const YAW_EXCURSION_MAX: u32 = 115;
-    pub const TORQUE_MAX: u32 = 116;
-    pub const TORQUE_RATE_MAX: u32 = 117;
-    pub const SPEED_MIN: u32 = 118;
-    pub const SPEED_MAX: u32 = 119;
-    pub const SPEED_REF: u32 = 120;
-    pub const SURGE_MIN: u32 = 121;
-    pub const SURGE_MAX: u32 = 122;
-    pub const START_DELAY: u32 = 123;
-    pub const NEUTRAL_X: u32 = 124;
-    pub const NEUTRAL_Y: u32 = 125;
-    pub const INITIAL_PITCH: u32 = 126;
-    pub const INITIAL_TORQUE: u32 = 127;
-    pub const INITIAL_YAW: u32 = 128;
-    pub const LINE_LENGTH: u32 = 129;
-    pub const LINEAR_DAMPING: u32 = 130;
-    pub const SCHEDULE_POINTS: u32 = 131;
-    pub const MAX_INVALID: u32 = 132;
-}
+/// Bound of the position inputs and parameters [m].
+const POSITION_LIMIT: f64 = 1e6;
 
 /// The measured inputs (they may carry NaN: the controller holds its plan and counts).
 pub const MEASUREMENTS: [u32; 7] = [
@@ -83,436 +30,270 @@ pub const MEASUREMENTS: [u32; 7] = [
     vr::WIND_SPEED,
 ];
 
-/// The table. Start values are the library defaults and the stall-side trim at 14 m/s.
-pub fn variables() -> VarTable {
-    let p = ControllerParams::default();
-    let ang = Some(("rad", Some("deg")));
-    let rate = Some(("rad/s", Some("deg/s")));
-    let speed = Some(("rad/s", Some("rpm")));
-    let meas = |name: &str, vr: u32, start: f64, unit: Unit, desc: &str| {
-        VarSpec::real_input(name, vr, start, unit, desc)
-    };
-    // Every output depends directly on every input (measurements and targets).
-    let inputs: Vec<u32> = MEASUREMENTS
+/// Every input: every output depends directly on each of them.
+fn inputs() -> Vec<u32> {
+    MEASUREMENTS
         .iter()
         .copied()
         .chain([vr::TARGET_X, vr::TARGET_Y, vr::POWER_TARGET])
-        .collect();
-    let out = |name: &str, vr: u32, unit: Unit, desc: &str| {
-        VarSpec::real(name, vr, C::Output, V::Discrete)
-            .describe(desc)
-            .depends_on(inputs.clone())
-            .with_unit(unit)
-    };
-    let iout = |name: &str, vr: u32, desc: &str| {
-        VarSpec::integer(name, vr, C::Output, V::Discrete)
-            .describe(desc)
-            .depends_on(inputs.clone())
-    };
-    let rated_speed = 1173.7 * std::f64::consts::TAU / 60.0;
-    let init = plant_model::Controls::default();
-    let variables = vec![
-        meas("x", vr::X, 84.0, Some(("m", None)), "Measured platform x"),
-        meas("y", vr::Y, 0.0, Some(("m", None)), "Measured platform y"),
-        meas(
-            "vx",
-            vr::VX,
-            0.0,
-            Some(("m/s", None)),
-            "Measured platform velocity x",
-        ),
-        meas(
-            "vy",
-            vr::VY,
-            0.0,
-            Some(("m/s", None)),
-            "Measured platform velocity y",
-        ),
-        meas(
-            "rotor_speed",
-            vr::ROTOR_SPEED,
-            rated_speed / 97.0,
-            speed,
-            "Measured rotor speed",
-        ),
-        meas(
-            "generator_speed",
-            vr::GENERATOR_SPEED,
-            rated_speed,
-            speed,
-            "Measured generator speed",
-        ),
-        meas(
-            "wind_speed",
-            vr::WIND_SPEED,
-            14.0,
-            Some(("m/s", None)),
-            "Incident wind speed at the rotor (plant turbine[i].wind_speed)",
-        ),
-        meas(
-            "target_x",
-            vr::TARGET_X,
-            84.0,
-            Some(("m", None)),
-            "Target x (constrained, not tracked)",
-        ),
-        meas("target_y", vr::TARGET_Y, 0.0, Some(("m", None)), "Target y"),
-        meas(
-            "power_target",
-            vr::POWER_TARGET,
-            5.0e6,
-            Some(("W", Some("MW"))),
-            "Electrical power target",
-        ),
-        out("pitch", vr::PITCH, ang, "Collective pitch command"),
-        out(
-            "generator_torque",
-            vr::TORQUE,
-            Some(("N.m", Some("kN.m"))),
-            "Generator torque command (HSS, eq 12)",
-        ),
-        out("yaw", vr::YAW, ang, "Nacelle yaw command"),
-        iout(
-            "solver_status",
-            vr::SOLVER_STATUS,
-            "0 solved, 1 almost solved, 2 fallback, 3 holding, 4 invalid measurement",
-        ),
-        iout(
-            "solve_iterations",
-            vr::ITERATIONS,
-            "Interior-point iterations of the last QP",
-        ),
+        .collect()
+}
+
+fn line_length_bounds() -> plant_model::Bounds {
+    plant_model::mooring::MooringParams::default().line_length_bounds()
+}
+
+fmi2_export::variables! {
+    model: Controller;
+    globals {
+        X = 1, "x", Real, Input, Continuous,
+            [unit("m", None), describe("Measured platform x")], field(|m| m.measured.x);
+        Y = 2, "y", Real, Input, Continuous,
+            [unit("m", None), describe("Measured platform y")], field(|m| m.measured.y);
+        VX = 3, "vx", Real, Input, Continuous,
+            [unit("m/s", None), describe("Measured platform velocity x")], field(|m| m.measured.vx);
+        VY = 4, "vy", Real, Input, Continuous,
+            [unit("m/s", None), describe("Measured platform velocity y")], field(|m| m.measured.vy);
+        ROTOR_SPEED = 5, "rotor_speed", Real, Input, Continuous,
+            [unit("rad/s", Some("rpm")), describe("Measured rotor speed")],
+            field(|m| m.measured.rotor_speed);
+        GENERATOR_SPEED = 6, "generator_speed", Real, Input, Continuous,
+            [unit("rad/s", Some("rpm")), describe("Measured generator speed")],
+            field(|m| m.measured.generator_speed);
+        WIND_SPEED = 7, "wind_speed", Real, Input, Continuous,
+            [unit("m/s", None),
+             describe("Incident wind speed at the rotor (plant turbine[i].wind_speed)")],
+            field(|m| m.measured.wind_speed);
+        TARGET_X = 10, "target_x", Real, Input, Continuous,
+            [unit("m", None), describe("Target x (constrained, not tracked)")],
+            field(|m| m.targets.x);
+        TARGET_Y = 11, "target_y", Real, Input, Continuous,
+            [unit("m", None), describe("Target y")], field(|m| m.targets.y);
+        POWER_TARGET = 12, "power_target", Real, Input, Continuous,
+            [unit("W", Some("MW")), describe("Electrical power target")],
+            field(|m| m.targets.power);
+        PITCH = 20, "pitch", Real, Output, Discrete,
+            [unit("rad", Some("deg")), depends_on(inputs()), describe("Collective pitch command")],
+            get(|m| m.commands.pitch);
+        TORQUE = 21, "generator_torque", Real, Output, Discrete,
+            [unit("N.m", Some("kN.m")), depends_on(inputs()),
+             describe("Generator torque command (HSS, eq 12)")],
+            get(|m| m.commands.generator_torque);
+        YAW = 22, "yaw", Real, Output, Discrete,
+            [unit("rad", Some("deg")), depends_on(inputs()), describe("Nacelle yaw command")],
+            get(|m| m.commands.yaw);
+        SOLVER_STATUS = 30, "solver_status", Integer, Output, Discrete,
+            [depends_on(inputs()),
+             describe("0 solved, 1 almost solved, 2 fallback, 3 holding, 4 invalid measurement")],
+            get(|m| m.diagnostics().map_or(turbine_control::controller::status::HOLD, |d| d.solver_status));
+        ITERATIONS = 31, "solve_iterations", Integer, Output, Discrete,
+            [depends_on(inputs()), describe("Interior-point iterations of the last QP")],
+            get(|m| m.diagnostics().map_or(0, |d| i32::try_from(d.iterations).unwrap_or(i32::MAX)));
         // Wall time is not reproducible, so it is a local (readable) variable, not an output:
         // outputs must be deterministic for masters that compare runs.
-        VarSpec::real("solve_time", vr::SOLVE_TIME, C::Local, V::Discrete)
-            .unit("s", None)
-            .describe("Wall time of estimator + QP at the last sample (local: not reproducible)"),
-        iout("fallback_count", vr::FALLBACKS, "QPs not solved so far"),
-        iout(
-            "schedule_index",
-            vr::SCHEDULE_INDEX,
-            "Active linearisation point (0 = start position)",
-        ),
-        out(
-            "target_y_used",
-            vr::TARGET_Y_USED,
-            Some(("m", None)),
-            "Target y after clipping to the reachable range",
-        ),
-        out(
-            "power_target_used",
-            vr::POWER_TARGET_USED,
-            Some(("W", Some("MW"))),
-            "Power target after limiting to the available power",
-        ),
-        out(
-            "slack",
-            vr::SLACK,
-            None,
-            "Soft-constraint slack of the last QP",
-        ),
-        VarSpec::integer_parameter(
-            "model",
-            vr::MODEL,
-            0,
-            0,
-            1,
-            "Prediction model: 0 reduced 5-state (plant-consistent), 1 15-state floating turbine",
-        ),
-        VarSpec::real_parameter(
-            "sample_time",
-            vr::SAMPLE_TIME,
-            p.sample_time,
-            Some(("s", None)),
-            0.05,
-            10.0,
-            "Controller sample time T_s",
-        ),
-        VarSpec::integer_parameter(
-            "prediction_horizon",
-            vr::NP,
-            p.prediction_horizon as i32,
-            2,
-            2000,
-            "Prediction horizon N_p [samples]",
-        ),
-        VarSpec::integer_parameter(
-            "control_horizon",
-            vr::NM,
-            p.control_horizon as i32,
-            1,
-            2000,
-            "Control horizon N_m [blocks, move blocking]",
-        ),
-        VarSpec::real_parameter(
-            "weight_y",
-            vr::W_Y,
-            p.weight_y,
-            None,
-            0.0,
-            1e8,
-            "Q: sway weight [1/m]",
-        ),
-        VarSpec::real_parameter(
-            "weight_generator_speed",
-            vr::W_SPEED,
-            p.weight_generator_speed,
-            None,
-            0.0,
-            1e8,
-            "Q: generator-speed weight [1/(rad/s)]",
-        ),
-        VarSpec::real_parameter(
-            "weight_pitch_rate",
-            vr::W_PITCH_RATE,
-            p.weight_pitch_rate,
-            None,
-            0.0,
-            1e8,
-            "R: pitch-rate weight [1/(rad/s)]",
-        ),
-        VarSpec::real_parameter(
-            "weight_yaw_rate",
-            vr::W_YAW_RATE,
-            p.weight_yaw_rate,
-            None,
-            0.0,
-            1e8,
-            "R: yaw-rate weight [1/(rad/s)]",
-        ),
-        VarSpec::real_parameter(
-            "weight_pitch",
-            vr::W_PITCH,
-            p.weight_pitch,
-            None,
-            0.0,
-            1e8,
-            "S: pitch deviation weight [1/rad]",
-        ),
-        VarSpec::real_parameter(
-            "weight_yaw",
-            vr::W_YAW,
-            p.weight_yaw,
-            None,
-            0.0,
-            1e8,
-            "S: yaw deviation weight [1/rad]",
-        ),
-        VarSpec::real_parameter(
-            "pitch_min",
-            vr::PITCH_MIN,
-            p.pitch_min,
-            ang,
-            -std::f64::consts::FRAC_PI_2,
-            0.0,
-            "Pitch lower limit (Table 1: -30 deg)",
-        ),
-        VarSpec::real_parameter(
-            "pitch_max",
-            vr::PITCH_MAX,
-            p.pitch_max,
-            ang,
-            -std::f64::consts::FRAC_PI_2,
-            1.0,
-            "Pitch upper limit (Table 1: 0 deg, stall side only)",
-        ),
-        VarSpec::real_parameter(
-            "pitch_rate_max",
-            vr::PITCH_RATE_MAX,
-            p.pitch_rate_max,
-            rate,
-            0.0,
-            1.0,
-            "Pitch rate limit (8 deg/s)",
-        ),
-        VarSpec::real_parameter(
-            "yaw_max",
-            vr::YAW_MAX,
-            p.yaw_max,
-            ang,
-            0.0,
-            std::f64::consts::FRAC_PI_2,
-            "Yaw limit (60 deg)",
-        ),
-        VarSpec::real_parameter(
-            "yaw_rate_max",
-            vr::YAW_RATE_MAX,
-            p.yaw_rate_max,
-            rate,
-            0.0,
-            0.2,
-            "Yaw rate limit (0.3 deg/s)",
-        ),
-        VarSpec::real_parameter(
-            "yaw_excursion_max",
-            vr::YAW_EXCURSION_MAX,
-            p.yaw_excursion_max,
-            ang,
-            0.0,
-            std::f64::consts::FRAC_PI_2,
-            "Largest planned yaw beyond the target trim yaw",
-        ),
-        VarSpec::real_parameter(
-            "torque_max",
-            vr::TORQUE_MAX,
-            p.torque_max,
-            Some(("N.m", Some("kN.m"))),
-            0.0,
-            1e6,
-            "Generator torque limit (47.402 kN m)",
-        ),
-        VarSpec::real_parameter(
-            "torque_rate_max",
-            vr::TORQUE_RATE_MAX,
-            p.torque_rate_max,
-            Some(("N.m/s", Some("kN.m/s"))),
-            0.0,
-            1e7,
-            "Generator torque rate limit (15 kN m/s)",
-        ),
-        VarSpec::real_parameter(
-            "generator_speed_min",
-            vr::SPEED_MIN,
-            p.generator_speed_min,
-            speed,
-            0.0,
-            1000.0,
-            "Generator speed lower limit (669.3 rpm)",
-        ),
-        VarSpec::real_parameter(
-            "generator_speed_max",
-            vr::SPEED_MAX,
-            p.generator_speed_max,
-            speed,
-            0.0,
-            1000.0,
-            "Generator speed upper limit (1173.7 rpm)",
-        ),
-        VarSpec::real_parameter(
-            "generator_speed_ref",
-            vr::SPEED_REF,
-            p.generator_speed_ref,
-            speed,
-            0.0,
-            1000.0,
-            "Generator speed reference (1130 rpm)",
-        ),
-        VarSpec::real_parameter(
-            "surge_min",
-            vr::SURGE_MIN,
-            p.surge_min,
-            Some(("m", None)),
-            -500.0,
-            500.0,
-            "Surge offset lower limit from neutral",
-        ),
-        VarSpec::real_parameter(
-            "surge_max",
-            vr::SURGE_MAX,
-            p.surge_max,
-            Some(("m", None)),
-            -500.0,
-            500.0,
-            "Surge offset upper limit from neutral",
-        ),
-        VarSpec::real_parameter(
-            "start_delay",
-            vr::START_DELAY,
-            0.0,
-            Some(("s", None)),
-            0.0,
-            1e6,
-            "Hold the start position until this time (paper: 500 s for turbine 3)",
-        ),
-        VarSpec::real_parameter(
-            "neutral_x",
-            vr::NEUTRAL_X,
-            0.0,
-            Some(("m", None)),
-            -1e6,
-            1e6,
-            "Neutral position x of this turbine (anchor-pattern centre)",
-        ),
-        VarSpec::real_parameter(
-            "neutral_y",
-            vr::NEUTRAL_Y,
-            0.0,
-            Some(("m", None)),
-            -1e6,
-            1e6,
-            "Neutral position y",
-        ),
-        VarSpec::real_parameter(
-            "initial_pitch",
-            vr::INITIAL_PITCH,
-            init.pitch,
-            ang,
-            -std::f64::consts::FRAC_PI_2,
-            1.0,
-            "Pitch output before the first sample",
-        ),
-        VarSpec::real_parameter(
-            "initial_generator_torque",
-            vr::INITIAL_TORQUE,
-            init.generator_torque,
-            Some(("N.m", Some("kN.m"))),
-            0.0,
-            1e6,
-            "Torque output before the first sample",
-        ),
-        VarSpec::real_parameter(
-            "initial_yaw",
-            vr::INITIAL_YAW,
-            0.0,
-            ang,
-            -std::f64::consts::FRAC_PI_2,
-            std::f64::consts::FRAC_PI_2,
-            "Yaw output before the first sample",
-        ),
-        VarSpec::real_parameter(
-            "mooring_line_length",
-            vr::LINE_LENGTH,
-            920.0,
-            Some(("m", None)),
-            187.0,
-            3000.0,
-            "Mooring line length of the prediction model",
-        ),
-        VarSpec::real_parameter(
-            "platform_linear_damping",
-            vr::LINEAR_DAMPING,
-            1.0e6,
-            Some(("N.s/m", None)),
-            0.0,
-            1e10,
-            "Linear damper of the prediction model",
-        ),
-        VarSpec::integer_parameter(
-            "schedule_points",
-            vr::SCHEDULE_POINTS,
-            p.schedule_points as i32,
-            2,
-            20,
-            "Linearisation points from the start to the target position",
-        ),
-        VarSpec::integer_parameter(
-            "max_invalid_samples",
-            vr::MAX_INVALID,
-            p.max_invalid_samples as i32,
-            0,
-            1000,
-            "Consecutive non-finite measurements tolerated before fmi2Error",
-        ),
-    ];
+        SOLVE_TIME = 32, "solve_time", Real, Local, Discrete,
+            [unit("s", None),
+             describe("Wall time of estimator + QP at the last sample (local: not reproducible)")],
+            get(|m| m.diagnostics().map_or(0.0, |d| d.solve_time));
+        FALLBACKS = 33, "fallback_count", Integer, Output, Discrete,
+            [depends_on(inputs()), describe("QPs not solved so far")],
+            get(|m| m.diagnostics().map_or(0, |d| i32::try_from(d.fallback_count).unwrap_or(i32::MAX)));
+        SCHEDULE_INDEX = 34, "schedule_index", Integer, Output, Discrete,
+            [depends_on(inputs()), describe("Active linearisation point (0 = start position)")],
+            get(|m| m.diagnostics().map_or(0, |d| i32::try_from(d.schedule_index).unwrap_or(i32::MAX)));
+        TARGET_Y_USED = 35, "target_y_used", Real, Output, Discrete,
+            [unit("m", None), depends_on(inputs()),
+             describe("Target y after clipping to the reachable range")],
+            get(|m| m.diagnostics().map(|d| d.target_y).filter(|y| y.is_finite()).unwrap_or(m.targets.y));
+        POWER_TARGET_USED = 36, "power_target_used", Real, Output, Discrete,
+            [unit("W", Some("MW")), depends_on(inputs()),
+             describe("Power target after limiting to the available power")],
+            get(|m| m.diagnostics().map(|d| d.power_target).filter(|p| *p > 0.0).unwrap_or(m.targets.power));
+        SLACK = 37, "slack", Real, Output, Discrete,
+            [depends_on(inputs()), describe("Soft-constraint slack of the last QP")],
+            get(|m| m.diagnostics().map_or(0.0, |d| d.slack));
+        MODEL = 100, "model", Integer, Parameter, Fixed,
+            [limits(0.0, 1.0),
+             describe("Prediction model: 0 reduced 5-state (plant-consistent), 1 15-state floating turbine")],
+            access(|m| i32::from(m.params.model == PredictionModelKind::Floating15),
+                   |m, v| { m.params.model = if v == 1 { PredictionModelKind::Floating15 } else { PredictionModelKind::Reduced }; Ok(()) });
+        SAMPLE_TIME = 101, "sample_time", Real, Parameter, Fixed,
+            [unit("s", None), limits(P::SAMPLE_TIME.min, P::SAMPLE_TIME.max),
+             describe("Controller sample time T_s")],
+            field(|m| m.params.sample_time);
+        NP = 102, "prediction_horizon", Integer, Parameter, Fixed,
+            [limits(P::PREDICTION_HORIZON.min, P::PREDICTION_HORIZON.max),
+             describe("Prediction horizon N_p [samples]")],
+            field(|m| m.params.prediction_horizon);
+        NM = 103, "control_horizon", Integer, Parameter, Fixed,
+            [limits(P::CONTROL_HORIZON.min, P::CONTROL_HORIZON.max),
+             describe("Control horizon N_m [blocks, move blocking]")],
+            field(|m| m.params.control_horizon);
+        W_Y = 104, "weight_y", Real, Parameter, Fixed,
+            [limits(P::WEIGHT_Y.min, P::WEIGHT_Y.max), describe("Q: sway weight [1/m]")],
+            field(|m| m.params.weight_y);
+        W_SPEED = 105, "weight_generator_speed", Real, Parameter, Fixed,
+            [limits(P::WEIGHT_GENERATOR_SPEED.min, P::WEIGHT_GENERATOR_SPEED.max),
+             describe("Q: generator-speed weight [1/(rad/s)]")],
+            field(|m| m.params.weight_generator_speed);
+        W_PITCH_RATE = 106, "weight_pitch_rate", Real, Parameter, Fixed,
+            [limits(P::WEIGHT_PITCH_RATE.min, P::WEIGHT_PITCH_RATE.max),
+             describe("R: pitch-rate weight [1/(rad/s)]")],
+            field(|m| m.params.weight_pitch_rate);
+        W_YAW_RATE = 107, "weight_yaw_rate", Real, Parameter, Fixed,
+            [limits(P::WEIGHT_YAW_RATE.min, P::WEIGHT_YAW_RATE.max),
+             describe("R: yaw-rate weight [1/(rad/s)]")],
+            field(|m| m.params.weight_yaw_rate);
+        W_PITCH = 108, "weight_pitch", Real, Parameter, Fixed,
+            [limits(P::WEIGHT_PITCH.min, P::WEIGHT_PITCH.max), describe("S: pitch deviation weight [1/rad]")],
+            field(|m| m.params.weight_pitch);
+        W_YAW = 109, "weight_yaw", Real, Parameter, Fixed,
+            [limits(P::WEIGHT_YAW.min, P::WEIGHT_YAW.max), describe("S: yaw deviation weight [1/rad]")],
+            field(|m| m.params.weight_yaw);
+        PITCH_MIN = 110, "pitch_min", Real, Parameter, Fixed,
+            [unit("rad", Some("deg")), limits(P::PITCH_MIN.min, P::PITCH_MIN.max),
+             describe("Pitch lower limit (Table 1: -30 deg)")],
+            field(|m| m.params.pitch_min);
+        PITCH_MAX = 111, "pitch_max", Real, Parameter, Fixed,
+            [unit("rad", Some("deg")), limits(P::PITCH_MAX.min, P::PITCH_MAX.max),
+             describe("Pitch upper limit (Table 1: 0 deg, stall side only)")],
+            field(|m| m.params.pitch_max);
+        PITCH_RATE_MAX = 112, "pitch_rate_max", Real, Parameter, Fixed,
+            [unit("rad/s", Some("deg/s")), limits(P::PITCH_RATE_MAX.min, P::PITCH_RATE_MAX.max),
+             describe("Pitch rate limit (8 deg/s)")],
+            field(|m| m.params.pitch_rate_max);
+        YAW_MAX = 113, "yaw_max", Real, Parameter, Fixed,
+            [unit("rad", Some("deg")), limits(P::YAW_MAX.min, P::YAW_MAX.max), describe("Yaw limit (60 deg)")],
+            field(|m| m.params.yaw_max);
+        YAW_RATE_MAX = 114, "yaw_rate_max", Real, Parameter, Fixed,
+            [unit("rad/s", Some("deg/s")), limits(P::YAW_RATE_MAX.min, P::YAW_RATE_MAX.max),
+             describe("Yaw rate limit (0.3 deg/s)")],
+            field(|m| m.params.yaw_rate_max);
+        YAW_EXCURSION_MAX = 115, "yaw_excursion_max", Real, Parameter, Fixed,
+            [unit("rad", Some("deg")), limits(P::YAW_EXCURSION_MAX.min, P::YAW_EXCURSION_MAX.max),
+             describe("Largest planned yaw beyond the target trim yaw")],
+            field(|m| m.params.yaw_excursion_max);
+        TORQUE_MAX = 116, "torque_max", Real, Parameter, Fixed,
+            [unit("N.m", Some("kN.m")), limits(P::TORQUE_MAX.min, P::TORQUE_MAX.max),
+             describe("Generator torque limit (47.402 kN m)")],
+            field(|m| m.params.torque_max);
+        TORQUE_RATE_MAX = 117, "torque_rate_max", Real, Parameter, Fixed,
+            [unit("N.m/s", Some("kN.m/s")), limits(P::TORQUE_RATE_MAX.min, P::TORQUE_RATE_MAX.max),
+             describe("Generator torque rate limit (15 kN m/s)")],
+            field(|m| m.params.torque_rate_max);
+        SPEED_MIN = 118, "generator_speed_min", Real, Parameter, Fixed,
+            [unit("rad/s", Some("rpm")), limits(P::GENERATOR_SPEED_MIN.min, P::GENERATOR_SPEED_MIN.max),
+             describe("Generator speed lower limit (669.3 rpm)")],
+            field(|m| m.params.generator_speed_min);
+        SPEED_MAX = 119, "generator_speed_max", Real, Parameter, Fixed,
+            [unit("rad/s", Some("rpm")), limits(P::GENERATOR_SPEED_MAX.min, P::GENERATOR_SPEED_MAX.max),
+             describe("Generator speed upper limit (1173.7 rpm)")],
+            field(|m| m.params.generator_speed_max);
+        SPEED_REF = 120, "generator_speed_ref", Real, Parameter, Fixed,
+            [unit("rad/s", Some("rpm")), limits(P::GENERATOR_SPEED_REF.min, P::GENERATOR_SPEED_REF.max),
+             describe("Generator speed reference (1130 rpm)")],
+            field(|m| m.params.generator_speed_ref);
+        SURGE_MIN = 121, "surge_min", Real, Parameter, Fixed,
+            [unit("m", None), limits(P::SURGE_MIN.min, P::SURGE_MIN.max),
+             describe("Surge offset lower limit from neutral")],
+            field(|m| m.params.surge_min);
+        SURGE_MAX = 122, "surge_max", Real, Parameter, Fixed,
+            [unit("m", None), limits(P::SURGE_MAX.min, P::SURGE_MAX.max),
+             describe("Surge offset upper limit from neutral")],
+            field(|m| m.params.surge_max);
+        START_DELAY = 123, "start_delay", Real, Parameter, Fixed,
+            [unit("s", None), limits(P::START_DELAY.min, P::START_DELAY.max),
+             describe("Hold the start position until this time (paper: 500 s for turbine 3)")],
+            field(|m| m.params.start_delay);
+        NEUTRAL_X = 124, "neutral_x", Real, Parameter, Fixed,
+            [unit("m", None), limits(-POSITION_LIMIT, POSITION_LIMIT),
+             describe("Neutral position x of this turbine (anchor-pattern centre)")],
+            field(|m| m.neutral[0]);
+        NEUTRAL_Y = 125, "neutral_y", Real, Parameter, Fixed,
+            [unit("m", None), limits(-POSITION_LIMIT, POSITION_LIMIT), describe("Neutral position y")],
+            field(|m| m.neutral[1]);
+        INITIAL_PITCH = 126, "initial_pitch", Real, Parameter, Fixed,
+            [unit("rad", Some("deg")), limits(-std::f64::consts::FRAC_PI_2, 1.0),
+             describe("Pitch output before the first sample")],
+            field(|m| m.initial.pitch);
+        INITIAL_TORQUE = 127, "initial_generator_torque", Real, Parameter, Fixed,
+            [unit("N.m", Some("kN.m")), limits(0.0, 1e6), describe("Torque output before the first sample")],
+            field(|m| m.initial.generator_torque);
+        INITIAL_YAW = 128, "initial_yaw", Real, Parameter, Fixed,
+            [unit("rad", Some("deg")), limits(-std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2),
+             describe("Yaw output before the first sample")],
+            field(|m| m.initial.yaw);
+        LINE_LENGTH = 129, "mooring.line_length", Real, Parameter, Fixed,
+            [unit("m", None), limits(line_length_bounds().min, line_length_bounds().max),
+             describe("Mooring line length of the prediction model (the plant's parameter of the same name)")],
+            field(|m| m.plant.mooring.line_length);
+        LINEAR_DAMPING = 130, "platform.linear_damping", Real, Parameter, Fixed,
+            [unit("N.s/m", None), limits(PlatformParams::LINEAR_DAMPING.min, PlatformParams::LINEAR_DAMPING.max),
+             describe("Linear damper of the prediction model (the plant's parameter of the same name)")],
+            field(|m| m.plant.platform.linear_damping);
+        SCHEDULE_POINTS = 131, "schedule_points", Integer, Parameter, Fixed,
+            [limits(P::SCHEDULE_POINTS.min, P::SCHEDULE_POINTS.max),
+             describe("Linearisation points from the start to the target position")],
+            field(|m| m.params.schedule_points);
+        MAX_INVALID = 132, "max_invalid_samples", Integer, Parameter, Fixed,
+            [limits(P::MAX_INVALID_SAMPLES.min, P::MAX_INVALID_SAMPLES.max),
+             describe("Consecutive non-finite measurements tolerated before fmi2Error")],
+            field(|m| m.params.max_invalid_samples);
+    }
+}
+
+/// The table. Start values are the library defaults and the stall-side trim at 14 m/s.
+pub fn variables() -> VarTable {
     VarTable {
         model_name: "controller".into(),
         model_identifier: MODEL_IDENTIFIER.into(),
         description: "Floating wind turbine controller: constant-power regulator (eq 12) and gain-scheduled MPC on Clarabel moving the platform with pitch and yaw (eq 17, Table 1)".into(),
         version: env!("CARGO_PKG_VERSION").into(),
-        variables,
+        variables: Controller::new().variable_specs(),
         units: standard_units(),
         log_categories: standard_log_categories(),
-        default_experiment: Some(DefaultExperiment { start_time: 0.0, stop_time: 600.0, step_size: 1.0, tolerance: None }),
+        default_experiment: Some(DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 600.0,
+            step_size: 1.0,
+            tolerance: None,
+        }),
         can_get_and_set_fmu_state: false,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_variable_answers_its_getter() {
+        let t = variables();
+        t.check().unwrap_or_else(|p| panic!("{p:#?}"));
+        let c = Controller::new();
+        for v in &t.variables {
+            let ok = match v.ty {
+                fmi2::ScalarType::Real => c.var_get_real(v.vr).map(|_| ()),
+                fmi2::ScalarType::Integer => c.var_get_integer(v.vr).map(|_| ()),
+                fmi2::ScalarType::Boolean => c.var_get_boolean(v.vr).map(|_| ()),
+                fmi2::ScalarType::String => c.var_get_string(v.vr).map(|_| ()),
+            };
+            assert!(ok.is_ok(), "{}: {ok:?}", v.name);
+        }
+    }
+
+    #[test]
+    fn shared_parameters_have_the_plant_names_and_defaults() {
+        let t = variables();
+        let plant = plant_model::FarmParams::default();
+        let start = |n: &str| t.by_name(n).unwrap().start_as_f64().unwrap();
+        assert_eq!(start("mooring.line_length"), plant.mooring.line_length);
+        assert_eq!(
+            start("platform.linear_damping"),
+            plant.platform.linear_damping
+        );
+        let p = P::default();
+        assert_eq!(start("torque_max"), p.torque_max);
+        assert_eq!(start("generator_speed_max"), p.generator_speed_max);
     }
 }

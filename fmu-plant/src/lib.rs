@@ -17,13 +17,10 @@ use fmi2::VarTable;
 use fmi2_export::{CoSimModel, Log, ModelError};
 use plant_model::Layout;
 use plant_model::aero::CpCtTable;
-use plant_model::farm::{ActuationMode, Controls, FarmModel, FarmParams};
-use plant_model::wake::{RotorAverage, RotorBoundary, Stencil, WakeInit};
+use plant_model::farm::{Controls, FarmModel, FarmParams, TurbineOutputs};
 use plant_model::wind::{VonKarmanParams, WindField, WindSample, WindSeries};
-use std::collections::HashMap;
 use std::path::Path;
 use std::sync::Arc;
-use variables::{vr, wind_source};
 
 /// Layout file name inside `resources/`.
 pub const FARM_FILE: &str = "farm.toml";
@@ -55,102 +52,122 @@ pub fn layout_from_resources(resources: Option<&Path>) -> Result<Layout, String>
     }
 }
 
-/// The plant instance.
+/// Range of the `wind_in.u` input [m/s].
+pub const WIND_IN_U_BOUNDS: plant_model::Bounds =
+    plant_model::Bounds::new("wind_in.u", 0.0, 80.0, "m/s");
+/// Range of the `wind_in.v` input [m/s].
+pub const WIND_IN_V_BOUNDS: plant_model::Bounds =
+    plant_model::Bounds::new("wind_in.v", -40.0, 40.0, "m/s");
+
+/// Wind sources selectable by `wind.source`.
+pub mod wind_source {
+    /// Constant `wind.mean_u`, `wind.mean_v`.
+    pub const CONSTANT: i32 = 0;
+    /// Built-in seeded Von Karman generator.
+    pub const VON_KARMAN: i32 = 1;
+    /// The inputs `wind_in.u`, `wind_in.v`.
+    pub const INPUTS: i32 = 2;
+    /// The stored 1-h reference series `resources/wind_reference.csv`.
+    pub const REFERENCE_SERIES: i32 = 3;
+}
+
+/// Initial and neutral position of one platform [m].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SitePositions {
+    /// Initial platform position.
+    pub initial: [f64; 2],
+    /// Neutral position (centre of the anchor pattern).
+    pub neutral: [f64; 2],
+}
+
+/// The velocity-snapshot request.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Snapshot {
+    /// Time of the snapshot [s] (< 0: never).
+    pub time: f64,
+    /// Output file (empty: none).
+    pub file: String,
+    /// Grid spacing [m].
+    pub spacing: f64,
+    /// Written already.
+    pub done: bool,
+}
+
+impl Default for Snapshot {
+    fn default() -> Self {
+        Self {
+            time: -1.0,
+            file: String::new(),
+            spacing: 10.0,
+            done: false,
+        }
+    }
+}
+
+/// The plant instance: every parameter and input in its library type, mapped to the FMU's
+/// variables by [`variables`].
 #[derive(Clone)]
 pub struct Plant {
-    n: usize,
-    /// Current value of every parameter and input, by value reference.
-    values: HashMap<u32, f64>,
+    params: FarmParams,
+    wind_source: i32,
+    wind: VonKarmanParams,
+    wind_in: [f64; 2],
+    controls: Vec<Controls>,
+    sites: Vec<SitePositions>,
+    snapshot: Snapshot,
     table: Arc<CpCtTable>,
     reference_wind: Option<Arc<WindSeries>>,
     resources_note: String,
     model: Option<FarmModel>,
     last_clamps: u64,
-    snapshot_file: String,
-    snapshot_done: bool,
 }
 
 impl Plant {
-    fn value(&self, vr: u32) -> f64 {
-        self.values.get(&vr).copied().unwrap_or(f64::NAN)
-    }
-
-    fn flag(&self, vr: u32) -> bool {
-        self.value(vr) != 0.0
-    }
-
-    fn controls(&self, i: usize) -> Controls {
-        let b = vr::TURBINE * (i as u32 + 1);
-        Controls {
-            axial_induction: self.value(b + vr::T_AXIAL_INDUCTION),
-            pitch: self.value(b + vr::T_PITCH),
-            generator_torque: self.value(b + vr::T_TORQUE),
-            yaw: self.value(b + vr::T_YAW),
+    /// A plant for `layout` with the library defaults and the built-in tables.
+    pub fn new(layout: &Layout) -> Self {
+        Self {
+            params: FarmParams::default(),
+            wind_source: wind_source::VON_KARMAN,
+            wind: VonKarmanParams::default(),
+            wind_in: [plant_model::reference::PAPER_MEAN_WIND, 0.0],
+            controls: vec![Controls::default(); layout.len()],
+            sites: layout
+                .sites
+                .iter()
+                .map(|s| SitePositions {
+                    initial: s.initial_position(),
+                    neutral: s.neutral,
+                })
+                .collect(),
+            snapshot: Snapshot::default(),
+            table: Arc::new(CpCtTable::fowfsim()),
+            reference_wind: None,
+            resources_note: "no resource location given".to_string(),
+            model: None,
+            last_clamps: 0,
         }
     }
 
-    #[allow(clippy::field_reassign_with_default)]
-    fn params(&self) -> FarmParams {
-        let mut p = FarmParams::default();
-        p.actuation = if self.value(vr::ACTUATION_MODE) as i32 == 1 {
-            ActuationMode::Rotor
-        } else {
-            ActuationMode::AxialInduction
-        };
-        p.mooring.line_length = self.value(vr::LINE_LENGTH);
-        p.platform.linear_damping = self.value(vr::LINEAR_DAMPING);
-        p.platform.fixed = self.flag(vr::PLATFORM_FIXED);
-        p.wake.expansion_constant = self.value(vr::WAKE_EXPANSION);
-        p.wake.reference_speed = self.value(vr::WAKE_REFERENCE_SPEED);
-        p.wake.sigma_slope = self.value(vr::WAKE_SIGMA_SLOPE);
-        p.wake.sigma_intercept = self.value(vr::WAKE_SIGMA_INTERCEPT);
-        p.wake.added_mixing = self.value(vr::WAKE_ADDED_MIXING);
-        p.wake.initial_diameter_factor = self.value(vr::WAKE_INITIAL_DIAMETER);
-        p.wake.stencil = if self.flag(vr::WAKE_CENTRAL) {
-            Stencil::Central
-        } else {
-            Stencil::Upwind
-        };
-        p.wake.rotor_points = self.value(vr::WAKE_ROTOR_POINTS) as usize;
-        p.wake.rotor_average = if self.flag(vr::WAKE_FOWFSIM_AVERAGE) {
-            RotorAverage::FowfsimFullProfile
-        } else {
-            RotorAverage::DeficitOnly
-        };
-        p.wake.clamp_ct = self.flag(vr::WAKE_CLAMP_CT);
-        p.wake.boundary = if self.value(vr::WAKE_BOUNDARY) as i32 == 1 {
-            RotorBoundary::Bastankhah
-        } else {
-            RotorBoundary::Jimenez
-        };
-        p.wake.initial = if self.flag(vr::WAKE_STEADY_INITIAL) {
-            WakeInit::Steady
-        } else {
-            WakeInit::Freestream
-        };
-        p.wake.freestream_acceleration = self.flag(vr::WAKE_FREESTREAM_ACCEL);
-        p.max_step = self.value(vr::MAX_STEP);
-        p
+    /// Outputs of turbine `i`; before initialisation the initial position and zeros.
+    fn output(&self, i: usize) -> TurbineOutputs {
+        match &self.model {
+            Some(m) => *m.outputs(i),
+            None => TurbineOutputs {
+                position: self.sites[i].initial,
+                ..TurbineOutputs::default()
+            },
+        }
     }
 
     fn wind_field(&self) -> Result<WindField, ModelError> {
-        let source = self.value(vr::WIND_SOURCE) as i32;
-        match source {
+        match self.wind_source {
             wind_source::CONSTANT => Ok(WindField::Constant {
-                u: self.value(vr::WIND_MEAN_U),
-                v: self.value(vr::WIND_MEAN_V),
+                u: self.wind.mean_u,
+                v: self.wind.mean_v,
             }),
             wind_source::VON_KARMAN => {
-                let p = VonKarmanParams {
-                    mean_u: self.value(vr::WIND_MEAN_U),
-                    mean_v: self.value(vr::WIND_MEAN_V),
-                    turbulence_intensity: self.value(vr::WIND_TI),
-                    length_scale: self.value(vr::WIND_LENGTH_SCALE),
-                    seed: self.value(vr::WIND_SEED) as u64,
-                    duration: self.value(vr::WIND_DURATION),
-                    dt: self.value(vr::WIND_SAMPLE_INTERVAL),
-                };
-                let s = p
+                let s = self
+                    .wind
                     .synthesise(true)
                     .map_err(|e| ModelError::error(e.to_string()))?;
                 Ok(WindField::Series(Arc::new(s)))
@@ -171,27 +188,20 @@ impl Plant {
 
     fn external_wind(&self) -> WindSample {
         WindSample {
-            u: self.value(vr::WIND_IN_U),
-            v: self.value(vr::WIND_IN_V),
+            u: self.wind_in[0],
+            v: self.wind_in[1],
             du: 0.0,
             dv: 0.0,
         }
     }
 
     fn layout(&self) -> Layout {
-        let sites = (0..self.n)
-            .map(|i| {
-                let b = vr::TURBINE * (i as u32 + 1);
-                plant_model::Site {
-                    neutral: [
-                        self.value(b + vr::T_NEUTRAL_X),
-                        self.value(b + vr::T_NEUTRAL_Y),
-                    ],
-                    initial: Some([
-                        self.value(b + vr::T_INITIAL_X),
-                        self.value(b + vr::T_INITIAL_Y),
-                    ]),
-                }
+        let sites = self
+            .sites
+            .iter()
+            .map(|s| plant_model::Site {
+                neutral: s.neutral,
+                initial: Some(s.initial),
             })
             .collect();
         Layout { sites }
@@ -203,25 +213,50 @@ impl Plant {
     }
 
     fn push_inputs(&mut self) -> Result<(), ModelError> {
-        let controls: Vec<Controls> = (0..self.n).map(|i| self.controls(i)).collect();
         let wind = self.external_wind();
-        let external = self.value(vr::WIND_SOURCE) as i32 == wind_source::INPUTS;
+        let external = self.wind_source == wind_source::INPUTS;
         let Some(m) = self.model.as_mut() else {
             return Ok(());
         };
-        for (i, c) in controls.into_iter().enumerate() {
-            m.set_controls(i, c)
+        for (i, c) in self.controls.iter().enumerate() {
+            m.set_controls(i, *c)
                 .map_err(|e| ModelError::error(e.to_string()))?;
         }
         if external {
             if wind.u <= 0.0 || wind.u.is_nan() {
                 return Err(ModelError::error(format!(
-                    "wind_in.u = {} m/s must be positive",
-                    wind.u
+                    "{} = {} m/s must be positive",
+                    WIND_IN_U_BOUNDS.name, wind.u
                 )));
             }
             m.set_wind(WindField::External(wind));
         }
+        Ok(())
+    }
+
+    /// Reads the Cp/Ct table and the reference wind from `resources/`, where present.
+    fn load_resources(&mut self, dir: &Path) -> Result<(), ModelError> {
+        let read = |name: &str| -> Result<Option<String>, ModelError> {
+            let path = dir.join(name);
+            if !path.exists() {
+                return Ok(None);
+            }
+            std::fs::read_to_string(&path)
+                .map(Some)
+                .map_err(|e| ModelError::error(format!("cannot read {}: {e}", path.display())))
+        };
+        let in_file = |name: &str, e: plant_model::ModelError| {
+            ModelError::error(format!("{}: {e}", dir.join(name).display()))
+        };
+        if let Some(text) = read(TABLE_FILE)? {
+            self.table = Arc::new(CpCtTable::from_csv(&text).map_err(|e| in_file(TABLE_FILE, e))?);
+        }
+        if let Some(text) = read(WIND_FILE)? {
+            self.reference_wind = Some(Arc::new(
+                WindSeries::from_csv(&text).map_err(|e| in_file(WIND_FILE, e))?,
+            ));
+        }
+        self.resources_note = format!("resources at {}", dir.display());
         Ok(())
     }
 }
@@ -231,171 +266,55 @@ impl CoSimModel for Plant {
         Ok(variables::variables(&layout_from_resources(resources)?))
     }
 
-    fn instantiate(resources: Option<&Path>, table: &VarTable) -> Result<Self, ModelError> {
+    fn instantiate(resources: Option<&Path>, _table: &VarTable) -> Result<Self, ModelError> {
         let layout = layout_from_resources(resources).map_err(ModelError::error)?;
-        let values = table
-            .variables
-            .iter()
-            .filter_map(|v| v.start_as_f64().map(|s| (v.vr, s)))
-            .collect();
-        let mut cp_table = None;
-        let mut reference_wind = None;
-        let resources_note = match resources {
-            Some(dir) => {
-                let t = dir.join(TABLE_FILE);
-                if t.exists() {
-                    let text = std::fs::read_to_string(&t).map_err(|e| {
-                        ModelError::error(format!("cannot read {}: {e}", t.display()))
-                    })?;
-                    cp_table =
-                        Some(Arc::new(CpCtTable::from_csv(&text).map_err(|e| {
-                            ModelError::error(format!("{}: {e}", t.display()))
-                        })?));
-                }
-                let w = dir.join(WIND_FILE);
-                if w.exists() {
-                    let text = std::fs::read_to_string(&w).map_err(|e| {
-                        ModelError::error(format!("cannot read {}: {e}", w.display()))
-                    })?;
-                    reference_wind =
-                        Some(Arc::new(WindSeries::from_csv(&text).map_err(|e| {
-                            ModelError::error(format!("{}: {e}", w.display()))
-                        })?));
-                }
-                format!("resources at {}", dir.display())
-            }
-            None => "no resource location given".to_string(),
-        };
-        Ok(Self {
-            n: layout.len(),
-            values,
-            table: cp_table.unwrap_or_else(|| Arc::new(CpCtTable::fowfsim())),
-            reference_wind,
-            resources_note,
-            model: None,
-            last_clamps: 0,
-            snapshot_file: String::new(),
-            snapshot_done: false,
-        })
+        let mut plant = Plant::new(&layout);
+        if let Some(dir) = resources {
+            plant.load_resources(dir)?;
+        }
+        Ok(plant)
     }
 
     fn set_real(&mut self, vr: u32, value: f64) -> Result<(), ModelError> {
-        self.values.insert(vr, value);
-        Ok(())
+        self.var_set_real(vr, value)
     }
 
     fn get_real(&self, vr: u32) -> Result<f64, ModelError> {
-        let Some(m) = &self.model else {
-            // Before initialisation: parameters and inputs answer their values, outputs the
-            // initial positions and zeros.
-            if let Some(v) = self.values.get(&vr) {
-                return Ok(*v);
-            }
-            if vr >= vr::TURBINE {
-                let b = vr - vr % vr::TURBINE;
-                return Ok(match vr % vr::TURBINE {
-                    vr::T_X => self.value(b + vr::T_INITIAL_X),
-                    vr::T_Y => self.value(b + vr::T_INITIAL_Y),
-                    _ => 0.0,
-                });
-            }
-            return Ok(0.0);
-        };
-        if vr >= vr::TURBINE {
-            let i = (vr / vr::TURBINE) as usize - 1;
-            let o = m.outputs(i);
-            let val =
-                match vr % vr::TURBINE {
-                    vr::T_X => o.position[0],
-                    vr::T_Y => o.position[1],
-                    vr::T_VX => o.velocity[0],
-                    vr::T_VY => o.velocity[1],
-                    vr::T_WIND_NORMAL => o.wind_normal,
-                    vr::T_WIND_SPEED => o.inflow[0].hypot(o.inflow[1]),
-                    vr::T_ROTOR_SPEED => o.rotor_speed,
-                    vr::T_GENERATOR_SPEED => o.generator_speed,
-                    vr::T_THRUST => o.thrust[0].hypot(o.thrust[1]),
-                    vr::T_POWER => o.power,
-                    vr::T_CT => o.ct,
-                    vr::T_CP => o.cp,
-                    vr::T_RELATIVE_YAW => o.relative_yaw,
-                    vr::T_INFLOW_U => o.inflow[0],
-                    vr::T_INFLOW_V => o.inflow[1],
-                    _ => {
-                        return self.values.get(&vr).copied().ok_or_else(|| {
-                            ModelError::error(format!("unknown value reference {vr}"))
-                        });
-                    }
-                };
-            return Ok(val);
-        }
-        match vr {
-            vr::FARM_POWER => Ok(m.farm_power()),
-            vr::WIND_U => Ok(m.freestream().u),
-            vr::WIND_V => Ok(m.freestream().v),
-            _ => self
-                .values
-                .get(&vr)
-                .copied()
-                .ok_or_else(|| ModelError::error(format!("unknown value reference {vr}"))),
-        }
+        self.var_get_real(vr)
     }
 
     fn set_integer(&mut self, vr: u32, value: i32) -> Result<(), ModelError> {
-        self.values.insert(vr, f64::from(value));
-        Ok(())
+        self.var_set_integer(vr, value)
     }
 
     fn get_integer(&self, vr: u32) -> Result<i32, ModelError> {
-        if vr == vr::TABLE_CLAMPS {
-            return Ok(self.last_clamps.min(i32::MAX as u64) as i32);
-        }
-        self.values
-            .get(&vr)
-            .map(|v| *v as i32)
-            .ok_or_else(|| ModelError::error(format!("unknown value reference {vr}")))
+        self.var_get_integer(vr)
     }
 
     fn set_boolean(&mut self, vr: u32, value: bool) -> Result<(), ModelError> {
-        self.values.insert(vr, if value { 1.0 } else { 0.0 });
-        Ok(())
+        self.var_set_boolean(vr, value)
     }
 
     fn get_boolean(&self, vr: u32) -> Result<bool, ModelError> {
-        self.values
-            .get(&vr)
-            .map(|v| *v != 0.0)
-            .ok_or_else(|| ModelError::error(format!("unknown value reference {vr}")))
+        self.var_get_boolean(vr)
     }
 
     fn set_string(&mut self, vr: u32, value: &str) -> Result<(), ModelError> {
-        if vr != vr::SNAPSHOT_FILE {
-            return Err(ModelError::error(format!(
-                "unknown String value reference {vr}"
-            )));
-        }
-        self.snapshot_file = value.to_string();
-        Ok(())
+        self.var_set_string(vr, value.to_string())
     }
 
     fn get_string(&self, vr: u32) -> Result<String, ModelError> {
-        if vr != vr::SNAPSHOT_FILE {
-            return Err(ModelError::error(format!(
-                "unknown String value reference {vr}"
-            )));
-        }
-        Ok(self.snapshot_file.clone())
+        self.var_get_string(vr)
     }
 
     fn exit_initialization(&mut self, log: &mut Log) -> Result<(), ModelError> {
-        let params = self.params();
         let wind = self.wind_field()?;
         let layout = self.layout();
-        let mut model = FarmModel::new(&layout, params, wind, self.table.clone())
+        let mut model = FarmModel::new(&layout, self.params.clone(), wind, self.table.clone())
             .map_err(|e| ModelError::error(e.to_string()))?;
-        for i in 0..self.n {
+        for (i, c) in self.controls.iter().enumerate() {
             model
-                .set_controls(i, self.controls(i))
+                .set_controls(i, *c)
                 .map_err(|e| ModelError::error(e.to_string()))?;
         }
         model
@@ -405,7 +324,7 @@ impl CoSimModel for Plant {
             "logEvents",
             format!(
                 "plant initialised: {} turbines, {} states, {:?} mode",
-                self.n,
+                self.controls.len(),
                 model.state_len(),
                 model.params().actuation
             ),
@@ -432,25 +351,16 @@ impl CoSimModel for Plant {
             log.warning(format!("t = {} s: a Cp/Ct lookup left the table range and was clamped (counted in farm.table_clamps)", t + h));
         }
         self.last_clamps = clamps;
-        let when = self.value(vr::SNAPSHOT_TIME);
-        if !self.snapshot_done
-            && when >= 0.0
-            && t + h >= when - 1e-9
-            && !self.snapshot_file.is_empty()
-        {
-            self.snapshot_done = true;
-            let spacing = self.value(vr::SNAPSHOT_SPACING);
+        let snap = &self.snapshot;
+        if !snap.done && snap.time >= 0.0 && t + h >= snap.time - 1e-9 && !snap.file.is_empty() {
+            self.snapshot.done = true;
             if let Some(m) = self.model.as_ref() {
-                write_snapshot(m, Path::new(&self.snapshot_file), spacing).map_err(|e| {
-                    ModelError::error(format!("snapshot.file '{}': {e}", self.snapshot_file))
-                })?;
+                let file = &self.snapshot.file;
+                write_snapshot(m, Path::new(file), self.snapshot.spacing)
+                    .map_err(|e| ModelError::error(format!("snapshot.file '{file}': {e}")))?;
                 log.info(
                     "logEvents",
-                    format!(
-                        "t = {} s: velocity snapshot written to {}",
-                        t + h,
-                        self.snapshot_file
-                    ),
+                    format!("t = {} s: velocity snapshot written to {file}", t + h),
                 );
             }
         }

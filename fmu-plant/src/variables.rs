@@ -1,585 +1,279 @@
-//! The plant FMU's variable table: the one source of truth for its interface.
+//! The plant FMU's variables: the one table of its interface ([`fmi2_export::variables!`]).
 //!
-//! Value references: global variables below 1000; turbine `i` (1-based, as in the layout
-//! file) uses `1000 i + offset`. Names are structured (`turbine[2].yaw`), units SI with
-//! display units (deg, rpm, kN, kN.m, MW).
+//! Each entry names the variable, its value reference, type, causality, variability, unit, range
+//! and description, and the [`Plant`] field it maps to. Start values are read from the default
+//! [`Plant`] (the library defaults, [`FarmParams::default()`](plant_model::FarmParams) and
+//! friends); ranges come from the library validators' [`Bounds`](plant_model::Bounds).
+//!
+//! Value references: global variables below 1000; turbine `i` (1-based, as in the layout file)
+//! uses `1000 i + offset`. Names are structured (`turbine[2].yaw`), units SI with display units
+//! (deg, rpm, kN, kN.m, MW).
 
-use fmi2::table::Unit;
+use crate::{Plant, WIND_IN_U_BOUNDS, WIND_IN_V_BOUNDS};
 use fmi2::table::{standard_log_categories, standard_units};
-use fmi2::{Causality as C, DefaultExperiment, VarSpec, VarTable, Variability as V};
-use plant_model::Layout;
+use fmi2::{DefaultExperiment, VarTable};
+use plant_model::farm::{ActuationMode, Controls, FarmParams, PlatformParams};
+use plant_model::wake::{RotorAverage, RotorBoundary, Stencil, WakeInit, WakeParams};
+use plant_model::wind::VonKarmanParams;
 
 /// `modelIdentifier` (binary name `plant.so`).
 pub const MODEL_IDENTIFIER: &str = "plant";
 
-/// Global value references.
-pub mod vr {
-    #![allow(missing_docs)]
-    pub const FARM_POWER: u32 = 1;
-    pub const WIND_U: u32 = 2;
-    pub const WIND_V: u32 = 3;
-    pub const WIND_IN_U: u32 = 4;
-    pub const WIND_IN_V: u32 = 5;
-    pub const TABLE_CLAMPS: u32 = 6;
-    pub const ACTUATION_MODE: u32 = 10;
-    pub const WIND_SOURCE: u32 = 11;
-    pub const WIND_MEAN_U: u32 = 12;
-    pub const WIND_MEAN_V: u32 = 13;
-    pub const WIND_TI: u32 = 14;
-    pub const WIND_LENGTH_SCALE: u32 = 15;
-    pub const WIND_SEED: u32 = 16;
-    pub const WIND_DURATION: u32 = 17;
-    pub const WIND_SAMPLE_INTERVAL: u32 = 18;
-    pub const LINE_LENGTH: u32 = 20;
-    pub const LINEAR_DAMPING: u32 = 21;
-    pub const PLATFORM_FIXED: u32 = 22;
-    pub const WAKE_EXPANSION: u32 = 30;
-    pub const WAKE_REFERENCE_SPEED: u32 = 31;
-    pub const WAKE_SIGMA_SLOPE: u32 = 32;
-    pub const WAKE_SIGMA_INTERCEPT: u32 = 33;
-    pub const WAKE_CENTRAL: u32 = 34;
-    pub const WAKE_ROTOR_POINTS: u32 = 35;
-    pub const WAKE_FOWFSIM_AVERAGE: u32 = 36;
-    pub const WAKE_CLAMP_CT: u32 = 37;
-    pub const WAKE_BOUNDARY: u32 = 38;
-    pub const WAKE_STEADY_INITIAL: u32 = 39;
-    pub const WAKE_FREESTREAM_ACCEL: u32 = 40;
-    pub const WAKE_ADDED_MIXING: u32 = 41;
-    pub const WAKE_INITIAL_DIAMETER: u32 = 42;
-    pub const MAX_STEP: u32 = 50;
-    pub const SNAPSHOT_TIME: u32 = 60;
-    pub const SNAPSHOT_FILE: u32 = 61;
-    pub const SNAPSHOT_SPACING: u32 = 62;
+/// Bound of the per-turbine position parameters [m].
+const POSITION_LIMIT: f64 = 1e6;
 
-    /// Stride between turbines.
-    pub const TURBINE: u32 = 1000;
-    pub const T_AXIAL_INDUCTION: u32 = 1;
-    pub const T_PITCH: u32 = 2;
-    pub const T_TORQUE: u32 = 3;
-    pub const T_YAW: u32 = 4;
-    pub const T_INITIAL_X: u32 = 10;
-    pub const T_INITIAL_Y: u32 = 11;
-    pub const T_NEUTRAL_X: u32 = 12;
-    pub const T_NEUTRAL_Y: u32 = 13;
-    pub const T_X: u32 = 20;
-    pub const T_Y: u32 = 21;
-    pub const T_VX: u32 = 22;
-    pub const T_VY: u32 = 23;
-    pub const T_WIND_NORMAL: u32 = 24;
-    pub const T_WIND_SPEED: u32 = 25;
-    pub const T_ROTOR_SPEED: u32 = 26;
-    pub const T_GENERATOR_SPEED: u32 = 27;
-    pub const T_THRUST: u32 = 28;
-    pub const T_POWER: u32 = 29;
-    pub const T_CT: u32 = 30;
-    pub const T_CP: u32 = 31;
-    pub const T_RELATIVE_YAW: u32 = 32;
-    pub const T_INFLOW_U: u32 = 33;
-    pub const T_INFLOW_V: u32 = 34;
-}
-
-/// Wind sources selectable by `wind.source`.
-pub mod wind_source {
-    /// Constant `wind.mean_u`, `wind.mean_v`.
-    pub const CONSTANT: i32 = 0;
-    /// Built-in seeded Von Karman generator.
-    pub const VON_KARMAN: i32 = 1;
-    /// The inputs `wind_in.u`, `wind_in.v`.
-    pub const INPUTS: i32 = 2;
-    /// The stored 1-h reference series `resources/wind_reference.csv`.
-    pub const REFERENCE_SERIES: i32 = 3;
-}
-
-fn deg(x: f64) -> f64 {
-    x.to_radians()
-}
-
-fn param(
-    name: &str,
-    vr: u32,
-    start: f64,
-    unit: &'static str,
-    lo: f64,
-    hi: f64,
-    desc: &str,
-) -> VarSpec {
-    VarSpec::real_parameter(name, vr, start, Some((unit, None)), lo, hi, desc)
-}
-
-fn output(name: &str, vr: u32, unit: Unit, desc: &str) -> VarSpec {
-    VarSpec::real(name, vr, C::Output, V::Continuous)
-        .describe(desc)
-        .depends_on(vec![])
-        .with_unit(unit)
-}
-
-fn input(name: &str, vr: u32, start: f64, unit: Unit, lo: f64, hi: f64, desc: &str) -> VarSpec {
-    VarSpec::real_input(name, vr, start, unit, desc).range(Some(lo), Some(hi))
-}
-
-/// Start value of the generator-torque input: rated torque 5 MW / (0.944 * 1173.7 rpm).
-pub fn rated_torque() -> f64 {
-    plant_model::Controls::default().generator_torque
-}
-
-/// The variable table of a plant FMU for `layout`.
-pub fn variables(layout: &Layout) -> VarTable {
-    let mut v = vec![
-        output(
-            "farm.power",
-            vr::FARM_POWER,
-            Some(("W", Some("MW"))),
-            "Farm power, sum of turbine powers (eq 9)",
-        ),
-        output(
-            "wind.u",
-            vr::WIND_U,
-            Some(("m/s", None)),
-            "Free-stream wind, downwind component",
-        ),
-        output(
-            "wind.v",
-            vr::WIND_V,
-            Some(("m/s", None)),
-            "Free-stream wind, lateral component",
-        ),
-        input(
-            "wind_in.u",
-            vr::WIND_IN_U,
-            14.0,
-            Some(("m/s", None)),
-            0.0,
-            80.0,
-            "Free-stream U when wind.source = 2 (inputs)",
-        ),
-        input(
-            "wind_in.v",
-            vr::WIND_IN_V,
-            0.0,
-            Some(("m/s", None)),
-            -40.0,
-            40.0,
-            "Free-stream V when wind.source = 2 (inputs)",
-        ),
-        VarSpec::integer(
-            "farm.table_clamps",
-            vr::TABLE_CLAMPS,
-            C::Output,
-            V::Discrete,
-        )
-        .describe("Count of Cp/Ct lookups clamped to the table range (rotor mode)")
-        .depends_on(vec![]),
-        VarSpec::integer_parameter(
-            "actuation_mode",
-            vr::ACTUATION_MODE,
-            0,
-            0,
-            1,
-            "0: axial induction and yaw (FOWFSim-Dyn, default); 1: rotor (pitch, generator torque, yaw; Cp/Ct table)",
-        ),
-        VarSpec::integer_parameter(
-            "wind.source",
-            vr::WIND_SOURCE,
-            wind_source::VON_KARMAN,
-            0,
-            3,
-            "0: constant; 1: Von Karman generator (seeded); 2: inputs wind_in.u/v; 3: stored 1-h reference series",
-        ),
-        param(
-            "wind.mean_u",
-            vr::WIND_MEAN_U,
-            14.0,
-            "m/s",
-            1.0,
-            60.0,
-            "Mean downwind wind speed",
-        ),
-        param(
-            "wind.mean_v",
-            vr::WIND_MEAN_V,
-            0.0,
-            "m/s",
-            -20.0,
-            20.0,
-            "Mean lateral wind speed",
-        ),
-        param(
-            "wind.turbulence_intensity",
-            vr::WIND_TI,
-            0.036,
-            "1",
-            0.0,
-            0.5,
-            "Turbulence intensity sigma/U (Von Karman, isotropic)",
-        ),
-        param(
-            "wind.length_scale",
-            vr::WIND_LENGTH_SCALE,
-            170.0,
-            "m",
-            1.0,
-            1e4,
-            "Longitudinal integral length scale (Von Karman)",
-        ),
-        VarSpec::integer_parameter(
-            "wind.seed",
-            vr::WIND_SEED,
-            1,
-            0,
-            i32::MAX,
-            "Seed of the Von Karman phases (ChaCha8)",
-        ),
-        param(
-            "wind.duration",
-            vr::WIND_DURATION,
-            3600.0,
-            "s",
-            10.0,
-            86_400.0,
-            "Period of the synthesised series (it repeats)",
-        ),
-        param(
-            "wind.sample_interval",
-            vr::WIND_SAMPLE_INTERVAL,
-            0.5,
-            "s",
-            0.01,
-            10.0,
-            "Sample interval of the synthesised series",
-        ),
-        param(
-            "mooring.line_length",
-            vr::LINE_LENGTH,
-            920.0,
-            "m",
-            187.0,
-            3000.0,
-            "Unstretched mooring line length (paper 920 m, OC4 835.5 m)",
-        ),
-        param(
-            "platform.linear_damping",
-            vr::LINEAR_DAMPING,
-            1.0e6,
-            "N.s/m",
-            0.0,
-            1e10,
-            "Linear surge/sway damper of FOWFSim-Dyn",
-        ),
-        VarSpec::boolean_parameter(
-            "platform.fixed",
-            vr::PLATFORM_FIXED,
-            false,
-            "Hold every platform at its initial position",
-        ),
-        param(
-            "wake.expansion_constant",
-            vr::WAKE_EXPANSION,
-            0.08,
-            "1",
-            1e-4,
-            1.0,
-            "Diametral wake expansion constant k_D (k_t = k_D U_ref)",
-        ),
-        param(
-            "wake.reference_speed",
-            vr::WAKE_REFERENCE_SPEED,
-            14.0,
-            "m/s",
-            1.0,
-            60.0,
-            "U_ref in k_t = k_D U_ref (the mean wind speed)",
-        ),
-        param(
-            "wake.sigma_slope",
-            vr::WAKE_SIGMA_SLOPE,
-            0.0250176061678923,
-            "1",
-            0.0,
-            1.0,
-            "Gaussian width b = D (slope x/D + intercept)",
-        ),
-        param(
-            "wake.sigma_intercept",
-            vr::WAKE_SIGMA_INTERCEPT,
-            0.396350723166689,
-            "1",
-            0.01,
-            5.0,
-            "Gaussian width intercept",
-        ),
-        param(
-            "wake.added_mixing",
-            vr::WAKE_ADDED_MIXING,
-            0.0,
-            "1",
-            0.0,
-            50.0,
-            "Wake-added mixing k_m: a wake's width slope is slope (1 + k_m deficit of the shedding turbine's inflow); 0 = FOWFSim-Dyn",
-        ),
-        param(
-            "wake.initial_diameter_factor",
-            vr::WAKE_INITIAL_DIAMETER,
-            1.0,
-            "1",
-            0.5,
-            3.0,
-            "Initial wake diameter / D (near-wake expansion; the momentum deficit scales with its square); 1 = FOWFSim-Dyn",
-        ),
-        VarSpec::boolean_parameter(
-            "wake.central_differences",
-            vr::WAKE_CENTRAL,
-            true,
-            "Central (true) or first-order upwind (false) advection stencil",
-        ),
-        VarSpec::integer_parameter(
-            "wake.rotor_points",
-            vr::WAKE_ROTOR_POINTS,
-            10,
-            2,
-            10_000,
-            "Radial quadrature points of the rotor average (10 = FOWFSim-Dyn)",
-        ),
-        VarSpec::boolean_parameter(
-            "wake.fowfsim_rotor_average",
-            vr::WAKE_FOWFSIM_AVERAGE,
-            false,
-            "Integrate the whole profile with the quadrature, as FOWFSim-Dyn (false: the deficit only)",
-        ),
-        VarSpec::boolean_parameter(
-            "wake.clamp_ct",
-            vr::WAKE_CLAMP_CT,
-            true,
-            "Clamp Ct <= 1 in the rotor boundary condition",
-        ),
-        VarSpec::integer_parameter(
-            "wake.boundary_model",
-            vr::WAKE_BOUNDARY,
-            0,
-            0,
-            1,
-            "Rotor boundary condition: 0 Jimenez (FOWFSim-Dyn default), 1 Bastankhah",
-        ),
-        VarSpec::boolean_parameter(
-            "wake.steady_initial",
-            vr::WAKE_STEADY_INITIAL,
-            true,
-            "Start from the analytic steady wakes (false: FOWFSim-Dyn free-stream start)",
-        ),
-        VarSpec::boolean_parameter(
-            "wake.freestream_acceleration",
-            vr::WAKE_FREESTREAM_ACCEL,
-            false,
-            "Include dV/dt of the free stream in the wake equation (FOWFSim-Dyn: off)",
-        ),
-        param(
-            "snapshot.time",
-            vr::SNAPSHOT_TIME,
-            -1.0,
-            "s",
-            -1.0,
-            1e7,
-            "Write the farm's velocity field to snapshot.file at the first step ending at or after this time (< 0: never)",
-        ),
-        VarSpec::string_parameter(
-            "snapshot.file",
-            vr::SNAPSHOT_FILE,
-            "",
-            "CSV file for the velocity snapshot (x, y, u, v); empty: none",
-        ),
-        param(
-            "snapshot.spacing",
-            vr::SNAPSHOT_SPACING,
-            10.0,
-            "m",
-            1.0,
-            1000.0,
-            "Grid spacing of the velocity snapshot",
-        ),
-        param(
-            "solver.max_step",
-            vr::MAX_STEP,
-            0.5,
-            "s",
-            0.001,
-            2.0,
-            "Largest internal RK4 step",
-        ),
-    ];
-    let ang = Some(("rad", Some("deg")));
-    for (k, site) in layout.sites.iter().enumerate() {
-        let i = k + 1;
-        let b = vr::TURBINE * i as u32;
-        let n = |s: &str| format!("turbine[{i}].{s}");
-        let init = site.initial_position();
-        v.push(input(
-            &n("axial_induction"),
-            b + vr::T_AXIAL_INDUCTION,
-            0.3,
-            None,
-            0.0,
-            0.5,
-            "Axial induction factor (actuation_mode 0)",
-        ));
-        v.push(input(
-            &n("pitch"),
-            b + vr::T_PITCH,
-            deg(-7.358),
-            ang,
-            deg(-30.0),
-            deg(30.0),
-            "Collective blade pitch, + toward feather (actuation_mode 1)",
-        ));
-        v.push(input(
-            &n("generator_torque"),
-            b + vr::T_TORQUE,
-            rated_torque(),
-            Some(("N.m", Some("kN.m"))),
-            0.0,
-            2.0e5,
-            "Generator torque on the high-speed shaft (actuation_mode 1)",
-        ));
-        v.push(input(
-            &n("yaw"),
-            b + vr::T_YAW,
-            0.0,
-            ang,
-            deg(-90.0),
-            deg(90.0),
-            "Nacelle yaw from +x, positive toward +y",
-        ));
-        v.push(param(
-            &n("initial_x"),
-            b + vr::T_INITIAL_X,
-            init[0],
-            "m",
-            -1e6,
-            1e6,
-            "Initial platform x",
-        ));
-        v.push(param(
-            &n("initial_y"),
-            b + vr::T_INITIAL_Y,
-            init[1],
-            "m",
-            -1e6,
-            1e6,
-            "Initial platform y",
-        ));
-        v.push(param(
-            &n("neutral_x"),
-            b + vr::T_NEUTRAL_X,
-            site.neutral[0],
-            "m",
-            -1e6,
-            1e6,
-            "Neutral position x (centre of the anchor pattern)",
-        ));
-        v.push(param(
-            &n("neutral_y"),
-            b + vr::T_NEUTRAL_Y,
-            site.neutral[1],
-            "m",
-            -1e6,
-            1e6,
-            "Neutral position y",
-        ));
-        v.push(output(
-            &n("x"),
-            b + vr::T_X,
-            Some(("m", None)),
-            "Platform x (surge, downwind)",
-        ));
-        v.push(output(
-            &n("y"),
-            b + vr::T_Y,
-            Some(("m", None)),
-            "Platform y (sway)",
-        ));
-        v.push(output(
-            &n("vx"),
-            b + vr::T_VX,
-            Some(("m/s", None)),
-            "Platform velocity x",
-        ));
-        v.push(output(
-            &n("vy"),
-            b + vr::T_VY,
-            Some(("m/s", None)),
-            "Platform velocity y",
-        ));
-        v.push(output(
-            &n("wind_normal"),
-            b + vr::T_WIND_NORMAL,
-            Some(("m/s", None)),
-            "Rotor-normal relative wind V_perp = |V_rel| cos(yaw - theta_rel)",
-        ));
-        v.push(output(
-            &n("wind_speed"),
-            b + vr::T_WIND_SPEED,
-            Some(("m/s", None)),
-            "Incident effective wind speed |V_i| (eq 4)",
-        ));
-        v.push(output(
-            &n("rotor_speed"),
-            b + vr::T_ROTOR_SPEED,
-            Some(("rad/s", Some("rpm"))),
-            "Rotor speed (0 in actuation_mode 0, which has no rotor dynamics)",
-        ));
-        v.push(output(
-            &n("generator_speed"),
-            b + vr::T_GENERATOR_SPEED,
-            Some(("rad/s", Some("rpm"))),
-            "Generator speed (gearbox 97; 0 in actuation_mode 0)",
-        ));
-        v.push(output(
-            &n("thrust"),
-            b + vr::T_THRUST,
-            Some(("N", Some("kN"))),
-            "Thrust magnitude (eq 6)",
-        ));
-        v.push(output(
-            &n("power"),
-            b + vr::T_POWER,
-            Some(("W", Some("MW"))),
-            "Power: eq 10 in actuation_mode 1; aerodynamic, uncapped, in mode 0",
-        ));
-        v.push(output(&n("ct"), b + vr::T_CT, None, "Thrust coefficient"));
-        v.push(output(&n("cp"), b + vr::T_CP, None, "Power coefficient"));
-        v.push(output(
-            &n("relative_yaw"),
-            b + vr::T_RELATIVE_YAW,
-            ang,
-            "Yaw relative to the relative wind",
-        ));
-        v.push(output(
-            &n("inflow_u"),
-            b + vr::T_INFLOW_U,
-            Some(("m/s", None)),
-            "Incident effective wind, x component",
-        ));
-        v.push(output(
-            &n("inflow_v"),
-            b + vr::T_INFLOW_V,
-            Some(("m/s", None)),
-            "Incident effective wind, y component",
-        ));
+fmi2_export::variables! {
+    model: Plant;
+    globals {
+        FARM_POWER = 1, "farm.power", Real, Output, Continuous,
+            [unit("W", Some("MW")), depends_on(vec![]),
+             describe("Farm power, sum of turbine powers (eq 9)")],
+            get(|m| m.model.as_ref().map_or(0.0, |f| f.farm_power()));
+        WIND_U = 2, "wind.u", Real, Output, Continuous,
+            [unit("m/s", None), depends_on(vec![]), describe("Free-stream wind, downwind component")],
+            get(|m| m.model.as_ref().map_or(0.0, |f| f.freestream().u));
+        WIND_V = 3, "wind.v", Real, Output, Continuous,
+            [unit("m/s", None), depends_on(vec![]), describe("Free-stream wind, lateral component")],
+            get(|m| m.model.as_ref().map_or(0.0, |f| f.freestream().v));
+        WIND_IN_U = 4, "wind_in.u", Real, Input, Continuous,
+            [unit("m/s", None), limits(WIND_IN_U_BOUNDS.min, WIND_IN_U_BOUNDS.max),
+             describe("Free-stream U when wind.source = 2 (inputs)")],
+            field(|m| m.wind_in[0]);
+        WIND_IN_V = 5, "wind_in.v", Real, Input, Continuous,
+            [unit("m/s", None), limits(WIND_IN_V_BOUNDS.min, WIND_IN_V_BOUNDS.max),
+             describe("Free-stream V when wind.source = 2 (inputs)")],
+            field(|m| m.wind_in[1]);
+        TABLE_CLAMPS = 6, "farm.table_clamps", Integer, Output, Discrete,
+            [depends_on(vec![]),
+             describe("Count of Cp/Ct lookups clamped to the table range (rotor mode)")],
+            get(|m| i32::try_from(m.last_clamps).unwrap_or(i32::MAX));
+        ACTUATION_MODE = 10, "actuation_mode", Integer, Parameter, Fixed,
+            [limits(0.0, 1.0),
+             describe("0: axial induction and yaw (FOWFSim-Dyn, default); 1: rotor (pitch, generator torque, yaw; Cp/Ct table)")],
+            access(|m| i32::from(m.params.actuation == ActuationMode::Rotor),
+                   |m, v| { m.params.actuation = if v == 1 { ActuationMode::Rotor } else { ActuationMode::AxialInduction }; Ok(()) });
+        WIND_SOURCE = 11, "wind.source", Integer, Parameter, Fixed,
+            [limits(0.0, 3.0),
+             describe("0: constant; 1: Von Karman generator (seeded); 2: inputs wind_in.u/v; 3: stored 1-h reference series")],
+            field(|m| m.wind_source);
+        WIND_MEAN_U = 12, "wind.mean_u", Real, Parameter, Fixed,
+            [unit("m/s", None), limits(VonKarmanParams::MEAN_U.min, VonKarmanParams::MEAN_U.max),
+             describe("Mean downwind wind speed")],
+            field(|m| m.wind.mean_u);
+        WIND_MEAN_V = 13, "wind.mean_v", Real, Parameter, Fixed,
+            [unit("m/s", None), limits(VonKarmanParams::MEAN_V.min, VonKarmanParams::MEAN_V.max),
+             describe("Mean lateral wind speed")],
+            field(|m| m.wind.mean_v);
+        WIND_TI = 14, "wind.turbulence_intensity", Real, Parameter, Fixed,
+            [unit("1", None),
+             limits(VonKarmanParams::TURBULENCE_INTENSITY.min, VonKarmanParams::TURBULENCE_INTENSITY.max),
+             describe("Turbulence intensity sigma/U (Von Karman, isotropic)")],
+            field(|m| m.wind.turbulence_intensity);
+        WIND_LENGTH_SCALE = 15, "wind.length_scale", Real, Parameter, Fixed,
+            [unit("m", None), limits(VonKarmanParams::LENGTH_SCALE.min, VonKarmanParams::LENGTH_SCALE.max),
+             describe("Longitudinal integral length scale (Von Karman)")],
+            field(|m| m.wind.length_scale);
+        WIND_SEED = 16, "wind.seed", Integer, Parameter, Fixed,
+            [limits(0.0, f64::from(i32::MAX)), describe("Seed of the Von Karman phases (ChaCha8)")],
+            field(|m| m.wind.seed);
+        WIND_DURATION = 17, "wind.duration", Real, Parameter, Fixed,
+            [unit("s", None), limits(VonKarmanParams::DURATION.min, VonKarmanParams::DURATION.max),
+             describe("Period of the synthesised series (it repeats)")],
+            field(|m| m.wind.duration);
+        WIND_SAMPLE_INTERVAL = 18, "wind.sample_interval", Real, Parameter, Fixed,
+            [unit("s", None),
+             limits(VonKarmanParams::SAMPLE_INTERVAL.min, VonKarmanParams::SAMPLE_INTERVAL.max),
+             describe("Sample interval of the synthesised series")],
+            field(|m| m.wind.dt);
+        LINE_LENGTH = 20, "mooring.line_length", Real, Parameter, Fixed,
+            [unit("m", None),
+             limits(line_length_bounds().min, line_length_bounds().max),
+             describe("Unstretched mooring line length (paper 920 m, OC4 835.5 m)")],
+            field(|m| m.params.mooring.line_length);
+        LINEAR_DAMPING = 21, "platform.linear_damping", Real, Parameter, Fixed,
+            [unit("N.s/m", None),
+             limits(PlatformParams::LINEAR_DAMPING.min, PlatformParams::LINEAR_DAMPING.max),
+             describe("Linear surge/sway damper of FOWFSim-Dyn")],
+            field(|m| m.params.platform.linear_damping);
+        PLATFORM_FIXED = 22, "platform.fixed", Boolean, Parameter, Fixed,
+            [describe("Hold every platform at its initial position")],
+            field(|m| m.params.platform.fixed);
+        WAKE_EXPANSION = 30, "wake.expansion_constant", Real, Parameter, Fixed,
+            [unit("1", None),
+             limits(WakeParams::EXPANSION_CONSTANT.min, WakeParams::EXPANSION_CONSTANT.max),
+             describe("Diametral wake expansion constant k_D (k_t = k_D U_ref)")],
+            field(|m| m.params.wake.expansion_constant);
+        WAKE_REFERENCE_SPEED = 31, "wake.reference_speed", Real, Parameter, Fixed,
+            [unit("m/s", None),
+             limits(WakeParams::REFERENCE_SPEED.min, WakeParams::REFERENCE_SPEED.max),
+             describe("U_ref in k_t = k_D U_ref (the mean wind speed)")],
+            field(|m| m.params.wake.reference_speed);
+        WAKE_SIGMA_SLOPE = 32, "wake.sigma_slope", Real, Parameter, Fixed,
+            [unit("1", None), limits(WakeParams::SIGMA_SLOPE.min, WakeParams::SIGMA_SLOPE.max),
+             describe("Gaussian width b = D (slope x/D + intercept)")],
+            field(|m| m.params.wake.sigma_slope);
+        WAKE_SIGMA_INTERCEPT = 33, "wake.sigma_intercept", Real, Parameter, Fixed,
+            [unit("1", None),
+             limits(WakeParams::SIGMA_INTERCEPT.min, WakeParams::SIGMA_INTERCEPT.max),
+             describe("Gaussian width intercept")],
+            field(|m| m.params.wake.sigma_intercept);
+        WAKE_CENTRAL = 34, "wake.central_differences", Boolean, Parameter, Fixed,
+            [describe("Central (true) or first-order upwind (false) advection stencil")],
+            access(|m| m.params.wake.stencil == Stencil::Central,
+                   |m, v| { m.params.wake.stencil = if v { Stencil::Central } else { Stencil::Upwind }; Ok(()) });
+        WAKE_ROTOR_POINTS = 35, "wake.rotor_points", Integer, Parameter, Fixed,
+            [limits(WakeParams::ROTOR_POINTS.min, WakeParams::ROTOR_POINTS.max),
+             describe("Radial quadrature points of the rotor average (10 = FOWFSim-Dyn)")],
+            field(|m| m.params.wake.rotor_points);
+        WAKE_FOWFSIM_AVERAGE = 36, "wake.fowfsim_rotor_average", Boolean, Parameter, Fixed,
+            [describe("Integrate the whole profile with the quadrature, as FOWFSim-Dyn (false: the deficit only)")],
+            access(|m| m.params.wake.rotor_average == RotorAverage::FowfsimFullProfile,
+                   |m, v| { m.params.wake.rotor_average = if v { RotorAverage::FowfsimFullProfile } else { RotorAverage::DeficitOnly }; Ok(()) });
+        WAKE_CLAMP_CT = 37, "wake.clamp_ct", Boolean, Parameter, Fixed,
+            [describe("Clamp Ct <= 1 in the rotor boundary condition")],
+            field(|m| m.params.wake.clamp_ct);
+        WAKE_BOUNDARY = 38, "wake.boundary_model", Integer, Parameter, Fixed,
+            [limits(0.0, 1.0),
+             describe("Rotor boundary condition: 0 Jimenez (FOWFSim-Dyn default), 1 Bastankhah")],
+            access(|m| i32::from(m.params.wake.boundary == RotorBoundary::Bastankhah),
+                   |m, v| { m.params.wake.boundary = if v == 1 { RotorBoundary::Bastankhah } else { RotorBoundary::Jimenez }; Ok(()) });
+        WAKE_STEADY_INITIAL = 39, "wake.steady_initial", Boolean, Parameter, Fixed,
+            [describe("Start from the analytic steady wakes (false: FOWFSim-Dyn free-stream start)")],
+            access(|m| m.params.wake.initial == WakeInit::Steady,
+                   |m, v| { m.params.wake.initial = if v { WakeInit::Steady } else { WakeInit::Freestream }; Ok(()) });
+        WAKE_FREESTREAM_ACCEL = 40, "wake.freestream_acceleration", Boolean, Parameter, Fixed,
+            [describe("Include dV/dt of the free stream in the wake equation (FOWFSim-Dyn: off)")],
+            field(|m| m.params.wake.freestream_acceleration);
+        WAKE_ADDED_MIXING = 41, "wake.added_mixing", Real, Parameter, Fixed,
+            [unit("1", None), limits(WakeParams::ADDED_MIXING.min, WakeParams::ADDED_MIXING.max),
+             describe("Wake-added mixing k_m: a wake's width slope is slope (1 + k_m deficit of the shedding turbine's inflow); 0 = FOWFSim-Dyn")],
+            field(|m| m.params.wake.added_mixing);
+        WAKE_INITIAL_DIAMETER = 42, "wake.initial_diameter_factor", Real, Parameter, Fixed,
+            [unit("1", None),
+             limits(WakeParams::INITIAL_DIAMETER_FACTOR.min, WakeParams::INITIAL_DIAMETER_FACTOR.max),
+             describe("Initial wake diameter / D (near-wake expansion; the momentum deficit scales with its square); 1 = FOWFSim-Dyn")],
+            field(|m| m.params.wake.initial_diameter_factor);
+        MAX_STEP = 50, "solver.max_step", Real, Parameter, Fixed,
+            [unit("s", None), limits(FarmParams::MAX_STEP.min, FarmParams::MAX_STEP.max),
+             describe("Largest internal RK4 step")],
+            field(|m| m.params.max_step);
+        SNAPSHOT_TIME = 60, "snapshot.time", Real, Parameter, Fixed,
+            [unit("s", None), limits(-1.0, 1e7),
+             describe("Write the farm's velocity field to snapshot.file at the first step ending at or after this time (< 0: never)")],
+            field(|m| m.snapshot.time);
+        SNAPSHOT_FILE = 61, "snapshot.file", String, Parameter, Fixed,
+            [describe("CSV file for the velocity snapshot (x, y, u, v); empty: none")],
+            field(|m| m.snapshot.file);
+        SNAPSHOT_SPACING = 62, "snapshot.spacing", Real, Parameter, Fixed,
+            [unit("m", None), limits(1.0, 1000.0), describe("Grid spacing of the velocity snapshot")],
+            field(|m| m.snapshot.spacing);
     }
+    indexed(stride = 1000, count = |m| m.controls.len(), prefix = "turbine[{}].") {
+        T_AXIAL_INDUCTION = 1, "axial_induction", Real, Input, Continuous,
+            [limits(Controls::AXIAL_INDUCTION.min, Controls::AXIAL_INDUCTION.max),
+             describe("Axial induction factor (actuation_mode 0)")],
+            field(|m, i| m.controls[i].axial_induction);
+        T_PITCH = 2, "pitch", Real, Input, Continuous,
+            [unit("rad", Some("deg")), limits(Controls::PITCH.min, Controls::PITCH.max),
+             describe("Collective blade pitch, + toward feather (actuation_mode 1)")],
+            field(|m, i| m.controls[i].pitch);
+        T_TORQUE = 3, "generator_torque", Real, Input, Continuous,
+            [unit("N.m", Some("kN.m")),
+             limits(Controls::GENERATOR_TORQUE.min, Controls::GENERATOR_TORQUE.max),
+             describe("Generator torque on the high-speed shaft (actuation_mode 1)")],
+            field(|m, i| m.controls[i].generator_torque);
+        T_YAW = 4, "yaw", Real, Input, Continuous,
+            [unit("rad", Some("deg")), limits(Controls::YAW.min, Controls::YAW.max),
+             describe("Nacelle yaw from +x, positive toward +y")],
+            field(|m, i| m.controls[i].yaw);
+        T_INITIAL_X = 10, "initial_x", Real, Parameter, Fixed,
+            [unit("m", None), limits(-POSITION_LIMIT, POSITION_LIMIT), describe("Initial platform x")],
+            field(|m, i| m.sites[i].initial[0]);
+        T_INITIAL_Y = 11, "initial_y", Real, Parameter, Fixed,
+            [unit("m", None), limits(-POSITION_LIMIT, POSITION_LIMIT), describe("Initial platform y")],
+            field(|m, i| m.sites[i].initial[1]);
+        T_NEUTRAL_X = 12, "neutral_x", Real, Parameter, Fixed,
+            [unit("m", None), limits(-POSITION_LIMIT, POSITION_LIMIT),
+             describe("Neutral position x (centre of the anchor pattern)")],
+            field(|m, i| m.sites[i].neutral[0]);
+        T_NEUTRAL_Y = 13, "neutral_y", Real, Parameter, Fixed,
+            [unit("m", None), limits(-POSITION_LIMIT, POSITION_LIMIT), describe("Neutral position y")],
+            field(|m, i| m.sites[i].neutral[1]);
+        T_X = 20, "x", Real, Output, Continuous,
+            [unit("m", None), depends_on(vec![]), describe("Platform x (surge, downwind)")],
+            get(|m, i| m.output(i).position[0]);
+        T_Y = 21, "y", Real, Output, Continuous,
+            [unit("m", None), depends_on(vec![]), describe("Platform y (sway)")],
+            get(|m, i| m.output(i).position[1]);
+        T_VX = 22, "vx", Real, Output, Continuous,
+            [unit("m/s", None), depends_on(vec![]), describe("Platform velocity x")],
+            get(|m, i| m.output(i).velocity[0]);
+        T_VY = 23, "vy", Real, Output, Continuous,
+            [unit("m/s", None), depends_on(vec![]), describe("Platform velocity y")],
+            get(|m, i| m.output(i).velocity[1]);
+        T_WIND_NORMAL = 24, "wind_normal", Real, Output, Continuous,
+            [unit("m/s", None), depends_on(vec![]),
+             describe("Rotor-normal relative wind V_perp = |V_rel| cos(yaw - theta_rel)")],
+            get(|m, i| m.output(i).wind_normal);
+        T_WIND_SPEED = 25, "wind_speed", Real, Output, Continuous,
+            [unit("m/s", None), depends_on(vec![]), describe("Incident effective wind speed |V_i| (eq 4)")],
+            get(|m, i| { let o = m.output(i); o.inflow[0].hypot(o.inflow[1]) });
+        T_ROTOR_SPEED = 26, "rotor_speed", Real, Output, Continuous,
+            [unit("rad/s", Some("rpm")), depends_on(vec![]),
+             describe("Rotor speed (0 in actuation_mode 0, which has no rotor dynamics)")],
+            get(|m, i| m.output(i).rotor_speed);
+        T_GENERATOR_SPEED = 27, "generator_speed", Real, Output, Continuous,
+            [unit("rad/s", Some("rpm")), depends_on(vec![]),
+             describe("Generator speed (gearbox 97; 0 in actuation_mode 0)")],
+            get(|m, i| m.output(i).generator_speed);
+        T_THRUST = 28, "thrust", Real, Output, Continuous,
+            [unit("N", Some("kN")), depends_on(vec![]), describe("Thrust magnitude (eq 6)")],
+            get(|m, i| { let o = m.output(i); o.thrust[0].hypot(o.thrust[1]) });
+        T_POWER = 29, "power", Real, Output, Continuous,
+            [unit("W", Some("MW")), depends_on(vec![]),
+             describe("Power: eq 10 in actuation_mode 1; aerodynamic, uncapped, in mode 0")],
+            get(|m, i| m.output(i).power);
+        T_CT = 30, "ct", Real, Output, Continuous,
+            [depends_on(vec![]), describe("Thrust coefficient")],
+            get(|m, i| m.output(i).ct);
+        T_CP = 31, "cp", Real, Output, Continuous,
+            [depends_on(vec![]), describe("Power coefficient")],
+            get(|m, i| m.output(i).cp);
+        T_RELATIVE_YAW = 32, "relative_yaw", Real, Output, Continuous,
+            [unit("rad", Some("deg")), depends_on(vec![]), describe("Yaw relative to the relative wind")],
+            get(|m, i| m.output(i).relative_yaw);
+        T_INFLOW_U = 33, "inflow_u", Real, Output, Continuous,
+            [unit("m/s", None), depends_on(vec![]), describe("Incident effective wind, x component")],
+            get(|m, i| m.output(i).inflow[0]);
+        T_INFLOW_V = 34, "inflow_v", Real, Output, Continuous,
+            [unit("m/s", None), depends_on(vec![]), describe("Incident effective wind, y component")],
+            get(|m, i| m.output(i).inflow[1]);
+    }
+}
+
+/// The line-length range of the default mooring geometry.
+fn line_length_bounds() -> plant_model::Bounds {
+    plant_model::mooring::MooringParams::default().line_length_bounds()
+}
+
+/// The variable table of a plant FMU, with start values from `plant` (a default instance).
+pub fn table(plant: &Plant) -> VarTable {
     let mut units = standard_units();
     units.push(fmi2::UnitDef {
         name: "1",
         base: [0; 8],
         display: vec![],
     });
+    let n = plant.controls.len();
     VarTable {
         model_name: "plant".into(),
         model_identifier: MODEL_IDENTIFIER.into(),
         description: format!(
-            "FOWFSim-Dyn floating offshore wind farm plant ({} turbine{}): dynamic wakes, surge/sway platforms on catenary moorings, NREL 5-MW rotors",
-            layout.len(),
-            if layout.len() == 1 { "" } else { "s" }
+            "FOWFSim-Dyn floating offshore wind farm plant ({n} turbine{}): dynamic wakes, surge/sway platforms on catenary moorings, NREL 5-MW rotors",
+            if n == 1 { "" } else { "s" }
         ),
         version: env!("CARGO_PKG_VERSION").into(),
-        variables: v,
+        variables: plant.variable_specs(),
         units,
         log_categories: standard_log_categories(),
         default_experiment: Some(DefaultExperiment {
@@ -592,9 +286,16 @@ pub fn variables(layout: &Layout) -> VarTable {
     }
 }
 
+/// The variable table of a plant FMU for `layout` (no resources: built-in tables).
+pub fn variables(layout: &plant_model::Layout) -> VarTable {
+    table(&Plant::new(layout))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::wind_source;
+    use plant_model::Layout;
 
     #[test]
     fn the_table_is_consistent_for_several_layouts() {
@@ -618,5 +319,55 @@ mod tests {
                 "fmpy's 1000-step rule"
             );
         }
+    }
+
+    #[test]
+    fn every_variable_answers_its_getter_and_parameters_their_setter() {
+        let mut p = Plant::new(&Layout::paper_1x3());
+        let t = table(&p);
+        for v in &t.variables {
+            let ok = match v.ty {
+                fmi2::ScalarType::Real => p.var_get_real(v.vr).map(|_| ()),
+                fmi2::ScalarType::Integer => p.var_get_integer(v.vr).map(|_| ()),
+                fmi2::ScalarType::Boolean => p.var_get_boolean(v.vr).map(|_| ()),
+                fmi2::ScalarType::String => p.var_get_string(v.vr).map(|_| ()),
+            };
+            assert!(ok.is_ok(), "{}: {ok:?}", v.name);
+            if v.start.is_some() {
+                let ok = match v.ty {
+                    fmi2::ScalarType::Real => p.var_set_real(v.vr, v.start_as_f64().unwrap()),
+                    fmi2::ScalarType::Integer => {
+                        p.var_set_integer(v.vr, v.start_as_f64().unwrap() as i32)
+                    }
+                    fmi2::ScalarType::Boolean => {
+                        p.var_set_boolean(v.vr, v.start_as_f64().unwrap() != 0.0)
+                    }
+                    fmi2::ScalarType::String => p.var_set_string(v.vr, String::new()),
+                };
+                assert!(ok.is_ok(), "{}: {ok:?}", v.name);
+            }
+        }
+        // A value reference of no variable is refused by name of its type.
+        assert!(p.var_get_real(999).is_err());
+        assert!(p.var_get_real(vr::WIND_SOURCE).is_err());
+    }
+
+    #[test]
+    fn start_values_are_the_library_defaults() {
+        let t = variables(&Layout::paper_1x3());
+        let start = |n: &str| t.by_name(n).unwrap().start_as_f64().unwrap();
+        let d = FarmParams::default();
+        assert_eq!(start("mooring.line_length"), d.mooring.line_length);
+        assert_eq!(
+            start("mooring.line_length"),
+            plant_model::reference::LINE_LENGTH
+        );
+        assert_eq!(start("solver.max_step"), d.max_step());
+        assert_eq!(start("wind.mean_u"), VonKarmanParams::default().mean_u);
+        assert_eq!(
+            start("turbine[1].generator_torque"),
+            plant_model::reference::RATED_GENERATOR_TORQUE
+        );
+        assert_eq!(start("wind.source"), f64::from(wind_source::VON_KARMAN));
     }
 }

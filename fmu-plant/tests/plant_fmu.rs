@@ -92,7 +92,7 @@ fn any_layout_from_resources_runs() {
     }
     let power = p.get_real(vr::FARM_POWER).unwrap();
     assert!(power.is_finite() && power > 1e6, "{power}");
-    let x4 = p.get_real(4 * vr::TURBINE + vr::T_X).unwrap();
+    let x4 = p.get_real(4 * vr::STRIDE + vr::T_X).unwrap();
     assert!((x4 - 714.0).abs() < 20.0, "{x4}");
 }
 
@@ -100,7 +100,7 @@ fn any_layout_from_resources_runs() {
 fn turbines_placed_on_each_other_fail_at_initialisation() {
     let table = Plant::variables(None).unwrap();
     let mut p = Plant::instantiate(None, &table).unwrap();
-    p.set_real(2 * vr::TURBINE + vr::T_NEUTRAL_X, 40.0).unwrap();
+    p.set_real(2 * vr::STRIDE + vr::T_NEUTRAL_X, 40.0).unwrap();
     let e = p.exit_initialization(&mut Log::new()).unwrap_err();
     assert!(
         e.message().contains("turbines 1 and 2") && e.message().contains("minimum 126"),
@@ -124,9 +124,9 @@ fn rotor_mode_with_start_values_runs_at_rated_power() {
     p.set_integer(vr::ACTUATION_MODE, 1).unwrap();
     p.set_integer(vr::WIND_SOURCE, 0).unwrap();
     p.exit_initialization(&mut Log::new()).unwrap();
-    let p1 = p.get_real(vr::TURBINE + vr::T_POWER).unwrap();
+    let p1 = p.get_real(vr::STRIDE + vr::T_POWER).unwrap();
     assert!((p1 - 5.0e6).abs() < 3e4, "{p1}");
-    let wg = p.get_real(vr::TURBINE + vr::T_GENERATOR_SPEED).unwrap();
+    let wg = p.get_real(vr::STRIDE + vr::T_GENERATOR_SPEED).unwrap();
     assert!(
         (wg * 60.0 / std::f64::consts::TAU - 1173.7).abs() < 0.5,
         "{wg}"

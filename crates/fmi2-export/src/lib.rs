@@ -77,6 +77,7 @@ mod model;
 pub mod runtime;
 mod state;
 pub mod uri;
+pub mod variables;
 
 pub use fmi2;
 pub use fmi2::abi;
@@ -87,6 +88,7 @@ pub use crate::log::{
 };
 pub use crate::model::{CoSimModel, ModelError, check_start_values};
 pub use crate::uri::resource_uri_to_path;
+pub use crate::variables::FieldValue;
 
 /// The names of the 34 functions [`export_fmu!`] emits, in the order of the FMI guide.
 pub const EXPORTED_FUNCTIONS: [&str; 34] = [

@@ -265,6 +265,17 @@ impl VarSpec {
             .describe(description)
     }
 
+    /// Sets the base type (the constructors start from Real).
+    pub fn of_type(mut self, ty: ScalarType) -> Self {
+        self.ty = ty;
+        self
+    }
+
+    /// Sets both limits of the range.
+    pub fn limits(self, min: f64, max: f64) -> Self {
+        self.range(Some(min), Some(max))
+    }
+
     /// Sets an optional (unit, display unit).
     pub fn with_unit(self, unit: Unit) -> Self {
         match unit {

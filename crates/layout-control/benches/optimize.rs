@@ -1,6 +1,6 @@
 //! The scenario-1 optimisation of the paper's 1x3 farm (2000 s episodes in axial-induction mode,
 //! a = 0.3, constant 14 m/s, GPS with the default settings and a 200-episode budget) on one core,
-//! against the same search on all cores. Bar (issue 5): <= 5 s on one core.
+//! against the same search on all cores. Bar (docs/validation.md §4.3): <= 5 s on one core.
 //!
 //! `cargo bench -p layout-control --bench optimize`
 

@@ -1,8 +1,8 @@
-//! Wake calibration of the `paper` preset (physics.md 7.2 item 1).
+//! Wake calibration of the `paper` preset (docs/farm-controller.md §5.2).
 //!
 //! The paper reports initial mean powers (5, 3, 3) MW for the aligned static 1x3 farm; stock
 //! FOWFSim-Dyn gives far shallower wakes. The steady Gaussian deficit of a wake at distance
-//! `dx` behind a turbine is, in FOWFSim-Dyn (physics.md 2.6 item 6),
+//! `dx` behind a turbine is, in FOWFSim-Dyn (docs/plant.md §3.6),
 //!
 //! ```text
 //! a_x(dx) = D^2 / (8 b(dx)^2) * (U - |V_rel| sqrt(1 - Ct)),     b(dx) = D (s dx / D + c)
@@ -33,10 +33,13 @@ use plant_model::aero::CpCtTable;
 use plant_model::farm::{ActuationMode, Controls, FarmModel, FarmParams};
 use plant_model::mooring::MooringSystem;
 use plant_model::mooring::{CatenaryLine, TensionTable};
+use plant_model::reference::{GEARBOX_RATIO, RATED_POWER};
 use plant_model::trim::{PitchBranch, available_power, rotor_trim_moored};
 use plant_model::wake::WakeInit;
 use plant_model::wind::WindField;
 use std::sync::Arc;
+use turbine_control::controller::AVAILABLE_POWER_SHARE;
+use turbine_control::params::GENERATOR_SPEED_REF_RPM;
 
 /// The steady state of a turbine controller's power regulator (mirrors `turbine-control`'s
 /// defaults; the end-to-end tests compare a real closed-loop run against it).
@@ -81,9 +84,9 @@ impl SteadyRegulator {
 impl Default for SteadyRegulator {
     fn default() -> Self {
         Self {
-            rotor_speed: 1130.0 / 97.0 * std::f64::consts::TAU / 60.0,
-            power_target: 5.0e6,
-            available_fraction: 0.97,
+            rotor_speed: GENERATOR_SPEED_REF_RPM / GEARBOX_RATIO * std::f64::consts::TAU / 60.0,
+            power_target: RATED_POWER,
+            available_fraction: AVAILABLE_POWER_SHARE,
         }
     }
 }

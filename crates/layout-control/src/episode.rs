@@ -17,7 +17,7 @@ use plant_model::mooring::{CatenaryLine, TensionTable};
 use plant_model::wind::WindField;
 use std::sync::Arc;
 
-/// Episode settings (defaults: physics.md 7.2 item 5).
+/// Episode settings (defaults: docs/farm-controller.md §2.3).
 #[derive(Debug, Clone)]
 pub struct Episode {
     /// The farm.

@@ -3,11 +3,12 @@
 //! and the resulting equilibrium positions become the turbines' targets.
 //!
 //! * [`episode`]: one episode — the farm in axial-induction mode (a = 0.3) under a constant
-//!   free stream for 2000 s with fixed yaws; the last 200 s are averaged (physics.md 7.2 items
-//!   4-5);
+//!   free stream for 2000 s with fixed yaws; the last 200 s are averaged
+//!   (docs/farm-controller.md §2);
 //! * [`objective`]: scenario 1 (maximise the sum of rotor-normal winds, the paper's
 //!   "alternative" formulation, because a-mode power is uncapped) and scenario 2 (minimise the
-//!   sum of squared yaws subject to the available power meeting the demand, items 7-8);
+//!   sum of squared yaws subject to the available power meeting the demand,
+//!   docs/farm-controller.md §3);
 //! * [`search`]: MATLAB-style GPS with 2N poll directions, mesh expansion 2 and contraction 0.5,
 //!   a mesh tolerance and an episode budget; the polls are evaluated in parallel (rayon) and the
 //!   result does not depend on the thread count (complete polls, ties broken by direction order).

@@ -5,7 +5,7 @@
 //!   power is not capped at rated).
 //! * Scenario 2, power tracking: minimise `sum_i gamma_i^2` (deg^2) subject to
 //!   `sum_i A_i >= (1 + h) P_demand`, `A_i = min(P_rated, m eta_g 0.5 rho A V_perp,i^3 Cp*)`
-//!   with `Cp* = 0.482` (physics.md 7.2 item 7), `m = 0.97` the share of the available power
+//!   with `Cp* = 0.482` (docs/farm-controller.md §3.2), `m = 0.97` the share of the available power
 //!   the turbine controller's regulator demands at most, and `h = 0.1` headroom so that the
 //!   turbines can hold their targets through the turbulence (at TI 0.036 the available power,
 //!   which goes with V^3, varies by about 11 %: without headroom the farm falls 5-6 % short of
@@ -38,13 +38,14 @@ pub struct PowerModel {
 
 impl Default for PowerModel {
     fn default() -> Self {
+        let rotor = plant_model::RotorParams::default();
         Self {
-            efficiency: 0.944,
-            air_density: 1.225,
-            diameter: 126.0,
+            efficiency: plant_model::reference::GENERATOR_EFFICIENCY,
+            air_density: rotor.air_density,
+            diameter: rotor.diameter,
             cp_max: 0.482,
-            rated: 5.0e6,
-            regulator_margin: 0.97,
+            rated: plant_model::reference::RATED_POWER,
+            regulator_margin: turbine_control::controller::AVAILABLE_POWER_SHARE,
             headroom: 0.1,
         }
     }

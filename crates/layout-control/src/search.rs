@@ -13,7 +13,7 @@ use crate::objective::Objective;
 use rayon::prelude::*;
 use std::collections::HashMap;
 
-/// Settings (defaults: physics.md 7.2 item 6, angles in radians).
+/// Settings (defaults: docs/farm-controller.md §4, angles in radians).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PatternSearch {
     /// Initial mesh size [rad] (4 deg).
@@ -268,7 +268,7 @@ mod tests {
     fn scenario_2_meets_the_demand_with_less_yaw() {
         // The stock FOWFSim-Dyn wake is too shallow for the paper's premise (its static row
         // already makes 14 MW available); a deeper wake (Gaussian width intercept 0.246,
-        // physics.md 7.2 item 1) gives the paper's situation of a static row short of 13 MW.
+        // docs/deviations.md D14) gives the paper's situation of a static row short of 13 MW.
         let mut params = FarmParams::default();
         params.wake.sigma_intercept = 0.246;
         let deep = Episode {

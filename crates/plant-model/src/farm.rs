@@ -17,7 +17,6 @@
 //! top-hat edge, or upstream of it) are skipped with a candidate list rebuilt every internal step;
 //! the exact truncation test is still applied per evaluation, so culling changes no number.
 
-use crate::ModelError;
 use crate::aero::{ActuatorDisc, CpCtTable};
 use crate::layout::Layout;
 use crate::mooring::{MooringParams, MooringSystem};
@@ -25,6 +24,7 @@ use crate::wake::{
     self, Boundary, RotorAverage, WakeForcing, WakeGrid, WakeInit, WakeParams, WakeView,
 };
 use crate::wind::{WindField, WindSample};
+use crate::{Bounds, ModelError};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
@@ -67,8 +67,8 @@ impl Default for RotorParams {
             diameter: 126.0,
             air_density: 1.225,
             drivetrain_inertia: 4.3703e7,
-            gearbox_ratio: 97.0,
-            generator_efficiency: 0.944,
+            gearbox_ratio: crate::reference::GEARBOX_RATIO,
+            generator_efficiency: crate::reference::GENERATOR_EFFICIENCY,
             cut_in_speed: 3.0,
             actuator_disc: ActuatorDisc::Vortex,
             initial_rotor_speed: 12.1 * std::f64::consts::TAU / 60.0,
@@ -99,6 +99,11 @@ pub struct PlatformParams {
     pub fixed: bool,
 }
 
+impl PlatformParams {
+    /// Range of the linear damper.
+    pub const LINEAR_DAMPING: Bounds = Bounds::new("platform.linear_damping", 0.0, 1e10, "N.s/m");
+}
+
 impl Default for PlatformParams {
     fn default() -> Self {
         Self {
@@ -112,7 +117,7 @@ impl Default for PlatformParams {
 }
 
 /// All model parameters.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FarmParams {
     /// Actuation mode.
@@ -129,13 +134,31 @@ pub struct FarmParams {
     pub max_step: f64,
 }
 
+impl Default for FarmParams {
+    fn default() -> Self {
+        Self {
+            actuation: ActuationMode::default(),
+            rotor: RotorParams::default(),
+            platform: PlatformParams::default(),
+            mooring: MooringParams::default(),
+            wake: WakeParams::default(),
+            max_step: Self::DEFAULT_MAX_STEP,
+        }
+    }
+}
+
 impl FarmParams {
+    /// Range of the internal step.
+    pub const MAX_STEP: Bounds = Bounds::new("solver.max_step", 1e-3, 2.0, "s");
+    /// The default internal step [s].
+    pub const DEFAULT_MAX_STEP: f64 = 0.5;
+
     /// The internal step bound [s].
     pub fn max_step(&self) -> f64 {
         if self.max_step > 0.0 {
             self.max_step
         } else {
-            0.5
+            Self::DEFAULT_MAX_STEP
         }
     }
 
@@ -174,16 +197,10 @@ impl FarmParams {
         crate::check_range("platform.mass", p.mass, 1e3, 1e10, "kg")?;
         crate::check_range("platform.added_mass", p.added_mass, 0.0, 1e10, "kg")?;
         crate::check_range("platform.drag_factor", p.drag_factor, 0.0, 1e9, "N.s2/m2")?;
-        crate::check_range(
-            "platform.linear_damping",
-            p.linear_damping,
-            0.0,
-            1e10,
-            "N.s/m",
-        )?;
+        PlatformParams::LINEAR_DAMPING.check(p.linear_damping)?;
         self.mooring.validate()?;
         self.wake.validate()?;
-        crate::check_range("solver.max_step", self.max_step(), 1e-3, 2.0, "s")?;
+        Self::MAX_STEP.check(self.max_step())?;
         Ok(())
     }
 }
@@ -202,34 +219,47 @@ pub struct Controls {
 }
 
 impl Default for Controls {
-    /// a = 0.3; the stall-side rated trim at 14 m/s for rotor mode (beta = -7.358 deg,
-    /// tau_g = 5 MW / (eta_g * 1173.7 rpm)); yaw 0.
+    /// a = 0.3; the stall-side rated trim at 14 m/s for rotor mode (beta = -7.358 deg, rated
+    /// generator torque); yaw 0.
     fn default() -> Self {
         Self {
             axial_induction: 0.3,
             pitch: (-7.358f64).to_radians(),
-            generator_torque: 5.0e6 / (0.944 * 1173.7 * std::f64::consts::TAU / 60.0),
+            generator_torque: crate::reference::RATED_GENERATOR_TORQUE,
             yaw: 0.0,
         }
     }
 }
 
 impl Controls {
+    /// Range of the axial induction.
+    pub const AXIAL_INDUCTION: Bounds = Bounds::new("axial_induction", 0.0, 0.5, "-");
+    /// Range of the pitch (+-30 deg).
+    pub const PITCH: Bounds = Bounds::new(
+        "pitch",
+        -30.0 * (std::f64::consts::PI / 180.0),
+        30.0 * (std::f64::consts::PI / 180.0),
+        "rad",
+    );
+    /// Range of the generator torque.
+    pub const GENERATOR_TORQUE: Bounds = Bounds::new("generator_torque", 0.0, 1.0e6, "N.m");
+    /// Range of the yaw.
+    pub const YAW: Bounds = Bounds::new(
+        "yaw",
+        -std::f64::consts::FRAC_PI_2,
+        std::f64::consts::FRAC_PI_2,
+        "rad",
+    );
+
     /// Range limits: (name, value, min, max, unit).
     pub fn limits(&self) -> [(&'static str, f64, f64, f64, &'static str); 4] {
-        use std::f64::consts::FRAC_PI_2;
         [
-            ("axial_induction", self.axial_induction, 0.0, 0.5, "-"),
-            (
-                "pitch",
-                self.pitch,
-                (-30f64).to_radians(),
-                30f64.to_radians(),
-                "rad",
-            ),
-            ("generator_torque", self.generator_torque, 0.0, 1.0e6, "N.m"),
-            ("yaw", self.yaw, -FRAC_PI_2, FRAC_PI_2, "rad"),
+            (Self::AXIAL_INDUCTION, self.axial_induction),
+            (Self::PITCH, self.pitch),
+            (Self::GENERATOR_TORQUE, self.generator_torque),
+            (Self::YAW, self.yaw),
         ]
+        .map(|(b, v)| (b.name, v, b.min, b.max, b.unit))
     }
 }
 

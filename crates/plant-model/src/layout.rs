@@ -87,7 +87,7 @@ impl Layout {
             columns: 3,
             spacing_x: 882.0,
             spacing_y: 882.0,
-            initial_offset_x: 84.0,
+            initial_offset_x: crate::reference::INITIAL_SURGE_OFFSET,
             initial_offset_y: 0.0,
         })
         .expect("valid")

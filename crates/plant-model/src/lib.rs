@@ -23,6 +23,7 @@ pub mod aero;
 pub mod farm;
 pub mod layout;
 pub mod mooring;
+pub mod reference;
 pub mod trim;
 pub mod wake;
 pub mod wind;
@@ -48,6 +49,40 @@ pub enum ModelError {
     /// The state became non-finite; the previous state is kept.
     #[error("{0}")]
     Diverged(String),
+}
+
+/// A named closed range with its unit: the limits a validator checks and an FMU table declares
+/// (the name is the parameter's name there too).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bounds {
+    /// Parameter name, e.g. `wake.expansion_constant`.
+    pub name: &'static str,
+    /// Lower limit.
+    pub min: f64,
+    /// Upper limit.
+    pub max: f64,
+    /// Unit of the limits, for messages (`-` for none).
+    pub unit: &'static str,
+}
+
+impl Bounds {
+    /// A range.
+    pub const fn new(name: &'static str, min: f64, max: f64, unit: &'static str) -> Self {
+        Self {
+            name,
+            min,
+            max,
+            unit,
+        }
+    }
+
+    /// Checks `value` against the range.
+    ///
+    /// # Errors
+    /// [`ModelError::Parameter`] naming the parameter, the value, the range and the unit.
+    pub fn check(&self, value: f64) -> Result<(), ModelError> {
+        check_range(self.name, value, self.min, self.max, self.unit)
+    }
 }
 
 /// Checks `lo <= value <= hi` (and finiteness), naming the parameter in the error.

@@ -60,7 +60,7 @@ pub struct MooringParams {
 impl Default for MooringParams {
     fn default() -> Self {
         Self {
-            line_length: 920.0,
+            line_length: crate::reference::LINE_LENGTH,
             weight_per_length: 9.81 * 108.63,
             axial_stiffness: 753.6e6,
             seabed_friction: 1.0,
@@ -73,20 +73,25 @@ impl Default for MooringParams {
 }
 
 impl MooringParams {
+    /// Range of the line length for this geometry: longer than the vertical span (the line
+    /// must reach the seabed), at most three fairlead-anchor chords.
+    pub fn line_length_bounds(&self) -> crate::Bounds {
+        let span = self.anchor_radius - self.fairlead_radius;
+        let chord = (span * span + self.vertical_span * self.vertical_span).sqrt();
+        crate::Bounds::new(
+            "mooring.line_length",
+            self.vertical_span + 1.0,
+            3.0 * chord,
+            "m",
+        )
+    }
+
     /// Checks physical ranges; the message names the parameter, its value and the limit.
     ///
     /// # Errors
     /// [`ModelError::Parameter`] for the first parameter out of range.
     pub fn validate(&self) -> Result<(), ModelError> {
-        let span = self.anchor_radius - self.fairlead_radius;
-        let chord = (span * span + self.vertical_span * self.vertical_span).sqrt();
-        crate::check_range(
-            "mooring.line_length",
-            self.line_length,
-            self.vertical_span + 1.0,
-            3.0 * chord,
-            "m",
-        )?;
+        self.line_length_bounds().check(self.line_length)?;
         crate::check_range(
             "mooring.weight_per_length",
             self.weight_per_length,

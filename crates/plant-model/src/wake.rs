@@ -41,6 +41,7 @@
 //! Bastankhah & Porte-Agel (2016), JFM 806; Crespo & Hernandez (1996), JWEIA 61;
 //! Niayifar & Porte-Agel (2016), Energies 9:741.
 
+use crate::Bounds;
 use serde::{Deserialize, Serialize};
 
 /// Finite-difference stencil of the advection term.
@@ -136,7 +137,7 @@ impl Default for WakeParams {
     fn default() -> Self {
         Self {
             expansion_constant: 0.08,
-            reference_speed: 14.0,
+            reference_speed: crate::reference::PAPER_MEAN_WIND,
             sigma_slope: 0.0250176061678923,
             sigma_intercept: 0.396350723166689,
             added_mixing: 0.0,
@@ -160,41 +161,33 @@ impl WakeParams {
     /// # Errors
     /// The first parameter out of range.
     pub fn validate(&self) -> Result<(), crate::ModelError> {
-        crate::check_range(
-            "wake.expansion_constant",
-            self.expansion_constant,
-            1e-4,
-            1.0,
-            "-",
-        )?;
-        crate::check_range(
-            "wake.reference_speed",
-            self.reference_speed,
-            1.0,
-            60.0,
-            "m/s",
-        )?;
-        crate::check_range("wake.sigma_slope", self.sigma_slope, 0.0, 1.0, "-")?;
-        crate::check_range("wake.sigma_intercept", self.sigma_intercept, 0.01, 5.0, "-")?;
-        crate::check_range("wake.added_mixing", self.added_mixing, 0.0, 50.0, "-")?;
-        crate::check_range(
-            "wake.initial_diameter_factor",
-            self.initial_diameter_factor,
-            0.5,
-            3.0,
-            "-",
-        )?;
-        crate::check_range(
-            "wake.rotor_points",
-            self.rotor_points as f64,
-            2.0,
-            10_000.0,
-            "-",
-        )?;
+        Self::EXPANSION_CONSTANT.check(self.expansion_constant)?;
+        Self::REFERENCE_SPEED.check(self.reference_speed)?;
+        Self::SIGMA_SLOPE.check(self.sigma_slope)?;
+        Self::SIGMA_INTERCEPT.check(self.sigma_intercept)?;
+        Self::ADDED_MIXING.check(self.added_mixing)?;
+        Self::INITIAL_DIAMETER_FACTOR.check(self.initial_diameter_factor)?;
+        Self::ROTOR_POINTS.check(self.rotor_points as f64)?;
         crate::check_range("wake.cell_diameters", self.cell_diameters, 0.05, 10.0, "-")?;
         crate::check_range("wake.end_cells", self.end_cells as f64, 0.0, 10.0, "-")?;
         Ok(())
     }
+
+    /// Range of `expansion_constant`.
+    pub const EXPANSION_CONSTANT: Bounds = Bounds::new("wake.expansion_constant", 1e-4, 1.0, "-");
+    /// Range of `reference_speed`.
+    pub const REFERENCE_SPEED: Bounds = Bounds::new("wake.reference_speed", 1.0, 60.0, "m/s");
+    /// Range of `sigma_slope`.
+    pub const SIGMA_SLOPE: Bounds = Bounds::new("wake.sigma_slope", 0.0, 1.0, "-");
+    /// Range of `sigma_intercept`.
+    pub const SIGMA_INTERCEPT: Bounds = Bounds::new("wake.sigma_intercept", 0.01, 5.0, "-");
+    /// Range of `added_mixing`.
+    pub const ADDED_MIXING: Bounds = Bounds::new("wake.added_mixing", 0.0, 50.0, "-");
+    /// Range of `initial_diameter_factor`.
+    pub const INITIAL_DIAMETER_FACTOR: Bounds =
+        Bounds::new("wake.initial_diameter_factor", 0.5, 3.0, "-");
+    /// Range of `rotor_points`.
+    pub const ROTOR_POINTS: Bounds = Bounds::new("wake.rotor_points", 2.0, 10_000.0, "-");
 
     /// Temporal expansion rate k_t [m/s].
     pub fn expansion_rate(&self) -> f64 {

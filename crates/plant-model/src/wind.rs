@@ -14,7 +14,7 @@
 //! FOWFSim-Dyn assumes a spatially uniform free stream: every turbine sees `V(t)` at the same
 //! instant.
 
-use crate::ModelError;
+use crate::{Bounds, ModelError};
 use rand::{Rng, SeedableRng};
 use serde::{Deserialize, Serialize};
 
@@ -54,7 +54,7 @@ pub struct VonKarmanParams {
 impl Default for VonKarmanParams {
     fn default() -> Self {
         Self {
-            mean_u: 14.0,
+            mean_u: crate::reference::PAPER_MEAN_WIND,
             mean_v: 0.0,
             turbulence_intensity: 0.036,
             length_scale: 170.0,
@@ -71,26 +71,34 @@ impl VonKarmanParams {
     /// # Errors
     /// The first parameter out of range, with its value and limits.
     pub fn validate(&self) -> Result<(), ModelError> {
-        crate::check_range("wind.mean_u", self.mean_u, 1.0, 60.0, "m/s")?;
-        crate::check_range("wind.mean_v", self.mean_v, -20.0, 20.0, "m/s")?;
+        Self::MEAN_U.check(self.mean_u)?;
+        Self::MEAN_V.check(self.mean_v)?;
+        Self::TURBULENCE_INTENSITY.check(self.turbulence_intensity)?;
+        Self::LENGTH_SCALE.check(self.length_scale)?;
+        Self::SAMPLE_INTERVAL.check(self.dt)?;
         crate::check_range(
-            "wind.turbulence_intensity",
-            self.turbulence_intensity,
-            0.0,
-            0.5,
-            "-",
-        )?;
-        crate::check_range("wind.length_scale", self.length_scale, 1.0, 1e4, "m")?;
-        crate::check_range("wind.dt", self.dt, 0.01, 10.0, "s")?;
-        crate::check_range(
-            "wind.duration",
+            Self::DURATION.name,
             self.duration,
-            10.0 * self.dt,
-            86_400.0,
-            "s",
+            Self::DURATION.min.max(10.0 * self.dt),
+            Self::DURATION.max,
+            Self::DURATION.unit,
         )?;
         Ok(())
     }
+
+    /// Range of the mean downwind speed.
+    pub const MEAN_U: Bounds = Bounds::new("wind.mean_u", 1.0, 60.0, "m/s");
+    /// Range of the mean lateral speed.
+    pub const MEAN_V: Bounds = Bounds::new("wind.mean_v", -20.0, 20.0, "m/s");
+    /// Range of the turbulence intensity.
+    pub const TURBULENCE_INTENSITY: Bounds =
+        Bounds::new("wind.turbulence_intensity", 0.0, 0.5, "-");
+    /// Range of the length scale.
+    pub const LENGTH_SCALE: Bounds = Bounds::new("wind.length_scale", 1.0, 1e4, "m");
+    /// Range of the sample interval `dt`.
+    pub const SAMPLE_INTERVAL: Bounds = Bounds::new("wind.sample_interval", 0.01, 10.0, "s");
+    /// Range of the period (at least 10 samples as well).
+    pub const DURATION: Bounds = Bounds::new("wind.duration", 10.0, 86_400.0, "s");
 
     /// `S_u(f)` [m^2 s^-2 Hz^-1].
     pub fn spectrum_u(&self, f: f64) -> f64 {

@@ -72,6 +72,17 @@ pub struct Targets {
     pub power: f64,
 }
 
+/// Share of the available power the regulator asks for: the 3 % left over keeps the rotor on the
+/// stable side of its power curve when the wind dips between samples.
+pub const AVAILABLE_POWER_SHARE: f64 = 0.97;
+
+/// Smallest power target the regulator plans for [W]: below it the rotor has no trim worth
+/// tracking.
+pub const MIN_POWER_TARGET: f64 = 0.05e6;
+
+/// Share of the speed reference below which the power demand falls with the speed squared.
+pub const SPEED_DROOP_START: f64 = 0.97;
+
 /// Commands to the plant.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Commands {
@@ -281,7 +292,10 @@ impl TurbineController {
     /// Clips the target to the reachable range and builds the schedule from `y_from` to it.
     fn reschedule(&mut self, y_from: f64, target: &Targets, wind: f64) -> Result<(), ControlError> {
         let avail = available_power(&self.data, wind, self.rotor_ref());
-        let power = target.power.min(0.97 * avail).max(0.05e6);
+        let power = target
+            .power
+            .min(AVAILABLE_POWER_SHARE * avail)
+            .max(MIN_POWER_TARGET);
         if power < target.power {
             self.diag.events.push(format!(
                 "power target {:.3} MW above the {:.3} MW available at {wind:.2} m/s: using {:.3} MW",
@@ -312,7 +326,8 @@ impl TurbineController {
                     Ok(op) if op.inputs[1].abs() <= yaw_lim => {
                         // A 2 deg margin of available power at the trim yaw.
                         let yaw = op.inputs[1].abs() + 2f64.to_radians();
-                        let at_yaw = 0.97 * available_power(data, wind * yaw.cos(), w_ref);
+                        let at_yaw =
+                            AVAILABLE_POWER_SHARE * available_power(data, wind * yaw.cos(), w_ref);
                         if at_yaw >= p {
                             return Some((p, op.inputs[1]));
                         }
@@ -321,7 +336,7 @@ impl TurbineController {
                     Ok(_) => return None,
                     Err(_) => p *= 0.85,
                 }
-                if p < 0.05e6 {
+                if p < MIN_POWER_TARGET {
                     return None;
                 }
             }
@@ -357,7 +372,7 @@ impl TurbineController {
             }
         }
         // Largest yaw at which the rotor still gives this power (bounds the planned yaw).
-        let ratio = (power / (0.97 * avail)).clamp(0.0, 1.0);
+        let ratio = (power / (AVAILABLE_POWER_SHARE * avail)).clamp(0.0, 1.0);
         self.yaw_power_limit = ratio.cbrt().acos();
         let n = self.params.schedule_points;
         let mut points = Vec::with_capacity(n);
@@ -654,12 +669,15 @@ impl TurbineController {
         let eta = self.data.params.rotor.generator_efficiency;
         let wg = generator_speed.max(p.generator_speed_min * 0.5);
         // The power the rotor can give at the current yaw (rotor-normal wind ~ wind cos(yaw),
-        // physics.md 7.2 item 8): demanding more under constant power would pull the rotor
+        // docs/controller.md §8): demanding more under constant power would pull the rotor
         // into stall. Below 97 % of the speed reference the demand falls with the speed
         // squared, which makes the torque law stabilising instead of destabilising.
         let wind = self.wind_filtered.unwrap_or(0.0) * yaw.cos();
-        let available = 0.97 * available_power(&self.data, wind.max(0.1), self.rotor_ref());
-        let speed_factor = (wg / (0.97 * p.generator_speed_ref)).min(1.0).powi(2);
+        let available =
+            AVAILABLE_POWER_SHARE * available_power(&self.data, wind.max(0.1), self.rotor_ref());
+        let speed_factor = (wg / (SPEED_DROOP_START * p.generator_speed_ref))
+            .min(1.0)
+            .powi(2);
         let demand = power.min(available) * speed_factor;
         self.power_demand = demand;
         let tau = if demand.is_finite() {

@@ -1,5 +1,5 @@
 //! The 15-state control-oriented floating-turbine model of the paper (Homer & Nagamune type,
-//! [P] ref. 42), as reconstructed in physics.md 5.1-5.3, with small-angle kinematics.
+//! the paper's ref. 42), as reconstructed in docs/controller.md §2.3, with small angles.
 //!
 //! States `X = [x, y, z, th_x, th_y, th_z, dx, dy, dz, dth_x, dth_y, dth_z, w_r, w_g, dtheta]`:
 //! the CG translation from its neutral position, ZYX Euler angles, their rates, rotor and
@@ -19,7 +19,7 @@
 //! fairlead-anchor span); thrust `0.5 rho A Ct |V_rel|^2 n` at the hub with its moment, and the
 //! rotor torque `0.5 rho A V_perp^3 Cp / w_r`. Calm water (no waves), as in the paper's study.
 //!
-//! Parameters (physics.md 5.3): M = 14,072,718 kg, CG 9.889 m below the still-water line,
+//! Parameters (docs/controller.md §2.4): M = 14,072,718 kg, CG 9.889 m below the still-water line,
 //! Ixx 1.1323e10, Iyy 1.1308e10, Izz 1.2284e10 kg m^2, OC4 drag coefficients, Ca 0.63/0.41 and
 //! 0.67 on the heave plates, J_r = 38,677,041 kg m^2 (so that J_r + N^2 J_g equals the plant's
 //! 43.70e6), J_g = 534.116, K_d = 8.676e8 N m/rad, C_d = 6.215e6 N m s/rad, the plant's mooring

@@ -179,7 +179,7 @@ mod tests {
         let op = trim(&m, 0.0, WR, 14.0, 5.0e6).unwrap();
         let lin = linearise(&m, &op);
         let deg = std::f64::consts::PI / 180.0;
-        // physics.md 5.7 (B's pitch column is per degree there). The mooring reference used a 1 m
+        // docs/validation.md §2.7 (B's pitch column is per degree there). The mooring reference used a 1 m
         // table and a spline, ours a 0.25 m Hermite: stiffness terms agree to ~1 %.
         assert!(close(lin.a[(2, 0)], -2.4326e-3, 0.02), "{}", lin.a[(2, 0)]);
         assert!(close(lin.a[(2, 2)], -4.4973e-2, 0.01), "{}", lin.a[(2, 2)]);

@@ -1,16 +1,18 @@
-//! Controller parameters (SI inside; the defaults are the paper's Table 1 and physics.md 7.2 item 9).
+//! Controller parameters (SI inside; the defaults are the paper's Table 1 and docs/controller.md §13).
 
 use crate::{ControlError, check_range};
+use plant_model::Bounds;
+use plant_model::reference::{GENERATOR_SPEED_MAX_RPM, GENERATOR_SPEED_MIN_RPM};
 use serde::{Deserialize, Serialize};
 
 /// Which prediction model the MPC uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum PredictionModelKind {
-    /// The plant-consistent 5-state model `[x, y, v_x, v_y, w_r]` (physics.md 5.4 item 1).
+    /// The plant-consistent 5-state model `[x, y, v_x, v_y, w_r]` (docs/controller.md §2.2).
     #[default]
     Reduced,
-    /// The 15-state floating-turbine model of the paper (physics.md 5.1-5.3, small angles).
+    /// The 15-state floating-turbine model of the paper (docs/controller.md §2.3, small angles).
     Floating15,
 }
 
@@ -68,7 +70,7 @@ pub struct ControllerParams {
     /// Relative margin the QP keeps inside the generator-speed range (0.03: the planned speed
     /// stays within 689-1138 rpm, so gusts between samples do not leave 669.3-1173.7 rpm).
     pub speed_margin: f64,
-    /// Surge offset limits from neutral [m] (0..95, physics.md 7.2 item 10).
+    /// Surge offset limits from neutral [m] (0..95, docs/deviations.md D25).
     pub surge_min: f64,
     /// Upper surge offset limit [m].
     pub surge_max: f64,
@@ -118,9 +120,9 @@ impl Default for ControllerParams {
             yaw_excursion_max: 8f64.to_radians(),
             torque_max: 47_402.91,
             torque_rate_max: 15_000.0,
-            generator_speed_min: 669.3 * rpm,
-            generator_speed_max: 1173.7 * rpm,
-            generator_speed_ref: 1130.0 * rpm,
+            generator_speed_min: GENERATOR_SPEED_MIN_RPM * rpm,
+            generator_speed_max: GENERATOR_SPEED_MAX_RPM * rpm,
+            generator_speed_ref: GENERATOR_SPEED_REF_RPM * rpm,
             speed_margin: 0.03,
             surge_min: 0.0,
             surge_max: 95.0,
@@ -138,36 +140,109 @@ impl Default for ControllerParams {
     }
 }
 
+/// The static ranges of the parameters an FMU exposes (the validator checks these, and the
+/// dependent limits on top; the FMU table declares them).
+impl ControllerParams {
+    /// Range of `sample_time`.
+    pub const SAMPLE_TIME: Bounds = Bounds::new("sample_time", 0.05, 10.0, "s");
+    /// Range of `prediction_horizon`.
+    pub const PREDICTION_HORIZON: Bounds =
+        Bounds::new("prediction_horizon", 2.0, 2000.0, "samples");
+    /// Range of `control_horizon` (and at most `prediction_horizon`).
+    pub const CONTROL_HORIZON: Bounds = Bounds::new("control_horizon", 1.0, 2000.0, "blocks");
+    /// Range of `weight_y`.
+    pub const WEIGHT_Y: Bounds = Bounds::new("weight_y", 0.0, 1e8, "1/m");
+    /// Range of `weight_generator_speed`.
+    pub const WEIGHT_GENERATOR_SPEED: Bounds =
+        Bounds::new("weight_generator_speed", 0.0, 1e8, "s/rad");
+    /// Range of `weight_pitch_rate`.
+    pub const WEIGHT_PITCH_RATE: Bounds = Bounds::new("weight_pitch_rate", 0.0, 1e8, "s/rad");
+    /// Range of `weight_yaw_rate`.
+    pub const WEIGHT_YAW_RATE: Bounds = Bounds::new("weight_yaw_rate", 0.0, 1e8, "s/rad");
+    /// Range of `weight_pitch`.
+    pub const WEIGHT_PITCH: Bounds = Bounds::new("weight_pitch", 0.0, 1e8, "1/rad");
+    /// Range of `weight_yaw`.
+    pub const WEIGHT_YAW: Bounds = Bounds::new("weight_yaw", 0.0, 1e8, "1/rad");
+    /// Range of `pitch_min` (Table 1: -30 deg).
+    pub const PITCH_MIN: Bounds = Bounds::new("pitch_min", -30.0 * DEG, 0.0, "rad");
+    /// Range of `pitch_max` (and at least `pitch_min`).
+    pub const PITCH_MAX: Bounds = Bounds::new("pitch_max", -30.0 * DEG, 30.0 * DEG, "rad");
+    /// Range of `pitch_rate_max`.
+    pub const PITCH_RATE_MAX: Bounds = Bounds::new("pitch_rate_max", 1e-4, 1.0, "rad/s");
+    /// Range of `yaw_max`.
+    pub const YAW_MAX: Bounds = Bounds::new("yaw_max", 1e-3, std::f64::consts::FRAC_PI_2, "rad");
+    /// Range of `yaw_rate_max`.
+    pub const YAW_RATE_MAX: Bounds = Bounds::new("yaw_rate_max", 1e-5, 0.2, "rad/s");
+    /// Range of `yaw_excursion_max` (and at most `yaw_max`).
+    pub const YAW_EXCURSION_MAX: Bounds = Bounds::new(
+        "yaw_excursion_max",
+        1e-3,
+        std::f64::consts::FRAC_PI_2,
+        "rad",
+    );
+    /// Range of `torque_max`.
+    pub const TORQUE_MAX: Bounds = Bounds::new("torque_max", 1.0, 1e6, "N.m");
+    /// Range of `torque_rate_max`.
+    pub const TORQUE_RATE_MAX: Bounds = Bounds::new("torque_rate_max", 1.0, 1e7, "N.m/s");
+    /// Range of `generator_speed_min` (and at most `generator_speed_max`).
+    pub const GENERATOR_SPEED_MIN: Bounds =
+        Bounds::new("generator_speed_min", 0.0, 1000.0, "rad/s");
+    /// Range of `generator_speed_max`.
+    pub const GENERATOR_SPEED_MAX: Bounds =
+        Bounds::new("generator_speed_max", 1.0, 1000.0, "rad/s");
+    /// Range of `generator_speed_ref` (and inside the speed range).
+    pub const GENERATOR_SPEED_REF: Bounds =
+        Bounds::new("generator_speed_ref", 0.0, 1000.0, "rad/s");
+    /// Range of `surge_min`.
+    pub const SURGE_MIN: Bounds = Bounds::new("surge_min", -500.0, 500.0, "m");
+    /// Range of `surge_max` (and at least `surge_min` + 1 m).
+    pub const SURGE_MAX: Bounds = Bounds::new("surge_max", -500.0, 500.0, "m");
+    /// Range of `start_delay`.
+    pub const START_DELAY: Bounds = Bounds::new("start_delay", 0.0, 1e6, "s");
+    /// Range of `schedule_points`.
+    pub const SCHEDULE_POINTS: Bounds = Bounds::new("schedule_points", 2.0, 20.0, "-");
+    /// Range of `max_invalid_samples`.
+    pub const MAX_INVALID_SAMPLES: Bounds = Bounds::new("max_invalid_samples", 0.0, 1000.0, "-");
+}
+
+/// The regulator's generator-speed reference [rpm] (3.7 % below the upper limit).
+pub const GENERATOR_SPEED_REF_RPM: f64 = 1130.0;
+
+/// One degree in radians (as `f64::to_radians` computes it).
+const DEG: f64 = std::f64::consts::PI / 180.0;
+
 impl ControllerParams {
     /// Checks every parameter; the error names it, its value and the limit.
     ///
     /// # Errors
     /// [`ControlError::Parameter`].
     pub fn validate(&self) -> Result<(), ControlError> {
-        check_range("sample_time", self.sample_time, 0.05, 10.0, "s")?;
-        check_range(
-            "prediction_horizon",
-            self.prediction_horizon as f64,
-            2.0,
-            2000.0,
-            "samples",
-        )?;
-        check_range(
-            "control_horizon",
+        let check = |b: Bounds, v: f64| {
+            b.check(v)
+                .map_err(|e| ControlError::Parameter(e.to_string()))
+        };
+        // Limits that depend on another parameter, checked after the static range.
+        let within = |b: Bounds, v: f64, lo: f64, hi: f64| {
+            check(b, v)?;
+            check_range(b.name, v, lo, hi, b.unit)
+        };
+        check(Self::SAMPLE_TIME, self.sample_time)?;
+        check(Self::PREDICTION_HORIZON, self.prediction_horizon as f64)?;
+        within(
+            Self::CONTROL_HORIZON,
             self.control_horizon as f64,
-            1.0,
+            Self::CONTROL_HORIZON.min,
             self.prediction_horizon as f64,
-            "blocks",
         )?;
-        for (n, v) in [
-            ("weight_y", self.weight_y),
-            ("weight_generator_speed", self.weight_generator_speed),
-            ("weight_pitch_rate", self.weight_pitch_rate),
-            ("weight_yaw_rate", self.weight_yaw_rate),
-            ("weight_pitch", self.weight_pitch),
-            ("weight_yaw", self.weight_yaw),
+        for (b, v) in [
+            (Self::WEIGHT_Y, self.weight_y),
+            (Self::WEIGHT_GENERATOR_SPEED, self.weight_generator_speed),
+            (Self::WEIGHT_PITCH_RATE, self.weight_pitch_rate),
+            (Self::WEIGHT_YAW_RATE, self.weight_yaw_rate),
+            (Self::WEIGHT_PITCH, self.weight_pitch),
+            (Self::WEIGHT_YAW, self.weight_yaw),
         ] {
-            check_range(n, v, 0.0, 1e8, "")?;
+            check(b, v)?;
         }
         if self.weight_y == 0.0 {
             return Err(ControlError::Parameter(
@@ -175,85 +250,51 @@ impl ControllerParams {
             ));
         }
         check_range("slack_weight", self.slack_weight, 1e-3, 1e12, "")?;
-        check_range(
-            "pitch_min",
-            self.pitch_min,
-            (-30.0f64).to_radians(),
-            0.0,
-            "rad",
-        )?;
-        check_range(
-            "pitch_max",
+        check(Self::PITCH_MIN, self.pitch_min)?;
+        within(
+            Self::PITCH_MAX,
             self.pitch_max,
             self.pitch_min,
-            30f64.to_radians(),
-            "rad",
+            Self::PITCH_MAX.max,
         )?;
-        check_range("pitch_rate_max", self.pitch_rate_max, 1e-4, 1.0, "rad/s")?;
-        check_range(
-            "yaw_max",
-            self.yaw_max,
-            1e-3,
-            std::f64::consts::FRAC_PI_2,
-            "rad",
-        )?;
-        check_range("yaw_rate_max", self.yaw_rate_max, 1e-5, 0.2, "rad/s")?;
-        check_range(
-            "yaw_excursion_max",
+        check(Self::PITCH_RATE_MAX, self.pitch_rate_max)?;
+        check(Self::YAW_MAX, self.yaw_max)?;
+        check(Self::YAW_RATE_MAX, self.yaw_rate_max)?;
+        within(
+            Self::YAW_EXCURSION_MAX,
             self.yaw_excursion_max,
-            1e-3,
+            Self::YAW_EXCURSION_MAX.min,
             self.yaw_max,
-            "rad",
         )?;
-        check_range("torque_max", self.torque_max, 1.0, 1e6, "N.m")?;
-        check_range("torque_rate_max", self.torque_rate_max, 1.0, 1e7, "N.m/s")?;
-        check_range(
-            "generator_speed_min",
+        check(Self::TORQUE_MAX, self.torque_max)?;
+        check(Self::TORQUE_RATE_MAX, self.torque_rate_max)?;
+        check(Self::GENERATOR_SPEED_MAX, self.generator_speed_max)?;
+        within(
+            Self::GENERATOR_SPEED_MIN,
             self.generator_speed_min,
-            0.0,
+            Self::GENERATOR_SPEED_MIN.min,
             self.generator_speed_max,
-            "rad/s",
         )?;
-        check_range(
-            "generator_speed_max",
-            self.generator_speed_max,
-            1.0,
-            1000.0,
-            "rad/s",
-        )?;
-        check_range(
-            "generator_speed_ref",
+        within(
+            Self::GENERATOR_SPEED_REF,
             self.generator_speed_ref,
             self.generator_speed_min,
             self.generator_speed_max,
-            "rad/s",
         )?;
-        check_range(
-            "surge_max",
+        check(Self::SURGE_MIN, self.surge_min)?;
+        within(
+            Self::SURGE_MAX,
             self.surge_max,
             self.surge_min + 1.0,
-            500.0,
-            "m",
+            Self::SURGE_MAX.max,
         )?;
         check_range("sway_max", self.sway_max, 1.0, 500.0, "m")?;
         check_range("trim_yaw_max", self.trim_yaw_max, 1e-3, self.yaw_max, "rad")?;
-        check_range("start_delay", self.start_delay, 0.0, 1e6, "s")?;
-        check_range(
-            "schedule_points",
-            self.schedule_points as f64,
-            2.0,
-            20.0,
-            "",
-        )?;
+        check(Self::START_DELAY, self.start_delay)?;
+        check(Self::SCHEDULE_POINTS, self.schedule_points as f64)?;
         check_range("reschedule_wind", self.reschedule_wind, 0.01, 10.0, "m/s")?;
         check_range("wind_filter_time", self.wind_filter_time, 0.0, 3600.0, "s")?;
-        check_range(
-            "max_invalid_samples",
-            self.max_invalid_samples as f64,
-            0.0,
-            1000.0,
-            "",
-        )?;
+        check(Self::MAX_INVALID_SAMPLES, self.max_invalid_samples as f64)?;
         check_range(
             "max_iterations",
             f64::from(self.max_iterations),

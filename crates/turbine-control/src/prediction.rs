@@ -3,7 +3,7 @@
 //! Inputs `u = [beta, gamma]` (collective pitch and nacelle yaw, rad), disturbance `v` = the
 //! incident wind speed along x at the rotor (m/s). The generator torque is not an MPC input: the
 //! constant-power law `tau_g = P_tar / (eta_g N w_r)` of eq (12) is folded into `f`, because that is
-//! what acts in closed loop (physics.md 5.6).
+//! what acts in closed loop (docs/controller.md §2.1).
 //!
 //! [`ReducedModel`] has the states `[x, y, v_x, v_y, w_r]` (surge and sway offsets from the neutral
 //! position, their rates, rotor speed) and exactly the physics of the plant's turbine module:

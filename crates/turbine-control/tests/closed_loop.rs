@@ -2,7 +2,7 @@
 //! turbine, no FMI), from y = 0 to y = 72 m and to y = -89 m, at constant 14 m/s and under the
 //! paper's turbulence (Von Karman, TI 0.036, L = 170 m, seed 1).
 //!
-//! Bars (issue 3): within 2 m of the target in at most 900 s and staying there (RMSE after
+//! Bars (docs/validation.md §4.1): within 2 m of the target in at most 900 s and staying there (RMSE after
 //! arrival <= 2 m); Table 1 saturations and rate limits at every sample, pitch <= 0, generator
 //! speed within 669.3-1173.7 rpm; electrical power within 2 % of its target whenever the wind
 //! allows.
