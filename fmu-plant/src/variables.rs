@@ -12,8 +12,11 @@
 use crate::{Plant, WIND_IN_U_BOUNDS, WIND_IN_V_BOUNDS};
 use fmi2::table::{standard_log_categories, standard_units};
 use fmi2::{DefaultExperiment, VarTable};
+use fmi2_export::ModelError;
 use plant_model::farm::{ActuationMode, Controls, FarmParams, PlatformParams};
-use plant_model::wake::{RotorAverage, RotorBoundary, Stencil, WakeInit, WakeParams};
+use plant_model::wake::{
+    RotorAverage, RotorBoundary, Stencil, Superposition, WakeInit, WakeParams,
+};
 use plant_model::wind::VonKarmanParams;
 
 /// `modelIdentifier` (binary name `plant.so`).
@@ -153,6 +156,11 @@ fmi2_export::variables! {
              limits(WakeParams::INITIAL_DIAMETER_FACTOR.min, WakeParams::INITIAL_DIAMETER_FACTOR.max),
              describe("Initial wake diameter / D (near-wake expansion; the momentum deficit scales with its square); 1 = FOWFSim-Dyn")],
             field(|m| m.params.wake.initial_diameter_factor);
+        WAKE_SUPERPOSITION = 43, "wake.superposition", Integer, Parameter, Fixed,
+            [limits(0.0, 2.0),
+             describe("Combination of the wakes at a rotor: 0 root sum of squares (eq 4, FOWFSim-Dyn), 1 linear sum, 2 largest deficit")],
+            access(|m| m.params.wake.superposition.code(),
+                   |m, v| { m.params.wake.superposition = Superposition::from_code(v).ok_or_else(|| ModelError::error(format!("wake.superposition = {v} outside [0, 2]")))?; Ok(()) });
         MAX_STEP = 50, "solver.max_step", Real, Parameter, Fixed,
             [unit("s", None), limits(FarmParams::MAX_STEP.min, FarmParams::MAX_STEP.max),
              describe("Largest internal RK4 step")],
@@ -248,6 +256,9 @@ fmi2_export::variables! {
         T_INFLOW_V = 34, "inflow_v", Real, Output, Continuous,
             [unit("m/s", None), depends_on(vec![]), describe("Incident effective wind, y component")],
             get(|m, i| m.output(i).inflow[1]);
+        T_TIP_SPEED_RATIO = 35, "tip_speed_ratio", Real, Output, Continuous,
+            [unit("1", None), depends_on(vec![]), describe("Tip-speed ratio lambda = w_r R / V_perp (rotor mode)")],
+            get(|m, i| m.output(i).tip_speed_ratio);
     }
 }
 

@@ -15,7 +15,7 @@
 //! spacing_y = 882.0
 //! initial_offset_x = 84.0
 //!
-//! [episode]                     # optional, defaults of physics.md 7.2 items 5-6
+//! [episode]                     # optional, defaults: docs/farm-controller.md §2.3, §4
 //! wind = 14.0                   # m/s
 //! axial_induction = 0.3
 //! duration = 2000.0             # s
@@ -295,7 +295,7 @@ pub fn search_from(
     }
     let power_target = match objective_kind {
         // Scenario 1 asks for rated power: the turbine controller limits the demand to what its
-        // rotor can give, online (physics.md 7.2 item 8).
+        // rotor can give, online (docs/farm-controller.md §3.3).
         Objective::MaxWind => vec![power.rated; n],
         Objective::PowerTracking { .. } => objective_kind.dispatch(&r.best),
     };

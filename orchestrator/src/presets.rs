@@ -1,6 +1,6 @@
 //! Plant parameter presets shared by `optimize` and `reproduce`.
 //!
-//! * `fowfsim`: the stock FOWFSim-Dyn parameters (physics.md 2.8), 920 m mooring lines.
+//! * `fowfsim`: the stock FOWFSim-Dyn parameters (docs/plant.md §3.9), 920 m mooring lines.
 //! * `paper`: the wake calibrated so that the aligned static 1x3 farm's steady powers are the
 //!   paper's (5, 3, 3) MW ([`layout_control::calibrate`]). The calibration runs every time the
 //!   preset is resolved (about 0.2 s): its numbers are never typed in anywhere. Its optimiser

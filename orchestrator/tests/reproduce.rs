@@ -56,7 +56,7 @@ fn paper_preset_reproduces_the_case_study_within_the_bars() {
         "{}",
         String::from_utf8_lossy(&run.stderr)
     );
-    // Every file of the issue.
+    // Every file the reproduction writes (docs/validation.md §4.2).
     let dir = out.join("paper");
     for f in [
         "calibration.json",
@@ -111,7 +111,7 @@ fn paper_preset_reproduces_the_case_study_within_the_bars() {
     }
     let report = std::fs::read_to_string(out.join("REPORT.md")).unwrap();
     assert!(report.contains("fig10_s1_contours.png") && report.contains("s1_energy_gain"));
-    // Exactly the rows of the issue, in order.
+    // Exactly the rows of the comparison table (docs/validation.md §3.1), in order.
     let rows = table(&out.join("paper_comparison.csv"));
     let mut want: Vec<String> = (1..=3).map(|i| format!("initial_power_{i}")).collect();
     for s in ["s1", "s2"] {
