@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="plant" guid="{38549a5f-98fa-5154-aad9-027199915456}" description="FOWFSim-Dyn floating offshore wind farm plant (3 turbines): dynamic wakes, surge/sway platforms on catenary moorings, NREL 5-MW rotors" version="0.1.0" generationTool="fowf-fmu fmi2 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="plant" guid="{46c1ab67-18c9-5b17-ab63-5a20462d0e6a}" description="FOWFSim-Dyn floating offshore wind farm plant (3 turbines): dynamic wakes, surge/sway platforms on catenary moorings, NREL 5-MW rotors" version="0.1.0" generationTool="fowf-fmu fmi2 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="plant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">

@@ -110,7 +110,7 @@ impl Controller {
 }
 
 impl CoSimModel for Controller {
-    fn variables(_resources: Option<&Path>) -> Result<VarTable, String> {
+    fn variables(_resources: Option<&Path>) -> Result<VarTable, ModelError> {
         Ok(variables::variables())
     }
 

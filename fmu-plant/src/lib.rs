@@ -37,7 +37,7 @@ pub const WIND_FILE: &str = "wind_reference.csv";
 ///
 /// # Errors
 /// An unreadable or invalid farm file, with its path.
-pub fn layout_from_resources(resources: Option<&Path>) -> Result<Layout, String> {
+pub fn layout_from_resources(resources: Option<&Path>) -> Result<Layout, ModelError> {
     match resources {
         Some(dir) => {
             let path = dir.join(FARM_FILE);
@@ -45,8 +45,9 @@ pub fn layout_from_resources(resources: Option<&Path>) -> Result<Layout, String>
                 return Ok(Layout::paper_1x3());
             }
             let text = std::fs::read_to_string(&path)
-                .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-            Layout::from_toml(&text).map_err(|e| format!("{}: {e}", path.display()))
+                .map_err(|e| ModelError::error(format!("cannot read {}: {e}", path.display())))?;
+            Layout::from_toml(&text)
+                .map_err(|e| ModelError::error(format!("{}: {e}", path.display())))
         }
         None => Ok(Layout::paper_1x3()),
     }
@@ -262,12 +263,12 @@ impl Plant {
 }
 
 impl CoSimModel for Plant {
-    fn variables(resources: Option<&Path>) -> Result<VarTable, String> {
+    fn variables(resources: Option<&Path>) -> Result<VarTable, ModelError> {
         Ok(variables::variables(&layout_from_resources(resources)?))
     }
 
     fn instantiate(resources: Option<&Path>, _table: &VarTable) -> Result<Self, ModelError> {
-        let layout = layout_from_resources(resources).map_err(ModelError::error)?;
+        let layout = layout_from_resources(resources)?;
         let mut plant = Plant::new(&layout);
         if let Some(dir) = resources {
             plant.load_resources(dir)?;

@@ -66,14 +66,14 @@ mod tempdir {
 #[test]
 fn a_corrupt_farm_file_is_named_with_its_line() {
     let d = resources("[grid]\nrows = 1\ncolumns = \n");
-    let e = Plant::variables(Some(d.path())).unwrap_err();
+    let e = Plant::variables(Some(d.path())).unwrap_err().to_string();
     assert!(e.contains("farm.toml") && e.contains("line 3"), "{e}");
 }
 
 #[test]
 fn a_farm_with_zero_turbines_is_refused() {
     let d = resources("[grid]\nrows = 0\ncolumns = 3\nspacing_x = 882\nspacing_y = 882\n");
-    let e = Plant::variables(Some(d.path())).unwrap_err();
+    let e = Plant::variables(Some(d.path())).unwrap_err().to_string();
     assert!(e.contains("no turbine"), "{e}");
 }
 

@@ -102,29 +102,98 @@ fn unit_suffix(spec: &VarSpec) -> String {
     spec.unit.map(|u| format!(" {u}")).unwrap_or_default()
 }
 
-fn range_check(spec: &VarSpec, x: f64, shown: &str) -> Result<(), String> {
+/// Why a `fmi2Get*`/`fmi2Set*` value was refused (the message goes to the FMI log).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub(crate) enum ValueError {
+    /// No variable has this value reference.
+    #[error("unknown value reference {0}")]
+    UnknownReference(u32),
+    /// The variable has another base type than the function called.
+    #[error("variable '{name}' (vr {vr}) is {actual}, not {called}")]
+    WrongType {
+        /// Variable name.
+        name: String,
+        /// Value reference.
+        vr: u32,
+        /// The variable's type.
+        actual: &'static str,
+        /// The type of the function called.
+        called: &'static str,
+    },
+    /// The causality/variability rules forbid setting it now.
+    #[error("{what} cannot be set{when}")]
+    NotSettable {
+        /// `variability causality 'name'`.
+        what: String,
+        /// ` after initialization`, ` in state ...` or empty.
+        when: String,
+    },
+    /// Outside `[min, max]`.
+    #[error("{name} = {shown}{unit} outside [{min}, {max}]")]
+    OutOfRange {
+        /// Variable name.
+        name: String,
+        /// The value as written.
+        shown: String,
+        /// ` unit` or empty.
+        unit: String,
+        /// Lower limit as written.
+        min: String,
+        /// Upper limit as written.
+        max: String,
+    },
+    /// A NaN or infinite Real set by the importer.
+    #[error("{name}: value {value} is not finite")]
+    NotFinite {
+        /// Variable name.
+        name: String,
+        /// The value.
+        value: f64,
+    },
+    /// A NaN or infinite Real from the model, withheld from the importer.
+    #[error("{name} = {value} is not finite (model output withheld)")]
+    OutputNotFinite {
+        /// Variable name.
+        name: String,
+        /// The value.
+        value: f64,
+    },
+    /// A String value that is NULL or not UTF-8.
+    #[error("{name}: value is {problem}")]
+    BadString {
+        /// Variable name.
+        name: String,
+        /// `NULL` or `not valid UTF-8`.
+        problem: &'static str,
+    },
+}
+
+fn range_check(spec: &VarSpec, x: f64, shown: &str) -> Result<(), ValueError> {
     let below = spec.min.is_some_and(|lo| x < lo);
     let above = spec.max.is_some_and(|hi| x > hi);
     if below || above {
-        return Err(format!(
-            "{} = {shown}{} outside [{}, {}]",
-            spec.name,
-            unit_suffix(spec),
-            fmt_limit(spec.min, "-inf"),
-            fmt_limit(spec.max, "inf")
-        ));
+        return Err(ValueError::OutOfRange {
+            name: spec.name.clone(),
+            shown: shown.to_string(),
+            unit: unit_suffix(spec),
+            min: fmt_limit(spec.min, "-inf"),
+            max: fmt_limit(spec.max, "inf"),
+        });
     }
     Ok(())
 }
 
-fn check_real(spec: &VarSpec, v: f64) -> Result<(), String> {
+fn check_real(spec: &VarSpec, v: f64) -> Result<(), ValueError> {
     if !v.is_finite() {
-        return Err(format!("{}: value {v} is not finite", spec.name));
+        return Err(ValueError::NotFinite {
+            name: spec.name.clone(),
+            value: v,
+        });
     }
     range_check(spec, v, &fmt_num(v))
 }
 
-fn check_integer(spec: &VarSpec, v: i32) -> Result<(), String> {
+fn check_integer(spec: &VarSpec, v: i32) -> Result<(), ValueError> {
     range_check(spec, f64::from(v), &v.to_string())
 }
 
@@ -502,25 +571,25 @@ impl<M: CoSimModel> Instance<M> {
 
     // ----- variable access ----------------------------------------------------------------
 
-    fn lookup(&self, vr: u32, ty: ScalarType) -> Result<&VarSpec, String> {
+    fn lookup(&self, vr: u32, ty: ScalarType) -> Result<&VarSpec, ValueError> {
         let spec = self
             .index
             .get(&vr)
             .map(|&i| &self.table.variables[i])
-            .ok_or_else(|| format!("unknown value reference {vr}"))?;
+            .ok_or(ValueError::UnknownReference(vr))?;
         if spec.ty != ty {
-            return Err(format!(
-                "variable '{}' (vr {vr}) is {}, not {}",
-                spec.name,
-                type_name(spec.ty),
-                type_name(ty)
-            ));
+            return Err(ValueError::WrongType {
+                name: spec.name.clone(),
+                vr,
+                actual: type_name(spec.ty),
+                called: type_name(ty),
+            });
         }
         Ok(spec)
     }
 
     /// Causality/variability rules of the FMI guide, section 2, footnotes (1)-(3).
-    fn check_settable(&self, spec: &VarSpec) -> Result<(), String> {
+    fn check_settable(&self, spec: &VarSpec) -> Result<(), ValueError> {
         let input = spec.causality == Causality::Input;
         let ok = spec.variability != Variability::Constant
             && match self.state {
@@ -543,13 +612,14 @@ impl<M: CoSimModel> Instance<M> {
             spec.causality.xml_name(),
             spec.name
         );
-        Err(match (self.state, spec.causality, spec.variability) {
-            (_, _, Variability::Constant) => format!("{what} cannot be set"),
+        let when = match (self.state, spec.causality, spec.variability) {
+            (_, _, Variability::Constant) => String::new(),
             (FmiState::StepComplete, Causality::Parameter, Variability::Fixed) => {
-                format!("{what} cannot be set after initialization")
+                " after initialization".to_string()
             }
-            (state, _, _) => format!("{what} cannot be set in state {state}"),
-        })
+            (state, _, _) => format!(" in state {state}"),
+        };
+        Err(ValueError::NotSettable { what, when })
     }
 
     /// The shared Set* pipeline: every (vr, value) pair is checked first (unknown vr, type,
@@ -560,7 +630,7 @@ impl<M: CoSimModel> Instance<M> {
         ty: ScalarType,
         vrs: &[u32],
         values: &[T],
-        check: impl Fn(&VarSpec, T) -> Result<(), String>,
+        check: impl Fn(&VarSpec, T) -> Result<(), ValueError>,
         mut apply: impl FnMut(&mut M, u32, T) -> Result<(), ModelError>,
     ) {
         let mut ok = true;
@@ -570,7 +640,7 @@ impl<M: CoSimModel> Instance<M> {
                 check(spec, v)
             });
             if let Err(m) = r {
-                self.error(m);
+                self.error(m.to_string());
                 ok = false;
             }
         }
@@ -592,17 +662,17 @@ impl<M: CoSimModel> Instance<M> {
         vrs: &[u32],
         out: &mut [T],
         get: impl Fn(&M, u32) -> Result<T, ModelError>,
-        check: impl Fn(&VarSpec, T) -> Result<(), String>,
+        check: impl Fn(&VarSpec, T) -> Result<(), ValueError>,
     ) {
         for (&vr, slot) in vrs.iter().zip(out.iter_mut()) {
             let spec = match self.lookup(vr, ty) {
                 Ok(spec) => spec,
-                Err(m) => return self.error(m),
+                Err(m) => return self.error(m.to_string()),
             };
             match get(&self.model, vr) {
                 Ok(v) => match check(spec, v) {
                     Ok(()) => *slot = v,
-                    Err(m) => return self.error(m),
+                    Err(m) => return self.error(m.to_string()),
                 },
                 Err(e) => return self.model_failed(e, false),
             }
@@ -648,10 +718,14 @@ impl<M: CoSimModel> Instance<M> {
 
     pub(crate) fn set_string(&mut self, vrs: &[u32], values: &[Option<&CStr>]) {
         let check = |spec: &VarSpec, v: Option<&CStr>| match v {
-            None => Err(format!("{}: value is NULL", spec.name)),
-            Some(s) if s.to_str().is_err() => {
-                Err(format!("{}: value is not valid UTF-8", spec.name))
-            }
+            None => Err(ValueError::BadString {
+                name: spec.name.clone(),
+                problem: "NULL",
+            }),
+            Some(s) if s.to_str().is_err() => Err(ValueError::BadString {
+                name: spec.name.clone(),
+                problem: "not valid UTF-8",
+            }),
             Some(_) => Ok(()),
         };
         self.set_values(ScalarType::String, vrs, values, check, |m, vr, v| {
@@ -664,10 +738,10 @@ impl<M: CoSimModel> Instance<M> {
             if v.is_finite() {
                 Ok(())
             } else {
-                Err(format!(
-                    "{} = {v} is not finite (model output withheld)",
-                    spec.name
-                ))
+                Err(ValueError::OutputNotFinite {
+                    name: spec.name.clone(),
+                    value: v,
+                })
             }
         };
         self.get_values(ScalarType::Real, vrs, out, |m, vr| m.get_real(vr), check);
@@ -695,7 +769,7 @@ impl<M: CoSimModel> Instance<M> {
         self.strings.clear();
         for (&vr, slot) in vrs.iter().zip(out.iter_mut()) {
             if let Err(m) = self.lookup(vr, ScalarType::String) {
-                return self.error(m);
+                return self.error(m.to_string());
             }
             match self.model.get_string(vr) {
                 Ok(s) => {

@@ -104,7 +104,7 @@ pub trait CoSimModel: Sized + Send + Clone + 'static {
     /// # Errors
     /// A message saying why no table can be built (e.g. an unreadable farm file); the runtime
     /// logs it and `fmi2Instantiate` returns NULL.
-    fn variables(resources: Option<&Path>) -> Result<VarTable, String>;
+    fn variables(resources: Option<&Path>) -> Result<VarTable, ModelError>;
 
     /// A new instance whose variable values equal the table's start values (an importer that
     /// never calls `fmi2Set*` runs with exactly those). Also called by `fmi2Reset`.
@@ -235,7 +235,7 @@ pub trait CoSimModel: Sized + Send + Clone + 'static {
 /// # Errors
 /// Every mismatch (or failure to build the table or the instance), one message each.
 pub fn check_start_values<M: CoSimModel>(resources: Option<&Path>) -> Result<(), Vec<String>> {
-    let table = M::variables(resources).map_err(|e| vec![format!("variables(): {e}")])?;
+    let table = M::variables(resources).map_err(|e| vec![format!("variables(): {}", e.message())])?;
     let model =
         M::instantiate(resources, &table).map_err(|e| vec![format!("instantiate(): {e}")])?;
     let mut problems = Vec::new();

@@ -208,18 +208,32 @@ pub unsafe fn set_debug_logging<M: CoSimModel>(
 
 // ----- instantiation -----------------------------------------------------------------------
 
+/// Why `fmi2Instantiate` returns NULL.
+#[derive(Debug, thiserror::Error)]
+enum InstantiateError {
+    #[error(
+        "fmuType {0} is not supported: this FMU implements Co-Simulation only (fmi2CoSimulation = {fmi2CoSimulation})"
+    )]
+    NotCoSimulation(fmi2Type),
+    #[error("cannot build the variable table: {}", .0.message())]
+    Table(crate::ModelError),
+    #[error(transparent)]
+    InvalidTable(#[from] fmi2::table::TableProblems),
+    #[error("GUID mismatch: got {got}, expected {expected}")]
+    Guid { got: String, expected: String },
+    #[error("cannot instantiate the model: {}", .0.message())]
+    Model(crate::ModelError),
+}
+
 fn instantiate_inner<M: CoSimModel>(
     sink: &Sink,
     fmu_type: fmi2Type,
     guid: Option<String>,
     location: Option<String>,
     logging_on: bool,
-) -> Result<Box<Instance<M>>, String> {
+) -> Result<Box<Instance<M>>, InstantiateError> {
     if fmu_type != fmi2CoSimulation {
-        return Err(format!(
-            "fmuType {fmu_type} is not supported: this FMU implements Co-Simulation only \
-             (fmi2CoSimulation = {fmi2CoSimulation})"
-        ));
+        return Err(InstantiateError::NotCoSimulation(fmu_type));
     }
     // A missing or unusable folder is not an error here (FMPy passes a URI even when the FMU
     // has no resources/ folder); a model that needs resources reports `None` itself. So this
@@ -251,18 +265,15 @@ fn instantiate_inner<M: CoSimModel>(
             }
         },
     };
-    let table = M::variables(resources.as_deref())
-        .map_err(|e| format!("cannot build the variable table: {e}"))?;
-    table
-        .check()
-        .map_err(|p| format!("invalid variable table: {}", p.join("; ")))?;
+    let table = M::variables(resources.as_deref()).map_err(InstantiateError::Table)?;
+    table.check()?;
     let expected = fmi2::guid_of(&table);
     let got = guid.unwrap_or_else(|| "(NULL)".to_string());
     if got != expected {
-        return Err(format!("GUID mismatch: got {got}, expected {expected}"));
+        return Err(InstantiateError::Guid { got, expected });
     }
-    let model = M::instantiate(resources.as_deref(), &table)
-        .map_err(|e| format!("cannot instantiate the model: {}", e.message()))?;
+    let model =
+        M::instantiate(resources.as_deref(), &table).map_err(InstantiateError::Model)?;
     let mut inst = Box::new(Instance::new(
         model,
         table,
@@ -309,7 +320,7 @@ pub unsafe fn instantiate<M: CoSimModel>(
     }));
     let msg = match r {
         Ok(Ok(inst)) => return Box::into_raw(inst).cast(),
-        Ok(Err(msg)) => msg,
+        Ok(Err(e)) => e.to_string(),
         Err(payload) => {
             let text = payload_text(&*payload);
             drop_payload(payload);

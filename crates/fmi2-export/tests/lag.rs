@@ -106,7 +106,7 @@ fn lag_table() -> VarTable {
 }
 
 impl CoSimModel for Lag {
-    fn variables(_resources: Option<&Path>) -> Result<VarTable, String> {
+    fn variables(_resources: Option<&Path>) -> Result<VarTable, ModelError> {
         Ok(lag_table())
     }
 
@@ -1298,7 +1298,7 @@ fn serialization_and_derivatives_are_unsupported() {
 struct NoState(Lag);
 
 impl CoSimModel for NoState {
-    fn variables(r: Option<&Path>) -> Result<VarTable, String> {
+    fn variables(r: Option<&Path>) -> Result<VarTable, ModelError> {
         Ok(VarTable {
             can_get_and_set_fmu_state: false,
             ..Lag::variables(r)?

@@ -476,53 +476,8 @@ pub struct LogCategory {
     pub description: Option<String>,
 }
 
-/// `causality` of a [`ScalarVariable`] (default `local`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Deserialize)]
-#[serde(rename_all = "camelCase")]
-pub enum Causality {
-    /// `parameter`.
-    Parameter,
-    /// `calculatedParameter`.
-    CalculatedParameter,
-    /// `input`.
-    Input,
-    /// `output`.
-    Output,
-    /// `local` (the default).
-    #[default]
-    Local,
-    /// `independent` (the time variable).
-    Independent,
-}
-
-/// `variability` of a [`ScalarVariable`] (default `continuous`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Deserialize)]
-#[serde(rename_all = "camelCase")]
-pub enum Variability {
-    /// `constant`.
-    Constant,
-    /// `fixed`.
-    Fixed,
-    /// `tunable`.
-    Tunable,
-    /// `discrete`.
-    Discrete,
-    /// `continuous` (the default).
-    #[default]
-    Continuous,
-}
-
-/// `initial` of a [`ScalarVariable`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize)]
-#[serde(rename_all = "camelCase")]
-pub enum Initial {
-    /// `exact`.
-    Exact,
-    /// `approx`.
-    Approx,
-    /// `calculated`.
-    Calculated,
-}
+/// `causality`, `variability` and `initial`: the very types the FMU side writes.
+pub use fmi2::{Causality, Initial, Variability};
 
 /// Defines the public [`VariableType`] and the private `VariableChild` (the same variants plus
 /// `Annotations` and a catch-all) from one field list, so the two cannot drift apart.

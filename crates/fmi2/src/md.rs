@@ -29,60 +29,14 @@ impl<'a> ModelDescription<'a> {
     }
 }
 
-/// The GUID of a table: a name-based (SHA-1, version 5 layout) UUID over a canonical rendering of
-/// every attribute that the XML carries. An XML and a binary from different tables can therefore
-/// never be mixed up silently.
+/// The GUID of a table: a name-based UUID (version 5, SHA-1) over the table's
+/// `modelDescription.xml` as [`write_model_description`] writes it, with an empty `guid`
+/// attribute. The XML is deterministic byte for byte and carries every attribute of the table,
+/// so an XML and a binary from different tables can never be mixed up silently.
 pub fn guid_of(table: &VarTable) -> String {
-    let mut canon = String::new();
-    let _ = write!(
-        canon,
-        "{}|{}|{}|{}|{}|",
-        table.model_name,
-        table.model_identifier,
-        table.version,
-        table.description,
-        table.can_get_and_set_fmu_state
-    );
-    if let Some(de) = table.default_experiment {
-        let _ = write!(
-            canon,
-            "de:{:e}:{:e}:{:e}:{:?}|",
-            de.start_time, de.stop_time, de.step_size, de.tolerance
-        );
-    }
-    for v in &table.variables {
-        let _ = write!(
-            canon,
-            "{}:{}:{:?}:{:?}:{:?}:{:?}:{:?}:{:?}:{:?}:{:?}:{:?}:{}:{:?};",
-            v.name,
-            v.vr,
-            v.ty,
-            v.causality,
-            v.variability,
-            v.initial,
-            v.start,
-            v.unit,
-            v.display_unit,
-            v.min,
-            v.max,
-            v.description,
-            v.dependencies
-        );
-    }
-    let digest = sha1_smol::Sha1::from(canon.as_bytes()).digest().bytes();
-    let mut b = [0u8; 16];
-    b.copy_from_slice(&digest[..16]);
-    b[6] = (b[6] & 0x0f) | 0x50;
-    b[8] = (b[8] & 0x3f) | 0x80;
-    let hex: String = b.iter().map(|x| format!("{x:02x}")).collect();
-    format!(
-        "{{{}-{}-{}-{}-{}}}",
-        &hex[0..8],
-        &hex[8..12],
-        &hex[12..16],
-        &hex[16..20],
-        &hex[20..32]
-    )
+    let canonical = render(table, "");
+    let id = uuid::Uuid::new_v5(&uuid::Uuid::NAMESPACE_URL, canonical.as_bytes());
+    format!("{{{}}}", id.hyphenated())
 }
 
 /// Escapes text for an XML attribute value.
@@ -115,15 +69,18 @@ pub fn fmt_real(x: f64) -> String {
 ///
 /// `generation_date` is omitted on purpose: the file must not change unless the table does.
 pub fn write_model_description(table: &VarTable) -> String {
-    let md = ModelDescription::new(table);
-    let t = md.table;
+    render(table, &guid_of(table))
+}
+
+/// The XML of `table` with the given `guid` attribute.
+fn render(t: &VarTable, guid: &str) -> String {
     let mut x = String::new();
     let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
     let _ = writeln!(
         x,
         r#"<fmiModelDescription fmiVersion="2.0" modelName="{}" guid="{}" description="{}" version="{}" generationTool="{}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
         xml_escape(&t.model_name),
-        md.guid,
+        guid,
         xml_escape(&t.description),
         xml_escape(&t.version),
         GENERATION_TOOL

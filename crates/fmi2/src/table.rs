@@ -29,8 +29,9 @@ impl ScalarType {
     }
 }
 
-/// `causality` attribute.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+/// `causality` attribute (written by the table, read by the importer; default `local`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Deserialize)]
+#[serde(rename_all = "camelCase")]
 pub enum Causality {
     /// Set before initialisation (and during it), fixed or tunable afterwards.
     Parameter,
@@ -41,7 +42,10 @@ pub enum Causality {
     /// Read by the master.
     Output,
     /// Internal (exposed for inspection only).
+    #[default]
     Local,
+    /// The independent variable (time); read from other exporters' FMUs, never written here.
+    Independent,
 }
 
 impl Causality {
@@ -53,12 +57,14 @@ impl Causality {
             Causality::Input => "input",
             Causality::Output => "output",
             Causality::Local => "local",
+            Causality::Independent => "independent",
         }
     }
 }
 
-/// `variability` attribute.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+/// `variability` attribute (default `continuous`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Deserialize)]
+#[serde(rename_all = "camelCase")]
 pub enum Variability {
     /// Never changes.
     Constant,
@@ -69,6 +75,7 @@ pub enum Variability {
     /// Changes only at discrete instants.
     Discrete,
     /// Changes continuously (Real only).
+    #[default]
     Continuous,
 }
 
@@ -86,7 +93,8 @@ impl Variability {
 }
 
 /// `initial` attribute.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Deserialize)]
+#[serde(rename_all = "camelCase")]
 pub enum Initial {
     /// The start value is the initial value.
     Exact,
@@ -348,6 +356,7 @@ pub fn default_initial(causality: Causality, variability: Variability) -> Option
         (Causality::Output, _) => Some(Initial::Calculated),
         (Causality::Local, Variability::Constant) => Some(Initial::Exact),
         (Causality::Local, _) => Some(Initial::Calculated),
+        (Causality::Independent, _) => None,
     }
 }
 
@@ -419,9 +428,11 @@ impl VarTable {
     }
 
     /// Checks the table's internal consistency (unique names and value references, legal
-    /// causality/variability/initial combinations, start rules, declared units). Returns the
-    /// list of problems.
-    pub fn check(&self) -> Result<(), Vec<String>> {
+    /// causality/variability/initial combinations, start rules, declared units).
+    ///
+    /// # Errors
+    /// [`TableProblems`]: every problem found, one message each.
+    pub fn check(&self) -> Result<(), TableProblems> {
         let mut problems = Vec::new();
         let mut names = std::collections::HashSet::new();
         let mut vrs = std::collections::HashSet::new();
@@ -478,16 +489,51 @@ impl VarTable {
         if problems.is_empty() {
             Ok(())
         } else {
-            Err(problems)
+            Err(TableProblems(problems))
         }
     }
 }
 
-fn check_combination(v: &VarSpec) -> Result<(), String> {
+/// The problems [`VarTable::check`] found, one message each.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("invalid variable table: {}", .0.join("; "))]
+pub struct TableProblems(pub Vec<String>);
+
+impl TableProblems {
+    /// The messages.
+    pub fn iter(&self) -> impl Iterator<Item = &String> {
+        self.0.iter()
+    }
+}
+
+/// Why a variable's causality/variability/initial/start combination is illegal.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+enum CombinationError {
+    #[error("non-Real variables cannot be continuous")]
+    ContinuousNonReal,
+    #[error("illegal combination {0:?}/{1:?}")]
+    Illegal(Causality, Variability),
+    #[error("initial {0:?} not allowed for {1:?}/{2:?}")]
+    Initial(Option<Initial>, Causality, Variability),
+    #[error("a start value is required")]
+    StartRequired,
+    #[error("a start value is forbidden with initial=calculated")]
+    StartForbidden,
+    #[error("start value type does not match the variable type")]
+    StartType,
+    #[error("start {0} below min {1}")]
+    StartBelowMin(f64, f64),
+    #[error("start {0} above max {1}")]
+    StartAboveMax(f64, f64),
+    #[error("only outputs carry dependencies")]
+    Dependencies,
+}
+
+fn check_combination(v: &VarSpec) -> Result<(), CombinationError> {
     use Causality as C;
     use Variability as V;
     if v.ty != ScalarType::Real && v.variability == V::Continuous {
-        return Err("non-Real variables cannot be continuous".into());
+        return Err(CombinationError::ContinuousNonReal);
     }
     let allowed: &[Option<Initial>] = match (v.causality, v.variability) {
         (C::Parameter, V::Fixed | V::Tunable) => &[Some(Initial::Exact)],
@@ -509,26 +555,24 @@ fn check_combination(v: &VarSpec) -> Result<(), String> {
             Some(Initial::Approx),
         ],
         _ => {
-            return Err(format!(
-                "illegal combination {:?}/{:?}",
-                v.causality, v.variability
-            ));
+            return Err(CombinationError::Illegal(v.causality, v.variability));
         }
     };
     if !allowed.contains(&v.initial) {
-        return Err(format!(
-            "initial {:?} not allowed for {:?}/{:?}",
-            v.initial, v.causality, v.variability
+        return Err(CombinationError::Initial(
+            v.initial,
+            v.causality,
+            v.variability,
         ));
     }
     let needs_start =
         v.causality == C::Input || matches!(v.initial, Some(Initial::Exact | Initial::Approx));
     let forbids_start = v.initial == Some(Initial::Calculated);
     if needs_start && v.start.is_none() {
-        return Err("a start value is required".into());
+        return Err(CombinationError::StartRequired);
     }
     if forbids_start && v.start.is_some() {
-        return Err("a start value is forbidden with initial=calculated".into());
+        return Err(CombinationError::StartForbidden);
     }
     if let Some(s) = &v.start {
         let ok = matches!(
@@ -539,21 +583,21 @@ fn check_combination(v: &VarSpec) -> Result<(), String> {
                 | (Start::String(_), ScalarType::String)
         );
         if !ok {
-            return Err("start value type does not match the variable type".into());
+            return Err(CombinationError::StartType);
         }
         if let (Some(x), Some(lo)) = (v.start_as_f64(), v.min)
             && x < lo
         {
-            return Err(format!("start {x} below min {lo}"));
+            return Err(CombinationError::StartBelowMin(x, lo));
         }
         if let (Some(x), Some(hi)) = (v.start_as_f64(), v.max)
             && x > hi
         {
-            return Err(format!("start {x} above max {hi}"));
+            return Err(CombinationError::StartAboveMax(x, hi));
         }
     }
     if v.causality != C::Output && v.dependencies.is_some() {
-        return Err("only outputs carry dependencies".into());
+        return Err(CombinationError::Dependencies);
     }
     Ok(())
 }
