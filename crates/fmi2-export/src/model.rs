@@ -235,7 +235,8 @@ pub trait CoSimModel: Sized + Send + Clone + 'static {
 /// # Errors
 /// Every mismatch (or failure to build the table or the instance), one message each.
 pub fn check_start_values<M: CoSimModel>(resources: Option<&Path>) -> Result<(), Vec<String>> {
-    let table = M::variables(resources).map_err(|e| vec![format!("variables(): {}", e.message())])?;
+    let table =
+        M::variables(resources).map_err(|e| vec![format!("variables(): {}", e.message())])?;
     let model =
         M::instantiate(resources, &table).map_err(|e| vec![format!("instantiate(): {e}")])?;
     let mut problems = Vec::new();

@@ -272,8 +272,7 @@ fn instantiate_inner<M: CoSimModel>(
     if got != expected {
         return Err(InstantiateError::Guid { got, expected });
     }
-    let model =
-        M::instantiate(resources.as_deref(), &table).map_err(InstantiateError::Model)?;
+    let model = M::instantiate(resources.as_deref(), &table).map_err(InstantiateError::Model)?;
     let mut inst = Box::new(Instance::new(
         model,
         table,

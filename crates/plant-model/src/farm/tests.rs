@@ -1,4 +1,3 @@
-
 use super::*;
 
 fn model(params: FarmParams, wind: WindField) -> FarmModel {

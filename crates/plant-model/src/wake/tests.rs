@@ -1,4 +1,3 @@
-
 use super::*;
 
 const D: f64 = 126.0;
