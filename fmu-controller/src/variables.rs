@@ -1,7 +1,7 @@
 //! The controller FMU's variables (one instance per turbine): the one table of its interface
 //! ([`fmi2_export::variables!`]).
 //!
-//! Start values are read from the default [`Controller`] ([`ControllerParams::default()`], the
+//! Start values are read from the default [`Controller`] ([`ControllerParams::default()`](turbine_control::ControllerParams), the
 //! plant's [`FarmParams::default()`](plant_model::FarmParams) for the prediction model's
 //! mooring, and the paper's initial condition); ranges come from the validators'
 //! [`Bounds`](plant_model::Bounds). Parameters the plant FMU has too (`mooring.line_length`,

@@ -26,7 +26,7 @@ use std::sync::Arc;
 pub const FARM_FILE: &str = "farm.toml";
 /// Cp/Ct table file name inside `resources/`.
 pub const TABLE_FILE: &str = "cp_ct.csv";
-/// Longest communication step accepted [s] (one day; longer steps are almost surely a unit
+/// Longest communication step accepted \[s] (one day; longer steps are almost surely a unit
 /// mistake, and would be sub-stepped for minutes).
 pub const MAX_COMMUNICATION_STEP: f64 = 86_400.0;
 /// Reference wind file name inside `resources/`.
@@ -72,7 +72,7 @@ pub mod wind_source {
     pub const REFERENCE_SERIES: i32 = 3;
 }
 
-/// Initial and neutral position of one platform [m].
+/// Initial and neutral position of one platform \[m].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SitePositions {
     /// Initial platform position.
@@ -84,11 +84,11 @@ pub struct SitePositions {
 /// The velocity-snapshot request.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Snapshot {
-    /// Time of the snapshot [s] (< 0: never).
+    /// Time of the snapshot \[s] (< 0: never).
     pub time: f64,
     /// Output file (empty: none).
     pub file: String,
-    /// Grid spacing [m].
+    /// Grid spacing \[m].
     pub spacing: f64,
     /// Written already.
     pub done: bool,

@@ -39,7 +39,7 @@ enum Cmd {
         /// Farm layout file (grid or explicit list) for the plant.
         #[arg(long)]
         farm: Option<PathBuf>,
-        /// Output .fmu path (default target/fmu/<name>.fmu).
+        /// Output .fmu path (default `target/fmu/<name>.fmu`).
         #[arg(long)]
         out: Option<PathBuf>,
     },
@@ -62,12 +62,12 @@ fn cargo() -> Command {
     Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
 }
 
-fn run(cmd: &mut Command) -> Result<Vec<u8>, String> {
+fn run(cmd: &mut Command) -> anyhow::Result<Vec<u8>> {
     let out = cmd
         .output()
-        .map_err(|e| format!("cannot run {cmd:?}: {e}"))?;
+        .map_err(|e| anyhow::anyhow!("cannot run {cmd:?}: {e}"))?;
     if !out.status.success() {
-        return Err(format!(
+        return Err(anyhow::anyhow!(
             "{cmd:?} failed ({}):\n{}",
             out.status,
             String::from_utf8_lossy(&out.stderr)
@@ -76,19 +76,19 @@ fn run(cmd: &mut Command) -> Result<Vec<u8>, String> {
     Ok(out.stdout)
 }
 
-fn build_release(package: &str) -> Result<(), String> {
+fn build_release(package: &str) -> anyhow::Result<()> {
     let status = cargo()
         .current_dir(root())
         .args(["build", "--release", "--quiet", "-p", package])
         .status()
-        .map_err(|e| format!("cannot run cargo: {e}"))?;
+        .map_err(|e| anyhow::anyhow!("cannot run cargo: {e}"))?;
     if !status.success() {
-        return Err(format!("cargo build -p {package} failed"));
+        return Err(anyhow::anyhow!("cargo build -p {package} failed"));
     }
     Ok(())
 }
 
-fn describe_plant(farm: Option<&Path>, layout_out: Option<&Path>) -> Result<String, String> {
+fn describe_plant(farm: Option<&Path>, layout_out: Option<&Path>) -> anyhow::Result<String> {
     let exe = target_dir().join("release").join("plant-describe");
     let mut cmd = Command::new(&exe);
     if let Some(f) = farm {
@@ -97,15 +97,15 @@ fn describe_plant(farm: Option<&Path>, layout_out: Option<&Path>) -> Result<Stri
     if let Some(l) = layout_out {
         cmd.arg("--layout-out").arg(l);
     }
-    String::from_utf8(run(&mut cmd)?).map_err(|e| e.to_string())
+    String::from_utf8(run(&mut cmd)?).map_err(anyhow::Error::from)
 }
 
-fn describe_controller() -> Result<String, String> {
+fn describe_controller() -> anyhow::Result<String> {
     let exe = target_dir().join("release").join("controller-describe");
-    String::from_utf8(run(&mut Command::new(&exe))?).map_err(|e| e.to_string())
+    String::from_utf8(run(&mut Command::new(&exe))?).map_err(anyhow::Error::from)
 }
 
-fn md(check: bool) -> Result<(), String> {
+fn md(check: bool) -> anyhow::Result<()> {
     build_release("fmu-plant")?;
     build_release("fmu-controller")?;
     let files = [
@@ -113,7 +113,7 @@ fn md(check: bool) -> Result<(), String> {
         ("controller.xml", describe_controller()?),
     ];
     let dir = root().join("modelDescription");
-    std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
+    std::fs::create_dir_all(&dir).map_err(anyhow::Error::from)?;
     let mut drift = Vec::new();
     for (name, xml) in files {
         let path = dir.join(name);
@@ -122,7 +122,8 @@ fn md(check: bool) -> Result<(), String> {
             if check {
                 drift.push(path.display().to_string());
             } else {
-                std::fs::write(&path, xml).map_err(|e| format!("{}: {e}", path.display()))?;
+                std::fs::write(&path, xml)
+                    .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
                 println!("wrote {}", path.display());
             }
         } else {
@@ -130,7 +131,7 @@ fn md(check: bool) -> Result<(), String> {
         }
     }
     if !drift.is_empty() {
-        return Err(format!(
+        return Err(anyhow::anyhow!(
             "modelDescription drift (run `cargo xtask md`): {}",
             drift.join(", ")
         ));
@@ -144,28 +145,29 @@ struct Entry {
     executable: bool,
 }
 
-fn write_zip(out: &Path, entries: &[Entry]) -> Result<(), String> {
+fn write_zip(out: &Path, entries: &[Entry]) -> anyhow::Result<()> {
     if let Some(dir) = out.parent() {
-        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        std::fs::create_dir_all(dir).map_err(|e| anyhow::anyhow!("{}: {e}", dir.display()))?;
     }
     let tmp = out.with_extension("fmu.partial");
-    let file = std::fs::File::create(&tmp).map_err(|e| format!("{}: {e}", tmp.display()))?;
+    let file =
+        std::fs::File::create(&tmp).map_err(|e| anyhow::anyhow!("{}: {e}", tmp.display()))?;
     let mut zip = zip::ZipWriter::new(file);
     for e in entries {
         let opts = zip::write::SimpleFileOptions::default()
             .compression_method(zip::CompressionMethod::Deflated)
             .unix_permissions(if e.executable { 0o755 } else { 0o644 });
         zip.start_file(e.path.as_str(), opts)
-            .map_err(|err| err.to_string())?;
-        zip.write_all(&e.data).map_err(|err| err.to_string())?;
+            .map_err(anyhow::Error::from)?;
+        zip.write_all(&e.data).map_err(anyhow::Error::from)?;
     }
-    zip.finish().map_err(|e| e.to_string())?;
-    std::fs::rename(&tmp, out).map_err(|e| format!("{}: {e}", out.display()))?;
+    zip.finish().map_err(anyhow::Error::from)?;
+    std::fs::rename(&tmp, out).map_err(|e| anyhow::anyhow!("{}: {e}", out.display()))?;
     Ok(())
 }
 
 /// Zips `entries` into `out`, or `target/fmu/<name>.fmu` by default, and returns the path.
-fn write_fmu(name: &str, out: Option<&Path>, entries: &[Entry]) -> Result<PathBuf, String> {
+fn write_fmu(name: &str, out: Option<&Path>, entries: &[Entry]) -> anyhow::Result<PathBuf> {
     let out = out
         .map(Path::to_path_buf)
         .unwrap_or_else(|| target_dir().join("fmu").join(format!("{name}.fmu")));
@@ -180,14 +182,14 @@ fn documentation(title: &str, body: &str) -> Vec<u8> {
     .into_bytes()
 }
 
-fn package_plant(farm: Option<&Path>, out: Option<&Path>) -> Result<PathBuf, String> {
+fn package_plant(farm: Option<&Path>, out: Option<&Path>) -> anyhow::Result<PathBuf> {
     build_release("fmu-plant")?;
     let tmp_layout = target_dir().join("fmu").join("plant-farm.toml");
-    std::fs::create_dir_all(tmp_layout.parent().expect("dir")).map_err(|e| e.to_string())?;
+    std::fs::create_dir_all(tmp_layout.parent().expect("dir")).map_err(anyhow::Error::from)?;
     let xml = describe_plant(farm, Some(&tmp_layout))?;
     let so = target_dir().join("release").join("libfmu_plant.so");
     let data = root().join("crates").join("plant-model").join("data");
-    let read = |p: &Path| std::fs::read(p).map_err(|e| format!("{}: {e}", p.display()));
+    let read = |p: &Path| std::fs::read(p).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()));
     let n_turbines = xml.matches(".axial_induction\"").count();
     let entries = vec![
         Entry {
@@ -241,11 +243,11 @@ wind, mooring, platform and wake options. The layout is <code>resources/farm.tom
     write_fmu("plant", out, &entries)
 }
 
-fn package_controller(out: Option<&Path>) -> Result<PathBuf, String> {
+fn package_controller(out: Option<&Path>) -> anyhow::Result<PathBuf> {
     build_release("fmu-controller")?;
     let xml = describe_controller()?;
     let so = target_dir().join("release").join("libfmu_controller.so");
-    let data = std::fs::read(&so).map_err(|e| format!("{}: {e}", so.display()))?;
+    let data = std::fs::read(&so).map_err(|e| anyhow::anyhow!("{}: {e}", so.display()))?;
     let entries = vec![
         Entry {
             path: "modelDescription.xml".into(),
@@ -289,7 +291,7 @@ fn main() {
             "all" => package_plant(None, None)
                 .map(|p| println!("wrote {}", p.display()))
                 .and_then(|()| package_controller(None).map(|p| println!("wrote {}", p.display()))),
-            other => Err(format!(
+            other => Err(anyhow::anyhow!(
                 "unknown FMU '{other}' (expected plant, controller or all)"
             )),
         },

@@ -1,4 +1,4 @@
-//! [`variables!`](crate::variables): an FMU's variables declared once.
+//! [`variables!`](macro@crate::variables): an FMU's variables declared once.
 //!
 //! One entry per variable carries its name, value reference, type, causality, variability, the
 //! [`VarSpec`](fmi2::VarSpec) attributes (unit, range, description, dependencies) and the model
@@ -128,7 +128,7 @@ pub fn has_start(causality: fmi2::Causality) -> bool {
     )
 }
 
-/// Declares an FMU's variables once; see the [module documentation](crate::variables).
+/// Declares an FMU's variables once; see the [module documentation](mod@crate::variables).
 ///
 /// ```ignore
 /// fmi2_export::variables! {

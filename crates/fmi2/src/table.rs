@@ -383,11 +383,11 @@ pub struct LogCategory {
 /// `<DefaultExperiment>`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DefaultExperiment {
-    /// Start time [s].
+    /// Start time \[s].
     pub start_time: f64,
-    /// Stop time [s].
+    /// Stop time \[s].
     pub stop_time: f64,
-    /// Preferred communication step [s].
+    /// Preferred communication step \[s].
     pub step_size: f64,
     /// Relative tolerance (omitted when `None`).
     pub tolerance: Option<f64>,

@@ -47,7 +47,7 @@ use turbine_control::params::GENERATOR_SPEED_REF_RPM;
 pub struct SteadyRegulator {
     /// Rotor speed held by the controller [rad/s] (generator 1130 rpm / gearbox 97).
     pub rotor_speed: f64,
-    /// Power target of every turbine [W].
+    /// Power target of every turbine \[W].
     pub power_target: f64,
     /// Fraction of the available power the regulator demands at most.
     pub available_fraction: f64,
@@ -96,13 +96,13 @@ impl Default for SteadyRegulator {
 pub struct StaticFarm {
     /// Incident wind speed |V_i| [m/s].
     pub wind_speed: Vec<f64>,
-    /// Electrical power [W].
+    /// Electrical power \[W].
     pub power: Vec<f64>,
     /// Thrust coefficient.
     pub ct: Vec<f64>,
-    /// Pitch [rad].
+    /// Pitch \[rad].
     pub pitch: Vec<f64>,
-    /// Position [m].
+    /// Position \[m].
     pub position: Vec<[f64; 2]>,
 }
 
@@ -219,7 +219,7 @@ pub fn regulated_induction(
 /// Calibration settings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CalibrationSpec {
-    /// Target powers per turbine [W] (the paper: 5, 3, 3 MW).
+    /// Target powers per turbine \[W] (the paper: 5, 3, 3 MW).
     pub target_power: Vec<f64>,
     /// Free stream [m/s] (14).
     pub wind: f64,
@@ -255,7 +255,7 @@ pub struct Calibration {
     pub farm: StaticFarm,
     /// Steady static farm with the parameters passed in (before calibration).
     pub stock: StaticFarm,
-    /// Root-mean-square power error [W].
+    /// Root-mean-square power error \[W].
     pub rms_error: f64,
     /// Static-farm evaluations used.
     pub evaluations: usize,
@@ -412,6 +412,7 @@ mod tests {
     fn no_width_law_alone_gives_turbine_3_the_wind_of_turbine_2() {
         let (layout, p0, table) = paper_farm();
         let tension = Arc::new(TensionTable::new(&CatenaryLine::new(&p0.mooring)));
+        let (mut evaluated, mut starved) = (0, 0);
         for k in 0..6 {
             for j in 0..5 {
                 let mut p = p0.clone();
@@ -425,7 +426,17 @@ mod tests {
                     14.0,
                     &SteadyRegulator::default(),
                 );
-                let Ok(f) = f else { continue };
+                let f = match f {
+                    Ok(f) => f,
+                    // The narrowest laws leave turbine 3 in so deep a wake (1-2 m/s) that it
+                    // has no trim at all: the claim holds a fortiori. Any other refusal fails.
+                    Err(e) if e.to_string().starts_with("turbine 3: rotor trim") => {
+                        starved += 1;
+                        continue;
+                    }
+                    Err(e) => panic!("s {k} c {j}: {e}"),
+                };
+                evaluated += 1;
                 assert!(
                     f.wind_speed[2] < f.wind_speed[1],
                     "s {} c {}: {:?}",
@@ -435,6 +446,11 @@ mod tests {
                 );
             }
         }
+        // A sweep that only errors proves nothing: most laws must give a steady farm.
+        assert!(
+            evaluated >= 25 && evaluated + starved == 30,
+            "{evaluated} steady farms, {starved} starved"
+        );
     }
 
     #[test]

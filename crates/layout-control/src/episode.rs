@@ -28,11 +28,11 @@ pub struct Episode {
     pub wind: f64,
     /// Axial induction of every turbine (0.3).
     pub axial_induction: f64,
-    /// Episode length [s] (2000).
+    /// Episode length \[s] (2000).
     pub duration: f64,
-    /// Averaging window at the end [s] (200).
+    /// Averaging window at the end \[s] (200).
     pub average: f64,
-    /// Communication step of the episode [s].
+    /// Communication step of the episode \[s].
     pub step: f64,
     /// Cp/Ct table (unused in axial-induction mode, required by the model).
     pub table: Arc<CpCtTable>,
@@ -78,9 +78,9 @@ impl RegulatedInduction {
 /// What an episode reports (averages over the window).
 #[derive(Debug, Clone, PartialEq)]
 pub struct EpisodeResult {
-    /// Yaws [rad].
+    /// Yaws \[rad].
     pub yaw: Vec<f64>,
-    /// Mean positions [m].
+    /// Mean positions \[m].
     pub position: Vec<[f64; 2]>,
     /// Mean rotor-normal wind V_perp [m/s].
     pub wind_normal: Vec<f64>,
@@ -136,7 +136,7 @@ impl Episode {
         Ok(())
     }
 
-    /// Runs the episode with the given yaws [rad].
+    /// Runs the episode with the given yaws \[rad].
     ///
     /// # Errors
     /// Invalid settings or a model failure.

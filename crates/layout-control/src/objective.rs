@@ -24,11 +24,11 @@ pub struct PowerModel {
     pub efficiency: f64,
     /// Air density [kg/m^3].
     pub air_density: f64,
-    /// Rotor diameter [m].
+    /// Rotor diameter \[m].
     pub diameter: f64,
     /// Peak power coefficient (NREL 5-MW: 0.482).
     pub cp_max: f64,
-    /// Rated electrical power [W].
+    /// Rated electrical power \[W].
     pub rated: f64,
     /// Share of the available power the turbine controller demands at most.
     pub regulator_margin: f64,
@@ -52,7 +52,7 @@ impl Default for PowerModel {
 }
 
 impl PowerModel {
-    /// Power a turbine controller can deliver at rotor-normal wind `v` [W]: the regulator's
+    /// Power a turbine controller can deliver at rotor-normal wind `v` \[W]: the regulator's
     /// share of the available power, capped at rated.
     pub fn available(&self, v: f64) -> f64 {
         let a = std::f64::consts::PI * 0.25 * self.diameter * self.diameter;
@@ -72,9 +72,9 @@ impl PowerModel {
 pub enum Objective {
     /// Scenario 1: maximise the sum of rotor-normal winds (cost = -sum V_perp).
     MaxWind,
-    /// Scenario 2: meet `demand` [W] with the least yaw.
+    /// Scenario 2: meet `demand` \[W] with the least yaw.
     PowerTracking {
-        /// Farm power demand [W].
+        /// Farm power demand \[W].
         demand: f64,
         /// Rotor constants.
         power: PowerModel,
@@ -97,7 +97,7 @@ impl Objective {
         }
     }
 
-    /// Power targets per turbine [W] for an episode's operating point: scenario 1 the capacity
+    /// Power targets per turbine \[W] for an episode's operating point: scenario 1 the capacity
     /// of each turbine, scenario 2 the demand in proportion to the capacities.
     pub fn dispatch(&self, r: &EpisodeResult) -> Vec<f64> {
         match self {
@@ -117,7 +117,7 @@ impl Objective {
         }
     }
 
-    /// Farm power the objective can supply for an episode [W] (scenario 2's constraint).
+    /// Farm power the objective can supply for an episode \[W] (scenario 2's constraint).
     pub fn supplied(&self, r: &EpisodeResult) -> f64 {
         match self {
             Objective::MaxWind => PowerModel::default().rated * r.wind_normal.len() as f64,

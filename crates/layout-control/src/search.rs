@@ -16,17 +16,17 @@ use std::collections::HashMap;
 /// Settings (defaults: docs/farm-controller.md §4, angles in radians).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PatternSearch {
-    /// Initial mesh size [rad] (4 deg).
+    /// Initial mesh size \[rad] (4 deg).
     pub initial_mesh: f64,
     /// Mesh expansion after a successful poll (2).
     pub expansion: f64,
     /// Mesh contraction after a failed poll (0.5).
     pub contraction: f64,
-    /// Stop below this mesh size [rad] (0.05 deg).
+    /// Stop below this mesh size \[rad] (0.05 deg).
     pub tolerance: f64,
     /// Episode budget (200).
     pub max_episodes: usize,
-    /// Yaw bounds [rad] (+-30 deg).
+    /// Yaw bounds \[rad] (+-30 deg).
     pub bound: f64,
     /// Worker threads (0: rayon's default).
     pub threads: usize,
@@ -57,7 +57,7 @@ pub struct SearchResult {
     pub episodes: usize,
     /// Polls made.
     pub iterations: usize,
-    /// Final mesh size [rad].
+    /// Final mesh size \[rad].
     pub mesh: f64,
     /// Cost after each poll.
     pub history: Vec<f64>,
@@ -95,7 +95,7 @@ impl PatternSearch {
         Ok(())
     }
 
-    /// Minimises `objective` over the yaws of `episode`, starting from `start` [rad].
+    /// Minimises `objective` over the yaws of `episode`, starting from `start` \[rad].
     ///
     /// # Errors
     /// Invalid settings, a start outside the bounds, or an episode failure.

@@ -25,7 +25,7 @@ pub const ROSCO_TABLE_CSV: &str = include_str!("../data/nrel5mw_cp_ct_cq.csv");
 /// A rectangular Cp/Ct table over (pitch, tip-speed ratio).
 #[derive(Debug, Clone, PartialEq)]
 pub struct CpCtTable {
-    /// Pitch grid [rad], ascending.
+    /// Pitch grid \[rad], ascending.
     pub pitch: Vec<f64>,
     /// Tip-speed-ratio grid [-], ascending.
     pub tsr: Vec<f64>,
@@ -139,7 +139,7 @@ impl CpCtTable {
         Self::from_csv(ROSCO_TABLE_CSV).expect("the shipped ROSCO table parses")
     }
 
-    /// Bilinear lookup at tip-speed ratio `tsr` and pitch `pitch` [rad]; arguments outside the
+    /// Bilinear lookup at tip-speed ratio `tsr` and pitch `pitch` \[rad]; arguments outside the
     /// grid are clamped (reported in [`AeroCoefficients::clamped`]).
     pub fn lookup(&self, tsr: f64, pitch: f64) -> AeroCoefficients {
         let (il, fl, cl) = locate(&self.tsr, tsr);
@@ -192,7 +192,7 @@ pub enum ActuatorDisc {
 }
 
 impl ActuatorDisc {
-    /// `(Ct, Cp)` for axial induction `a` and relative yaw `gamma` [rad].
+    /// `(Ct, Cp)` for axial induction `a` and relative yaw `gamma` \[rad].
     pub fn coefficients(self, a: f64, gamma: f64) -> (f64, f64) {
         let c = gamma.cos();
         match self {

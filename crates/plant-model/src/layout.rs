@@ -26,9 +26,9 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Site {
-    /// Neutral (anchor-pattern centre) position [m].
+    /// Neutral (anchor-pattern centre) position \[m].
     pub neutral: [f64; 2],
-    /// Initial platform position [m] (defaults to `neutral`).
+    /// Initial platform position \[m] (defaults to `neutral`).
     #[serde(default)]
     pub initial: Option<[f64; 2]>,
 }
@@ -48,14 +48,14 @@ pub struct GridLayout {
     pub rows: usize,
     /// Columns (along the wind).
     pub columns: usize,
-    /// Spacing along x [m].
+    /// Spacing along x \[m].
     pub spacing_x: f64,
-    /// Spacing along y [m].
+    /// Spacing along y \[m].
     pub spacing_y: f64,
-    /// Initial surge offset of every platform [m].
+    /// Initial surge offset of every platform \[m].
     #[serde(default)]
     pub initial_offset_x: f64,
-    /// Initial sway offset of every platform [m].
+    /// Initial sway offset of every platform \[m].
     #[serde(default)]
     pub initial_offset_y: f64,
 }
@@ -186,7 +186,7 @@ impl Layout {
         self.sites.is_empty()
     }
 
-    /// Checks finiteness and that no two neutral positions are closer than `min_spacing` [m].
+    /// Checks finiteness and that no two neutral positions are closer than `min_spacing` \[m].
     ///
     /// # Errors
     /// The offending turbines and distance.

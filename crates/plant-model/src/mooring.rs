@@ -39,21 +39,21 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct MooringParams {
-    /// Unstretched line length [m] (paper: 920; OC4: 835.5).
+    /// Unstretched line length \[m] (paper: 920; OC4: 835.5).
     pub line_length: f64,
     /// Wet weight per unit length [N/m] (9.81 * 108.63).
     pub weight_per_length: f64,
-    /// Axial stiffness EA [N].
+    /// Axial stiffness EA \[N].
     pub axial_stiffness: f64,
     /// Seabed friction coefficient [-].
     pub seabed_friction: f64,
-    /// Vertical fairlead-to-anchor span [m] (200 m depth - 14 m fairlead depth).
+    /// Vertical fairlead-to-anchor span \[m] (200 m depth - 14 m fairlead depth).
     pub vertical_span: f64,
-    /// Fairlead radius from the platform centre [m].
+    /// Fairlead radius from the platform centre \[m].
     pub fairlead_radius: f64,
-    /// Anchor radius from the neutral platform centre [m].
+    /// Anchor radius from the neutral platform centre \[m].
     pub anchor_radius: f64,
-    /// Line headings [rad] (60, 180, 300 deg; x downwind).
+    /// Line headings \[rad] (60, 180, 300 deg; x downwind).
     pub headings: Vec<f64>,
 }
 
@@ -147,15 +147,15 @@ impl MooringParams {
 /// One quasi-static elastic catenary line.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CatenaryLine {
-    /// Unstretched length L [m].
+    /// Unstretched length L \[m].
     pub length: f64,
     /// Wet weight w [N/m].
     pub w: f64,
-    /// EA [N].
+    /// EA \[N].
     pub ea: f64,
     /// Seabed friction C_B.
     pub cb: f64,
-    /// Vertical span h [m].
+    /// Vertical span h \[m].
     pub h: f64,
 }
 
@@ -265,7 +265,7 @@ impl CatenaryLine {
         (x, v)
     }
 
-    /// Fairlead tensions `(H, V)` [N] at horizontal fairlead-anchor distance `x` [m].
+    /// Fairlead tensions `(H, V)` \[N] at horizontal fairlead-anchor distance `x` \[m].
     pub fn tensions(&self, x: f64) -> (f64, f64) {
         if !x.is_finite() || x <= self.length - self.h {
             return (0.0, self.w * self.h);
@@ -359,7 +359,7 @@ pub struct TensionTable {
 }
 
 impl TensionTable {
-    /// Table spacing [m].
+    /// Table spacing \[m].
     pub const SPACING: f64 = 0.25;
 
     /// Tabulates `line` from its slack limit to `1.5 sqrt(L^2 - h^2)`.
@@ -381,7 +381,7 @@ impl TensionTable {
         }
     }
 
-    /// H [N] at horizontal distance `x` [m].
+    /// H \[N] at horizontal distance `x` \[m].
     #[inline]
     pub fn horizontal_tension(&self, x: f64) -> f64 {
         if x <= self.x0 {
@@ -479,7 +479,7 @@ impl MooringSystem {
         &self.table
     }
 
-    /// Horizontal mooring force [N] for a platform displaced by `(dx, dy)` from its neutral
+    /// Horizontal mooring force \[N] for a platform displaced by `(dx, dy)` from its neutral
     /// position, eq (8).
     #[inline]
     pub fn force(&self, dx: f64, dy: f64) -> [f64; 2] {
@@ -495,7 +495,7 @@ impl MooringSystem {
         f
     }
 
-    /// Static equilibrium offset under a constant horizontal load `load` [N] (Newton on the
+    /// Static equilibrium offset under a constant horizontal load `load` \[N] (Newton on the
     /// 2-D force balance, finite-difference Jacobian).
     pub fn equilibrium(&self, load: [f64; 2]) -> [f64; 2] {
         let mut p = [0.0, 0.0];

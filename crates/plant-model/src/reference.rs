@@ -7,13 +7,13 @@
 /// One rpm in rad/s.
 pub const RPM: f64 = std::f64::consts::TAU / 60.0;
 
-/// Rated electrical power [W].
+/// Rated electrical power \[W].
 pub const RATED_POWER: f64 = 5.0e6;
 
-/// Rated (and upper limit of the) generator speed [rpm].
+/// Rated (and upper limit of the) generator speed \[rpm].
 pub const GENERATOR_SPEED_MAX_RPM: f64 = 1173.7;
 
-/// Lower limit of the generator speed [rpm] (the rotor's 6.9 rpm cut-in speed times the gearbox
+/// Lower limit of the generator speed \[rpm] (the rotor's 6.9 rpm cut-in speed times the gearbox
 /// ratio).
 pub const GENERATOR_SPEED_MIN_RPM: f64 = 669.3;
 
@@ -28,13 +28,13 @@ pub const GENERATOR_EFFICIENCY: f64 = 0.944;
 pub const RATED_GENERATOR_TORQUE: f64 =
     RATED_POWER / (GENERATOR_EFFICIENCY * GENERATOR_SPEED_MAX_RPM * std::f64::consts::TAU / 60.0);
 
-/// Unstretched mooring-line length of the paper's farm [m] (the OC4 definition has 835.5 m).
+/// Unstretched mooring-line length of the paper's farm \[m] (the OC4 definition has 835.5 m).
 pub const LINE_LENGTH: f64 = 920.0;
 
 /// Mean free-stream wind speed of the paper's case study [m/s].
 pub const PAPER_MEAN_WIND: f64 = 14.0;
 
-/// Initial surge offset of every platform from its neutral position in the paper's case [m]
+/// Initial surge offset of every platform from its neutral position in the paper's case \[m]
 /// (downwind).
 pub const INITIAL_SURGE_OFFSET: f64 = 84.0;
 

@@ -23,7 +23,7 @@ pub enum PitchBranch {
 /// A trimmed operating point.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RotorTrim {
-    /// Pitch [rad].
+    /// Pitch \[rad].
     pub pitch: f64,
     /// Tip-speed ratio.
     pub tip_speed_ratio: f64,
@@ -31,16 +31,16 @@ pub struct RotorTrim {
     pub cp: f64,
     /// Thrust coefficient.
     pub ct: f64,
-    /// Thrust [N].
+    /// Thrust \[N].
     pub thrust: f64,
     /// Generator torque (HSS) [N m].
     pub generator_torque: f64,
-    /// Surge offset of the platform from neutral under this thrust [m].
+    /// Surge offset of the platform from neutral under this thrust \[m].
     pub surge_offset: f64,
 }
 
 /// Trims the rotor at wind speed `wind` [m/s], rotor speed `rotor_speed` [rad/s] and electrical
-/// power `power` [W], yaw 0.
+/// power `power` \[W], yaw 0.
 ///
 /// # Errors
 /// No pitch on the requested branch delivers the power.
@@ -115,7 +115,7 @@ pub fn rotor_trim_moored(
 }
 
 /// Axial-induction-mode equilibrium in a free stream `wind` [m/s] with induction `a` and yaw
-/// `yaw` [rad]: `(Ct, Cp, [dx, dy])`, the offset from neutral where thrust and mooring balance.
+/// `yaw` \[rad]: `(Ct, Cp, [dx, dy])`, the offset from neutral where thrust and mooring balance.
 ///
 /// # Errors
 /// Invalid mooring parameters.
@@ -131,7 +131,7 @@ pub fn amode_equilibrium(
     Ok((ct, cp, moor.equilibrium([t * yaw.cos(), t * yaw.sin()])))
 }
 
-/// Largest electrical power [W] the stall branch (-30 deg < beta <= 0) can deliver at rotor-normal
+/// Largest electrical power \[W] the stall branch (-30 deg < beta <= 0) can deliver at rotor-normal
 /// wind `wind` [m/s] and rotor speed `rotor_speed` [rad/s]: the best Cp on a 0.1 deg pitch grid.
 pub fn available_power(
     rotor: &crate::farm::RotorParams,

@@ -41,13 +41,13 @@ pub struct VonKarmanParams {
     pub mean_v: f64,
     /// Turbulence intensity sigma/U [-].
     pub turbulence_intensity: f64,
-    /// Longitudinal integral length scale [m].
+    /// Longitudinal integral length scale \[m].
     pub length_scale: f64,
     /// RNG seed.
     pub seed: u64,
-    /// Period of the synthesised series [s].
+    /// Period of the synthesised series \[s].
     pub duration: f64,
-    /// Sample interval [s].
+    /// Sample interval \[s].
     pub dt: f64,
 }
 
@@ -171,7 +171,7 @@ impl VonKarmanParams {
 /// A periodic, uniformly sampled wind series (linear interpolation in time).
 #[derive(Debug, Clone, PartialEq)]
 pub struct WindSeries {
-    /// Sample interval [s].
+    /// Sample interval \[s].
     pub dt: f64,
     /// U samples [m/s] at `k dt`, one period (the sample at `T` equals the one at 0).
     pub u: Vec<f64>,
@@ -268,12 +268,12 @@ impl WindSeries {
         Ok(Self { dt, u, v, du, dv })
     }
 
-    /// The period [s].
+    /// The period \[s].
     pub fn period(&self) -> f64 {
         self.u.len() as f64 * self.dt
     }
 
-    /// The sample at time `t` [s] (periodic, linear interpolation).
+    /// The sample at time `t` \[s] (periodic, linear interpolation).
     #[inline]
     pub fn at(&self, t: f64) -> WindSample {
         let n = self.u.len();
@@ -300,7 +300,7 @@ impl WindSeries {
         [st(&self.u), st(&self.v)]
     }
 
-    /// Integral length scale [m] of the U (`lateral = false`) or V component: the
+    /// Integral length scale \[m] of the U (`lateral = false`) or V component: the
     /// autocorrelation integrated to its first zero crossing, times the mean speed.
     pub fn integral_length(&self, lateral: bool) -> f64 {
         let x = if lateral { &self.v } else { &self.u };

@@ -29,9 +29,9 @@ use std::time::Instant;
 /// Plant measurements at a sample (SI; positions absolute, as the plant reports them).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Measurements {
-    /// Platform x [m].
+    /// Platform x \[m].
     pub x: f64,
-    /// Platform y [m].
+    /// Platform y \[m].
     pub y: f64,
     /// Platform velocity x [m/s].
     pub vx: f64,
@@ -64,11 +64,11 @@ impl Measurements {
 /// Targets from the wind farm controller.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Targets {
-    /// Target x [m] (constrained, not tracked: the paper controls the sway only).
+    /// Target x \[m] (constrained, not tracked: the paper controls the sway only).
     pub x: f64,
-    /// Target y [m].
+    /// Target y \[m].
     pub y: f64,
-    /// Electrical power target [W].
+    /// Electrical power target \[W].
     pub power: f64,
 }
 
@@ -76,7 +76,7 @@ pub struct Targets {
 /// stable side of its power curve when the wind dips between samples.
 pub const AVAILABLE_POWER_SHARE: f64 = 0.97;
 
-/// Smallest power target the regulator plans for [W]: below it the rotor has no trim worth
+/// Smallest power target the regulator plans for \[W]: below it the rotor has no trim worth
 /// tracking.
 pub const MIN_POWER_TARGET: f64 = 0.05e6;
 
@@ -86,11 +86,11 @@ pub const SPEED_DROOP_START: f64 = 0.97;
 /// Commands to the plant.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Commands {
-    /// Collective pitch [rad].
+    /// Collective pitch \[rad].
     pub pitch: f64,
     /// Generator torque (HSS) [N m].
     pub generator_torque: f64,
-    /// Nacelle yaw [rad].
+    /// Nacelle yaw \[rad].
     pub yaw: f64,
 }
 
@@ -115,9 +115,9 @@ pub struct Diagnostics {
     pub solver_status: i32,
     /// Interior-point iterations of the last solve.
     pub iterations: u32,
-    /// Wall time of the whole sample (estimator, scheduling, QP) [s].
+    /// Wall time of the whole sample (estimator, scheduling, QP) \[s].
     pub solve_time: f64,
-    /// Wall time of the QP alone (free response, data update, Clarabel) [s].
+    /// Wall time of the QP alone (free response, data update, Clarabel) \[s].
     pub qp_time: f64,
     /// QPs not solved so far.
     pub fallback_count: u64,
@@ -125,9 +125,9 @@ pub struct Diagnostics {
     pub slack: f64,
     /// Active schedule point (0 = start position).
     pub schedule_index: usize,
-    /// Target sway actually used (after clipping to the reachable range) [m].
+    /// Target sway actually used (after clipping to the reachable range) \[m].
     pub target_y: f64,
-    /// Power target actually used [W].
+    /// Power target actually used \[W].
     pub power_target: f64,
     /// Messages for the log since the last sample (clipped targets, fallbacks, reschedules).
     pub events: Vec<String>,
@@ -426,7 +426,7 @@ impl TurbineController {
         best
     }
 
-    /// One controller sample at time `t` [s].
+    /// One controller sample at time `t` \[s].
     ///
     /// # Errors
     /// More than `max_invalid_samples` consecutive invalid measurements, or no schedule can be

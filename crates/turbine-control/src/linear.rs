@@ -76,7 +76,7 @@ pub fn linearise(model: &dyn PredictionModel, op: &OperatingPoint) -> LinearMode
     LinearModel { a, b, e }
 }
 
-/// Zero-order-hold discretisation at sample time `ts` [s].
+/// Zero-order-hold discretisation at sample time `ts` \[s].
 pub fn discretise(m: &LinearModel, ts: f64) -> DiscreteModel {
     let nx = m.a.nrows();
     let n = nx + 3;

@@ -40,23 +40,23 @@ pub struct MpcInputs {
     pub disturbance: DVector<f64>,
     /// Wind deviation, held over the horizon [m/s].
     pub wind: f64,
-    /// Previously applied pitch deviation [rad].
+    /// Previously applied pitch deviation \[rad].
     pub pitch_prev: f64,
-    /// Previously applied yaw deviation [rad].
+    /// Previously applied yaw deviation \[rad].
     pub yaw_prev: f64,
-    /// Sway reference deviation [m].
+    /// Sway reference deviation \[m].
     pub y_ref: f64,
     /// Generator-speed reference deviation [rad/s].
     pub speed_ref: f64,
-    /// Pitch and yaw references (target trim) [rad].
+    /// Pitch and yaw references (target trim) \[rad].
     pub input_ref: [f64; 2],
-    /// Pitch limits (deviation) [rad].
+    /// Pitch limits (deviation) \[rad].
     pub pitch_limits: [f64; 2],
-    /// Yaw limits (deviation) [rad].
+    /// Yaw limits (deviation) \[rad].
     pub yaw_limits: [f64; 2],
     /// Generator-speed limits (deviation) [rad/s].
     pub speed_limits: [f64; 2],
-    /// Surge limits (deviation) [m].
+    /// Surge limits (deviation) \[m].
     pub surge_limits: [f64; 2],
     /// Pitch rate limit [rad/s].
     pub pitch_rate_max: f64,
@@ -67,9 +67,9 @@ pub struct MpcInputs {
 /// The outcome of one solve.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MpcSolution {
-    /// First pitch move (deviation) [rad].
+    /// First pitch move (deviation) \[rad].
     pub pitch: f64,
-    /// First yaw (deviation) [rad].
+    /// First yaw (deviation) \[rad].
     pub yaw: f64,
     /// Slack used.
     pub slack: f64,
@@ -396,7 +396,7 @@ impl Mpc {
         )
     }
 
-    /// Length of the sample step [s] and the number of blocks (the first yaw rate is `z[nm]`).
+    /// Length of the sample step \[s] and the number of blocks (the first yaw rate is `z[nm]`).
     pub fn first_move_indices(&self) -> (usize, usize) {
         (0, self.nm)
     }

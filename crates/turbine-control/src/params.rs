@@ -22,11 +22,11 @@ pub enum PredictionModelKind {
 pub struct ControllerParams {
     /// Prediction model.
     pub model: PredictionModelKind,
-    /// Sample time T_s [s].
+    /// Sample time T_s \[s].
     pub sample_time: f64,
-    /// Prediction horizon N_p [samples].
+    /// Prediction horizon N_p \[samples].
     pub prediction_horizon: usize,
-    /// Control horizon N_m [blocks] (move blocking: N_m blocks of growing length cover N_p).
+    /// Control horizon N_m \[blocks] (move blocking: N_m blocks of growing length cover N_p).
     pub control_horizon: usize,
     /// Output weight on sway [1/m] (Q of eq 17).
     pub weight_y: f64,
@@ -42,17 +42,17 @@ pub struct ControllerParams {
     pub weight_yaw: f64,
     /// Penalty on the soft-constraint slack (quadratic) [1/unit^2].
     pub slack_weight: f64,
-    /// Pitch limits [rad] (Table 1: -30..0 deg).
+    /// Pitch limits \[rad] (Table 1: -30..0 deg).
     pub pitch_min: f64,
-    /// Upper pitch limit [rad] (0: never switch to pitch-to-feather).
+    /// Upper pitch limit \[rad] (0: never switch to pitch-to-feather).
     pub pitch_max: f64,
     /// Pitch rate limit [rad/s] (8 deg/s).
     pub pitch_rate_max: f64,
-    /// Yaw limit magnitude [rad] (60 deg).
+    /// Yaw limit magnitude \[rad] (60 deg).
     pub yaw_max: f64,
     /// Yaw rate limit [rad/s] (0.3 deg/s).
     pub yaw_rate_max: f64,
-    /// Largest planned yaw excursion beyond the target trim yaw [rad] (8 deg): large yaw costs
+    /// Largest planned yaw excursion beyond the target trim yaw \[rad] (8 deg): large yaw costs
     /// rotor-normal wind (cos^3) that the linear prediction does not see, so the plan may
     /// overshoot the trim only this much.
     pub yaw_excursion_max: f64,
@@ -70,22 +70,22 @@ pub struct ControllerParams {
     /// Relative margin the QP keeps inside the generator-speed range (0.03: the planned speed
     /// stays within 689-1138 rpm, so gusts between samples do not leave 669.3-1173.7 rpm).
     pub speed_margin: f64,
-    /// Surge offset limits from neutral [m] (0..95, docs/deviations.md D25).
+    /// Surge offset limits from neutral \[m] (0..95, docs/deviations.md D25).
     pub surge_min: f64,
-    /// Upper surge offset limit [m].
+    /// Upper surge offset limit \[m].
     pub surge_max: f64,
-    /// Largest |sway offset| accepted as a target [m]; farther targets are clipped.
+    /// Largest |sway offset| accepted as a target \[m]; farther targets are clipped.
     pub sway_max: f64,
-    /// Yaw at the target trim may not exceed this [rad] (reachability).
+    /// Yaw at the target trim may not exceed this \[rad] (reachability).
     pub trim_yaw_max: f64,
-    /// Start delay [s]: until then the turbine holds its initial position (paper: 500 s for
+    /// Start delay \[s]: until then the turbine holds its initial position (paper: 500 s for
     /// turbine 3 in scenario 1).
     pub start_delay: f64,
     /// Linearisation points between the initial and target positions (>= 2: both ends).
     pub schedule_points: usize,
     /// Rebuild the schedule when the filtered wind drifts by more than this [m/s].
     pub reschedule_wind: f64,
-    /// Time constant of the wind low-pass used for scheduling and available power [s].
+    /// Time constant of the wind low-pass used for scheduling and available power \[s].
     pub wind_filter_time: f64,
     /// Consecutive invalid measurements tolerated (plan held) before an error.
     pub max_invalid_samples: usize,
@@ -205,7 +205,7 @@ impl ControllerParams {
     pub const MAX_INVALID_SAMPLES: Bounds = Bounds::new("max_invalid_samples", 0.0, 1000.0, "-");
 }
 
-/// The regulator's generator-speed reference [rpm] (3.7 % below the upper limit).
+/// The regulator's generator-speed reference \[rpm] (3.7 % below the upper limit).
 pub const GENERATOR_SPEED_REF_RPM: f64 = 1130.0;
 
 /// One degree in radians (as `f64::to_radians` computes it).

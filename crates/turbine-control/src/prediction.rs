@@ -40,8 +40,8 @@ pub trait PredictionModel: Send + Sync {
     fn layout(&self) -> StateLayout;
     /// Gearbox ratio N.
     fn gearbox_ratio(&self) -> f64;
-    /// `dX/dt` for state `x`, inputs `u = [beta, gamma]` [rad], wind `v` [m/s] and electrical
-    /// power target `power` [W] (constant-power torque law).
+    /// `dX/dt` for state `x`, inputs `u = [beta, gamma]` \[rad], wind `v` [m/s] and electrical
+    /// power target `power` \[W] (constant-power torque law).
     fn derivative(&self, x: &[f64], u: [f64; 2], v: f64, power: f64, dx: &mut [f64]);
     /// Generator speed of a state [rad/s].
     fn generator_speed(&self, x: &[f64]) -> f64 {

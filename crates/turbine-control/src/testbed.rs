@@ -92,7 +92,7 @@ impl SingleTurbine {
         })
     }
 
-    /// Time of the next sample [s].
+    /// Time of the next sample \[s].
     pub fn time(&self) -> f64 {
         self.samples as f64 * self.controller.params().sample_time
     }

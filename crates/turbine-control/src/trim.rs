@@ -15,16 +15,16 @@ use nalgebra::{DMatrix, DVector};
 pub struct OperatingPoint {
     /// State X0.
     pub state: Vec<f64>,
-    /// Inputs `[beta0, gamma0]` [rad].
+    /// Inputs `[beta0, gamma0]` \[rad].
     pub inputs: [f64; 2],
     /// Wind v0 [m/s].
     pub wind: f64,
-    /// Electrical power [W].
+    /// Electrical power \[W].
     pub power: f64,
 }
 
-/// Solves eq (14) for sway `y` [m], rotor speed `rotor_speed` [rad/s], wind `wind` [m/s] and
-/// power `power` [W].
+/// Solves eq (14) for sway `y` \[m], rotor speed `rotor_speed` [rad/s], wind `wind` [m/s] and
+/// power `power` \[W].
 ///
 /// # Errors
 /// No convergence, or the equilibrium leaves the stall branch.
@@ -143,7 +143,7 @@ pub fn trim(
     })
 }
 
-/// Largest electrical power [W] the stall branch can deliver at wind `wind` and rotor speed
+/// Largest electrical power \[W] the stall branch can deliver at wind `wind` and rotor speed
 /// `rotor_speed` (yaw 0): the plant model's [`plant_model::trim::available_power`].
 pub fn available_power(
     model_data: &crate::prediction::TurbineData,

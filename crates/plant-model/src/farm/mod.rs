@@ -289,7 +289,7 @@ impl FarmModel {
         self.state[TURBINE_STATES * i + 1] = p[1];
     }
 
-    /// Current model time [s].
+    /// Current model time \[s].
     pub fn time(&self) -> f64 {
         self.time
     }
@@ -439,12 +439,12 @@ impl FarmModel {
         &self.outputs
     }
 
-    /// Farm power, eq (9) [W].
+    /// Farm power, eq (9) \[W].
     pub fn farm_power(&self) -> f64 {
         self.outputs.iter().map(|o| o.power).sum()
     }
 
-    /// Free-stream-plus-wakes velocity at a point `(x, y)` [m] (what a hub there would see from
+    /// Free-stream-plus-wakes velocity at a point `(x, y)` \[m] (what a hub there would see from
     /// the current wakes, point value of the Gaussian profiles combined by eq 4) [m/s].
     pub fn velocity_at(&self, x: f64, y: f64) -> [f64; 2] {
         let w = self.wind.at(self.time);

@@ -23,7 +23,7 @@ pub enum ActuationMode {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RotorParams {
-    /// Rotor diameter D [m].
+    /// Rotor diameter D \[m].
     pub diameter: f64,
     /// Air density [kg/m^3].
     pub air_density: f64,
@@ -67,9 +67,9 @@ impl RotorParams {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PlatformParams {
-    /// Structural mass [kg].
+    /// Structural mass \[kg].
     pub mass: f64,
-    /// Horizontal added mass [kg].
+    /// Horizontal added mass \[kg].
     pub added_mass: f64,
     /// Quadratic drag factor C_q = 0.5 rho_w sum Cd A [N s^2/m^2].
     pub drag_factor: f64,
@@ -110,7 +110,7 @@ pub struct FarmParams {
     pub mooring: MooringParams,
     /// Wake.
     pub wake: WakeParams,
-    /// Largest internal RK4 step [s] (0 means the default 0.5 s).
+    /// Largest internal RK4 step \[s] (0 means the default 0.5 s).
     pub max_step: f64,
 }
 
@@ -130,10 +130,10 @@ impl Default for FarmParams {
 impl FarmParams {
     /// Range of the internal step.
     pub const MAX_STEP: Bounds = Bounds::new("solver.max_step", 1e-3, 2.0, "s");
-    /// The default internal step [s].
+    /// The default internal step \[s].
     pub const DEFAULT_MAX_STEP: f64 = 0.5;
 
-    /// The internal step bound [s].
+    /// The internal step bound \[s].
     pub fn max_step(&self) -> f64 {
         if self.max_step > 0.0 {
             self.max_step
@@ -190,11 +190,11 @@ impl FarmParams {
 pub struct Controls {
     /// Axial induction factor (axial-induction mode) [-].
     pub axial_induction: f64,
-    /// Collective blade pitch (rotor mode) [rad].
+    /// Collective blade pitch (rotor mode) \[rad].
     pub pitch: f64,
     /// Generator torque on the high-speed shaft (rotor mode) [N m].
     pub generator_torque: f64,
-    /// Nacelle yaw from +x, positive toward +y [rad].
+    /// Nacelle yaw from +x, positive toward +y \[rad].
     pub yaw: f64,
 }
 
@@ -246,7 +246,7 @@ impl Controls {
 /// What one turbine reports after an evaluation.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct TurbineOutputs {
-    /// Platform position [m].
+    /// Platform position \[m].
     pub position: [f64; 2],
     /// Platform velocity [m/s].
     pub velocity: [f64; 2],
@@ -256,17 +256,17 @@ pub struct TurbineOutputs {
     pub relative_wind: [f64; 2],
     /// Rotor-normal wind V_perp = |V_rel| cos(gamma - theta_rel) [m/s].
     pub wind_normal: f64,
-    /// Relative yaw gamma - theta_rel [rad].
+    /// Relative yaw gamma - theta_rel \[rad].
     pub relative_yaw: f64,
     /// Thrust coefficient.
     pub ct: f64,
     /// Power coefficient.
     pub cp: f64,
-    /// Thrust force vector [N].
+    /// Thrust force vector \[N].
     pub thrust: [f64; 2],
-    /// Reported power [W]: eq (10) in rotor mode, aerodynamic in axial-induction mode.
+    /// Reported power \[W]: eq (10) in rotor mode, aerodynamic in axial-induction mode.
     pub power: f64,
-    /// Aerodynamic (rotor) power [W].
+    /// Aerodynamic (rotor) power \[W].
     pub aero_power: f64,
     /// Rotor speed [rad/s] (0 in axial-induction mode, which has no rotor dynamics).
     pub rotor_speed: f64,
@@ -274,7 +274,7 @@ pub struct TurbineOutputs {
     pub generator_speed: f64,
     /// Tip-speed ratio (rotor mode).
     pub tip_speed_ratio: f64,
-    /// Horizontal mooring force [N].
+    /// Horizontal mooring force \[N].
     pub mooring_force: [f64; 2],
     /// The Cp/Ct lookup had to clamp (lambda or beta outside the table).
     pub table_clamped: bool,

@@ -21,7 +21,7 @@ pub struct WakeGrid {
 }
 
 impl WakeGrid {
-    /// Builds the grid of a wake of length `domain` [m] with main cells of about `cell` [m].
+    /// Builds the grid of a wake of length `domain` \[m] with main cells of about `cell` \[m].
     pub fn new(domain: f64, cell: f64, end_cells: usize, stencil: Stencil) -> Self {
         let n = (domain / cell).ceil().max(1.0) as usize;
         let dx = domain / n as f64;
@@ -83,7 +83,7 @@ impl WakeGrid {
         self.xe.len() - 1
     }
 
-    /// Downstream end of the grid [m].
+    /// Downstream end of the grid \[m].
     pub fn length(&self) -> f64 {
         *self.xe.last().expect("non-empty")
     }

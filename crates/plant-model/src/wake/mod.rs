@@ -255,13 +255,13 @@ impl WakeParams {
         self.expansion_constant * self.reference_speed
     }
 
-    /// Gaussian standard deviation b [m] at downstream distance `dx` for rotor diameter `d`.
+    /// Gaussian standard deviation b \[m] at downstream distance `dx` for rotor diameter `d`.
     #[inline]
     pub fn gauss_width(&self, dx: f64, d: f64) -> f64 {
         d * (self.sigma_slope * dx / d + self.sigma_intercept)
     }
 
-    /// Gaussian standard deviation b [m] of a wake shed by a turbine whose inflow deficit
+    /// Gaussian standard deviation b \[m] of a wake shed by a turbine whose inflow deficit
     /// fraction is `source_deficit` (see [`WakeParams::added_mixing`]).
     #[inline]
     pub fn gauss_width_mixed(&self, dx: f64, d: f64, source_deficit: f64) -> f64 {

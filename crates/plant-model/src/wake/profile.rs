@@ -22,7 +22,7 @@ pub fn overlap_angle(d: f64, r: f64, rr: f64) -> f64 {
 /// The Gaussian at the equally spaced radii `r_k = lo + k s` is evaluated by the exact identity
 /// `g_{k+1} = g_k rho_k`, `rho_{k+1} = rho_k q` with `rho_0 = exp(-(2 lo s + s^2) a)` and
 /// `q = exp(-2 s^2 a)` (`a = 1/(2 b^2)`): three `exp` instead of one per point. The recurrence
-/// restarts from a direct `exp` every [`GAUSS_RESTART`] points so the rounding it accumulates
+/// restarts from a direct `exp` every `GAUSS_RESTART` points so the rounding it accumulates
 /// stays at a few ulp for any number of points. The products are non-increasing from `g_0`, so
 /// an underflow only ever happens where the exact value is itself below the smallest double.
 #[inline]
