@@ -363,6 +363,23 @@ mod tests {
         }
     }
 
+    /// The defaults are the paper's Table 1 (golden values typed here, and only here, as the
+    /// paper prints them) and the NREL 5-MW generator-speed range.
+    #[test]
+    fn defaults_are_the_papers_table_1() {
+        let p = ControllerParams::default();
+        let deg = |x: f64| x.to_radians();
+        let rpm = |x: f64| x * std::f64::consts::TAU / 60.0;
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1.0);
+        assert!(close(p.pitch_min, deg(-30.0)) && close(p.pitch_max, 0.0));
+        assert!(close(p.pitch_rate_max, deg(8.0)));
+        assert!(close(p.yaw_max, deg(60.0)) && close(p.yaw_rate_max, deg(0.3)));
+        assert!((p.torque_max - 47_402.91).abs() < 0.01, "{}", p.torque_max);
+        assert!(close(p.torque_rate_max, 15_000.0));
+        assert!(close(p.generator_speed_min, rpm(669.3)));
+        assert!(close(p.generator_speed_max, rpm(1173.7)));
+    }
+
     #[test]
     fn nonsense_is_rejected_with_the_limit() {
         let p = ControllerParams {

@@ -39,11 +39,14 @@ fn run(target_y: f64, turbulent: bool, kind: PredictionModelKind, duration: f64)
         ..ControllerParams::default()
     };
     let ts = params.sample_time;
+    // The limits the controller runs with (their values are the paper's Table 1: a unit test
+    // of `ControllerParams` checks that).
+    let lim = params.clone();
     let mut tb = SingleTurbine::new(params, turbulent).unwrap();
     let targets = Targets {
-        x: 84.0,
+        x: tb.outputs().position[0],
         y: target_y,
-        power: 5.0e6,
+        power: plant_model::reference::RATED_POWER,
     };
     let n = (duration / ts).round() as usize;
     let mut prev = tb.controller.commands();
@@ -53,7 +56,8 @@ fn run(target_y: f64, turbulent: bool, kind: PredictionModelKind, duration: f64)
     let mut worst = String::new();
     let mut power_err: f64 = 0.0;
     let mut speeds = (f64::INFINITY, f64::NEG_INFINITY);
-    let rpm = 60.0 / std::f64::consts::TAU;
+    let rpm = 1.0 / plant_model::reference::RPM;
+    let (speed_min, speed_max) = (lim.generator_speed_min * rpm, lim.generator_speed_max * rpm);
     for k in 0..n {
         let t = tb.time();
         let o = *tb.outputs();
@@ -73,29 +77,26 @@ fn run(target_y: f64, turbulent: bool, kind: PredictionModelKind, duration: f64)
         let c = tb.step(&targets).unwrap();
         // Table 1 at every sample, and the generator speed range.
         let margins = [
-            ("pitch <= 0 deg", -c.pitch),
-            ("pitch >= -30 deg", c.pitch - (-30f64).to_radians()),
+            ("pitch <= pitch_max", lim.pitch_max - c.pitch),
+            ("pitch >= pitch_min", c.pitch - lim.pitch_min),
             (
                 "pitch rate",
-                8f64.to_radians() * ts - (c.pitch - prev.pitch).abs(),
+                lim.pitch_rate_max * ts - (c.pitch - prev.pitch).abs(),
             ),
             ("torque >= 0", c.generator_torque),
-            ("torque <= 47.4029 kN m", 47_402.91 - c.generator_torque),
+            ("torque <= torque_max", lim.torque_max - c.generator_torque),
             (
                 "torque rate",
-                15_000.0 * ts - (c.generator_torque - prev.generator_torque).abs(),
+                lim.torque_rate_max * ts - (c.generator_torque - prev.generator_torque).abs(),
             ),
-            ("yaw <= 60 deg", 60f64.to_radians() - c.yaw.abs()),
-            (
-                "yaw rate",
-                0.3f64.to_radians() * ts - (c.yaw - prev.yaw).abs(),
-            ),
-            ("speed >= 669.3 rpm", (wg - 669.3) / 1000.0),
-            ("speed <= 1173.7 rpm", (1173.7 - wg) / 1000.0),
+            ("yaw <= yaw_max", lim.yaw_max - c.yaw.abs()),
+            ("yaw rate", lim.yaw_rate_max * ts - (c.yaw - prev.yaw).abs()),
+            ("speed >= generator_speed_min", (wg - speed_min) / 1000.0),
+            ("speed <= generator_speed_max", (speed_max - wg) / 1000.0),
         ];
         for (name, mgn) in margins {
-            // The plant starts exactly at rated speed (1173.7 rpm, zero margin): judge the
-            // speed from the first controlled sample on.
+            // The plant starts exactly at rated speed (the upper limit, zero margin): judge
+            // the speed from the first controlled sample on.
             if k == 0 && name.starts_with("speed") {
                 continue;
             }
@@ -145,8 +146,11 @@ fn check(target: f64, turbulent: bool, kind: PredictionModelKind) {
         "left the 2 m band after arrival: {} m",
         r.max_error_after
     );
+    let p = ControllerParams::default();
+    let rpm = 1.0 / plant_model::reference::RPM;
     assert!(
-        r.max_speed_rpm <= 1173.7 + 1e-9 && r.min_speed_rpm >= 669.3,
+        r.max_speed_rpm <= p.generator_speed_max * rpm + 1e-9
+            && r.min_speed_rpm >= p.generator_speed_min * rpm,
         "speed {}..{} rpm",
         r.min_speed_rpm,
         r.max_speed_rpm

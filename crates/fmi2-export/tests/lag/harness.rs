@@ -1,7 +1,6 @@
 //! The importer side of the tests: a logger that collects messages per instance, and a thin
 //! safe wrapper over the exported functions.
 
-
 use crate::*;
 
 /// Messages logged to one instance: "status|category|instance|message".
