@@ -6,7 +6,7 @@
 //!   recording), checked with file and line;
 //! * [`master`]: the resolved plan (names to value references and bus slots) and the
 //!   fixed-step Jacobi / Gauss-Seidel loop;
-//! * [`record`]: the CSV recorder and a progress line;
+//! * [`record`]: the CSV recorder and a progress bar;
 //! * [`summary`]: the farm summary (`summary.json`);
 //! * [`plot`]: PNG figures of a run;
 //! * [`optimize`]: the wind farm controller's set-points ([`layout_control`]);

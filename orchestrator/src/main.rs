@@ -1,8 +1,9 @@
 //! `orchestrator`: run co-simulation scenarios of FMI 2.0 FMUs, inspect FMUs.
 #![forbid(unsafe_code)]
 
+use anyhow::Context as _;
 use clap::{Parser, Subcommand};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -86,12 +87,6 @@ enum Cmd {
     },
 }
 
-/// Reports a refused command (exit code 2).
-fn fail(e: impl std::fmt::Display) -> ExitCode {
-    eprintln!("orchestrator: {e}");
-    ExitCode::from(2)
-}
-
 fn sink(quiet: bool) -> fmi2_host::LogSink {
     if quiet {
         let inner = fmi2_host::stderr_sink();
@@ -107,7 +102,39 @@ fn sink(quiet: bool) -> fmi2_host::LogSink {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    match cli.cmd {
+    match run(cli.cmd) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("orchestrator: {}", message(&e));
+            exit_code(&e)
+        }
+    }
+}
+
+/// 3 when an FMU failed mid-run (the files written so far are complete), else 2 (a refused
+/// command: bad scenario, FMU or input).
+fn exit_code(e: &anyhow::Error) -> ExitCode {
+    match e.downcast_ref::<orchestrator::Error>() {
+        Some(orchestrator::Error::Run(_)) => ExitCode::from(3),
+        _ => ExitCode::from(2),
+    }
+}
+
+/// The error and those of its causes that its own message does not already quote.
+fn message(e: &anyhow::Error) -> String {
+    let mut text = e.to_string();
+    for cause in e.chain().skip(1) {
+        let c = cause.to_string();
+        if !text.contains(&c) {
+            text.push_str(": ");
+            text.push_str(&c);
+        }
+    }
+    text
+}
+
+fn run(cmd: Cmd) -> anyhow::Result<()> {
+    match cmd {
         Cmd::Reproduce {
             out,
             fmu_dir,
@@ -123,17 +150,12 @@ fn main() -> ExitCode {
                 stop_time,
                 seed,
             };
-            match orchestrator::reproduce::reproduce(&opts, sink(quiet)) {
-                Ok(_) => {
-                    println!(
-                        "wrote {}/paper_comparison.csv, {}/REPORT.md and the runs and figures of each preset",
-                        out.display(),
-                        out.display()
-                    );
-                    ExitCode::SUCCESS
-                }
-                Err(e) => fail(e),
-            }
+            orchestrator::reproduce::reproduce(&opts, sink(quiet))?;
+            println!(
+                "wrote {}/paper_comparison.csv, {}/REPORT.md and the runs and figures of each preset",
+                out.display(),
+                out.display()
+            );
         }
         Cmd::Run {
             scenario,
@@ -141,126 +163,97 @@ fn main() -> ExitCode {
             threads,
             quiet,
         } => {
-            let sink = sink(quiet);
-            match orchestrator::run_scenario(&scenario, &out, threads, sink) {
-                Ok(r) => {
-                    println!(
-                        "{}: {} steps, {} s simulated in {:.3} s (real-time factor {:.0}); wrote {}/timeseries.csv ({} rows) and summary.json",
-                        scenario.display(),
-                        r.ticks,
-                        r.simulated,
-                        r.wall_time,
-                        r.simulated / r.wall_time.max(1e-9),
-                        out.display(),
-                        r.rows
-                    );
-                    ExitCode::SUCCESS
-                }
-                Err(e) => {
-                    eprintln!("orchestrator: {e}");
-                    match e {
-                        orchestrator::Error::Run(_) => ExitCode::from(3),
-                        _ => ExitCode::from(2),
-                    }
-                }
+            let r = orchestrator::run_scenario(&scenario, &out, threads, sink(quiet))?;
+            println!(
+                "{}: {} steps, {} s simulated in {:.3} s (real-time factor {:.0}); wrote {}/timeseries.csv ({} rows) and summary.json",
+                scenario.display(),
+                r.ticks,
+                r.simulated,
+                r.wall_time,
+                r.simulated / r.wall_time.max(1e-9),
+                out.display(),
+                r.rows
+            );
+        }
+        Cmd::Optimize { file, out } => optimize(&file, out.as_deref())?,
+        Cmd::Calibrate { preset, out } => calibrate(&preset, out.as_deref())?,
+        Cmd::Plot { dir } => {
+            for f in orchestrator::plot::plot_dir(&dir)? {
+                println!("wrote {}", f.display());
             }
         }
-        Cmd::Optimize { file, out } => match orchestrator::optimize::optimize_file(&file) {
-            Ok(sp) => {
-                println!(
-                    "{}: {} ({} episodes, cost {:.4})",
-                    file.display(),
-                    sp.objective,
-                    sp.episodes,
-                    sp.cost
-                );
-                println!(
-                    "{:>7} {:>9} {:>10} {:>10} {:>11} {:>13}",
-                    "turbine", "yaw [deg]", "x [m]", "y [m]", "P_tar [MW]", "V_perp [m/s]"
-                );
-                for i in 0..sp.yaw_deg.len() {
-                    println!(
-                        "{:>7} {:>9.2} {:>10.2} {:>10.2} {:>11.3} {:>13.3}",
-                        i + 1,
-                        sp.yaw_deg[i],
-                        sp.target_x[i],
-                        sp.target_y[i],
-                        sp.power_target[i] / 1e6,
-                        sp.wind_normal[i]
-                    );
-                }
-                if let Some(out) = out {
-                    let json = serde_json::to_string_pretty(&sp).expect("serialisable");
-                    if let Err(e) = std::fs::write(&out, json + "\n") {
-                        eprintln!("orchestrator: {}: {e}", out.display());
-                        return ExitCode::from(2);
-                    }
-                    println!("wrote {}", out.display());
-                }
-                ExitCode::SUCCESS
-            }
-            Err(e) => fail(e),
-        },
-        Cmd::Calibrate { preset, out } => {
-            match orchestrator::presets::Preset::resolve(&preset, 920.0) {
-                Ok(p) => {
-                    println!("preset '{}':", p.name);
-                    if let Some(c) = &p.calibration {
-                        let list = |v: &[f64], scale: f64| {
-                            v.iter()
-                                .map(|x| format!("{:.3}", x * scale))
-                                .collect::<Vec<_>>()
-                                .join(", ")
-                        };
-                        println!(
-                            "  steady aligned static farm, stock wake:  P = ({}) MW, |V| = ({}) m/s",
-                            list(&c.stock.power, 1e-6),
-                            list(&c.stock.wind_speed, 1.0)
-                        );
-                        println!(
-                            "  steady aligned static farm, calibrated: P = ({}) MW, |V| = ({}) m/s",
-                            list(&c.farm.power, 1e-6),
-                            list(&c.farm.wind_speed, 1.0)
-                        );
-                        println!(
-                            "  rms power error {:.3} W after {} static-farm evaluations",
-                            c.rms_error, c.evaluations
-                        );
-                    }
-                    let mut table = String::new();
-                    for (k, v) in p.plant_parameters() {
-                        println!("  {k} = {v:?}");
-                        table.push_str(&format!("\"{k}\" = {v:?}\n"));
-                    }
-                    if let Some(out) = out {
-                        if let Err(e) = std::fs::write(&out, table) {
-                            eprintln!("orchestrator: {}: {e}", out.display());
-                            return ExitCode::from(2);
-                        }
-                        println!("wrote {}", out.display());
-                    }
-                    ExitCode::SUCCESS
-                }
-                Err(e) => fail(e),
-            }
-        }
-        Cmd::Plot { dir } => match orchestrator::plot::plot_dir(&dir) {
-            Ok(files) => {
-                for f in files {
-                    println!("wrote {}", f.display());
-                }
-                ExitCode::SUCCESS
-            }
-            Err(e) => fail(e),
-        },
-        Cmd::Inspect { fmu } => match fmi2_host::Fmu::open(&fmu) {
-            Ok(f) => {
-                print!("{}", inspect(&f));
-                ExitCode::SUCCESS
-            }
-            Err(e) => fail(e),
-        },
+        Cmd::Inspect { fmu } => print!("{}", inspect(&fmi2_host::Fmu::open(&fmu)?)),
     }
+    Ok(())
+}
+
+fn optimize(file: &Path, out: Option<&Path>) -> anyhow::Result<()> {
+    let sp = orchestrator::optimize::optimize_file(file)?;
+    println!(
+        "{}: {} ({} episodes, cost {:.4})",
+        file.display(),
+        sp.objective,
+        sp.episodes,
+        sp.cost
+    );
+    println!(
+        "{:>7} {:>9} {:>10} {:>10} {:>11} {:>13}",
+        "turbine", "yaw [deg]", "x [m]", "y [m]", "P_tar [MW]", "V_perp [m/s]"
+    );
+    for i in 0..sp.yaw_deg.len() {
+        println!(
+            "{:>7} {:>9.2} {:>10.2} {:>10.2} {:>11.3} {:>13.3}",
+            i + 1,
+            sp.yaw_deg[i],
+            sp.target_x[i],
+            sp.target_y[i],
+            sp.power_target[i] / 1e6,
+            sp.wind_normal[i]
+        );
+    }
+    if let Some(out) = out {
+        let json = serde_json::to_string_pretty(&sp)?;
+        std::fs::write(out, json + "\n").with_context(|| out.display().to_string())?;
+        println!("wrote {}", out.display());
+    }
+    Ok(())
+}
+
+fn calibrate(preset: &str, out: Option<&Path>) -> anyhow::Result<()> {
+    let p = orchestrator::presets::Preset::resolve(preset, 920.0)?;
+    println!("preset '{}':", p.name);
+    if let Some(c) = &p.calibration {
+        let list = |v: &[f64], scale: f64| {
+            v.iter()
+                .map(|x| format!("{:.3}", x * scale))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        println!(
+            "  steady aligned static farm, stock wake:  P = ({}) MW, |V| = ({}) m/s",
+            list(&c.stock.power, 1e-6),
+            list(&c.stock.wind_speed, 1.0)
+        );
+        println!(
+            "  steady aligned static farm, calibrated: P = ({}) MW, |V| = ({}) m/s",
+            list(&c.farm.power, 1e-6),
+            list(&c.farm.wind_speed, 1.0)
+        );
+        println!(
+            "  rms power error {:.3} W after {} static-farm evaluations",
+            c.rms_error, c.evaluations
+        );
+    }
+    let mut table = String::new();
+    for (k, v) in p.plant_parameters() {
+        println!("  {k} = {v:?}");
+        table.push_str(&format!("\"{k}\" = {v:?}\n"));
+    }
+    if let Some(out) = out {
+        std::fs::write(out, table).with_context(|| out.display().to_string())?;
+        println!("wrote {}", out.display());
+    }
+    Ok(())
 }
 
 fn inspect(f: &fmi2_host::Fmu) -> String {

@@ -32,11 +32,84 @@
 //! starts_deg = [[0.0, 0.0, 0.0]] # start points; the best result over all starts wins
 //! ```
 
+use crate::presets::{Preset, PresetError};
 use layout_control::objective::PowerModel;
-use layout_control::{Episode, Objective, PatternSearch};
+use layout_control::{Episode, LayoutError, Objective, PatternSearch};
 use plant_model::Layout;
 use serde::Deserialize;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+
+/// Why the set-points cannot be found.
+#[derive(Debug, thiserror::Error)]
+pub enum OptimizeError {
+    /// Reading an optimisation file.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: std::io::Error,
+    },
+    /// TOML errors and unknown keys of an optimisation file.
+    #[error("{}:{line}: {message}", path.display())]
+    Syntax {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line (0 when unknown).
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// An error of an optimisation file's content (its layout, preset, objective, search).
+    #[error("{}: {source}", path.display())]
+    File {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: Box<OptimizeError>,
+    },
+    /// A layout that cannot be built.
+    #[error("{0}")]
+    Layout(#[source] plant_model::ModelError),
+    /// A preset that cannot be resolved.
+    #[error(transparent)]
+    Preset(#[from] PresetError),
+    /// An unknown `episode.induction`.
+    #[error("episode.induction '{0}' (known: constant, regulated)")]
+    Induction(String),
+    /// An unknown objective, or a demand missing or given where it has no meaning.
+    #[error("{0}")]
+    Objective(String),
+    /// The pattern search failed (bad episodes, start points, impossible demands).
+    #[error(transparent)]
+    Search(#[from] LayoutError),
+    /// The best layout found cannot supply the demand.
+    #[error(
+        "power demand {:.3} MW cannot be met: the best layout found ({episodes} episodes) supplies {:.3} MW",
+        demand / 1e6,
+        supplied / 1e6
+    )]
+    DemandNotMet {
+        /// Demand [W].
+        demand: f64,
+        /// What the best layout supplies [W].
+        supplied: f64,
+        /// Episodes run.
+        episodes: usize,
+    },
+}
+
+impl OptimizeError {
+    /// This error, in the optimisation file `path`.
+    fn in_file(self, path: &Path) -> Self {
+        Self::File {
+            path: path.to_path_buf(),
+            source: Box::new(self),
+        }
+    }
+}
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -153,43 +226,43 @@ pub struct Setpoints {
 ///
 /// # Errors
 /// Unknown keys, presets or objectives, impossible demands, a layout with no turbine.
-pub fn optimize_file(path: &Path) -> Result<Setpoints, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let f: OptimizeFile = toml::from_str(&text).map_err(|e| {
-        let line = e
-            .span()
-            .map_or(0, |s| crate::scenario::line_of(&text, s.start));
-        format!("{}:{line}: {}", path.display(), e.message())
+pub fn optimize_file(path: &Path) -> Result<Setpoints, OptimizeError> {
+    let text = std::fs::read_to_string(path).map_err(|source| OptimizeError::Io {
+        path: path.to_path_buf(),
+        source,
     })?;
-    let layout_text =
-        toml::to_string(&f.layout).map_err(|e| format!("{}: layout: {e}", path.display()))?;
-    let layout = Layout::from_toml(&layout_text).map_err(|e| format!("{}: {e}", path.display()))?;
-    let preset = crate::presets::Preset::resolve(&f.preset, f.line_length)
-        .map_err(|e| format!("{}: {e}", path.display()))?;
-    let mut episode = preset
-        .episode(layout)
-        .map_err(|e| format!("{}: {e}", path.display()))?;
+    let f: OptimizeFile = toml::from_str(&text).map_err(|e| OptimizeError::Syntax {
+        path: path.to_path_buf(),
+        line: e
+            .span()
+            .map_or(0, |s| crate::scenario::line_of(&text, s.start)),
+        message: e.message().to_string(),
+    })?;
+    optimize(f).map_err(|e| e.in_file(path))
+}
+
+/// The search of a parsed optimisation file.
+fn optimize(f: OptimizeFile) -> Result<Setpoints, OptimizeError> {
+    // The layout table is re-read by the layout parser (which checks it).
+    let layout_text = toml::to_string(&f.layout).map_err(|e| {
+        OptimizeError::Layout(plant_model::ModelError::Data(format!("layout: {e}")))
+    })?;
+    let layout = Layout::from_toml(&layout_text).map_err(OptimizeError::Layout)?;
+    let preset = Preset::resolve(&f.preset, f.line_length)?;
+    let mut episode = preset.episode(layout)?;
     if let Some(e) = &f.episode {
         match e.induction.as_deref() {
             None => {}
             Some("constant") => episode.regulated = None,
             Some("regulated") if episode.regulated.is_none() => {
-                let p = crate::presets::Preset {
+                let p = Preset {
                     regulated_episodes: true,
                     ..preset.clone()
                 };
-                episode.regulated = p
-                    .episode(episode.layout.clone())
-                    .map_err(|x| format!("{}: {x}", path.display()))?
-                    .regulated;
+                episode.regulated = p.episode(episode.layout.clone())?.regulated;
             }
             Some("regulated") => {}
-            Some(other) => {
-                return Err(format!(
-                    "{}: episode.induction '{other}' (known: constant, regulated)",
-                    path.display()
-                ));
-            }
+            Some(other) => return Err(OptimizeError::Induction(other.to_string())),
         }
         episode.wind = e.wind;
         episode.axial_induction = e.axial_induction;
@@ -219,7 +292,6 @@ pub fn optimize_file(path: &Path) -> Result<Setpoints, String> {
         .map(|v| v.iter().map(|g| g.to_radians()).collect())
         .collect();
     search_from(&episode, &f.objective, f.demand, &gps, &starts)
-        .map_err(|e| format!("{}: {e}", path.display()))
 }
 
 /// Runs the wind farm controller's pattern search for an objective by name (`max_wind`, or
@@ -232,7 +304,7 @@ pub fn search(
     objective: &str,
     demand: Option<f64>,
     gps: &PatternSearch,
-) -> Result<Setpoints, String> {
+) -> Result<Setpoints, OptimizeError> {
     search_from(episode, objective, demand, gps, &[])
 }
 
@@ -248,21 +320,25 @@ pub fn search_from(
     demand: Option<f64>,
     gps: &PatternSearch,
     starts: &[Vec<f64>],
-) -> Result<Setpoints, String> {
+) -> Result<Setpoints, OptimizeError> {
     let power = PowerModel::default();
     let objective_kind = match (objective, demand) {
         ("max_wind", None) => Objective::MaxWind,
         ("max_wind", Some(_)) => {
-            return Err("'demand' is only for objective = \"power_tracking\"".into());
+            return Err(OptimizeError::Objective(
+                "'demand' is only for objective = \"power_tracking\"".into(),
+            ));
         }
         ("power_tracking", Some(d)) => Objective::PowerTracking { demand: d, power },
         ("power_tracking", None) => {
-            return Err("objective = \"power_tracking\" needs 'demand' [W]".into());
+            return Err(OptimizeError::Objective(
+                "objective = \"power_tracking\" needs 'demand' [W]".into(),
+            ));
         }
         (other, _) => {
-            return Err(format!(
+            return Err(OptimizeError::Objective(format!(
                 "unknown objective '{other}' (known: max_wind, power_tracking)"
-            ));
+            )));
         }
     };
     let n = episode.layout.len();
@@ -271,9 +347,7 @@ pub fn search_from(
     let mut best: Option<layout_control::SearchResult> = None;
     let mut episodes = 0;
     for start in starts {
-        let r = gps
-            .run(episode, &objective_kind, start)
-            .map_err(|e| e.to_string())?;
+        let r = gps.run(episode, &objective_kind, start)?;
         episodes += r.episodes;
         if best.as_ref().is_none_or(|b| r.cost < b.cost) {
             best = Some(r);
@@ -285,12 +359,11 @@ pub fn search_from(
         let supplied = objective_kind.supplied(&r.best);
         let needed = demand * (1.0 + power.headroom);
         if supplied < needed - 1.0 {
-            return Err(format!(
-                "power demand {:.3} MW cannot be met: the best layout found ({} episodes) supplies {:.3} MW",
-                demand / 1e6,
-                r.episodes,
-                supplied / 1e6
-            ));
+            return Err(OptimizeError::DemandNotMet {
+                demand,
+                supplied,
+                episodes: r.episodes,
+            });
         }
     }
     let power_target = match objective_kind {

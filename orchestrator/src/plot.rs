@@ -5,6 +5,7 @@ use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
 /// A loaded time-series CSV.
+#[derive(Debug, Clone)]
 pub struct Series {
     /// Column names without units (first: time).
     pub names: Vec<String>,
@@ -15,49 +16,49 @@ pub struct Series {
 }
 
 impl Series {
-    /// Reads a CSV written by the recorder.
+    /// Reads a CSV written by the recorder (any CSV with a header row and numeric cells).
     ///
     /// # Errors
     /// Unreadable file or malformed rows (with the line number).
-    pub fn read(path: &Path) -> Result<Self, String> {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let mut lines = text.lines();
-        let header = lines
-            .next()
-            .ok_or_else(|| format!("{}: empty file", path.display()))?;
+    pub fn read(path: &Path) -> Result<Self, PlotError> {
+        let file = std::fs::File::open(path).map_err(|e| PlotError::io(path, e))?;
+        let mut reader = csv::ReaderBuilder::new().flexible(true).from_reader(file);
+        let csv_err = |e: csv::Error| PlotError::Csv {
+            path: path.to_path_buf(),
+            source: e,
+        };
+        let header = reader.headers().map_err(csv_err)?.clone();
+        if header.is_empty() {
+            return Err(PlotError::Malformed {
+                path: path.to_path_buf(),
+                line: 1,
+                message: "empty file".into(),
+            });
+        }
         let mut names = Vec::new();
         let mut units = Vec::new();
-        for h in header.split(',') {
-            let h = h.trim().trim_matches('"');
-            match h.rsplit_once(" [") {
-                Some((n, u)) => {
-                    names.push(n.to_string());
-                    units.push(Some(u.trim_end_matches(']').to_string()));
-                }
-                None => {
-                    names.push(h.to_string());
-                    units.push(None);
-                }
-            }
+        for h in &header {
+            let (name, unit) = split_unit(h.trim());
+            names.push(name.to_string());
+            units.push(unit.map(str::to_string));
         }
         let mut columns = vec![Vec::new(); names.len()];
-        for (i, l) in lines.enumerate() {
-            let vals: Vec<&str> = l.split(',').collect();
-            if vals.len() != names.len() {
-                return Err(format!(
-                    "{}:{}: {} fields, header has {}",
-                    path.display(),
-                    i + 2,
-                    vals.len(),
-                    names.len()
-                ));
+        let mut record = csv::StringRecord::new();
+        while reader.read_record(&mut record).map_err(csv_err)? {
+            let line = record.position().map_or(0, |p| p.line());
+            if record.len() != names.len() {
+                return Err(PlotError::Malformed {
+                    path: path.to_path_buf(),
+                    line,
+                    message: format!("{} fields, header has {}", record.len(), names.len()),
+                });
             }
-            for (c, v) in columns.iter_mut().zip(vals) {
-                c.push(
-                    v.trim()
-                        .parse::<f64>()
-                        .map_err(|e| format!("{}:{}: '{v}': {e}", path.display(), i + 2))?,
-                );
+            for (c, v) in columns.iter_mut().zip(&record) {
+                c.push(v.trim().parse::<f64>().map_err(|e| PlotError::Malformed {
+                    path: path.to_path_buf(),
+                    line,
+                    message: format!("'{v}': {e}"),
+                })?);
             }
         }
         Ok(Self {
@@ -65,6 +66,89 @@ impl Series {
             units,
             columns,
         })
+    }
+
+    /// The values of the column named `name` (without its unit).
+    pub fn column(&self, name: &str) -> Option<&[f64]> {
+        self.names
+            .iter()
+            .position(|n| n == name)
+            .map(|c| self.columns[c].as_slice())
+    }
+}
+
+/// Splits a header cell `name [unit]` into the name and the unit.
+pub fn split_unit(cell: &str) -> (&str, Option<&str>) {
+    match cell.rsplit_once(" [") {
+        Some((n, u)) if u.ends_with(']') => (n, Some(&u[..u.len() - 1])),
+        _ => (cell, None),
+    }
+}
+
+/// Errors of reading a time series or drawing a figure.
+#[derive(Debug, thiserror::Error)]
+pub enum PlotError {
+    /// A file that cannot be read or written.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: std::io::Error,
+    },
+    /// Text that is not CSV.
+    #[error("{}: {source}", path.display())]
+    Csv {
+        /// The file.
+        path: PathBuf,
+        /// Why (with the line).
+        #[source]
+        source: csv::Error,
+    },
+    /// A row that does not fit the header, or a cell that is not a number.
+    #[error("{}:{line}: {message}", path.display())]
+    Malformed {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line.
+        line: u64,
+        /// What is wrong.
+        message: String,
+    },
+    /// A column that a figure needs is missing.
+    #[error("{}: time series has no column '{column}'", path.display())]
+    MissingColumn {
+        /// The time series.
+        path: PathBuf,
+        /// The column's name (without its unit).
+        column: String,
+    },
+    /// The drawing backend failed.
+    #[error("{}: {message}", path.display())]
+    Draw {
+        /// The figure.
+        path: PathBuf,
+        /// The backend's message.
+        message: String,
+    },
+}
+
+impl PlotError {
+    /// An I/O error on `path`.
+    pub fn io(path: &Path, source: std::io::Error) -> Self {
+        Self::Io {
+            path: path.to_path_buf(),
+            source,
+        }
+    }
+
+    /// A drawing error on the figure `path`.
+    pub fn draw(path: &Path) -> impl Fn(&dyn std::fmt::Display) -> Self + '_ {
+        move |e| Self::Draw {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        }
     }
 }
 
@@ -87,7 +171,7 @@ fn figure(
     out: &Path,
     title: &str,
     suffixes: &[&str],
-) -> Result<Option<PathBuf>, String> {
+) -> Result<Option<PathBuf>, PlotError> {
     let cols: Vec<usize> = (1..s.names.len())
         .filter(|c| suffixes.iter().any(|x| s.names[*c].ends_with(x)))
         .collect();
@@ -109,7 +193,7 @@ fn figure(
     let pad = ((hi - lo) * 0.05).max(1e-3);
     let path = out.join(format!("{}.png", title.to_lowercase().replace(' ', "_")));
     let root = BitMapBackend::new(&path, (1200, 600)).into_drawing_area();
-    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    let err = PlotError::draw(&path);
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let mut chart = ChartBuilder::on(&root)
         .caption(title, ("sans-serif", 28))
@@ -152,6 +236,7 @@ fn figure(
     root.present().map_err(|e| err(&e))?;
     drop(chart);
     drop(root);
+    drop(err);
     Ok(Some(path))
 }
 
@@ -159,7 +244,7 @@ fn figure(
 ///
 /// # Errors
 /// Unreadable CSV or a drawing failure.
-pub fn plot_dir(dir: &Path) -> Result<Vec<PathBuf>, String> {
+pub fn plot_dir(dir: &Path) -> Result<Vec<PathBuf>, PlotError> {
     let s = Series::read(&dir.join("timeseries.csv"))?;
     let mut written = Vec::new();
     for (title, suffixes) in [
@@ -176,4 +261,32 @@ pub fn plot_dir(dir: &Path) -> Result<Vec<PathBuf>, String> {
         }
     }
     Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quoted_names_and_units_read_back() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("t.csv");
+        std::fs::write(
+            &path,
+            "time [s],\"a,b [m]\",\"q\"\"x\"\n0,1.5,-2\n1,NaN,3e-7\n",
+        )
+        .unwrap();
+        let s = Series::read(&path).unwrap();
+        assert_eq!(s.names, ["time", "a,b", "q\"x"]);
+        assert_eq!(
+            s.units,
+            [Some("s".to_string()), Some("m".to_string()), None]
+        );
+        assert_eq!(s.column("a,b").unwrap()[0], 1.5);
+        assert!(s.column("a,b").unwrap()[1].is_nan());
+        assert_eq!(s.column("q\"x").unwrap(), [-2.0, 3e-7]);
+        std::fs::write(&path, "time [s],y\n0,1\n1\n").unwrap();
+        let e = Series::read(&path).unwrap_err().to_string();
+        assert!(e.ends_with("t.csv:3: 1 fields, header has 2"), "{e}");
+    }
 }

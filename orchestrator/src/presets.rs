@@ -11,10 +11,10 @@
 //!
 //! `fowfsim` keeps the paper's constant a = 0.3.
 
-use layout_control::Episode;
 use layout_control::calibrate::{
     Calibration, CalibrationSpec, SteadyRegulator, calibrate_wake, regulated_induction,
 };
+use layout_control::{Episode, LayoutError};
 use plant_model::Layout;
 use plant_model::aero::CpCtTable;
 use plant_model::farm::FarmParams;
@@ -22,6 +22,35 @@ use std::sync::Arc;
 
 /// Known preset names.
 pub const PRESETS: [&str; 2] = ["fowfsim", "paper"];
+
+/// Why a preset cannot be resolved.
+#[derive(Debug, thiserror::Error)]
+pub enum PresetError {
+    /// A name that is not in [`PRESETS`].
+    #[error("unknown preset '{0}' (known: {known})", known = PRESETS.join(", "))]
+    Unknown(String),
+    /// Plant parameters out of range (e.g. the mooring line length).
+    #[error("preset '{name}': {source}")]
+    Parameters {
+        /// The preset.
+        name: String,
+        /// Why.
+        #[source]
+        source: plant_model::ModelError,
+    },
+    /// The wake calibration of the `paper` preset failed.
+    #[error("preset 'paper': calibration failed: {0}")]
+    Calibration(#[source] LayoutError),
+    /// The regulated-induction table of the optimiser episodes failed.
+    #[error("preset '{name}': {source}")]
+    Induction {
+        /// The preset.
+        name: String,
+        /// Why.
+        #[source]
+        source: LayoutError,
+    },
+}
 
 /// A resolved preset.
 #[derive(Debug, Clone)]
@@ -42,12 +71,18 @@ impl Preset {
     ///
     /// # Errors
     /// An unknown name (the message lists the known ones) or a failed calibration.
-    pub fn resolve(name: &str, line_length: f64) -> Result<Self, String> {
+    pub fn resolve(name: &str, line_length: f64) -> Result<Self, PresetError> {
+        if !PRESETS.contains(&name) {
+            return Err(PresetError::Unknown(name.to_string()));
+        }
         let mut params = FarmParams::default();
         params.mooring.line_length = line_length;
         params
             .validate()
-            .map_err(|e| format!("preset '{name}': {e}"))?;
+            .map_err(|source| PresetError::Parameters {
+                name: name.to_string(),
+                source,
+            })?;
         match name {
             "fowfsim" => Ok(Self {
                 name: name.into(),
@@ -64,7 +99,7 @@ impl Preset {
                     &SteadyRegulator::default(),
                     &CalibrationSpec::paper(),
                 )
-                .map_err(|e| format!("preset 'paper': calibration failed: {e}"))?;
+                .map_err(PresetError::Calibration)?;
                 params.wake.initial_diameter_factor = c.initial_diameter_factor;
                 params.wake.added_mixing = c.added_mixing;
                 Ok(Self {
@@ -74,10 +109,7 @@ impl Preset {
                     regulated_episodes: true,
                 })
             }
-            other => Err(format!(
-                "unknown preset '{other}' (known: {})",
-                PRESETS.join(", ")
-            )),
+            other => Err(PresetError::Unknown(other.to_string())),
         }
     }
 
@@ -85,11 +117,14 @@ impl Preset {
     ///
     /// # Errors
     /// A failed induction table (invalid mooring parameters).
-    pub fn episode(&self, layout: Layout) -> Result<Episode, String> {
+    pub fn episode(&self, layout: Layout) -> Result<Episode, PresetError> {
         let mut e = Episode::paper(layout, self.params.clone());
         if self.regulated_episodes {
             let t = regulated_induction(&self.params, &e.table, &SteadyRegulator::default())
-                .map_err(|x| format!("preset '{}': {x}", self.name))?;
+                .map_err(|source| PresetError::Induction {
+                    name: self.name.clone(),
+                    source,
+                })?;
             e.regulated = Some(Arc::new(t));
         }
         Ok(e)

@@ -1,18 +1,27 @@
-//! Recorders: a time-series CSV (one column per recorded variable, unit in the header), a
-//! farm summary (`summary.json`), and a progress line on a terminal.
+//! Recorders: a time-series CSV (one column per recorded variable, unit in the header) and a
+//! progress bar on a terminal.
 //!
-//! The CSV is written through a buffer flushed at the end and after a failure, one whole row at
-//! a time, so a run that stops early leaves a valid file whose last row is complete.
+//! The CSV goes through the `csv` crate (a name with a comma or a quote is quoted, and
+//! [`crate::plot::Series::read`] reads it back). Numbers are written with Rust's `Display` for
+//! `f64` — the shortest text that reads back to the same bits, `0` for zero — so identical runs
+//! give identical bytes. Each row is encoded whole, then handed to a file buffer flushed at the
+//! end and after a failure, so a run that stops early leaves a valid file whose last row is
+//! complete.
 
 use crate::master::{Observer, Plan};
 use std::io::Write;
 
+/// The header cell of the time column.
+pub const TIME_COLUMN: &str = "time [s]";
+
 /// Writes the recorded columns every `every` ticks.
 pub struct CsvRecorder {
     out: std::io::BufWriter<std::fs::File>,
+    /// The row being encoded.
+    line: Vec<u8>,
     columns: Vec<usize>,
     every: u64,
-    line: String,
+    number: String,
     rows: u64,
 }
 
@@ -22,34 +31,42 @@ impl CsvRecorder {
     /// # Errors
     /// I/O.
     pub fn create(path: &std::path::Path, plan: &Plan) -> std::io::Result<Self> {
-        let mut out = std::io::BufWriter::new(std::fs::File::create(path)?);
-        let mut header = String::from("time [s]");
-        for (name, _) in &plan.record {
-            header.push(',');
-            header.push_str(&csv_field(name));
-        }
-        writeln!(out, "{header}")?;
-        Ok(Self {
-            out,
+        let mut rec = Self {
+            out: std::io::BufWriter::new(std::fs::File::create(path)?),
+            line: Vec::with_capacity(4096),
             columns: plan.record.iter().map(|r| r.1).collect(),
             every: plan.record_every,
-            line: String::with_capacity(4096),
+            number: String::with_capacity(32),
             rows: 0,
-        })
+        };
+        let header =
+            std::iter::once(TIME_COLUMN).chain(plan.record.iter().map(|(name, _)| name.as_str()));
+        let mut row = row_writer(&mut rec.line);
+        row.write_record(header)?;
+        row.flush()?;
+        drop(row);
+        rec.emit_row()?;
+        Ok(rec)
     }
 
     /// Rows written.
     pub fn rows(&self) -> u64 {
         self.rows
     }
+
+    /// Moves the encoded row into the file buffer (whole rows only).
+    fn emit_row(&mut self) -> std::io::Result<()> {
+        self.out.write_all(&self.line)?;
+        self.line.clear();
+        Ok(())
+    }
 }
 
-fn csv_field(s: &str) -> String {
-    if s.contains(',') || s.contains('"') {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
+/// A CSV writer that encodes one row into `line`.
+fn row_writer(line: &mut Vec<u8>) -> csv::Writer<&mut Vec<u8>> {
+    csv::WriterBuilder::new()
+        .buffer_capacity(1024)
+        .from_writer(line)
 }
 
 impl Observer for CsvRecorder {
@@ -57,15 +74,17 @@ impl Observer for CsvRecorder {
         if tick % self.every != 0 {
             return Ok(());
         }
-        use std::fmt::Write as _;
-        self.line.clear();
-        let _ = write!(self.line, "{t}");
-        for c in &self.columns {
-            // Shortest representation that round-trips: byte-identical for identical runs.
-            let _ = write!(self.line, ",{}", bus[*c]);
+        let mut row = row_writer(&mut self.line);
+        for v in std::iter::once(t).chain(self.columns.iter().map(|c| bus[*c])) {
+            use std::fmt::Write as _;
+            self.number.clear();
+            let _ = write!(self.number, "{v}");
+            row.write_field(&self.number)?;
         }
-        self.line.push('\n');
-        self.out.write_all(self.line.as_bytes())?;
+        row.write_record(None::<&[u8]>)?;
+        row.flush()?;
+        drop(row);
+        self.emit_row()?;
         self.rows += 1;
         Ok(())
     }
@@ -75,43 +94,50 @@ impl Observer for CsvRecorder {
     }
 }
 
-/// A progress line on stderr when it is a terminal.
+/// A progress bar on stderr while a run steps, drawn only when stderr is a terminal (nothing
+/// reaches a CI log).
 pub struct Progress {
-    ticks: u64,
-    last: std::time::Instant,
-    enabled: bool,
+    bar: Option<indicatif::ProgressBar>,
 }
 
 impl Progress {
     /// For a run of `ticks` steps.
     pub fn new(ticks: u64) -> Self {
         use std::io::IsTerminal;
-        Self {
-            ticks,
-            last: std::time::Instant::now(),
-            enabled: std::io::stderr().is_terminal(),
-        }
+        let bar = std::io::stderr().is_terminal().then(|| {
+            let bar = indicatif::ProgressBar::new(ticks);
+            bar.set_style(
+                indicatif::ProgressStyle::with_template(
+                    "[{bar:20}] {percent:>3} %  t = {msg} s  ({eta} left)",
+                )
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+                .progress_chars("#>."),
+            );
+            bar
+        });
+        Self { bar }
     }
 }
 
 impl Observer for Progress {
     fn observe(&mut self, tick: u64, t: f64, _bus: &[f64]) -> std::io::Result<()> {
-        if self.enabled && (self.last.elapsed().as_millis() > 200 || tick == self.ticks) {
-            self.last = std::time::Instant::now();
-            let pct = 100.0 * tick as f64 / self.ticks.max(1) as f64;
-            let bar = (pct / 5.0) as usize;
-            eprint!(
-                "\r[{}{}] {pct:5.1} %  t = {t:.0} s ",
-                "#".repeat(bar),
-                ".".repeat(20 - bar.min(20))
-            );
+        if let Some(bar) = &self.bar {
+            bar.set_position(tick);
+            // The message is redrawn at the bar's own rate; format only now and then.
+            if tick % 100 == 0 || tick == bar.length().unwrap_or(0) {
+                bar.set_message(format!("{t:.0}"));
+            }
         }
         Ok(())
     }
 
-    fn finish(&mut self, _t: f64, _completed: bool) -> std::io::Result<()> {
-        if self.enabled {
-            eprintln!();
+    fn finish(&mut self, _t: f64, completed: bool) -> std::io::Result<()> {
+        if let Some(bar) = self.bar.take() {
+            if completed {
+                bar.finish();
+            } else {
+                bar.abandon();
+            }
         }
         Ok(())
     }

@@ -14,15 +14,101 @@
 //! DIR holds `paper_comparison.csv` and `REPORT.md`. Every run's files are complete when the
 //! run ends, so an interrupted reproduction keeps the runs that finished.
 
-use crate::optimize::{Setpoints, search};
-use crate::plot::Series;
-use crate::presets::{PRESETS, Preset};
+use crate::optimize::{OptimizeError, Setpoints, search};
+use crate::plot::{PlotError, Series};
+use crate::presets::{PRESETS, Preset, PresetError};
+use crate::scenario::{
+    Algorithm, ConnectionSection, FmuSection, InstanceSection, RecordSection, RunSection, Scenario,
+    Value, spanned,
+};
+use crate::summary::{Summary, SummaryError};
 use layout_control::PatternSearch;
 use plant_model::Layout;
 use plotters::prelude::*;
 use serde_json::json;
+use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+
+/// Why a reproduction stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum ReproduceError {
+    /// An empty preset list.
+    #[error("no preset to run (known: {})", PRESETS.join(", "))]
+    NoPreset,
+    /// An unknown preset, or one that cannot be resolved.
+    #[error(transparent)]
+    Preset(#[from] PresetError),
+    /// A simulated time outside the accepted range.
+    #[error("--stop-time {0} s outside [100, 86400] s")]
+    StopTime(f64),
+    /// An FMU that is not there.
+    #[error("{}: no such FMU (package the FMUs first: cargo xtask package all)", .0.display())]
+    MissingFmu(PathBuf),
+    /// A file or folder that cannot be written or read.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file or folder.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A run that cannot be written as TOML.
+    #[error("{}: {source}", path.display())]
+    Toml {
+        /// The scenario file.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: toml::ser::Error,
+    },
+    /// The wind farm controller failed.
+    #[error("[{preset}] {what} optimisation: {source}")]
+    Optimize {
+        /// The preset.
+        preset: String,
+        /// Which scenario.
+        what: &'static str,
+        /// Why.
+        #[source]
+        source: OptimizeError,
+    },
+    /// A co-simulation failed (the runs finished before it keep their files).
+    #[error("[{preset}] {run}: {source}")]
+    Run {
+        /// The preset.
+        preset: String,
+        /// The run.
+        run: &'static str,
+        /// Why.
+        #[source]
+        source: Box<crate::Error>,
+    },
+    /// A run's summary.
+    #[error(transparent)]
+    Summary(#[from] SummaryError),
+    /// A time series or a figure.
+    #[error(transparent)]
+    Plot(#[from] PlotError),
+    /// A velocity snapshot that is missing.
+    #[error("{}: {source} (the plant writes its snapshot only in runs that reach its time)", path.display())]
+    Snapshot {
+        /// The snapshot file.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+/// An I/O error on `path`.
+fn io(path: &Path) -> impl Fn(std::io::Error) -> ReproduceError + '_ {
+    move |source| ReproduceError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
 
 /// Free stream of the case study [m/s].
 pub const MEAN_WIND: f64 = 14.0;
@@ -152,43 +238,34 @@ struct TurbineSetup {
 pub fn reproduce(
     opts: &Options,
     log: fmi2_host::LogSink,
-) -> Result<Vec<(String, Metrics)>, String> {
+) -> Result<Vec<(String, Metrics)>, ReproduceError> {
     if opts.presets.is_empty() {
-        return Err(format!("no preset to run (known: {})", PRESETS.join(", ")));
+        return Err(ReproduceError::NoPreset);
     }
     for p in &opts.presets {
         if !PRESETS.contains(&p.as_str()) {
-            return Err(format!(
-                "unknown preset '{p}' (known: {})",
-                PRESETS.join(", ")
-            ));
+            return Err(PresetError::Unknown(p.clone()).into());
         }
     }
     if !(opts.stop_time.is_finite() && (100.0..=86_400.0).contains(&opts.stop_time)) {
-        return Err(format!(
-            "--stop-time {} s outside [100, 86400] s",
-            opts.stop_time
-        ));
+        return Err(ReproduceError::StopTime(opts.stop_time));
     }
-    let fmu = |n: &str| -> Result<PathBuf, String> {
+    let fmu = |n: &str| -> Result<PathBuf, ReproduceError> {
         let p = opts.fmu_dir.join(n);
         if p.is_file() {
-            std::path::absolute(&p).map_err(|e| format!("{}: {e}", p.display()))
+            std::path::absolute(&p).map_err(io(&p))
         } else {
-            Err(format!(
-                "{}: no such FMU (package the FMUs first: cargo xtask package all)",
-                p.display()
-            ))
+            Err(ReproduceError::MissingFmu(p))
         }
     };
     let plant_fmu = fmu("plant.fmu")?;
     let controller_fmu = fmu("controller.fmu")?;
-    std::fs::create_dir_all(&opts.out).map_err(|e| format!("{}: {e}", opts.out.display()))?;
-    let out = std::path::absolute(&opts.out).map_err(|e| format!("{}: {e}", opts.out.display()))?;
+    std::fs::create_dir_all(&opts.out).map_err(io(&opts.out))?;
+    let out = std::path::absolute(&opts.out).map_err(io(&opts.out))?;
     let mut results = Vec::new();
     for name in &opts.presets {
         let dir = out.join(name);
-        std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        std::fs::create_dir_all(&dir).map_err(io(&dir))?;
         eprintln!("[{name}] resolving the preset");
         let preset = Preset::resolve(name, 920.0)?;
         if let Some(c) = &preset.calibration {
@@ -212,18 +289,25 @@ pub fn reproduce(
         let episode = preset.episode(layout.clone())?;
         let gps = PatternSearch::default();
         eprintln!("[{name}] scenario 1: pattern search (max sum of rotor-normal winds)");
-        let s1 = search(&episode, "max_wind", None, &gps)
-            .map_err(|e| format!("[{name}] scenario 1 optimisation: {e}"))?;
-        write_json(&dir.join("s1_setpoints.json"), &json!(s1))?;
+        let optimize_error = |what| {
+            move |source| ReproduceError::Optimize {
+                preset: name.clone(),
+                what,
+                source,
+            }
+        };
+        let s1 = search(&episode, "max_wind", None, &gps).map_err(optimize_error("scenario 1"))?;
+        write_json(&dir.join("s1_setpoints.json"), &s1)?;
         eprintln!("[{name}] scenario 2: pattern search (13 MW with least yaw)");
         let s2 = search(&episode, "power_tracking", Some(DEMAND), &gps)
-            .map_err(|e| format!("[{name}] scenario 2 optimisation: {e}"))?;
-        write_json(&dir.join("s2_setpoints.json"), &json!(s2))?;
+            .map_err(optimize_error("scenario 2"))?;
+        write_json(&dir.join("s2_setpoints.json"), &s2)?;
         for run in Run::ALL {
             let run_dir = dir.join(run.name());
-            std::fs::create_dir_all(&run_dir).map_err(|e| format!("{}: {e}", run_dir.display()))?;
+            std::fs::create_dir_all(&run_dir).map_err(io(&run_dir))?;
             let setups = setups(&layout, run, &s1, &s2);
-            let text = scenario_text(
+            let path = run_dir.join("scenario.toml");
+            let scenario = scenario(
                 &preset,
                 &plant_fmu,
                 &controller_fmu,
@@ -231,15 +315,24 @@ pub fn reproduce(
                 opts,
                 &run_dir.join("field.csv"),
             );
-            let path = run_dir.join("scenario.toml");
-            std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
+            let text =
+                scenario_text(&scenario, &preset, opts).map_err(|source| ReproduceError::Toml {
+                    path: path.clone(),
+                    source,
+                })?;
+            std::fs::write(&path, text).map_err(io(&path))?;
             eprintln!(
                 "[{name}] {}: co-simulating {} s",
                 run.name(),
                 opts.stop_time
             );
-            let r = crate::run_scenario(&path, &run_dir, None, log.clone())
-                .map_err(|e| format!("[{name}] {}: {e}", run.name()))?;
+            let r = crate::run_scenario(&path, &run_dir, None, log.clone()).map_err(|e| {
+                ReproduceError::Run {
+                    preset: name.clone(),
+                    run: run.name(),
+                    source: Box::new(e),
+                }
+            })?;
             eprintln!(
                 "[{name}] {}: {} steps in {:.1} s",
                 run.name(),
@@ -256,9 +349,11 @@ pub fn reproduce(
     Ok(results)
 }
 
-fn write_json(path: &Path, v: &serde_json::Value) -> Result<(), String> {
-    let text = serde_json::to_string_pretty(v).map_err(|e| e.to_string())? + "\n";
-    std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
+/// Writes pretty JSON with the keys of every object in alphabetical order.
+fn write_json(path: &Path, v: &impl serde::Serialize) -> Result<(), ReproduceError> {
+    let value = serde_json::to_value(v).expect("set-points and calibrations are serialisable");
+    let text = serde_json::to_string_pretty(&value).expect("a JSON value is serialisable") + "\n";
+    std::fs::write(path, text).map_err(io(path))
 }
 
 fn setups(layout: &Layout, run: Run, s1: &Setpoints, s2: &Setpoints) -> Vec<TurbineSetup> {
@@ -288,152 +383,185 @@ fn setups(layout: &Layout, run: Run, s1: &Setpoints, s2: &Setpoints) -> Vec<Turb
         .collect()
 }
 
-/// The scenario file of one run (written next to its results, so every run can be repeated
-/// with `orchestrator run`).
-fn scenario_text(
+/// The scenario of one run (written next to its results by [`scenario_text`], so every run
+/// can be repeated with `orchestrator run`).
+fn scenario(
     preset: &Preset,
     plant: &Path,
     controller: &Path,
     turbines: &[TurbineSetup],
     opts: &Options,
     snapshot: &Path,
-) -> String {
-    let n = turbines.len();
-    let each = format!(
-        "[{}]",
-        (1..=n)
-            .map(|i| i.to_string())
-            .collect::<Vec<_>>()
-            .join(", ")
-    );
-    let q = |p: &Path| toml::Value::String(p.display().to_string()).to_string();
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "# Written by `orchestrator reproduce` (preset '{}'): the paper's 1x3 farm, rotor mode,\n\
-         # Von Karman wind (14 m/s, TI 0.036, L = 170 m, seed {}), one controller FMU per turbine.\n",
-        preset.name, opts.seed
-    );
-    let _ = writeln!(
-        s,
-        "[run]\nstart_time = 0.0\nstop_time = {:?}\nstep = 1.0\nalgorithm = \"gauss_seidel\"\nthreads = 1\n",
-        opts.stop_time
-    );
-    let _ = writeln!(
-        s,
-        "[[fmu]]\nname = \"plant\"\npath = {}\n\n[[fmu]]\nname = \"controller\"\npath = {}\n",
-        q(plant),
-        q(controller)
-    );
+) -> Scenario {
+    let each: Vec<i64> = (1..=turbines.len() as i64).collect();
+    let real = |v: f64| spanned(Value::Real(v));
+    let mut instance: Vec<InstanceSection> = turbines
+        .iter()
+        .enumerate()
+        .map(|(i, t)| InstanceSection {
+            name: spanned(format!("turbine_{}", i + 1)),
+            fmu: spanned("controller".to_string()),
+            decimation: 1,
+            parameters: BTreeMap::from([
+                ("neutral_x".to_string(), real(t.neutral[0])),
+                ("neutral_y".to_string(), real(t.neutral[1])),
+                ("start_delay".to_string(), real(t.delay)),
+                ("target_x".to_string(), real(t.target[0])),
+                ("target_y".to_string(), real(t.target[1])),
+                ("power_target".to_string(), real(t.power)),
+            ]),
+        })
+        .collect();
+    let mut plant_params: BTreeMap<String, toml::Spanned<Value>> = BTreeMap::from([
+        ("actuation_mode".to_string(), spanned(Value::Int(1))),
+        ("wind.source".to_string(), spanned(Value::Int(1))),
+        ("wind.mean_u".to_string(), real(MEAN_WIND)),
+        ("wind.mean_v".to_string(), real(0.0)),
+        ("wind.turbulence_intensity".to_string(), real(0.036)),
+        ("wind.length_scale".to_string(), real(170.0)),
+        (
+            "wind.seed".to_string(),
+            spanned(Value::Int(i64::from(opts.seed))),
+        ),
+        (
+            "wind.duration".to_string(),
+            real(opts.stop_time.max(3600.0)),
+        ),
+        (
+            "snapshot.time".to_string(),
+            real(snapshot_time(opts.stop_time)),
+        ),
+        (
+            "snapshot.file".to_string(),
+            spanned(Value::Str(snapshot.display().to_string())),
+        ),
+        ("snapshot.spacing".to_string(), real(10.0)),
+    ]);
+    for (k, v) in preset.plant_parameters() {
+        plant_params.insert(k.to_string(), real(v));
+    }
     for (i, t) in turbines.iter().enumerate() {
-        let _ = writeln!(
-            s,
-            "[[instance]]\nname = \"turbine_{}\"\nfmu = \"controller\"\nparameters = {{ neutral_x = {:?}, neutral_y = {:?}, start_delay = {:?}, target_x = {:?}, target_y = {:?}, power_target = {:?} }}\n",
-            i + 1,
-            t.neutral[0],
-            t.neutral[1],
-            t.delay,
-            t.target[0],
-            t.target[1],
-            t.power
+        plant_params.insert(
+            format!("turbine[{}].initial_x", i + 1),
+            real(t.neutral[0] + 84.0),
         );
     }
-    let mut plant_params = vec![
-        ("actuation_mode".to_string(), "1".to_string()),
-        ("\"wind.source\"".to_string(), "1".to_string()),
-        ("\"wind.mean_u\"".to_string(), format!("{MEAN_WIND:?}")),
-        ("\"wind.mean_v\"".to_string(), "0.0".to_string()),
-        (
-            "\"wind.turbulence_intensity\"".to_string(),
-            "0.036".to_string(),
-        ),
-        ("\"wind.length_scale\"".to_string(), "170.0".to_string()),
-        ("\"wind.seed\"".to_string(), opts.seed.to_string()),
-        (
-            "\"wind.duration\"".to_string(),
-            format!("{:?}", opts.stop_time.max(3600.0)),
-        ),
-        (
-            "\"snapshot.time\"".to_string(),
-            format!("{:?}", snapshot_time(opts.stop_time)),
-        ),
-        ("\"snapshot.file\"".to_string(), q(snapshot)),
-        ("\"snapshot.spacing\"".to_string(), "10.0".to_string()),
-    ];
-    for (k, v) in preset.plant_parameters() {
-        plant_params.push((format!("\"{k}\""), format!("{v:?}")));
-    }
-    for (i, t) in turbines.iter().enumerate() {
-        let start = [t.neutral[0] + 84.0, t.neutral[1]];
-        plant_params.push((
-            format!("\"turbine[{}].initial_x\"", i + 1),
-            format!("{:?}", start[0]),
+    instance.push(InstanceSection {
+        name: spanned("plant".to_string()),
+        fmu: spanned("plant".to_string()),
+        decimation: 1,
+        parameters: plant_params,
+    });
+    let connect = |from: String, to: String| ConnectionSection {
+        from: spanned(from),
+        to: spanned(to),
+        for_each: each.clone(),
+    };
+    let mut connection: Vec<ConnectionSection> = [
+        "x",
+        "y",
+        "vx",
+        "vy",
+        "rotor_speed",
+        "generator_speed",
+        "wind_speed",
+    ]
+    .iter()
+    .map(|v| {
+        connect(
+            format!("plant.turbine[{{i}}].{v}"),
+            format!("turbine_{{i}}.{v}"),
+        )
+    })
+    .collect();
+    for v in ["pitch", "generator_torque", "yaw"] {
+        connection.push(connect(
+            format!("turbine_{{i}}.{v}"),
+            format!("plant.turbine[{{i}}].{v}"),
         ));
     }
-    let _ = writeln!(
-        s,
-        "[[instance]]\nname = \"plant\"\nfmu = \"plant\"\nparameters = {{ {} }}\n",
-        plant_params
-            .iter()
-            .map(|(k, v)| format!("{k} = {v}"))
-            .collect::<Vec<_>>()
-            .join(", ")
-    );
-    for (from, to) in [
-        ("x", "x"),
-        ("y", "y"),
-        ("vx", "vx"),
-        ("vy", "vy"),
-        ("rotor_speed", "rotor_speed"),
-        ("generator_speed", "generator_speed"),
-        ("wind_speed", "wind_speed"),
-    ] {
-        let _ = writeln!(
-            s,
-            "[[connection]]\nfrom = \"plant.turbine[{{i}}].{from}\"\nto = \"turbine_{{i}}.{to}\"\nfor_each = {each}\n"
-        );
+    let variables = [
+        "plant.farm.power",
+        "plant.wind.u",
+        "plant.turbine[{i}].x",
+        "plant.turbine[{i}].y",
+        "plant.turbine[{i}].power",
+        "plant.turbine[{i}].wind_speed",
+        "plant.turbine[{i}].wind_normal",
+        "plant.turbine[{i}].generator_speed",
+        "turbine_{i}.pitch",
+        "turbine_{i}.yaw",
+        "turbine_{i}.generator_torque",
+        "turbine_{i}.fallback_count",
+        "turbine_{i}.target_y_used",
+    ];
+    let fmu = |name: &str, path: &Path| FmuSection {
+        name: spanned(name.to_string()),
+        path: spanned(path.display().to_string()),
+    };
+    Scenario {
+        run: RunSection {
+            start_time: 0.0,
+            stop_time: opts.stop_time,
+            step: 1.0,
+            algorithm: Algorithm::GaussSeidel,
+            threads: 1,
+        },
+        fmu: vec![fmu("plant", plant), fmu("controller", controller)],
+        instance,
+        connection,
+        event: Vec::new(),
+        record: Some(RecordSection {
+            interval: Some(1.0),
+            variables: variables.iter().map(|v| spanned(v.to_string())).collect(),
+            for_each: each.clone(),
+        }),
     }
-    for v in ["pitch", "generator_torque", "yaw"] {
-        let _ = writeln!(
-            s,
-            "[[connection]]\nfrom = \"turbine_{{i}}.{v}\"\nto = \"plant.turbine[{{i}}].{v}\"\nfor_each = {each}\n"
-        );
-    }
-    let _ = writeln!(
-        s,
-        "[record]\ninterval = 1.0\nvariables = [\n    \"plant.farm.power\", \"plant.wind.u\",\n    \
-         \"plant.turbine[{{i}}].x\", \"plant.turbine[{{i}}].y\", \"plant.turbine[{{i}}].power\",\n    \
-         \"plant.turbine[{{i}}].wind_speed\", \"plant.turbine[{{i}}].wind_normal\", \"plant.turbine[{{i}}].generator_speed\",\n    \
-         \"turbine_{{i}}.pitch\", \"turbine_{{i}}.yaw\", \"turbine_{{i}}.generator_torque\",\n    \
-         \"turbine_{{i}}.fallback_count\", \"turbine_{{i}}.target_y_used\",\n]\nfor_each = {each}"
-    );
-    s
+}
+
+/// The text of a run's `scenario.toml`: a comment saying where it comes from, then the
+/// scenario.
+fn scenario_text(
+    scenario: &Scenario,
+    preset: &Preset,
+    opts: &Options,
+) -> Result<String, toml::ser::Error> {
+    Ok(format!(
+        "# Written by `orchestrator reproduce` (preset '{}'): the paper's 1x3 farm, rotor mode,\n\
+         # Von Karman wind (14 m/s, TI 0.036, L = 170 m, seed {}), one controller FMU per turbine.\n\n{}",
+        preset.name,
+        opts.seed,
+        toml::to_string(scenario)?
+    ))
 }
 
 /// Columns of a run's time series.
 struct RunData {
+    path: PathBuf,
     t: Vec<f64>,
     cols: Series,
 }
 
 impl RunData {
-    fn load(dir: &Path) -> Result<Self, String> {
-        let cols = Series::read(&dir.join("timeseries.csv"))?;
+    fn load(dir: &Path) -> Result<Self, PlotError> {
+        let path = dir.join("timeseries.csv");
+        let cols = Series::read(&path)?;
         Ok(Self {
+            path,
             t: cols.columns[0].clone(),
             cols,
         })
     }
-    fn col(&self, name: &str) -> Result<&[f64], String> {
+    fn col(&self, name: &str) -> Result<&[f64], PlotError> {
         self.cols
-            .names
-            .iter()
-            .position(|n| n == name)
-            .map(|c| self.cols.columns[c].as_slice())
-            .ok_or_else(|| format!("time series has no column '{name}'"))
+            .column(name)
+            .ok_or_else(|| PlotError::MissingColumn {
+                path: self.path.clone(),
+                column: name.to_string(),
+            })
     }
     /// Mean of a column over `t >= from`.
-    fn mean_from(&self, name: &str, from: f64) -> Result<f64, String> {
+    fn mean_from(&self, name: &str, from: f64) -> Result<f64, PlotError> {
         let c = self.col(name)?;
         let (s, n) = self
             .t
@@ -444,7 +572,7 @@ impl RunData {
         Ok(if n > 0 { s / n as f64 } else { f64::NAN })
     }
     /// Energy of a column (trapezoid) [J for W].
-    fn integral(&self, name: &str) -> Result<f64, String> {
+    fn integral(&self, name: &str) -> Result<f64, PlotError> {
         let c = self.col(name)?;
         Ok(self
             .t
@@ -457,7 +585,7 @@ impl RunData {
 
 /// Time to target (first entry into the band, counted from the turbine's start) and the RMSE
 /// after that entry.
-fn arrival(d: &RunData, i: usize, target: f64, delay: f64) -> Result<(f64, f64), String> {
+fn arrival(d: &RunData, i: usize, target: f64, delay: f64) -> Result<(f64, f64), PlotError> {
     let y = d.col(&format!("plant.turbine[{i}].y"))?;
     let Some(k) = y.iter().position(|v| (v - target).abs() <= BAND) else {
         return Ok((f64::NAN, f64::NAN));
@@ -467,20 +595,16 @@ fn arrival(d: &RunData, i: usize, target: f64, delay: f64) -> Result<(f64, f64),
 }
 
 /// Worst Table 1 margin of the control inputs in a run's summary (name, margin).
-fn input_margin(dir: &Path) -> Result<(String, f64), String> {
-    let path = dir.join("summary.json");
-    let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let v: serde_json::Value =
-        serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+fn input_margin(dir: &Path) -> Result<(String, f64), SummaryError> {
+    let summary = Summary::read(&dir.join("summary.json"))?;
     let mut worst = (String::new(), f64::INFINITY);
-    for t in v["turbines"].as_array().into_iter().flatten() {
-        for (k, m) in t["worst_margins"].as_object().into_iter().flatten() {
+    for t in &summary.turbines {
+        for (k, m) in &t.worst_margins {
             if k.starts_with("generator speed") {
                 continue;
             }
-            let x = m["margin"].as_f64().unwrap_or(f64::NAN);
-            if x < worst.1 || x.is_nan() {
-                worst = (format!("turbine {} {k}", t["turbine"]), x);
+            if m.margin < worst.1 || m.margin.is_nan() {
+                worst = (format!("turbine {} {k}", t.turbine), m.margin);
             }
         }
     }
@@ -505,7 +629,7 @@ fn repositioning_rows(
     run: &RunData,
     sp: &Setpoints,
     delays: &[f64],
-) -> Result<f64, String> {
+) -> Result<f64, PlotError> {
     let mut pairs = Vec::new();
     for (i, delay) in delays.iter().enumerate() {
         pairs.push(arrival(run, i + 1, sp.target_y[i], *delay)?);
@@ -523,7 +647,12 @@ fn repositioning_rows(
     Ok(last_arrival(&absolute))
 }
 
-fn metrics(dir: &Path, s1: &Setpoints, s2: &Setpoints, stop: f64) -> Result<Metrics, String> {
+fn metrics(
+    dir: &Path,
+    s1: &Setpoints,
+    s2: &Setpoints,
+    stop: f64,
+) -> Result<Metrics, ReproduceError> {
     let load = |r: Run| RunData::load(&dir.join(r.name()));
     let (a, b, c, e) = (
         load(Run::S1Static)?,
@@ -550,7 +679,7 @@ fn metrics(dir: &Path, s1: &Setpoints, s2: &Setpoints, stop: f64) -> Result<Metr
     }
     // Peaks after the warm-up: before the controllers' first samples the plant runs on its
     // start-value controls (rated torque on every rotor).
-    let max_after = |d: &RunData| -> Result<f64, String> {
+    let max_after = |d: &RunData| -> Result<f64, PlotError> {
         Ok(d.t
             .iter()
             .zip(d.col("plant.farm.power")?)
@@ -605,7 +734,10 @@ fn fmt(v: f64) -> String {
     }
 }
 
-fn write_comparison(path: &Path, results: &[(String, Metrics)]) -> Result<(), String> {
+/// The header of `paper_comparison.csv`.
+pub const COMPARISON_HEADER: [&str; 5] = ["quantity", "unit", "paper", "fowfsim", "paper_preset"];
+
+fn write_comparison(path: &Path, results: &[(String, Metrics)]) -> Result<(), ReproduceError> {
     let get = |p: &str, q: &str| {
         results
             .iter()
@@ -613,17 +745,22 @@ fn write_comparison(path: &Path, results: &[(String, Metrics)]) -> Result<(), St
             .and_then(|(_, m)| m.get(q))
             .map_or(String::new(), fmt)
     };
-    let mut s = String::from("quantity,unit,paper,fowfsim,paper_preset\n");
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let csv_io = |e: csv::Error| std::io::Error::other(e);
+    w.write_record(COMPARISON_HEADER)
+        .map_err(|e| io(path)(csv_io(e)))?;
     for (q, unit, paper) in &ROWS {
-        let _ = writeln!(
-            s,
-            "{q},{unit},{},{},{}",
+        w.write_record([
+            q.to_string(),
+            unit.to_string(),
             fmt(*paper),
             get("fowfsim", q),
-            get("paper", q)
-        );
+            get("paper", q),
+        ])
+        .map_err(|e| io(path)(csv_io(e)))?;
     }
-    std::fs::write(path, s).map_err(|e| format!("{}: {e}", path.display()))
+    let bytes = w.into_inner().map_err(|e| io(path)(e.into_error()))?;
+    std::fs::write(path, bytes).map_err(io(path))
 }
 
 /// The figures of one preset.
@@ -657,13 +794,13 @@ const LIGHT: [RGBColor; 3] = [
     RGBColor(160, 220, 160),
 ];
 
-fn err(path: &Path) -> impl Fn(&dyn std::fmt::Display) -> String + '_ {
-    move |e| format!("{}: {e}", path.display())
-}
-
 /// Draws line charts stacked vertically, one per panel (title, y label, lines).
-fn line_panels(path: &Path, title: &str, panels: &[(&str, &str, Vec<Line>)]) -> Result<(), String> {
-    let e = err(path);
+fn line_panels(
+    path: &Path,
+    title: &str,
+    panels: &[(&str, &str, Vec<Line>)],
+) -> Result<(), PlotError> {
+    let e = PlotError::draw(path);
     let h = 300 + 260 * panels.len() as u32;
     let root = BitMapBackend::new(path, (1200, h)).into_drawing_area();
     root.fill(&WHITE).map_err(|x| e(&x))?;
@@ -722,7 +859,7 @@ fn line_panels(path: &Path, title: &str, panels: &[(&str, &str, Vec<Line>)]) -> 
     root.present().map_err(|x| e(&x))
 }
 
-fn series(d: &RunData, name: &str, scale: f64) -> Result<Vec<(f64, f64)>, String> {
+fn series(d: &RunData, name: &str, scale: f64) -> Result<Vec<(f64, f64)>, PlotError> {
     Ok(d.t
         .iter()
         .zip(d.col(name)?)
@@ -734,7 +871,7 @@ fn constant(d: &RunData, v: f64) -> Vec<(f64, f64)> {
     vec![(d.t[0], v), (d.t[d.t.len() - 1], v)]
 }
 
-fn sway(path: &Path, title: &str, d: &RunData, targets: &[f64]) -> Result<(), String> {
+fn sway(path: &Path, title: &str, d: &RunData, targets: &[f64]) -> Result<(), PlotError> {
     let mut lines = Vec::new();
     for i in 0..3 {
         lines.push(Line {
@@ -759,7 +896,7 @@ fn farm_power(
     with: &RunData,
     without: &RunData,
     demand: Option<f64>,
-) -> Result<(), String> {
+) -> Result<(), PlotError> {
     let mut lines = vec![
         Line {
             label: "without repositioning".into(),
@@ -793,30 +930,40 @@ struct Field {
     spacing: f64,
 }
 
-fn read_field(path: &Path) -> Result<Field, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        format!(
-            "{}: {e} (the plant writes its snapshot only in runs that reach its time)",
-            path.display()
-        )
+/// Reads the plant's snapshot: `#` comment lines, a header, then rows x, y, u, v.
+fn read_field(path: &Path) -> Result<Field, ReproduceError> {
+    let file = std::fs::File::open(path).map_err(|source| ReproduceError::Snapshot {
+        path: path.to_path_buf(),
+        source,
     })?;
+    let mut reader = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .flexible(true)
+        .from_reader(file);
     let mut f = Field {
         xs: Vec::new(),
         ys: Vec::new(),
         speed: Vec::new(),
         spacing: 10.0,
     };
-    for (k, l) in text.lines().enumerate() {
-        if l.starts_with('#') || l.starts_with('x') {
-            continue;
-        }
-        let v: Vec<f64> = l
-            .split(',')
+    let malformed = |line: u64, message: String| PlotError::Malformed {
+        path: path.to_path_buf(),
+        line,
+        message,
+    };
+    for record in reader.records() {
+        let record = record.map_err(|source| PlotError::Csv {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let line = record.position().map_or(0, |p| p.line());
+        let v: Vec<f64> = record
+            .iter()
             .map(|x| x.trim().parse::<f64>())
             .collect::<Result<_, _>>()
-            .map_err(|e| format!("{}:{}: {e}", path.display(), k + 1))?;
+            .map_err(|e| malformed(line, e.to_string()))?;
         if v.len() != 4 {
-            return Err(format!("{}:{}: expected x,y,u,v", path.display(), k + 1));
+            return Err(malformed(line, "expected x,y,u,v".into()).into());
         }
         f.xs.push(v[0]);
         f.ys.push(v[1]);
@@ -853,8 +1000,8 @@ fn contours(
     title: &str,
     snap: f64,
     panels: &[(&str, &Path, &RunData)],
-) -> Result<(), String> {
-    let e = err(path);
+) -> Result<(), ReproduceError> {
+    let e = PlotError::draw(path);
     let fields: Vec<Field> = panels
         .iter()
         .map(|(_, p, _)| read_field(p))
@@ -957,10 +1104,11 @@ fn contours(
         )
     }))
     .map_err(|x| e(&x))?;
-    root.present().map_err(|x| e(&x))
+    root.present().map_err(|x| e(&x))?;
+    Ok(())
 }
 
-fn figures(dir: &Path, s1: &Setpoints, s2: &Setpoints, snap: f64) -> Result<(), String> {
+fn figures(dir: &Path, s1: &Setpoints, s2: &Setpoints, snap: f64) -> Result<(), ReproduceError> {
     let load = |r: Run| RunData::load(&dir.join(r.name()));
     let (a, b, c, d) = (
         load(Run::S1Static)?,
@@ -1064,7 +1212,11 @@ fn figures(dir: &Path, s1: &Setpoints, s2: &Setpoints, snap: f64) -> Result<(), 
     Ok(())
 }
 
-fn write_report(path: &Path, out: &Path, results: &[(String, Metrics)]) -> Result<(), String> {
+fn write_report(
+    path: &Path,
+    out: &Path,
+    results: &[(String, Metrics)],
+) -> Result<(), ReproduceError> {
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -1119,7 +1271,7 @@ fn write_report(path: &Path, out: &Path, results: &[(String, Metrics)]) -> Resul
         }
     }
     s.push_str(EXPLANATION);
-    std::fs::write(path, s).map_err(|e| format!("{}: {e}", path.display()))
+    std::fs::write(path, s).map_err(io(path))
 }
 
 /// The explanation of the deviations (the numbers it discusses are in the table above).
@@ -1178,6 +1330,45 @@ mod tests {
         assert!(last_arrival(&[338.0, f64::NAN, 390.0]).is_nan());
         assert_eq!(fmt(f64::NAN), "");
         assert_eq!(fmt(23.4321), "23.43");
+    }
+
+    #[test]
+    fn a_written_scenario_reads_back_as_the_same_scenario() {
+        let preset = Preset::resolve("fowfsim", 920.0).unwrap();
+        let opts = Options {
+            out: PathBuf::from("out"),
+            fmu_dir: PathBuf::from("fmu"),
+            presets: vec!["fowfsim".into()],
+            stop_time: 3600.0,
+            seed: 7,
+        };
+        let turbines: Vec<TurbineSetup> = (0..3)
+            .map(|i| TurbineSetup {
+                neutral: [882.0 * i as f64, 0.0],
+                target: [
+                    882.0 * i as f64 + 84.0,
+                    0.1 + 72.123_456_789_012_34 * i as f64,
+                ],
+                power: 4.987_654_321e6,
+                delay: if i == 2 { DELAY_T3 } else { 0.0 },
+            })
+            .collect();
+        let sc = scenario(
+            &preset,
+            Path::new("/fmu/plant.fmu"),
+            Path::new("/fmu/controller \"x\".fmu"),
+            &turbines,
+            &opts,
+            Path::new("/out/field.csv"),
+        );
+        let text = scenario_text(&sc, &preset, &opts).unwrap();
+        assert!(text.starts_with("# Written by `orchestrator reproduce` (preset 'fowfsim')"));
+        let back = crate::scenario::ScenarioFile::parse(Path::new("s.toml"), text).unwrap();
+        assert_eq!(back.scenario, sc);
+        // Exact numbers: the same bits as the set-points.
+        let t2 = &back.scenario.instance[1].parameters["target_y"];
+        assert_eq!(t2.get_ref(), &Value::Real(0.1 + 72.123_456_789_012_34));
+        assert_eq!(back.scenario.instance[3].name.get_ref(), "plant");
     }
 
     #[test]

@@ -37,7 +37,7 @@
 //! for_each = [1, 2, 3]
 //! ```
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use toml::Spanned;
@@ -55,7 +55,7 @@ pub struct ScenarioError {
 }
 
 /// `[run]`.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RunSection {
     /// Start time [s] (default 0).
@@ -78,7 +78,7 @@ fn one() -> usize {
 }
 
 /// Master algorithm.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Algorithm {
     /// Every instance sees the outputs of the previous communication point.
@@ -89,7 +89,7 @@ pub enum Algorithm {
 }
 
 /// `[[fmu]]`.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FmuSection {
     /// Name used by instances.
@@ -99,7 +99,7 @@ pub struct FmuSection {
 }
 
 /// A parameter or start value.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
 pub enum Value {
     /// Boolean.
@@ -125,7 +125,7 @@ impl Value {
 }
 
 /// `[[instance]]`.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct InstanceSection {
     /// Instance name (unique).
@@ -141,7 +141,7 @@ pub struct InstanceSection {
 }
 
 /// `[[connection]]`.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ConnectionSection {
     /// `instance.variable` of an output.
@@ -149,12 +149,12 @@ pub struct ConnectionSection {
     /// `instance.variable` of an input.
     pub to: Spanned<String>,
     /// Values substituted for `{i}` (the connection is repeated for each).
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub for_each: Vec<i64>,
 }
 
 /// `[[event]]`.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EventSection {
     /// Time [s]; applied before the step that starts at this time (rounded to a tick).
@@ -164,23 +164,23 @@ pub struct EventSection {
 }
 
 /// `[record]`.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RecordSection {
     /// Interval [s] (a multiple of the step; default: the step).
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub interval: Option<f64>,
     /// `instance.variable` names (with `{i}` expanded over `for_each`); default: every output
     /// of every instance.
     #[serde(default)]
     pub variables: Vec<Spanned<String>>,
     /// Values substituted for `{i}`.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub for_each: Vec<i64>,
 }
 
 /// The whole file.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scenario {
     /// `[run]`.
@@ -195,10 +195,10 @@ pub struct Scenario {
     #[serde(default)]
     pub connection: Vec<ConnectionSection>,
     /// `[[event]]`.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub event: Vec<EventSection>,
     /// `[record]`.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub record: Option<RecordSection>,
 }
 
@@ -354,6 +354,11 @@ impl ScenarioFile {
             self.path.parent().unwrap_or(Path::new(".")).join(p)
         }
     }
+}
+
+/// A value made in code rather than read from a file (it has no position).
+pub fn spanned<T>(value: T) -> Spanned<T> {
+    Spanned::new(0..0, value)
 }
 
 /// 1-based line of a byte offset.

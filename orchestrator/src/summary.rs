@@ -8,10 +8,161 @@
 //! `fallback_count` and `target_y_used`.
 
 use crate::master::{Observer, Plan};
-use serde_json::json;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 const RPM: f64 = std::f64::consts::TAU / 60.0;
+
+/// The content of `summary.json`, written by [`FarmSummary`] and read back by
+/// [`Summary::read`]. Fields are in alphabetical order, the order of the keys in the file.
+/// Numbers that are not finite are written as `null` and read back as NaN.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Summary {
+    /// The arrival band around a target [m].
+    #[serde(rename = "arrival_band_m", with = "nullable")]
+    pub arrival_band: f64,
+    /// Whether the run reached its stop time.
+    pub completed: bool,
+    /// Time of the last completed step [s].
+    #[serde(rename = "end_time_s", with = "nullable")]
+    pub end_time: f64,
+    /// Energy of the farm [MWh].
+    #[serde(rename = "farm_energy_MWh", with = "nullable")]
+    pub farm_energy_mwh: f64,
+    /// Mean power of the farm [MW].
+    #[serde(rename = "farm_mean_power_MW", with = "nullable")]
+    pub farm_mean_power_mw: f64,
+    /// Per turbine, in the plant's order.
+    pub turbines: Vec<TurbineSummary>,
+}
+
+/// One turbine of a [`Summary`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TurbineSummary {
+    /// The controller instance connected to this turbine, if any.
+    pub controller: Option<String>,
+    /// Energy [MWh].
+    #[serde(rename = "energy_MWh", with = "nullable")]
+    pub energy_mwh: f64,
+    /// The controller's fallback count at the end (`None` without a controller).
+    pub fallbacks: Option<f64>,
+    /// Final surge position [m].
+    #[serde(rename = "final_x_m", with = "nullable")]
+    pub final_x: f64,
+    /// Final sway position [m].
+    #[serde(rename = "final_y_m", with = "nullable")]
+    pub final_y: f64,
+    /// Mean power [MW].
+    #[serde(rename = "mean_power_MW", with = "nullable")]
+    pub mean_power_mw: f64,
+    /// Mean surge position over the samples [m].
+    #[serde(rename = "mean_x_m", with = "nullable")]
+    pub mean_x: f64,
+    /// Mean sway position over the samples [m].
+    #[serde(rename = "mean_y_m", with = "nullable")]
+    pub mean_y: f64,
+    /// RMSE of the sway position after arrival [m] (`None`: never arrived).
+    #[serde(rename = "rmse_after_arrival_m")]
+    pub rmse_after_arrival: Option<f64>,
+    /// The last target the controller used [m] (`None` without one).
+    #[serde(rename = "target_y_m")]
+    pub target_y: Option<f64>,
+    /// Time from the start of the last target to the first entry into the band [s].
+    #[serde(rename = "time_to_target_s")]
+    pub time_to_target: Option<f64>,
+    /// 1-based turbine number.
+    pub turbine: usize,
+    /// Worst margin to each limit (negative: violated), by the limit's description.
+    pub worst_margins: BTreeMap<String, Margin>,
+}
+
+/// The worst margin to one limit.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Margin {
+    /// When it was seen [s].
+    #[serde(rename = "at_s", with = "nullable")]
+    pub at: f64,
+    /// The margin, in the limit's display unit (deg, deg/s, kN m, kN m/s, rpm).
+    #[serde(with = "nullable")]
+    pub margin: f64,
+}
+
+/// Why a summary cannot be read or written.
+#[derive(Debug, thiserror::Error)]
+pub enum SummaryError {
+    /// The file.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: std::path::PathBuf,
+        /// Why.
+        #[source]
+        source: std::io::Error,
+    },
+    /// Not a summary.
+    #[error("{}: {source}", path.display())]
+    Json {
+        /// The file.
+        path: std::path::PathBuf,
+        /// Why.
+        #[source]
+        source: serde_json::Error,
+    },
+}
+
+impl Summary {
+    /// Reads a `summary.json`.
+    ///
+    /// # Errors
+    /// An unreadable file or one that is not a summary.
+    pub fn read(path: &std::path::Path) -> Result<Self, SummaryError> {
+        let text = std::fs::read_to_string(path).map_err(|source| SummaryError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        serde_json::from_str(&text).map_err(|source| SummaryError::Json {
+            path: path.to_path_buf(),
+            source,
+        })
+    }
+
+    /// The file's text (pretty JSON and a final newline).
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("a summary is always serialisable") + "\n"
+    }
+
+    /// Writes the file through a temporary one, so that a reader never sees half of it.
+    ///
+    /// # Errors
+    /// I/O.
+    pub fn write(&self, path: &std::path::Path) -> std::io::Result<()> {
+        let tmp = path.with_extension("json.partial");
+        std::fs::write(&tmp, self.to_json())?;
+        std::fs::rename(&tmp, path)
+    }
+}
+
+/// `f64` fields that may be NaN or infinite: written as `null` (as JSON has no such numbers),
+/// read back as NaN.
+mod nullable {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+        if v.is_finite() {
+            s.serialize_f64(*v)
+        } else {
+            s.serialize_none()
+        }
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+    }
+}
 
 struct Turbine {
     power: usize,
@@ -228,49 +379,54 @@ impl Observer for FarmSummary {
     }
 
     fn finish(&mut self, t: f64, completed: bool) -> std::io::Result<()> {
-        let mut farm_energy = 0.0;
-        let turbines: Vec<serde_json::Value> = self
+        let span = t - self.t0;
+        let mean_mw = |energy: f64| if span > 0.0 { energy / span / 1e6 } else { 0.0 };
+        let turbines: Vec<TurbineSummary> = self
             .turbines
             .iter()
             .enumerate()
-            .map(|(i, tb)| {
-                farm_energy += tb.energy;
-                let margins: serde_json::Map<String, serde_json::Value> = tb
+            .map(|(i, tb)| TurbineSummary {
+                controller: tb.ctl.as_ref().map(|c| c.name.clone()),
+                energy_mwh: tb.energy / 3.6e9,
+                fallbacks: tb.ctl.as_ref().and_then(|c| {
+                    c.fallbacks
+                        .map(|s| self.bus_prev.get(s).copied().unwrap_or(0.0))
+                }),
+                final_x: tb.last.1,
+                final_y: tb.last.2,
+                mean_power_mw: mean_mw(tb.energy),
+                mean_x: tb.sum_x / tb.n.max(1) as f64,
+                mean_y: tb.sum_y / tb.n.max(1) as f64,
+                rmse_after_arrival: (tb.n_after > 0)
+                    .then(|| (tb.sq_after / tb.n_after as f64).sqrt()),
+                target_y: tb.target.is_finite().then_some(tb.target),
+                time_to_target: tb.arrived,
+                turbine: i + 1,
+                worst_margins: tb
                     .margins
                     .iter()
                     .filter(|m| m.1.is_finite())
-                    .map(|m| (m.0.to_string(), json!({"margin": m.1, "at_s": m.2})))
-                    .collect();
-                json!({
-                    "turbine": i + 1,
-                    "controller": tb.ctl.as_ref().map(|c| c.name.clone()),
-                    "energy_MWh": tb.energy / 3.6e9,
-                    "mean_power_MW": if t > self.t0 { tb.energy / (t - self.t0) / 1e6 } else { 0.0 },
-                    "mean_x_m": tb.sum_x / tb.n.max(1) as f64,
-                    "mean_y_m": tb.sum_y / tb.n.max(1) as f64,
-                    "final_x_m": tb.last.1,
-                    "final_y_m": tb.last.2,
-                    "target_y_m": if tb.target.is_finite() { json!(tb.target) } else { json!(null) },
-                    "time_to_target_s": tb.arrived,
-                    "rmse_after_arrival_m": if tb.n_after > 0 { json!((tb.sq_after / tb.n_after as f64).sqrt()) } else { json!(null) },
-                    "fallbacks": tb.ctl.as_ref().and_then(|c| c.fallbacks.map(|s| self.bus_prev.get(s).copied().unwrap_or(0.0))),
-                    "worst_margins": margins,
-                })
+                    .map(|m| {
+                        (
+                            m.0.to_string(),
+                            Margin {
+                                at: m.2,
+                                margin: m.1,
+                            },
+                        )
+                    })
+                    .collect(),
             })
             .collect();
-        let doc = json!({
-            "completed": completed,
-            "end_time_s": t,
-            "farm_energy_MWh": farm_energy / 3.6e9,
-            "farm_mean_power_MW": if t > self.t0 { farm_energy / (t - self.t0) / 1e6 } else { 0.0 },
-            "arrival_band_m": self.band,
-            "turbines": turbines,
-        });
-        let tmp = self.path.with_extension("json.partial");
-        std::fs::write(
-            &tmp,
-            serde_json::to_string_pretty(&doc).map_err(std::io::Error::other)? + "\n",
-        )?;
-        std::fs::rename(&tmp, &self.path)
+        let farm_energy: f64 = self.turbines.iter().map(|tb| tb.energy).sum();
+        Summary {
+            arrival_band: self.band,
+            completed,
+            end_time: t,
+            farm_energy_mwh: farm_energy / 3.6e9,
+            farm_mean_power_mw: mean_mw(farm_energy),
+            turbines,
+        }
+        .write(&self.path)
     }
 }

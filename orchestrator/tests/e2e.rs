@@ -1,7 +1,10 @@
 //! End-to-end: the packaged plant and controller FMUs (run `cargo xtask package all` first; the
 //! test script does) co-simulated by the orchestrator through the C ABI.
 
+use orchestrator::plot::Series;
+use orchestrator::summary::Summary;
 use std::path::{Path, PathBuf};
+use tempfile::TempDir;
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -25,71 +28,70 @@ fn quiet() -> fmi2_host::LogSink {
     std::sync::Arc::new(|_r: &fmi2_host::LogRecord| {})
 }
 
-/// A copy of a shipped scenario with some lines replaced, written next to the shipped ones (so
-/// its relative FMU paths still resolve).
-fn variant(name: &str, edits: &[(&str, &str)], tag: &str) -> PathBuf {
+fn tmp() -> TempDir {
+    tempfile::tempdir().unwrap()
+}
+
+/// The packaged FMUs' folder, for scenarios written outside the source tree.
+fn fmu_dir() -> String {
+    format!("{}/", root().join("target/fmu").display())
+}
+
+/// A copy of a shipped scenario with some lines replaced, written into `dir` as
+/// `{tag}-{name}` (its FMU paths made absolute).
+fn variant(dir: &Path, name: &str, edits: &[(&str, &str)], tag: &str) -> PathBuf {
     let src = root().join("scenarios").join(name);
     let mut text = std::fs::read_to_string(&src).unwrap();
     for (from, to) in edits {
         assert!(text.contains(from), "{from} not in {name}");
         text = text.replace(from, to);
     }
-    let dst = root()
-        .join("target")
-        .join("e2e-scenarios")
-        .join(format!("{tag}-{name}"));
-    std::fs::create_dir_all(dst.parent().unwrap()).unwrap();
-    // FMU paths are relative to the scenario file.
-    let text = text.replace("../target/fmu/", "../fmu/");
-    std::fs::write(&dst, text).unwrap();
+    let dst = dir.join(format!("{tag}-{name}"));
+    std::fs::write(&dst, text.replace("../target/fmu/", &fmu_dir())).unwrap();
     dst
 }
 
-fn out_dir(tag: &str) -> PathBuf {
-    let d = root().join("target").join("e2e-out").join(tag);
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
-
-fn summary(dir: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
+fn summary(dir: &Path) -> Summary {
+    Summary::read(&dir.join("summary.json")).unwrap()
 }
 
 #[test]
 fn fixed_targets_are_reached_through_the_fmus() {
     require_fmus();
-    let out = out_dir("fixed");
+    let tmp = tmp();
+    let out = tmp.path().join("fixed");
     let sc = root().join("scenarios/paper_1x3_fixed_targets.toml");
     let r = orchestrator::run_scenario(&sc, &out, None, quiet()).unwrap();
     assert_eq!(r.ticks, 3600);
     let s = summary(&out);
-    assert_eq!(s["completed"], true);
+    assert!(s.completed);
     for (i, target) in [72.0, -89.0, 70.0].iter().enumerate() {
-        let t = &s["turbines"][i];
-        let ttt = t["time_to_target_s"].as_f64().unwrap_or(f64::INFINITY);
-        let rmse = t["rmse_after_arrival_m"].as_f64().unwrap_or(f64::INFINITY);
+        let t = &s.turbines[i];
+        let ttt = t.time_to_target.unwrap_or(f64::INFINITY);
+        let rmse = t.rmse_after_arrival.unwrap_or(f64::INFINITY);
         println!(
             "turbine {}: target {target} m, time to target {ttt} s, RMSE {rmse} m, final y {}",
             i + 1,
-            t["final_y_m"]
+            t.final_y
         );
         assert!(ttt <= 900.0, "turbine {}: time to target {ttt} s", i + 1);
         assert!(rmse <= 2.0, "turbine {}: RMSE {rmse} m", i + 1);
-        for (name, m) in t["worst_margins"].as_object().unwrap() {
+        for (name, m) in &t.worst_margins {
             assert!(
-                m["margin"].as_f64().unwrap() >= -1e-6,
-                "turbine {}: {name} violated: {m}",
+                m.margin >= -1e-6,
+                "turbine {}: {name} violated: {m:?}",
                 i + 1
             );
         }
-        assert_eq!(t["fallbacks"].as_f64().unwrap(), 0.0);
+        assert_eq!(t.fallbacks, Some(0.0));
     }
 }
 
 #[test]
 fn without_repositioning_the_platforms_stay_put() {
     require_fmus();
-    let out = out_dir("static");
+    let tmp = tmp();
+    let out = tmp.path().join("static");
     std::fs::create_dir_all(&out).unwrap();
     // A String parameter through the master: the plant writes its velocity field at 600 s.
     let snapshot = out.join("snapshot_600s.csv");
@@ -98,6 +100,7 @@ fn without_repositioning_the_platforms_stay_put() {
         snapshot.display()
     );
     let sc = variant(
+        tmp.path(),
         "paper_1x3_static.toml",
         &[
             ("stop_time = 3600.0", "stop_time = 1200.0"),
@@ -109,10 +112,15 @@ fn without_repositioning_the_platforms_stay_put() {
     let field = std::fs::read_to_string(&snapshot).unwrap();
     assert!(field.starts_with("# velocity field at t = 600 s") && field.lines().count() > 1000);
     let s = summary(&out);
-    for i in 0..3 {
-        let y = s["turbines"][i]["final_y_m"].as_f64().unwrap();
-        assert!(y.abs() < 2.0, "turbine {}: y = {y} m", i + 1);
+    for (i, t) in s.turbines.iter().enumerate() {
+        assert!(
+            t.final_y.abs() < 2.0,
+            "turbine {}: y = {} m",
+            i + 1,
+            t.final_y
+        );
     }
+    assert_eq!(s.turbines.len(), 3);
 }
 
 #[test]
@@ -122,9 +130,10 @@ fn the_run_is_deterministic_for_any_thread_count() {
         ("stop_time = 3600.0", "stop_time = 300.0"),
         ("algorithm = \"gauss_seidel\"", "algorithm = \"jacobi\""),
     ];
-    let sc = variant("paper_1x3_fixed_targets.toml", &edits, "det");
-    let a = out_dir("det1");
-    let b = out_dir("det2");
+    let tmp = tmp();
+    let sc = variant(tmp.path(), "paper_1x3_fixed_targets.toml", &edits, "det");
+    let a = tmp.path().join("det1");
+    let b = tmp.path().join("det2");
     orchestrator::run_scenario(&sc, &a, Some(1), quiet()).unwrap();
     orchestrator::run_scenario(&sc, &b, Some(2), quiet()).unwrap();
     let ca = std::fs::read(a.join("timeseries.csv")).unwrap();
@@ -138,7 +147,9 @@ fn the_run_is_deterministic_for_any_thread_count() {
 #[test]
 fn a_misspelt_variable_fails_before_the_first_step() {
     require_fmus();
+    let tmp = tmp();
     let sc = variant(
+        tmp.path(),
         "paper_1x3_static.toml",
         &[(
             "from = \"plant.turbine[{i}].vx\"",
@@ -146,7 +157,7 @@ fn a_misspelt_variable_fails_before_the_first_step() {
         )],
         "typo",
     );
-    let out = out_dir("typo");
+    let out = tmp.path().join("typo");
     let e = orchestrator::run_scenario(&sc, &out, None, quiet())
         .unwrap_err()
         .to_string();
@@ -174,28 +185,31 @@ fn an_fmu_error_mid_run_leaves_a_complete_csv() {
             "[[event]]\ntime = 20.0\nset = { \"plant.wind_in.u\" = inf }\n\n[[connection]]\nfrom = \"plant.turbine[{i}].x\"",
         ),
     ];
-    let sc = variant("paper_1x3_static.toml", &edits, "fault");
-    let out = out_dir("fault");
+    let tmp = tmp();
+    let sc = variant(tmp.path(), "paper_1x3_static.toml", &edits, "fault");
+    let out = tmp.path().join("fault");
     let e = orchestrator::run_scenario(&sc, &out, None, quiet())
         .unwrap_err()
         .to_string();
     assert!(e.contains("plant") && e.contains("wind_in.u"), "{e}");
-    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
-    let lines: Vec<&str> = csv.lines().collect();
-    let cols = lines[0].split(',').count();
-    assert!(lines.len() >= 20, "{} rows", lines.len());
+    // Every row complete: the reader refuses a row with fewer fields than the header.
+    let series = Series::read(&out.join("timeseries.csv")).unwrap();
     assert!(
-        lines.iter().all(|l| l.split(',').count() == cols),
-        "every row complete"
+        series.columns[0].len() >= 19,
+        "{} rows",
+        series.columns[0].len()
     );
+    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
     assert!(csv.ends_with('\n'));
     let s = summary(&out);
-    assert_eq!(s["completed"], false);
+    assert!(!s.completed);
 }
 
 #[test]
 fn a_missing_fmu_is_named() {
+    let tmp = tmp();
     let sc = variant(
+        tmp.path(),
         "paper_1x3_static.toml",
         &[(
             "path = \"../target/fmu/plant.fmu\"",
@@ -203,7 +217,7 @@ fn a_missing_fmu_is_named() {
         )],
         "missing",
     );
-    let e = orchestrator::run_scenario(&sc, &out_dir("missing"), None, quiet())
+    let e = orchestrator::run_scenario(&sc, &tmp.path().join("missing"), None, quiet())
         .unwrap_err()
         .to_string();
     assert!(e.contains("nope.fmu") && e.contains("plant"), "{e}");
@@ -226,11 +240,11 @@ step = 1.0
 
 [[fmu]]
 name = "plant"
-path = "../fmu/plant.fmu"
+path = "{FMU_DIR}plant.fmu"
 
 [[fmu]]
 name = "gain"
-path = "../fmu/Gain.fmu"
+path = "{FMU_DIR}Gain.fmu"
 
 [[instance]]
 name = "plant"
@@ -249,10 +263,10 @@ to = "gain.u"
 [record]
 variables = ["plant.farm.power", "gain.y", "gain.steps"]
 "#;
-    let sc = root().join("target/e2e-scenarios/thirdparty.toml");
-    std::fs::create_dir_all(sc.parent().unwrap()).unwrap();
-    std::fs::write(&sc, text).unwrap();
-    let out = out_dir("thirdparty");
+    let tmp = tmp();
+    let sc = tmp.path().join("thirdparty.toml");
+    std::fs::write(&sc, text.replace("{FMU_DIR}", &fmu_dir())).unwrap();
+    let out = tmp.path().join("thirdparty");
     // pythonfmu binaries take the Python runtime from the host process: preload libpython into
     // a CLI run (which also checks the command line and its exit code).
     let python = root().join(".venv/bin/python");
@@ -277,16 +291,16 @@ variables = ["plant.farm.power", "gain.y", "gain.steps"]
         "orchestrator failed: {}",
         String::from_utf8_lossy(&run.stderr)
     );
-    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
-    let rows: Vec<Vec<f64>> = csv
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect();
-    assert_eq!(rows.len(), 21);
+    let s = Series::read(&out.join("timeseries.csv")).unwrap();
+    let (power, y, steps) = (
+        s.column("plant.farm.power").unwrap(),
+        s.column("gain.y").unwrap(),
+        s.column("gain.steps").unwrap(),
+    );
+    assert_eq!(power.len(), 21);
     // Jacobi: the gain at t_(k+1) saw the plant's power of t_k.
-    for k in 1..rows.len() {
-        let (power_prev, y, steps) = (rows[k - 1][1], rows[k][2], rows[k][3]);
+    for k in 1..power.len() {
+        let (power_prev, y, steps) = (power[k - 1], y[k], steps[k]);
         assert!(
             (y - 0.5 * power_prev).abs() <= 1e-9 * power_prev,
             "row {k}: {y} vs {}",
@@ -298,12 +312,14 @@ variables = ["plant.farm.power", "gain.y", "gain.steps"]
 
 #[test]
 fn the_command_line_reports_bad_scenarios_with_exit_code_2() {
+    let tmp = tmp();
     let sc = variant(
+        tmp.path(),
         "paper_1x3_static.toml",
         &[("step = 1.0", "step = 1.0\ncolour = \"red\"")],
         "cli",
     );
-    let out = out_dir("cli");
+    let out = tmp.path().join("cli");
     let run = std::process::Command::new(env!("CARGO_BIN_EXE_orchestrator"))
         .args(["run", sc.to_str().unwrap(), "--out", out.to_str().unwrap()])
         .output()

@@ -10,11 +10,17 @@ fn root() -> PathBuf {
         .to_path_buf()
 }
 
-fn write(name: &str, text: &str) -> PathBuf {
-    let p = root().join("target/e2e-scenarios").join(name);
-    std::fs::create_dir_all(p.parent().unwrap()).unwrap();
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
     std::fs::write(&p, text).unwrap();
     p
+}
+
+/// The message of a refused optimisation file.
+fn refused(path: &Path) -> String {
+    orchestrator::optimize::optimize_file(path)
+        .unwrap_err()
+        .to_string()
 }
 
 #[test]
@@ -51,28 +57,28 @@ fn scenario_1_targets_alternate_and_are_near_the_paper() {
 #[test]
 fn bad_optimisation_files_are_refused() {
     let base = "objective = \"max_wind\"\n[layout.grid]\nrows = 1\ncolumns = 3\nspacing_x = 882.0\nspacing_y = 882.0\n";
-    let e = orchestrator::optimize::optimize_file(&write(
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let e = refused(&write(
+        dir,
         "o1.toml",
         &format!("preset = \"nrel\"\n{base}"),
-    ))
-    .unwrap_err();
+    ));
     assert!(e.contains("unknown preset 'nrel'"), "{e}");
-    let e = orchestrator::optimize::optimize_file(&write(
+    let e = refused(&write(
+        dir,
         "o2.toml",
         &base
             .replace("max_wind", "power_tracking")
             .replace("objective", "demand = 20.0e6\nobjective"),
-    ))
-    .unwrap_err();
+    ));
     assert!(e.contains("20.000 MW is impossible"), "{e}");
-    let e = orchestrator::optimize::optimize_file(&write(
+    let e = refused(&write(
+        dir,
         "o3.toml",
         &base.replace("rows = 1", "rows = 0"),
-    ))
-    .unwrap_err();
+    ));
     assert!(e.contains("no turbine"), "{e}");
-    let e =
-        orchestrator::optimize::optimize_file(&write("o4.toml", &format!("{base}colour = 1\n")))
-            .unwrap_err();
+    let e = refused(&write(dir, "o4.toml", &format!("{base}colour = 1\n")));
     assert!(e.contains("o4.toml:") && e.contains("colour"), "{e}");
 }

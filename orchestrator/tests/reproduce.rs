@@ -5,6 +5,8 @@
 //! The full hour is short enough for CI (about 20 s per preset), so the bars are checked on the
 //! real run, not a shortened one.
 
+use orchestrator::reproduce::COMPARISON_HEADER;
+use orchestrator::summary::Summary;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -22,16 +24,13 @@ fn orchestrator() -> Command {
 }
 
 fn table(path: &Path) -> Vec<(String, String, f64, Option<f64>)> {
-    let text = std::fs::read_to_string(path).unwrap();
-    let mut lines = text.lines();
-    assert_eq!(
-        lines.next().unwrap(),
-        "quantity,unit,paper,fowfsim,paper_preset"
-    );
-    lines
-        .map(|l| {
-            let f: Vec<&str> = l.split(',').collect();
-            assert_eq!(f.len(), 5, "{l}");
+    let mut reader = csv::Reader::from_path(path).unwrap();
+    assert_eq!(reader.headers().unwrap(), &COMPARISON_HEADER[..]);
+    reader
+        .records()
+        .map(|r| {
+            let f = r.unwrap();
+            assert_eq!(f.len(), 5, "{f:?}");
             (
                 f[0].to_string(),
                 f[1].to_string(),
@@ -44,8 +43,8 @@ fn table(path: &Path) -> Vec<(String, String, f64, Option<f64>)> {
 
 #[test]
 fn paper_preset_reproduces_the_case_study_within_the_bars() {
-    let out = root().join("target/e2e-reproduce");
-    let _ = std::fs::remove_dir_all(&out);
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("reproduce");
     let run = orchestrator()
         .args(["reproduce", "--presets", "paper", "--quiet", "--out"])
         .arg(&out)
@@ -92,21 +91,18 @@ fn paper_preset_reproduces_the_case_study_within_the_bars() {
         ] {
             assert!(dir.join(r).join(f).is_file(), "{r}/{f}");
         }
-        let s: serde_json::Value = serde_json::from_str(
-            &std::fs::read_to_string(dir.join(r).join("summary.json")).unwrap(),
-        )
-        .unwrap();
-        assert_eq!(s["completed"], true, "{r}");
+        let s = Summary::read(&dir.join(r).join("summary.json")).unwrap();
+        assert!(s.completed, "{r}");
         // Every control input within Table 1 at every sample (the summary's worst margins).
-        for t in s["turbines"].as_array().unwrap() {
-            for (k, m) in t["worst_margins"].as_object().unwrap() {
+        for t in &s.turbines {
+            for (k, m) in &t.worst_margins {
                 if k.starts_with("generator speed") {
                     continue;
                 }
-                let v = m["margin"].as_f64().unwrap();
-                assert!(v >= -1e-9, "{r} turbine {}: {k} margin {v}", t["turbine"]);
+                let v = m.margin;
+                assert!(v >= -1e-9, "{r} turbine {}: {k} margin {v}", t.turbine);
             }
-            assert_eq!(t["fallbacks"].as_f64(), Some(0.0), "{r}");
+            assert_eq!(t.fallbacks, Some(0.0), "{r}");
         }
     }
     let report = std::fs::read_to_string(out.join("REPORT.md")).unwrap();
@@ -206,8 +202,8 @@ fn refused(args: &[&str], out: &Path) -> String {
 
 #[test]
 fn bad_reproduce_input_is_refused_before_anything_runs() {
-    let out = root().join("target/e2e-reproduce-bad");
-    let _ = std::fs::remove_dir_all(&out);
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("bad");
     for (args, message) in [
         (
             &["--presets", "paper,nrel"][..],
@@ -230,8 +226,8 @@ fn bad_reproduce_input_is_refused_before_anything_runs() {
 
 #[test]
 fn an_interrupted_reproduction_keeps_the_runs_that_finished() {
-    let out = root().join("target/e2e-reproduce-killed");
-    let _ = std::fs::remove_dir_all(&out);
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("killed");
     let mut child = orchestrator()
         .args(["reproduce", "--presets", "fowfsim", "--quiet", "--out"])
         .arg(&out)
@@ -253,17 +249,18 @@ fn an_interrupted_reproduction_keeps_the_runs_that_finished() {
     child.wait().unwrap();
     let csv = std::fs::read_to_string(first.join("timeseries.csv")).unwrap();
     assert_eq!(csv.lines().count(), 3602, "header + 3601 rows");
-    let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(first.join("summary.json")).unwrap())
-            .unwrap();
-    assert_eq!(s["completed"], true);
+    assert!(
+        Summary::read(&first.join("summary.json"))
+            .unwrap()
+            .completed
+    );
     assert!(!out.join("paper_comparison.csv").exists());
 }
 
 #[test]
 fn a_short_study_writes_every_file() {
-    let out = root().join("target/e2e-reproduce-short");
-    let _ = std::fs::remove_dir_all(&out);
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("short");
     let run = orchestrator()
         .args([
             "reproduce",
