@@ -116,8 +116,6 @@ pub const MEAN_WIND: f64 = 14.0;
 pub const DEMAND: f64 = 13.0e6;
 /// Delay of turbine 3 in scenario 1 [s].
 pub const DELAY_T3: f64 = 500.0;
-/// Arrival band around a target [m].
-pub const BAND: f64 = 2.0;
 /// Time of the contour snapshots [s].
 pub const SNAPSHOT_TIME: f64 = 3500.0;
 /// Time of the contour snapshots of a study of `stop` seconds: the paper's 3500 s, or the
@@ -583,15 +581,15 @@ impl RunData {
     }
 }
 
-/// Time to target (first entry into the band, counted from the turbine's start) and the RMSE
-/// after that entry.
+/// Time to target of turbine `i` (first entry into the band, counted from the turbine's start
+/// `delay`) and the RMSE after that entry ([`farm_metrics::arrival`]); NaN when it never
+/// arrived.
 fn arrival(d: &RunData, i: usize, target: f64, delay: f64) -> Result<(f64, f64), PlotError> {
     let y = d.col(&format!("plant.turbine[{i}].y"))?;
-    let Some(k) = y.iter().position(|v| (v - target).abs() <= BAND) else {
-        return Ok((f64::NAN, f64::NAN));
-    };
-    let sq: f64 = y[k..].iter().map(|v| (v - target).powi(2)).sum();
-    Ok((d.t[k] - delay, (sq / (y.len() - k) as f64).sqrt()))
+    Ok(
+        farm_metrics::arrival(&d.t, y, target, farm_metrics::ARRIVAL_BAND, delay)
+            .map_or((f64::NAN, f64::NAN), |a| (a.time, a.rmse)),
+    )
 }
 
 /// Worst Table 1 margin of the control inputs in a run's summary (name, margin).

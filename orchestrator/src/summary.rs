@@ -175,11 +175,8 @@ struct Turbine {
     sum_y: f64,
     n: u64,
     last: (f64, f64, f64),
-    target: f64,
-    target_since: f64,
-    arrived: Option<f64>,
-    sq_after: f64,
-    n_after: u64,
+    /// Arrival at the last target the controller used, from when it began to use it.
+    tracker: Option<farm_metrics::Tracker>,
     margins: Vec<(&'static str, f64, f64)>,
     /// Last command change: (time it was observed, pitch/yaw/torque).
     prev_cmd: Option<(f64, [f64; 3])>,
@@ -255,11 +252,7 @@ impl FarmSummary {
                 sum_y: 0.0,
                 n: 0,
                 last: (0.0, 0.0, 0.0),
-                target: f64::NAN,
-                target_since: plan.t0,
-                arrived: None,
-                sq_after: 0.0,
-                n_after: 0,
+                tracker: None,
                 margins: vec![
                     ("pitch <= 0 deg", f64::INFINITY, f64::NAN),
                     ("pitch >= -30 deg", f64::INFINITY, f64::NAN),
@@ -286,7 +279,7 @@ impl FarmSummary {
             t_prev: plan.t0,
             t0: plan.t0,
             bus_prev: Vec::new(),
-            band: 2.0,
+            band: farm_metrics::ARRIVAL_BAND,
         })
     }
 }
@@ -311,23 +304,18 @@ impl Observer for FarmSummary {
             tb.n += 1;
             tb.last = (p, x, y);
             if let Some(c) = &tb.ctl {
+                // A new target starts a new measurement, from now.
                 let target = c.target.map_or(f64::NAN, |s| bus[s]);
-                if target.is_finite() && (tb.target.is_nan() || (target - tb.target).abs() > 1e-9) {
-                    tb.target = target;
-                    tb.target_since = t;
-                    tb.arrived = None;
-                    tb.sq_after = 0.0;
-                    tb.n_after = 0;
+                if target.is_finite()
+                    && tb
+                        .tracker
+                        .as_ref()
+                        .is_none_or(|tr| (target - tr.target()).abs() > 1e-9)
+                {
+                    tb.tracker = Some(farm_metrics::Tracker::new(target, self.band, t));
                 }
-                if tb.target.is_finite() {
-                    let err = (y - tb.target).abs();
-                    if tb.arrived.is_none() && err <= self.band {
-                        tb.arrived = Some(t - tb.target_since);
-                    }
-                    if tb.arrived.is_some() {
-                        tb.sq_after += err * err;
-                        tb.n_after += 1;
-                    }
+                if let Some(tr) = &mut tb.tracker {
+                    tr.push(t, y);
                 }
                 let cmd = [bus[c.pitch], bus[c.yaw], bus[c.torque]];
                 worst(&mut tb.margins[0], -cmd[0] / DEG, t);
@@ -385,37 +373,39 @@ impl Observer for FarmSummary {
             .turbines
             .iter()
             .enumerate()
-            .map(|(i, tb)| TurbineSummary {
-                controller: tb.ctl.as_ref().map(|c| c.name.clone()),
-                energy_mwh: tb.energy / 3.6e9,
-                fallbacks: tb.ctl.as_ref().and_then(|c| {
-                    c.fallbacks
-                        .map(|s| self.bus_prev.get(s).copied().unwrap_or(0.0))
-                }),
-                final_x: tb.last.1,
-                final_y: tb.last.2,
-                mean_power_mw: mean_mw(tb.energy),
-                mean_x: tb.sum_x / tb.n.max(1) as f64,
-                mean_y: tb.sum_y / tb.n.max(1) as f64,
-                rmse_after_arrival: (tb.n_after > 0)
-                    .then(|| (tb.sq_after / tb.n_after as f64).sqrt()),
-                target_y: tb.target.is_finite().then_some(tb.target),
-                time_to_target: tb.arrived,
-                turbine: i + 1,
-                worst_margins: tb
-                    .margins
-                    .iter()
-                    .filter(|m| m.1.is_finite())
-                    .map(|m| {
-                        (
-                            m.0.to_string(),
-                            Margin {
-                                at: m.2,
-                                margin: m.1,
-                            },
-                        )
-                    })
-                    .collect(),
+            .map(|(i, tb)| {
+                let arrival = tb.tracker.as_ref().and_then(|tr| tr.arrival());
+                TurbineSummary {
+                    controller: tb.ctl.as_ref().map(|c| c.name.clone()),
+                    energy_mwh: tb.energy / 3.6e9,
+                    fallbacks: tb.ctl.as_ref().and_then(|c| {
+                        c.fallbacks
+                            .map(|s| self.bus_prev.get(s).copied().unwrap_or(0.0))
+                    }),
+                    final_x: tb.last.1,
+                    final_y: tb.last.2,
+                    mean_power_mw: mean_mw(tb.energy),
+                    mean_x: tb.sum_x / tb.n.max(1) as f64,
+                    mean_y: tb.sum_y / tb.n.max(1) as f64,
+                    rmse_after_arrival: arrival.map(|a| a.rmse),
+                    target_y: tb.tracker.as_ref().map(|tr| tr.target()),
+                    time_to_target: arrival.map(|a| a.time),
+                    turbine: i + 1,
+                    worst_margins: tb
+                        .margins
+                        .iter()
+                        .filter(|m| m.1.is_finite())
+                        .map(|m| {
+                            (
+                                m.0.to_string(),
+                                Margin {
+                                    at: m.2,
+                                    margin: m.1,
+                                },
+                            )
+                        })
+                        .collect(),
+                }
             })
             .collect();
         let farm_energy: f64 = self.turbines.iter().map(|tb| tb.energy).sum();
