@@ -1,0 +1,228 @@
+//! The scenario of one run of the study, written as its `scenario.toml` through `Serialize`
+//! and `toml` (so every run can be repeated with `orchestrator run`).
+
+use super::{
+    LENGTH_SCALE, MEAN_WIND, Options, SNAPSHOT_SPACING, TURBULENCE_INTENSITY, snapshot_time,
+};
+use crate::presets::Preset;
+use crate::scenario::{
+    Algorithm, ConnectionSection, FmuSection, InstanceSection, RecordSection, RunSection, Scenario,
+    Value, spanned,
+};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// Controller settings of one turbine in one run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TurbineSetup {
+    /// Neutral position (centre of the anchor pattern) [m].
+    pub neutral: [f64; 2],
+    /// Target position [m].
+    pub target: [f64; 2],
+    /// Power target [W].
+    pub power: f64,
+    /// Start delay [s].
+    pub delay: f64,
+}
+
+/// The scenario of one run (written next to its results by [`scenario_text`], so every run
+/// can be repeated with `orchestrator run`).
+pub fn scenario(
+    preset: &Preset,
+    plant: &Path,
+    controller: &Path,
+    turbines: &[TurbineSetup],
+    opts: &Options,
+    snapshot: &Path,
+) -> Scenario {
+    let each: Vec<i64> = (1..=turbines.len() as i64).collect();
+    let real = |v: f64| spanned(Value::Real(v));
+    let mut instance: Vec<InstanceSection> = turbines
+        .iter()
+        .enumerate()
+        .map(|(i, t)| InstanceSection {
+            name: spanned(format!("turbine_{}", i + 1)),
+            fmu: spanned("controller".to_string()),
+            decimation: 1,
+            parameters: BTreeMap::from([
+                ("neutral_x".to_string(), real(t.neutral[0])),
+                ("neutral_y".to_string(), real(t.neutral[1])),
+                ("start_delay".to_string(), real(t.delay)),
+                ("target_x".to_string(), real(t.target[0])),
+                ("target_y".to_string(), real(t.target[1])),
+                ("power_target".to_string(), real(t.power)),
+            ]),
+        })
+        .collect();
+    let mut plant_params: BTreeMap<String, toml::Spanned<Value>> = BTreeMap::from([
+        ("actuation_mode".to_string(), spanned(Value::Int(1))),
+        ("wind.source".to_string(), spanned(Value::Int(1))),
+        ("wind.mean_u".to_string(), real(MEAN_WIND)),
+        ("wind.mean_v".to_string(), real(0.0)),
+        (
+            "wind.turbulence_intensity".to_string(),
+            real(TURBULENCE_INTENSITY),
+        ),
+        ("wind.length_scale".to_string(), real(LENGTH_SCALE)),
+        (
+            "wind.seed".to_string(),
+            spanned(Value::Int(i64::from(opts.seed))),
+        ),
+        (
+            "wind.duration".to_string(),
+            real(opts.stop_time.max(3600.0)),
+        ),
+        (
+            "snapshot.time".to_string(),
+            real(snapshot_time(opts.stop_time)),
+        ),
+        (
+            "snapshot.file".to_string(),
+            spanned(Value::Str(snapshot.display().to_string())),
+        ),
+        ("snapshot.spacing".to_string(), real(SNAPSHOT_SPACING)),
+    ]);
+    for (k, v) in preset.plant_parameters() {
+        plant_params.insert(k.to_string(), real(v));
+    }
+    for (i, t) in turbines.iter().enumerate() {
+        plant_params.insert(
+            format!("turbine[{}].initial_x", i + 1),
+            real(t.neutral[0] + 84.0),
+        );
+    }
+    instance.push(InstanceSection {
+        name: spanned("plant".to_string()),
+        fmu: spanned("plant".to_string()),
+        decimation: 1,
+        parameters: plant_params,
+    });
+    let connect = |from: String, to: String| ConnectionSection {
+        from: spanned(from),
+        to: spanned(to),
+        for_each: each.clone(),
+    };
+    let mut connection: Vec<ConnectionSection> = [
+        "x",
+        "y",
+        "vx",
+        "vy",
+        "rotor_speed",
+        "generator_speed",
+        "wind_speed",
+    ]
+    .iter()
+    .map(|v| {
+        connect(
+            format!("plant.turbine[{{i}}].{v}"),
+            format!("turbine_{{i}}.{v}"),
+        )
+    })
+    .collect();
+    for v in ["pitch", "generator_torque", "yaw"] {
+        connection.push(connect(
+            format!("turbine_{{i}}.{v}"),
+            format!("plant.turbine[{{i}}].{v}"),
+        ));
+    }
+    let variables = [
+        "plant.farm.power",
+        "plant.wind.u",
+        "plant.turbine[{i}].x",
+        "plant.turbine[{i}].y",
+        "plant.turbine[{i}].power",
+        "plant.turbine[{i}].wind_speed",
+        "plant.turbine[{i}].wind_normal",
+        "plant.turbine[{i}].generator_speed",
+        "turbine_{i}.pitch",
+        "turbine_{i}.yaw",
+        "turbine_{i}.generator_torque",
+        "turbine_{i}.fallback_count",
+        "turbine_{i}.target_y_used",
+    ];
+    let fmu = |name: &str, path: &Path| FmuSection {
+        name: spanned(name.to_string()),
+        path: spanned(path.display().to_string()),
+    };
+    Scenario {
+        run: RunSection {
+            start_time: 0.0,
+            stop_time: opts.stop_time,
+            step: 1.0,
+            algorithm: Algorithm::GaussSeidel,
+            threads: 1,
+        },
+        fmu: vec![fmu("plant", plant), fmu("controller", controller)],
+        instance,
+        connection,
+        event: Vec::new(),
+        record: Some(RecordSection {
+            interval: Some(1.0),
+            variables: variables.iter().map(|v| spanned(v.to_string())).collect(),
+            for_each: each.clone(),
+        }),
+    }
+}
+
+/// The text of a run's `scenario.toml`: a comment saying where it comes from, then the
+/// scenario.
+pub fn scenario_text(
+    scenario: &Scenario,
+    preset: &Preset,
+    opts: &Options,
+) -> Result<String, toml::ser::Error> {
+    Ok(format!(
+        "# Written by `orchestrator reproduce` (preset '{}'): the paper's 1x3 farm, rotor mode,\n\
+         # Von Karman wind ({MEAN_WIND} m/s, TI {TURBULENCE_INTENSITY}, L = {LENGTH_SCALE} m, seed {}), one\n\
+         # controller FMU per turbine.\n\n{}",
+        preset.name,
+        opts.seed,
+        toml::to_string(scenario)?
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reproduce::DELAY_T3;
+    use std::path::PathBuf;
+
+    #[test]
+    fn a_written_scenario_reads_back_as_the_same_scenario() {
+        let preset = Preset::resolve("fowfsim", 920.0).unwrap();
+        let opts = Options {
+            out: PathBuf::from("out"),
+            fmu_dir: PathBuf::from("fmu"),
+            presets: vec!["fowfsim".into()],
+            stop_time: 3600.0,
+            seed: 7,
+        };
+        let turbines: Vec<TurbineSetup> = (0..3)
+            .map(|i| TurbineSetup {
+                neutral: [882.0 * i as f64, 0.0],
+                target: [
+                    882.0 * i as f64 + 84.0,
+                    0.1 + 72.123_456_789_012_34 * i as f64,
+                ],
+                power: 4.987_654_321e6,
+                delay: if i == 2 { DELAY_T3 } else { 0.0 },
+            })
+            .collect();
+        let sc = scenario(
+            &preset,
+            Path::new("/fmu/plant.fmu"),
+            Path::new("/fmu/controller \"x\".fmu"),
+            &turbines,
+            &opts,
+            Path::new("/out/field.csv"),
+        );
+        let text = scenario_text(&sc, &preset, &opts).unwrap();
+        assert!(text.starts_with("# Written by `orchestrator reproduce` (preset 'fowfsim')"));
+        let back = crate::scenario::ScenarioFile::parse(Path::new("s.toml"), text).unwrap();
+        assert_eq!(back.scenario, sc);
+        // Exact numbers: the same bits as the set-points.
+        let t2 = &back.scenario.instance[1].parameters["target_y"];
+        assert_eq!(t2.get_ref(), &Value::Real(0.1 + 72.123_456_789_012_34));
+        assert_eq!(back.scenario.instance[3].name.get_ref(), "plant");
+    }
+}
