@@ -1,0 +1,633 @@
+//! A scenario resolved to indices: every name checked against the model descriptions and
+//! turned into a value reference and a bus slot, before anything runs.
+
+use super::slave::Model;
+use crate::scenario::{
+    ConnectionSection, EventSection, ScenarioError, ScenarioFile, Value, expand, split_name,
+};
+use fmi2_host::{Causality, Fmu, ModelDescription, VariableType};
+use std::collections::HashMap;
+use std::path::Path;
+
+/// Base type of a resolved variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    /// Real.
+    Real,
+    /// Integer (or Enumeration).
+    Integer,
+    /// Boolean.
+    Boolean,
+    /// String.
+    String,
+}
+
+/// A resolved variable of an instance.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VarRef {
+    /// Instance index.
+    pub instance: usize,
+    /// Value reference.
+    pub vr: u32,
+    /// Type.
+    pub kind: Kind,
+    /// `instance.variable`.
+    pub name: String,
+    /// Unit (for CSV headers).
+    pub unit: Option<String>,
+    /// Causality.
+    pub causality: Causality,
+}
+
+/// One instance of the plan.
+#[derive(Debug, Clone)]
+pub struct InstancePlan {
+    /// Name.
+    pub name: String,
+    /// Index into [`Plan::fmus`].
+    pub fmu: usize,
+    /// Decimation.
+    pub decimation: u64,
+    /// Parameters and start values.
+    pub parameters: Vec<(VarRef, Value)>,
+    /// Connected inputs: value references and bus slots (same order).
+    pub input_vrs: Vec<u32>,
+    /// Bus slots of the connected inputs.
+    pub input_slots: Vec<usize>,
+    /// Real outputs read after each step.
+    pub output_vrs: Vec<u32>,
+    /// Bus slots of the Real outputs.
+    pub output_slots: Vec<usize>,
+    /// Integer outputs read after each step.
+    pub int_vrs: Vec<u32>,
+    /// Bus slots of the Integer outputs.
+    pub int_slots: Vec<usize>,
+}
+
+impl InstancePlan {
+    /// Whether the instance steps at tick `k`.
+    pub fn due(&self, k: u64) -> bool {
+        k % self.decimation == 0
+    }
+}
+
+/// The models of a scenario's `[[fmu]]` entries: (name, model).
+pub type Models = Vec<(String, Box<dyn Model>)>;
+
+/// What makes a [`Model`] from an `[[fmu]]`'s name and path.
+pub trait Loader: FnMut(&str, &Path) -> Result<Box<dyn Model>, fmi2_host::HostError> {}
+impl<F: FnMut(&str, &Path) -> Result<Box<dyn Model>, fmi2_host::HostError>> Loader for F {}
+
+/// Scenario events: tick -> assignments, in tick order.
+pub type Events = Vec<(u64, Vec<(VarRef, Value)>)>;
+
+/// A resolved scenario.
+pub struct Plan {
+    /// The scenario.
+    pub file: ScenarioFile,
+    /// The models of the `[[fmu]]` entries (name, model).
+    pub fmus: Models,
+    /// Instances.
+    pub instances: Vec<InstancePlan>,
+    /// Bus size.
+    pub signals: usize,
+    /// Bus slot of every variable read into the bus, by full name.
+    pub slot_of: HashMap<String, usize>,
+    /// Resolved variables by full name (for observers).
+    pub vars: HashMap<String, VarRef>,
+    /// Events: tick -> assignments.
+    pub events: Events,
+    /// Recorded columns: (name with unit, bus slot).
+    pub record: Vec<(String, usize)>,
+    /// Record every this many ticks.
+    pub record_every: u64,
+    /// Start time [s].
+    pub t0: f64,
+    /// Communication step [s].
+    pub h: f64,
+    /// Number of ticks.
+    pub ticks: u64,
+}
+
+impl std::fmt::Debug for Plan {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Plan")
+            .field("instances", &self.instances.len())
+            .field("signals", &self.signals)
+            .finish()
+    }
+}
+
+/// Errors before the run starts.
+#[derive(Debug, thiserror::Error)]
+pub enum PlanError {
+    /// A scenario mistake.
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    /// An FMU that cannot be opened.
+    #[error("{file}: FMU '{name}': {source}")]
+    Fmu {
+        /// Scenario file.
+        file: String,
+        /// `[[fmu]]` name.
+        name: String,
+        /// Why (boxed: host errors carry paths and lists).
+        #[source]
+        source: Box<fmi2_host::HostError>,
+    },
+}
+
+fn kind_of(t: &VariableType) -> Kind {
+    match t {
+        VariableType::Real { .. } => Kind::Real,
+        VariableType::Boolean { .. } => Kind::Boolean,
+        VariableType::String { .. } => Kind::String,
+        _ => Kind::Integer,
+    }
+}
+
+impl Plan {
+    /// Opens the FMUs and resolves every name of the scenario.
+    ///
+    /// # Errors
+    /// The first unknown FMU, instance or variable, a type or causality mismatch, an input
+    /// connected twice, with the file and line.
+    pub fn resolve(file: ScenarioFile) -> Result<Plan, PlanError> {
+        Self::resolve_with(file, |_, path| {
+            Ok(Box::new(Fmu::open(path)?) as Box<dyn Model>)
+        })
+    }
+
+    /// As [`Plan::resolve`], with the models made by `load` from each `[[fmu]]`'s name and
+    /// path (relative paths resolved against the scenario file) instead of opened FMUs.
+    ///
+    /// # Errors
+    /// As [`Plan::resolve`], and the errors of `load`.
+    pub fn resolve_with(file: ScenarioFile, mut load: impl Loader) -> Result<Plan, PlanError> {
+        let fmus = open_models(&file, &mut load)?;
+        let mut r = Resolver::new(&file, fmus);
+        r.declare_instances()?;
+        r.parameters()?;
+        r.connections()?;
+        let run = &file.scenario.run;
+        let (t0, h) = (run.start_time, run.step);
+        let ticks = ((run.stop_time - t0) / h - 1e-9).ceil() as u64;
+        let events = r.events(ticks)?;
+        let (record, record_every) = r.recording()?;
+        let Resolver {
+            fmus,
+            instances,
+            signals,
+            slot_of,
+            vars,
+            ..
+        } = r;
+        Ok(Plan {
+            file,
+            fmus,
+            instances,
+            signals,
+            slot_of,
+            vars,
+            events,
+            record,
+            record_every,
+            t0,
+            h,
+            ticks,
+        })
+    }
+
+    /// Time of tick `k` [s] (`t0 + k h`, never summed).
+    pub fn time(&self, k: u64) -> f64 {
+        self.t0 + k as f64 * self.h
+    }
+
+    /// The scenario's stop time [s].
+    pub fn stop_time(&self) -> f64 {
+        self.file.scenario.run.stop_time
+    }
+
+    /// The step of an instance from `t`: its decimation times `h`, ending at the stop time.
+    pub fn step_size(&self, ip: &InstancePlan, t: f64) -> f64 {
+        (self.h * ip.decimation as f64).min(self.stop_time() - t)
+    }
+
+    /// The model description of instance `i`.
+    pub fn model_description(&self, i: usize) -> &ModelDescription {
+        self.fmus[self.instances[i].fmu].1.model_description()
+    }
+
+    /// Makes sure `full` (an output) is read into the bus every step, and returns its slot;
+    /// `None` for an unknown name or a variable that is not a numeric output.
+    pub fn read(&mut self, full: &str) -> Option<usize> {
+        if let Some(s) = self.slot_of.get(full) {
+            return Some(*s);
+        }
+        let (iname, vname) = split_name(full)?;
+        let ii = self.instances.iter().position(|i| i.name == iname)?;
+        let v = self.model_description(ii).variable(vname)?;
+        if v.causality != Causality::Output || kind_of(&v.ty) == Kind::String {
+            return None;
+        }
+        let var = VarRef {
+            instance: ii,
+            vr: v.value_reference,
+            kind: kind_of(&v.ty),
+            name: full.to_string(),
+            unit: v.unit().map(str::to_string),
+            causality: v.causality,
+        };
+        Some(register_read(
+            &var,
+            &mut self.instances,
+            &mut self.slot_of,
+            &mut self.signals,
+        ))
+    }
+}
+
+/// Loads the model of every `[[fmu]]` (names unique).
+fn open_models(file: &ScenarioFile, load: &mut impl Loader) -> Result<Models, PlanError> {
+    let mut fmus: Models = Vec::new();
+    for f in &file.scenario.fmu {
+        let name = f.name.get_ref();
+        if fmus.iter().any(|(n, _)| n == name) {
+            return Err(file
+                .error_at(
+                    f.name.span().start,
+                    format!("FMU name '{name}' defined twice"),
+                )
+                .into());
+        }
+        let model = load(name, &file.fmu_path(f)).map_err(|e| PlanError::Fmu {
+            file: file.path.display().to_string(),
+            name: name.clone(),
+            source: Box::new(e),
+        })?;
+        fmus.push((name.clone(), model));
+    }
+    Ok(fmus)
+}
+
+/// Gives an output a bus slot and adds it to its instance's read lists (once per name).
+fn register_read(
+    v: &VarRef,
+    instances: &mut [InstancePlan],
+    slot_of: &mut HashMap<String, usize>,
+    signals: &mut usize,
+) -> usize {
+    if let Some(s) = slot_of.get(&v.name) {
+        return *s;
+    }
+    let s = *signals;
+    *signals += 1;
+    slot_of.insert(v.name.clone(), s);
+    let ip = &mut instances[v.instance];
+    match v.kind {
+        Kind::Real => {
+            ip.output_vrs.push(v.vr);
+            ip.output_slots.push(s);
+        }
+        _ => {
+            ip.int_vrs.push(v.vr);
+            ip.int_slots.push(s);
+        }
+    }
+    s
+}
+
+/// The plan under construction.
+struct Resolver<'f> {
+    file: &'f ScenarioFile,
+    fmus: Models,
+    /// Instance index by name.
+    index: HashMap<String, usize>,
+    instances: Vec<InstancePlan>,
+    signals: usize,
+    slot_of: HashMap<String, usize>,
+    vars: HashMap<String, VarRef>,
+    /// Connected input -> the output it comes from.
+    connected: HashMap<String, String>,
+}
+
+impl<'f> Resolver<'f> {
+    fn new(file: &'f ScenarioFile, fmus: Models) -> Self {
+        Self {
+            file,
+            fmus,
+            index: HashMap::new(),
+            instances: Vec::new(),
+            signals: 0,
+            slot_of: HashMap::new(),
+            vars: HashMap::new(),
+            connected: HashMap::new(),
+        }
+    }
+
+    fn error(&self, offset: usize, message: String) -> PlanError {
+        self.file.error_at(offset, message).into()
+    }
+
+    /// The `[[instance]]` entries: unique names of letters, digits, '_' and '-', known FMUs.
+    fn declare_instances(&mut self) -> Result<(), PlanError> {
+        for inst in &self.file.scenario.instance {
+            let name = inst.name.get_ref().clone();
+            let at = inst.name.span().start;
+            if self.index.contains_key(&name) {
+                return Err(self.error(at, format!("instance name '{name}' defined twice")));
+            }
+            if !name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+            {
+                return Err(self.error(
+                    at,
+                    format!("instance name '{name}': use letters, digits, '_' or '-'"),
+                ));
+            }
+            let Some(fi) = self.fmus.iter().position(|(n, _)| n == inst.fmu.get_ref()) else {
+                let known: Vec<&str> = self.fmus.iter().map(|(n, _)| n.as_str()).collect();
+                return Err(self.error(
+                    inst.fmu.span().start,
+                    format!(
+                        "instance '{name}': unknown FMU '{}' (defined: {})",
+                        inst.fmu.get_ref(),
+                        known.join(", ")
+                    ),
+                ));
+            };
+            self.index.insert(name.clone(), self.instances.len());
+            self.instances.push(InstancePlan {
+                name,
+                fmu: fi,
+                decimation: inst.decimation as u64,
+                parameters: Vec::new(),
+                input_vrs: Vec::new(),
+                input_slots: Vec::new(),
+                output_vrs: Vec::new(),
+                output_slots: Vec::new(),
+                int_vrs: Vec::new(),
+                int_slots: Vec::new(),
+            });
+        }
+        Ok(())
+    }
+
+    /// `instance.variable` resolved, or an error at `offset` naming what is unknown.
+    fn lookup(&self, full: &str, offset: usize) -> Result<VarRef, PlanError> {
+        let Some((iname, vname)) = split_name(full) else {
+            return Err(self.error(offset, format!("'{full}': expected instance.variable")));
+        };
+        let Some(&ii) = self.index.get(iname) else {
+            let mut known: Vec<&str> = self.index.keys().map(String::as_str).collect();
+            known.sort_unstable();
+            return Err(self.error(
+                offset,
+                format!(
+                    "'{full}': unknown instance '{iname}' (instances: {})",
+                    known.join(", ")
+                ),
+            ));
+        };
+        let md = self.fmus[self.instances[ii].fmu].1.model_description();
+        let Some(v) = md.variable(vname) else {
+            return Err(self.error(offset, no_variable(md, full, iname, vname)));
+        };
+        Ok(VarRef {
+            instance: ii,
+            vr: v.value_reference,
+            kind: kind_of(&v.ty),
+            name: full.to_string(),
+            unit: v.unit().map(str::to_string),
+            causality: v.causality,
+        })
+    }
+
+    /// Parameters and start values of every instance.
+    fn parameters(&mut self) -> Result<(), PlanError> {
+        for (k, inst) in self.file.scenario.instance.iter().enumerate() {
+            for (vname, val) in &inst.parameters {
+                let full = format!("{}.{vname}", inst.name.get_ref());
+                let v = self.lookup(&full, val.span().start)?;
+                if matches!(
+                    v.causality,
+                    Causality::Output | Causality::CalculatedParameter | Causality::Independent
+                ) {
+                    return Err(self.error(
+                        val.span().start,
+                        format!(
+                            "'{full}' is {:?}: only parameters and inputs can be set",
+                            v.causality
+                        ),
+                    ));
+                }
+                self.instances[k]
+                    .parameters
+                    .push((v, val.get_ref().clone()));
+            }
+        }
+        Ok(())
+    }
+
+    /// The connections (each `{i}` template expanded) and the bus slots they read.
+    fn connections(&mut self) -> Result<(), PlanError> {
+        for c in &self.file.scenario.connection {
+            let froms = expand(c.from.get_ref(), &c.for_each);
+            let tos = expand(c.to.get_ref(), &c.for_each);
+            if froms.len() != tos.len() {
+                return Err(self.error(
+                    c.from.span().start,
+                    "connection: 'from' and 'to' must both use {i} with for_each".to_string(),
+                ));
+            }
+            for (f, t) in froms.iter().zip(&tos) {
+                self.connect(c, f, t)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// One connection `f` -> `t`: an output to an input of another instance, both Real, the
+    /// input connected once.
+    fn connect(&mut self, c: &ConnectionSection, f: &str, t: &str) -> Result<(), PlanError> {
+        let (at_from, at_to) = (c.from.span().start, c.to.span().start);
+        let src = self.lookup(f, at_from)?;
+        let dst = self.lookup(t, at_to)?;
+        if src.causality != Causality::Output {
+            return Err(self.error(
+                at_from,
+                format!(
+                    "connection from '{f}': it is {:?}, not an output",
+                    src.causality
+                ),
+            ));
+        }
+        if dst.causality != Causality::Input {
+            return Err(self.error(
+                at_to,
+                format!(
+                    "connection to '{t}': it is {:?}, not an input",
+                    dst.causality
+                ),
+            ));
+        }
+        if src.kind != Kind::Real || dst.kind != Kind::Real {
+            return Err(self.error(
+                at_from,
+                format!("connection '{f}' -> '{t}': only Real variables can be connected"),
+            ));
+        }
+        if src.instance == dst.instance {
+            return Err(self.error(
+                at_from,
+                format!("connection '{f}' -> '{t}' connects an instance to itself"),
+            ));
+        }
+        if let Some(prev) = self.connected.insert(t.to_string(), f.to_string()) {
+            return Err(self.error(
+                at_to,
+                format!("input '{t}' is connected twice (from '{prev}' and '{f}')"),
+            ));
+        }
+        let s = self.read(&src);
+        self.instances[dst.instance].input_vrs.push(dst.vr);
+        self.instances[dst.instance].input_slots.push(s);
+        self.vars.insert(src.name.clone(), src);
+        self.vars.insert(dst.name.clone(), dst);
+        Ok(())
+    }
+
+    /// The bus slot of an output (registered once).
+    fn read(&mut self, v: &VarRef) -> usize {
+        register_read(v, &mut self.instances, &mut self.slot_of, &mut self.signals)
+    }
+
+    /// The events, each at its tick (of `ticks`), sorted.
+    fn events(&self, ticks: u64) -> Result<Events, PlanError> {
+        let mut events = Vec::new();
+        for e in &self.file.scenario.event {
+            events.push(self.event(e, ticks)?);
+        }
+        events.sort_by_key(|e| e.0);
+        Ok(events)
+    }
+
+    /// One event: its tick and assignments to unconnected inputs or tunable parameters.
+    fn event(
+        &self,
+        e: &EventSection,
+        ticks: u64,
+    ) -> Result<(u64, Vec<(VarRef, Value)>), PlanError> {
+        let run = &self.file.scenario.run;
+        let (t0, h) = (run.start_time, run.step);
+        let t = *e.time.get_ref();
+        let k = ((t - t0) / h).round();
+        if !(t.is_finite() && k >= 0.0 && (k as u64) < ticks) {
+            return Err(self.error(
+                e.time.span().start,
+                format!("event time {t} s outside [{t0}, {}) s", run.stop_time),
+            ));
+        }
+        let mut sets = Vec::new();
+        for (name, val) in &e.set {
+            let at = val.span().start;
+            let v = self.lookup(name, at)?;
+            if v.causality != Causality::Input && v.causality != Causality::Parameter {
+                return Err(self.error(
+                    at,
+                    format!(
+                        "event sets '{name}', which is {:?} (need an input or a tunable parameter)",
+                        v.causality
+                    ),
+                ));
+            }
+            if self.connected.contains_key(name) {
+                return Err(self.error(
+                    at,
+                    format!(
+                        "event sets '{name}', which is connected (the connection would overwrite it)"
+                    ),
+                ));
+            }
+            sets.push((v, val.get_ref().clone()));
+        }
+        Ok((k as u64, sets))
+    }
+
+    /// The recorded columns (name with unit, bus slot) and the recording interval in ticks.
+    fn recording(&mut self) -> Result<(Vec<(String, usize)>, u64), PlanError> {
+        let rec = self.file.scenario.record.as_ref();
+        let names: Vec<(String, usize)> = match rec {
+            Some(r) if !r.variables.is_empty() => r
+                .variables
+                .iter()
+                .flat_map(|v| {
+                    expand(v.get_ref(), &r.for_each)
+                        .into_iter()
+                        .map(move |n| (n, v.span().start))
+                })
+                .collect(),
+            _ => self.every_output(),
+        };
+        let mut record = Vec::new();
+        for (n, off) in names {
+            let v = self.lookup(&n, off)?;
+            if v.kind == Kind::String {
+                return Err(self.error(
+                    off,
+                    format!("'{n}' is a String variable: only numbers can be recorded"),
+                ));
+            }
+            let s = self.read(&v);
+            let head = match &v.unit {
+                Some(u) => format!("{n} [{u}]"),
+                None => n.clone(),
+            };
+            record.push((head, s));
+            self.vars.insert(v.name.clone(), v);
+        }
+        let h = self.file.scenario.run.step;
+        let every = rec
+            .and_then(|r| r.interval)
+            .map_or(1, |iv| (iv / h).round() as u64)
+            .max(1);
+        Ok((record, every))
+    }
+
+    /// Every numeric output of every instance (the default recording).
+    fn every_output(&self) -> Vec<(String, usize)> {
+        let mut all = Vec::new();
+        for inst in &self.instances {
+            let md = self.fmus[inst.fmu].1.model_description();
+            for v in md
+                .model_variables
+                .iter()
+                .filter(|v| v.causality == Causality::Output && kind_of(&v.ty) != Kind::String)
+            {
+                all.push((format!("{}.{}", inst.name, v.name), 0));
+            }
+        }
+        all
+    }
+}
+
+/// "has no variable" with up to three variables of the same last name component as hints.
+fn no_variable(md: &ModelDescription, full: &str, iname: &str, vname: &str) -> String {
+    let near: Vec<&str> = md
+        .model_variables
+        .iter()
+        .map(|v| v.name.as_str())
+        .filter(|n| n.split('.').next_back() == vname.split('.').next_back())
+        .take(3)
+        .collect();
+    let hint = if near.is_empty() {
+        String::new()
+    } else {
+        format!(" (did you mean {}?)", near.join(", "))
+    };
+    format!(
+        "'{full}': instance '{iname}' ({}) has no variable '{vname}'{hint}",
+        md.model_name
+    )
+}

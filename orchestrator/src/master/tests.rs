@@ -1,0 +1,340 @@
+//! The master with mock slaves: the algorithms' data flow, events, errors, observers,
+//! decimation.
+
+use super::*;
+use crate::scenario::ScenarioFile;
+use fmi2_host::{HostError, ModelDescription, Status};
+use std::path::Path;
+use std::sync::{Arc, Mutex};
+
+const MOCK_XML: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="mock" guid="mock">
+  <CoSimulation modelIdentifier="mock"/>
+  <ModelVariables>
+    <ScalarVariable name="u" valueReference="0" causality="input" variability="continuous"><Real start="0"/></ScalarVariable>
+    <ScalarVariable name="offset" valueReference="1" causality="parameter" variability="tunable" initial="exact"><Real start="0"/></ScalarVariable>
+    <ScalarVariable name="k" valueReference="2" causality="parameter" variability="fixed" initial="exact"><Real start="0"/></ScalarVariable>
+    <ScalarVariable name="fail_at" valueReference="3" causality="parameter" variability="fixed" initial="exact"><Real start="1e300"/></ScalarVariable>
+    <ScalarVariable name="y" valueReference="4" causality="output" variability="continuous"><Real unit="m"/></ScalarVariable>
+    <ScalarVariable name="steps" valueReference="5" causality="output" variability="discrete"><Integer/></ScalarVariable>
+  </ModelVariables>
+  <ModelStructure/>
+</fmiModelDescription>
+"#;
+
+/// Calls seen by the mocks: (instance, t, h) of every `do_step`.
+type StepLog = Arc<Mutex<Vec<(String, f64, f64)>>>;
+
+/// `y = k * steps + u + offset`, evaluated at each step with the input last set; refuses
+/// `fmi2DoStep` from `t >= fail_at`.
+struct MockSlave {
+    name: String,
+    u: f64,
+    offset: f64,
+    k: f64,
+    fail_at: f64,
+    steps: i32,
+    y: f64,
+    log: StepLog,
+}
+
+impl MockSlave {
+    fn evaluate(&mut self) {
+        self.y = self.k * f64::from(self.steps) + self.u + self.offset;
+    }
+}
+
+impl Slave for MockSlave {
+    fn setup_experiment(&mut self, _start: f64, _stop: Option<f64>) -> Result<(), Stop> {
+        Ok(())
+    }
+    fn enter_initialization_mode(&mut self) -> Result<(), Stop> {
+        Ok(())
+    }
+    fn exit_initialization_mode(&mut self) -> Result<(), Stop> {
+        self.evaluate();
+        Ok(())
+    }
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), Stop> {
+        for (vr, v) in vrs.iter().zip(values) {
+            match vr {
+                0 => self.u = *v,
+                1 => self.offset = *v,
+                2 => self.k = *v,
+                3 => self.fail_at = *v,
+                _ => panic!("set_real of vr {vr}"),
+            }
+        }
+        Ok(())
+    }
+    fn set_integer(&mut self, _: &[u32], _: &[i32]) -> Result<(), Stop> {
+        unreachable!()
+    }
+    fn set_boolean(&mut self, _: &[u32], _: &[bool]) -> Result<(), Stop> {
+        unreachable!()
+    }
+    fn set_string(&mut self, _: &[u32], _: &[&str]) -> Result<(), Stop> {
+        unreachable!()
+    }
+    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<(), Stop> {
+        assert_eq!(vrs, [4]);
+        out[0] = self.y;
+        Ok(())
+    }
+    fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), Stop> {
+        assert_eq!(vrs, [5]);
+        out[0] = self.steps;
+        Ok(())
+    }
+    fn do_step(&mut self, t: f64, h: f64) -> Result<(), Stop> {
+        self.log.lock().unwrap().push((self.name.clone(), t, h));
+        if t >= self.fail_at {
+            return Err(Stop {
+                status: Status::Error,
+                function: "fmi2DoStep",
+                instance: self.name.clone(),
+                last_message: Some(format!("mock failure at t = {t}")),
+            });
+        }
+        self.steps += 1;
+        self.evaluate();
+        Ok(())
+    }
+    fn terminate(&mut self) -> Result<(), Stop> {
+        Ok(())
+    }
+}
+
+struct MockModel {
+    md: ModelDescription,
+    log: StepLog,
+}
+
+impl Model for MockModel {
+    fn model_description(&self) -> &ModelDescription {
+        &self.md
+    }
+    fn instantiate(&self, name: &str, _log: LogSink) -> Result<Box<dyn Slave>, HostError> {
+        Ok(Box::new(MockSlave {
+            name: name.to_string(),
+            u: 0.0,
+            offset: 0.0,
+            k: 0.0,
+            fail_at: 1e300,
+            steps: 0,
+            y: 0.0,
+            log: self.log.clone(),
+        }))
+    }
+}
+
+/// Every observation, and the finish.
+#[derive(Default)]
+struct Rows {
+    rows: Vec<(u64, f64, Vec<f64>)>,
+    finished: Option<(f64, bool)>,
+}
+
+impl Observer for Rows {
+    fn observe(&mut self, tick: u64, t: f64, bus: &[f64]) -> std::io::Result<()> {
+        self.rows.push((tick, t, bus.to_vec()));
+        Ok(())
+    }
+    fn finish(&mut self, t: f64, completed: bool) -> std::io::Result<()> {
+        self.finished = Some((t, completed));
+        Ok(())
+    }
+}
+
+/// Two mocks, `a` (a step counter, `k = 1`) then `b` (which follows `a.y`), and `extra` lines.
+fn scenario(run: &str, extra: &str) -> String {
+    format!(
+        r#"[run]
+{run}
+
+[[fmu]]
+name = "mock"
+path = "mock.fmu"
+
+[[instance]]
+name = "a"
+fmu = "mock"
+parameters = {{ k = 1.0 }}
+
+[[instance]]
+name = "b"
+fmu = "mock"
+{extra}
+
+[[connection]]
+from = "a.y"
+to = "b.u"
+
+[record]
+variables = ["a.y", "b.y", "b.steps"]
+"#
+    )
+}
+
+struct Outcome {
+    plan: Plan,
+    rows: Rows,
+    result: Result<(u64, f64), RunError>,
+    log: StepLog,
+}
+
+impl Outcome {
+    /// The observed values of `name` at every observation.
+    fn column(&self, name: &str) -> Vec<f64> {
+        let s = self.plan.slot_of[name];
+        self.rows.rows.iter().map(|(_, _, bus)| bus[s]).collect()
+    }
+}
+
+fn simulate(text: &str) -> Outcome {
+    let file = ScenarioFile::parse(Path::new("mock.toml"), text.to_string()).unwrap();
+    let log: StepLog = Arc::default();
+    let md = ModelDescription::from_xml(MOCK_XML).unwrap();
+    let model_log = log.clone();
+    let plan = Plan::resolve_with(file, move |name, path| {
+        assert_eq!((name, path), ("mock", Path::new("mock.fmu")));
+        Ok(Box::new(MockModel {
+            md: md.clone(),
+            log: model_log.clone(),
+        }) as Box<dyn Model>)
+    })
+    .unwrap();
+    let mut rows = Rows::default();
+    let result = run(&plan, fmi2_host::null_sink(), &mut [&mut rows]);
+    Outcome {
+        plan,
+        rows,
+        result,
+        log,
+    }
+}
+
+#[test]
+fn jacobi_reads_the_previous_outputs_and_gauss_seidel_the_current_ones() {
+    let jacobi = simulate(&scenario(
+        "stop_time = 5.0\nstep = 1.0\nalgorithm = \"jacobi\"",
+        "",
+    ));
+    let gs = simulate(&scenario(
+        "stop_time = 5.0\nstep = 1.0\nalgorithm = \"gauss_seidel\"",
+        "",
+    ));
+    assert!(jacobi.result.is_ok() && gs.result.is_ok());
+    // a counts its steps; b.y is the a.y it was given before its step.
+    assert_eq!(jacobi.column("a.y"), [0.0, 1.0, 2.0, 3.0, 4.0, 5.0]);
+    assert_eq!(gs.column("a.y"), [0.0, 1.0, 2.0, 3.0, 4.0, 5.0]);
+    assert_eq!(jacobi.column("b.y"), [0.0, 0.0, 1.0, 2.0, 3.0, 4.0]);
+    assert_eq!(gs.column("b.y"), [0.0, 1.0, 2.0, 3.0, 4.0, 5.0]);
+    assert_eq!(gs.column("b.steps"), [0.0, 1.0, 2.0, 3.0, 4.0, 5.0]);
+}
+
+#[test]
+fn parallel_jacobi_gives_the_same_rows() {
+    let one = simulate(&scenario("stop_time = 8.0\nstep = 0.5\nthreads = 1", ""));
+    let two = simulate(&scenario("stop_time = 8.0\nstep = 0.5\nthreads = 2", ""));
+    assert_eq!(one.rows.rows, two.rows.rows);
+}
+
+#[test]
+fn events_fire_before_the_step_of_their_tick() {
+    let o = simulate(&format!(
+        "{}\n[[event]]\ntime = 3.0\nset = {{ \"a.offset\" = 100.0 }}\n",
+        scenario(
+            "stop_time = 6.0\nstep = 1.0\nalgorithm = \"gauss_seidel\"",
+            ""
+        )
+    ));
+    assert!(o.result.is_ok());
+    assert_eq!(o.plan.events[0].0, 3);
+    // Observed after the tick's step: the step from t = 3 s (tick 4's row) sees the offset.
+    assert_eq!(o.column("a.y"), [0.0, 1.0, 2.0, 3.0, 104.0, 105.0, 106.0]);
+}
+
+#[test]
+fn a_slave_error_stops_the_run_naming_the_instance() {
+    let o = simulate(&scenario(
+        "stop_time = 10.0\nstep = 1.0\nalgorithm = \"gauss_seidel\"",
+        "parameters = { fail_at = 4.0 }",
+    ));
+    let e = o.result.unwrap_err();
+    assert!(matches!(e, RunError::Fmu { t, .. } if t == 4.0), "{e}");
+    let message = e.to_string();
+    assert!(
+        message.contains("at t = 4 s")
+            && message.contains("instance 'b'")
+            && message.contains("fmi2DoStep")
+            && message.contains("mock failure"),
+        "{message}"
+    );
+    // Rows up to the last completed tick, then the observers are finished.
+    let ticks: Vec<u64> = o.rows.rows.iter().map(|r| r.0).collect();
+    assert_eq!(ticks, [0, 1, 2, 3, 4]);
+    assert_eq!(o.rows.finished, Some((4.0, false)));
+    // a stepped at t = 4 s (before b in file order); nothing stepped after the failure.
+    let log = o.log.lock().unwrap();
+    assert_eq!(log.last().unwrap(), &("b".to_string(), 4.0, 1.0));
+}
+
+#[test]
+fn observers_see_every_row_at_its_time() {
+    let o = simulate(&scenario(
+        "start_time = 0.5\nstop_time = 3.0\nstep = 0.25",
+        "",
+    ));
+    assert_eq!(o.result.as_ref().unwrap().0, 10);
+    let seen: Vec<(u64, f64)> = o.rows.rows.iter().map(|r| (r.0, r.1)).collect();
+    let want: Vec<(u64, f64)> = (0..=10).map(|k| (k, 0.5 + k as f64 * 0.25)).collect();
+    assert_eq!(seen, want);
+    assert_eq!(o.rows.finished, Some((3.0, true)));
+    assert_eq!(o.plan.record.len(), 3);
+    assert_eq!(o.plan.record[0].0, "a.y [m]");
+}
+
+#[test]
+fn a_decimated_slave_steps_every_n_ticks_and_ends_at_the_stop_time() {
+    let o = simulate(&scenario(
+        "stop_time = 10.0\nstep = 1.0\nalgorithm = \"gauss_seidel\"",
+        "decimation = 3",
+    ));
+    assert!(o.result.is_ok());
+    let log = o.log.lock().unwrap();
+    let b: Vec<(f64, f64)> = log
+        .iter()
+        .filter(|(n, _, _)| n == "b")
+        .map(|(_, t, h)| (*t, *h))
+        .collect();
+    assert_eq!(b, [(0.0, 3.0), (3.0, 3.0), (6.0, 3.0), (9.0, 1.0)]);
+    assert_eq!(log.iter().filter(|(n, _, _)| n == "a").count(), 10);
+    // Between its steps b's outputs hold.
+    assert_eq!(
+        o.column("b.steps"),
+        [0.0, 1.0, 1.0, 1.0, 2.0, 2.0, 2.0, 3.0, 3.0, 3.0, 4.0]
+    );
+}
+
+#[test]
+fn names_are_resolved_against_the_models_before_anything_runs() {
+    let file = ScenarioFile::parse(
+        Path::new("mock.toml"),
+        scenario("stop_time = 1.0\nstep = 1.0", "parameters = { gain = 2.0 }"),
+    )
+    .unwrap();
+    let md = ModelDescription::from_xml(MOCK_XML).unwrap();
+    let e = Plan::resolve_with(file, |_, _| {
+        Ok(Box::new(MockModel {
+            md: md.clone(),
+            log: Arc::default(),
+        }) as Box<dyn Model>)
+    })
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.starts_with("mock.toml:17: 'b.gain': instance 'b' (mock) has no variable 'gain'"),
+        "{e}"
+    );
+}
