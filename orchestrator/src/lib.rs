@@ -8,6 +8,7 @@
 //!   fixed-step Jacobi / Gauss-Seidel loop;
 //! * [`record`]: the CSV recorder and a progress bar;
 //! * [`summary`]: the farm summary (`summary.json`);
+//! * [`limits`]: the Table 1 limits each controller instance runs with;
 //! * [`plot`]: PNG figures of a run;
 //! * [`optimize`]: the wind farm controller's set-points ([`layout_control`]);
 //! * [`presets`]: the `fowfsim` and `paper` plant parameter sets;
@@ -16,6 +17,7 @@
 
 pub use layout_control;
 
+pub mod limits;
 pub mod master;
 pub mod optimize;
 pub mod plot;

@@ -1,12 +1,14 @@
 //! The farm summary (`summary.json`): energy per turbine and farm, mean and final positions,
 //! time to target and RMSE per turbine, controller fallbacks and the worst margins to the
-//! paper's Table 1 limits and generator-speed range.
+//! Table 1 limits and generator-speed range that each turbine's controller ran with
+//! ([`crate::limits`]: the scenario's parameter values, else the controller FMU's defaults).
 //!
 //! The farm is recognised from the variable names: the plant instance exposes
 //! `turbine[i].power`, `.x`, `.y`, `.generator_speed`; turbine i's controller is the instance
 //! whose input is connected from `turbine[i].y`, and offers `pitch`, `yaw`, `generator_torque`,
 //! `fallback_count` and `target_y_used`.
 
+use crate::limits::{Limits, short};
 use crate::master::{Observer, Plan};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -177,7 +179,11 @@ struct Turbine {
     last: (f64, f64, f64),
     /// Arrival at the last target the controller used, from when it began to use it.
     tracker: Option<farm_metrics::Tracker>,
-    margins: Vec<(&'static str, f64, f64)>,
+    margins: Vec<(String, f64, f64)>,
+    /// The limits of the turbine's controller, in display units.
+    limits: Limits,
+    /// Its torque limit [N m].
+    torque_max: f64,
     /// Last command change: (time it was observed, pitch/yaw/torque).
     prev_cmd: Option<(f64, [f64; 3])>,
 }
@@ -226,11 +232,12 @@ impl FarmSummary {
             let x = plan.read(&p("x"))?;
             let y = plan.read(&p("y"))?;
             let speed = plan.read(&p("generator_speed"));
-            let ctl = plan
+            let ci = plan
                 .instances
                 .iter()
-                .position(|inst| inst.input_slots.contains(&y))
-                .map(|ci| plan.instances[ci].name.clone());
+                .position(|inst| inst.input_slots.contains(&y));
+            let limits = ci.map(|ci| Limits::of_instance(plan, ci));
+            let ctl = ci.map(|ci| plan.instances[ci].name.clone());
             let ctl = ctl.and_then(|c| {
                 Some(Ctl {
                     pitch: plan.read(&format!("{c}.pitch"))?,
@@ -253,20 +260,9 @@ impl FarmSummary {
                 n: 0,
                 last: (0.0, 0.0, 0.0),
                 tracker: None,
-                margins: vec![
-                    ("pitch <= 0 deg", f64::INFINITY, f64::NAN),
-                    ("pitch >= -30 deg", f64::INFINITY, f64::NAN),
-                    ("pitch rate <= 8 deg/s", f64::INFINITY, f64::NAN),
-                    ("yaw within +-60 deg", f64::INFINITY, f64::NAN),
-                    ("yaw rate <= 0.3 deg/s", f64::INFINITY, f64::NAN),
-                    ("torque within 0..47.4029 kN m", f64::INFINITY, f64::NAN),
-                    ("torque rate <= 15 kN m/s", f64::INFINITY, f64::NAN),
-                    (
-                        "generator speed within 669.3..1173.7 rpm",
-                        f64::INFINITY,
-                        f64::NAN,
-                    ),
-                ],
+                margins: margins(limits.as_ref()),
+                limits: limits.unwrap_or(Limits::NONE).display(),
+                torque_max: limits.map_or(f64::NAN, |l| l.torque_max),
                 prev_cmd: None,
             });
         }
@@ -284,7 +280,30 @@ impl FarmSummary {
     }
 }
 
-fn worst(m: &mut (&'static str, f64, f64), value: f64, t: f64) {
+/// The tracked margins (name, worst, when), in the order the observer updates them, named
+/// after the limits. A margin to a NaN limit is NaN, never the worst: it is left out.
+fn margins(limits: Option<&Limits>) -> Vec<(String, f64, f64)> {
+    let l = limits.unwrap_or(&Limits::NONE).display();
+    [
+        format!("pitch <= {} deg", short(l.pitch_max)),
+        format!("pitch >= {} deg", short(l.pitch_min)),
+        format!("pitch rate <= {} deg/s", short(l.pitch_rate)),
+        format!("yaw within +-{} deg", short(l.yaw_max)),
+        format!("yaw rate <= {} deg/s", short(l.yaw_rate)),
+        format!("torque within 0..{} kN m", short(l.torque_max)),
+        format!("torque rate <= {} kN m/s", short(l.torque_rate)),
+        format!(
+            "generator speed within {}..{} rpm",
+            short(l.speed_min),
+            short(l.speed_max)
+        ),
+    ]
+    .into_iter()
+    .map(|name| (name, f64::INFINITY, f64::NAN))
+    .collect()
+}
+
+fn worst(m: &mut (String, f64, f64), value: f64, t: f64) {
     if value < m.1 {
         m.1 = value;
         m.2 = t;
@@ -317,13 +336,15 @@ impl Observer for FarmSummary {
                 if let Some(tr) = &mut tb.tracker {
                     tr.push(t, y);
                 }
+                let l = &tb.limits;
                 let cmd = [bus[c.pitch], bus[c.yaw], bus[c.torque]];
-                worst(&mut tb.margins[0], -cmd[0] / DEG, t);
-                worst(&mut tb.margins[1], cmd[0] / DEG + 30.0, t);
-                worst(&mut tb.margins[3], 60.0 - cmd[1].abs() / DEG, t);
+                let pitch = cmd[0] / DEG;
+                worst(&mut tb.margins[0], -(pitch - l.pitch_max), t);
+                worst(&mut tb.margins[1], pitch - l.pitch_min, t);
+                worst(&mut tb.margins[3], l.yaw_max - cmd[1].abs() / DEG, t);
                 worst(
                     &mut tb.margins[5],
-                    cmd[2].min(47_402.91 - cmd[2]) / 1000.0,
+                    cmd[2].min(tb.torque_max - cmd[2]) / 1000.0,
                     t,
                 );
                 // Rates between changes of the (discrete) commands: a controller's outputs hold
@@ -333,17 +354,17 @@ impl Observer for FarmSummary {
                         let span = (t - tc).max(1e-9);
                         worst(
                             &mut tb.margins[2],
-                            8.0 - (cmd[0] - prev[0]).abs() / DEG / span,
+                            l.pitch_rate - (cmd[0] - prev[0]).abs() / DEG / span,
                             t,
                         );
                         worst(
                             &mut tb.margins[4],
-                            0.3 - (cmd[1] - prev[1]).abs() / DEG / span,
+                            l.yaw_rate - (cmd[1] - prev[1]).abs() / DEG / span,
                             t,
                         );
                         worst(
                             &mut tb.margins[6],
-                            15.0 - (cmd[2] - prev[2]).abs() / 1000.0 / span,
+                            l.torque_rate - (cmd[2] - prev[2]).abs() / 1000.0 / span,
                             t,
                         );
                         tb.prev_cmd = Some((t, cmd));
@@ -356,7 +377,12 @@ impl Observer for FarmSummary {
                 let w = bus[s] / RPM;
                 // Rotor mode only (axial-induction mode has no rotor speed: 0).
                 if w > 0.0 && tick > 0 {
-                    worst(&mut tb.margins[7], (w - 669.3).min(1173.7 - w), t);
+                    let l = &tb.limits;
+                    worst(
+                        &mut tb.margins[7],
+                        (w - l.speed_min).min(l.speed_max - w),
+                        t,
+                    );
                 }
             }
         }
@@ -397,7 +423,7 @@ impl Observer for FarmSummary {
                         .filter(|m| m.1.is_finite())
                         .map(|m| {
                             (
-                                m.0.to_string(),
+                                m.0.clone(),
                                 Margin {
                                     at: m.2,
                                     margin: m.1,

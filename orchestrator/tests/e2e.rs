@@ -105,6 +105,11 @@ fn without_repositioning_the_platforms_stay_put() {
         &[
             ("stop_time = 3600.0", "stop_time = 1200.0"),
             ("\"mooring.line_length\" = 920.0 }", set.as_str()),
+            // Turbine 1's controller runs with its own pitch range (25 deg instead of 30).
+            (
+                "neutral_x = 0.0, neutral_y = 0.0,",
+                "neutral_x = 0.0, neutral_y = 0.0, pitch_min = -0.4363323129985824,",
+            ),
         ],
         "static",
     );
@@ -121,6 +126,12 @@ fn without_repositioning_the_platforms_stay_put() {
         );
     }
     assert_eq!(s.turbines.len(), 3);
+    // Each turbine is judged against the limits its controller ran with: the scenario's value,
+    // else the controller FMU's default.
+    let has = |i: usize, name: &str| s.turbines[i].worst_margins.contains_key(name);
+    assert!(has(0, "pitch >= -25 deg") && !has(0, "pitch >= -30 deg"));
+    assert!(has(1, "pitch >= -30 deg") && has(2, "pitch >= -30 deg"));
+    assert!(has(0, "torque within 0..47.4029 kN m") && has(0, "yaw rate <= 0.3 deg/s"));
 }
 
 #[test]
