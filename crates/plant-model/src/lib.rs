@@ -23,6 +23,7 @@ pub mod aero;
 pub mod farm;
 pub mod layout;
 pub mod mooring;
+pub mod reference;
 pub mod trim;
 pub mod wake;
 pub mod wind;
