@@ -220,7 +220,7 @@ fn optimize(file: &Path, out: Option<&Path>) -> anyhow::Result<()> {
 }
 
 fn calibrate(preset: &str, out: Option<&Path>) -> anyhow::Result<()> {
-    let p = orchestrator::presets::Preset::resolve(preset, 920.0)?;
+    let p = orchestrator::presets::Preset::resolve(preset, plant_model::reference::LINE_LENGTH)?;
     println!("preset '{}':", p.name);
     if let Some(c) = &p.calibration {
         let list = |v: &[f64], scale: f64| {
@@ -249,6 +249,17 @@ fn calibrate(preset: &str, out: Option<&Path>) -> anyhow::Result<()> {
         println!("  {k} = {v:?}");
         table.push_str(&format!("\"{k}\" = {v:?}\n"));
     }
+    // The shared parameters go to every controller too, from the same values.
+    let controllers: Vec<String> = p
+        .controller_parameters()
+        .iter()
+        .map(|(k, v)| format!("\"{k}\" = {v:?}"))
+        .collect();
+    println!("  on every controller: {}", controllers.join(", "));
+    table.push_str(&format!(
+        "# Shared with the controllers: set on every controller instance too:\n# {}\n",
+        controllers.join(", ")
+    ));
     if let Some(out) = out {
         std::fs::write(out, table).with_context(|| out.display().to_string())?;
         println!("wrote {}", out.display());

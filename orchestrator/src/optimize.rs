@@ -130,7 +130,7 @@ struct EpisodeSection {
 }
 
 fn d_wind() -> f64 {
-    14.0
+    plant_model::reference::PAPER_MEAN_WIND
 }
 fn d_a() -> f64 {
     0.3
@@ -197,7 +197,7 @@ fn d_preset() -> String {
     "fowfsim".into()
 }
 fn d_line() -> f64 {
-    920.0
+    plant_model::reference::LINE_LENGTH
 }
 
 /// The set-points found.

@@ -10,6 +10,9 @@
 //!   co-simulated farm's.
 //!
 //! `fowfsim` keeps the paper's constant a = 0.3.
+//!
+//! The parameters that the plant shares with the controllers ([`SHARED_PARAMETERS`]) are set
+//! on both from one value.
 
 use layout_control::calibrate::{
     Calibration, CalibrationSpec, SteadyRegulator, calibrate_wake, regulated_induction,
@@ -22,6 +25,25 @@ use std::sync::Arc;
 
 /// Known preset names.
 pub const PRESETS: [&str; 2] = ["fowfsim", "paper"];
+
+/// The plant parameters that the controllers share (their prediction model must match the
+/// plant): every scenario the orchestrator writes sets each of them on the plant and on every
+/// controller from one value ([`Preset::shared_parameters`], [`controller_name`]).
+pub const SHARED_PARAMETERS: [&str; 2] = ["mooring.line_length", "platform.linear_damping"];
+
+/// Whether the controller FMU names the [`SHARED_PARAMETERS`] as the plant does. The one switch
+/// for the renaming: `false` while the controller FMU has its old names (the plant's with `_`
+/// for `.`: `mooring_line_length`, `platform_linear_damping`), `true` once it has the plant's.
+pub const CONTROLLER_USES_PLANT_NAMES: bool = false;
+
+/// The controller FMU's name of a shared plant parameter.
+pub fn controller_name(shared: &str) -> String {
+    if CONTROLLER_USES_PLANT_NAMES {
+        shared.to_string()
+    } else {
+        shared.replace('.', "_")
+    }
+}
 
 /// Why a preset cannot be resolved.
 #[derive(Debug, thiserror::Error)]
@@ -130,15 +152,72 @@ impl Preset {
         Ok(e)
     }
 
-    /// The plant FMU parameters that make the plant use this preset (name, value).
+    /// The values of the [`SHARED_PARAMETERS`] (plant name, value): to be set on the plant
+    /// and, under [`controller_name`], on every controller.
+    pub fn shared_parameters(&self) -> Vec<(&'static str, f64)> {
+        SHARED_PARAMETERS
+            .iter()
+            .map(|name| (*name, self.shared_value(name)))
+            .collect()
+    }
+
+    /// The preset's value of a shared parameter.
+    fn shared_value(&self, name: &str) -> f64 {
+        match name {
+            "mooring.line_length" => self.params.mooring.line_length,
+            "platform.linear_damping" => self.params.platform.linear_damping,
+            other => unreachable!("'{other}' is not in SHARED_PARAMETERS"),
+        }
+    }
+
+    /// The plant FMU parameters that make the plant use this preset (name, value): the shared
+    /// ones, then the wake's.
     pub fn plant_parameters(&self) -> Vec<(&'static str, f64)> {
         let w = &self.params.wake;
-        vec![
-            ("mooring.line_length", self.params.mooring.line_length),
+        let mut p = self.shared_parameters();
+        p.extend([
             ("wake.sigma_slope", w.sigma_slope),
             ("wake.sigma_intercept", w.sigma_intercept),
             ("wake.added_mixing", w.added_mixing),
             ("wake.initial_diameter_factor", w.initial_diameter_factor),
-        ]
+        ]);
+        p
+    }
+
+    /// The controller FMU parameters that make a controller's prediction model match this
+    /// preset's plant (controller name, value).
+    pub fn controller_parameters(&self) -> Vec<(String, f64)> {
+        self.shared_parameters()
+            .into_iter()
+            .map(|(name, v)| (controller_name(name), v))
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shared_parameters_go_to_the_plant_and_the_controllers_from_one_value() {
+        let p = Preset::resolve("fowfsim", plant_model::reference::LINE_LENGTH).unwrap();
+        let plant = p.plant_parameters();
+        for (name, v) in p.shared_parameters() {
+            assert!(plant.contains(&(name, v)), "{name}");
+            assert!(
+                p.controller_parameters()
+                    .contains(&(controller_name(name), v))
+            );
+        }
+        assert_eq!(
+            p.shared_parameters()[0],
+            ("mooring.line_length", plant_model::reference::LINE_LENGTH)
+        );
+        let expected = if CONTROLLER_USES_PLANT_NAMES {
+            "platform.linear_damping"
+        } else {
+            "platform_linear_damping"
+        };
+        assert_eq!(controller_name("platform.linear_damping"), expected);
     }
 }

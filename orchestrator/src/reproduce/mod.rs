@@ -133,7 +133,7 @@ fn io(path: &Path) -> impl Fn(std::io::Error) -> ReproduceError + '_ {
 }
 
 /// Free stream of the case study [m/s].
-pub const MEAN_WIND: f64 = 14.0;
+pub const MEAN_WIND: f64 = plant_model::reference::PAPER_MEAN_WIND;
 /// Scenario 2 farm demand [W].
 pub const DEMAND: f64 = 13.0e6;
 /// Delay of turbine 3 in scenario 1 [s].
@@ -147,7 +147,7 @@ pub fn snapshot_time(stop: f64) -> f64 {
 }
 
 /// Rated power [W] (scenario 1 power targets).
-pub const RATED: f64 = 5.0e6;
+pub const RATED: f64 = plant_model::reference::RATED_POWER;
 /// Turbulence intensity of the free stream.
 pub const TURBULENCE_INTENSITY: f64 = 0.036;
 /// Von Karman length scale of the free stream [m].

@@ -9,6 +9,7 @@ use crate::scenario::{
     Algorithm, ConnectionSection, FmuSection, InstanceSection, RecordSection, RunSection, Scenario,
     Value, spanned,
 };
+use plant_model::reference::INITIAL_SURGE_OFFSET;
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -40,18 +41,25 @@ pub fn scenario(
     let mut instance: Vec<InstanceSection> = turbines
         .iter()
         .enumerate()
-        .map(|(i, t)| InstanceSection {
-            name: spanned(format!("turbine_{}", i + 1)),
-            fmu: spanned("controller".to_string()),
-            decimation: 1,
-            parameters: BTreeMap::from([
+        .map(|(i, t)| {
+            let mut parameters = BTreeMap::from([
                 ("neutral_x".to_string(), real(t.neutral[0])),
                 ("neutral_y".to_string(), real(t.neutral[1])),
                 ("start_delay".to_string(), real(t.delay)),
                 ("target_x".to_string(), real(t.target[0])),
                 ("target_y".to_string(), real(t.target[1])),
                 ("power_target".to_string(), real(t.power)),
-            ]),
+            ]);
+            // The parameters shared with the plant, from the same values as the plant's.
+            for (name, v) in preset.controller_parameters() {
+                parameters.insert(name, real(v));
+            }
+            InstanceSection {
+                name: spanned(format!("turbine_{}", i + 1)),
+                fmu: spanned("controller".to_string()),
+                decimation: 1,
+                parameters,
+            }
         })
         .collect();
     let mut plant_params: BTreeMap<String, toml::Spanned<Value>> = BTreeMap::from([
@@ -88,7 +96,7 @@ pub fn scenario(
     for (i, t) in turbines.iter().enumerate() {
         plant_params.insert(
             format!("turbine[{}].initial_x", i + 1),
-            real(t.neutral[0] + 84.0),
+            real(t.neutral[0] + INITIAL_SURGE_OFFSET),
         );
     }
     instance.push(InstanceSection {
@@ -189,7 +197,7 @@ mod tests {
 
     #[test]
     fn a_written_scenario_reads_back_as_the_same_scenario() {
-        let preset = Preset::resolve("fowfsim", 920.0).unwrap();
+        let preset = Preset::resolve("fowfsim", plant_model::reference::LINE_LENGTH).unwrap();
         let opts = Options {
             out: PathBuf::from("out"),
             fmu_dir: PathBuf::from("fmu"),
@@ -201,7 +209,7 @@ mod tests {
             .map(|i| TurbineSetup {
                 neutral: [882.0 * i as f64, 0.0],
                 target: [
-                    882.0 * i as f64 + 84.0,
+                    882.0 * i as f64 + INITIAL_SURGE_OFFSET,
                     0.1 + 72.123_456_789_012_34 * i as f64,
                 ],
                 power: 4.987_654_321e6,
@@ -224,5 +232,16 @@ mod tests {
         let t2 = &back.scenario.instance[1].parameters["target_y"];
         assert_eq!(t2.get_ref(), &Value::Real(0.1 + 72.123_456_789_012_34));
         assert_eq!(back.scenario.instance[3].name.get_ref(), "plant");
+        // Every shared parameter is set on the plant and on each controller, from one value.
+        let plant = &back.scenario.instance[3].parameters;
+        for name in crate::presets::SHARED_PARAMETERS {
+            let v = plant[name].get_ref();
+            for c in &back.scenario.instance[..3] {
+                assert_eq!(
+                    c.parameters[&crate::presets::controller_name(name)].get_ref(),
+                    v
+                );
+            }
+        }
     }
 }

@@ -85,7 +85,7 @@ pub fn reproduce(
         let dir = out.join(name);
         std::fs::create_dir_all(&dir).map_err(io(&dir))?;
         eprintln!("[{name}] resolving the preset");
-        let preset = Preset::resolve(name, 920.0)?;
+        let preset = Preset::resolve(name, plant_model::reference::LINE_LENGTH)?;
         if let Some(c) = &preset.calibration {
             let doc = json!({
                 "what": "paper preset: wake calibrated so that the aligned static farm's steady powers are (5, 3, 3) MW",
