@@ -108,7 +108,7 @@ impl Progress {
             let bar = indicatif::ProgressBar::new(ticks);
             bar.set_style(
                 indicatif::ProgressStyle::with_template(
-                    "[{bar:20}] {percent:>3} %  t = {msg} s  ({eta} left)",
+                    "[{bar:20}] {percent:>3} %  {msg}  ({eta} left)",
                 )
                 .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
                 .progress_chars("#>."),
@@ -125,19 +125,16 @@ impl Observer for Progress {
             bar.set_position(tick);
             // The message is redrawn at the bar's own rate; format only now and then.
             if tick % 100 == 0 || tick == bar.length().unwrap_or(0) {
-                bar.set_message(format!("{t:.0}"));
+                bar.set_message(format!("t = {t:.0} s"));
             }
         }
         Ok(())
     }
 
-    fn finish(&mut self, _t: f64, completed: bool) -> std::io::Result<()> {
+    fn finish(&mut self, _t: f64, _completed: bool) -> std::io::Result<()> {
+        // The command's own report follows (or the error): the bar has done its job.
         if let Some(bar) = self.bar.take() {
-            if completed {
-                bar.finish();
-            } else {
-                bar.abandon();
-            }
+            bar.finish_and_clear();
         }
         Ok(())
     }
