@@ -1,9 +1,16 @@
 #!/usr/bin/env bash
-# The whole test suite: formatting, lints, unit/property/golden/integration tests, the committed
-# modelDescription files, packaging, and fmpy checks of every FMU. Exits non-zero on any failure.
+# The whole test suite: formatting, lints, rustdoc, unit/property/golden/integration tests, the
+# committed modelDescription files, packaging, the examples, and fmpy checks of every FMU. Exits
+# non-zero on any failure.
+#
+# Usage: bash scripts/test.sh [--fast]
+#   --fast (or FAST=1): skip the slow tier, the tests marked #[ignore = "slow tier: ..."] (the
+#   full-hour studies). The README's test command and CI run everything.
 set -euo pipefail
 source "$(dirname "$0")/env.sh"
 cd "$ROOT"
+FAST="${FAST:-0}"
+if [ "${1:-}" = "--fast" ]; then FAST=1; fi
 # Property tests explore a fixed, recorded sequence of cases (no flaky CI); change the seed to
 # explore new ones locally.
 export PROPTEST_RNG_SEED="${PROPTEST_RNG_SEED:-20261213}"
@@ -12,6 +19,8 @@ echo "== cargo fmt --check"
 cargo fmt --all --check
 echo "== cargo clippy (all targets, -D warnings)"
 cargo clippy --workspace --all-targets --quiet -- -D warnings
+echo "== cargo doc (-D warnings)"
+RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --quiet
 echo "== package FMUs (the importer and end-to-end tests load them)"
 cargo xtask package all
 ensure_venv
@@ -19,8 +28,20 @@ echo "== build a third-party FMU with pythonfmu (importer test of another export
 "$VENV/bin/pythonfmu" build -f scripts/thirdparty/Gain.py -d target/fmu > /dev/null
 echo "== modelDescription drift"
 cargo xtask md --check
-echo "== cargo test (release)"
-cargo test --workspace --release
+if [ "$FAST" = 1 ]; then
+    echo "== cargo test (release; --fast: the slow tier is skipped)"
+    cargo test --workspace --release --lib --bins --tests --examples
+else
+    echo "== cargo test (release, slow tier included)"
+    cargo test --workspace --release --lib --bins --tests --examples -- --include-ignored
+fi
+echo "== doc tests"
+cargo test --workspace --release --doc
+echo "== examples"
+cargo run --release --quiet -p plant-model --example plant_row
+cargo run --release --quiet -p turbine-control --example move_platform
+cargo run --release --quiet -p layout-control --example optimize_row
+cargo run --release --quiet -p fmi2-host --example step_fmu -- target/fmu/plant.fmu > /dev/null
 echo "== fmpy checks"
 "$VENV/bin/python" scripts/check_fmu.py target/fmu/plant.fmu --profile plant
 "$VENV/bin/python" scripts/check_fmu.py target/fmu/controller.fmu --profile controller

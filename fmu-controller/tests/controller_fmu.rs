@@ -28,10 +28,15 @@ fn start_values_are_the_instance_defaults() {
 }
 
 fn run(h: f64, steps: usize) -> Vec<f64> {
+    run_with_line(h, steps, plant_model::reference::LINE_LENGTH)
+}
+
+fn run_with_line(h: f64, steps: usize, line_length: f64) -> Vec<f64> {
     let table = Controller::variables(None).unwrap();
     let mut c = Controller::instantiate(None, &table).unwrap();
     let mut log = Log::new();
     c.set_real(vr::TARGET_Y, 40.0).unwrap();
+    c.set_real(vr::LINE_LENGTH, line_length).unwrap();
     c.exit_initialization(&mut log).unwrap();
     let mut yaws = Vec::new();
     for k in 0..steps {
@@ -51,6 +56,22 @@ fn outputs_follow_the_sample_instants_for_any_communication_step() {
     assert!((fine[31] - unit[7]).abs() < 1e-12 && (coarse[3] - unit[7]).abs() < 1e-12);
     assert_eq!(fine[0], fine[3], "held between samples");
     assert!(unit[7] > unit[0], "the yaw ramps toward the target");
+}
+
+#[test]
+fn the_shared_line_length_reaches_the_prediction_model() {
+    // `mooring.line_length` is the plant's parameter name too, so one scenario value sets
+    // both; a shorter line stiffens the mooring the MPC predicts with, and the plan changes.
+    let table = Controller::variables(None).unwrap();
+    let shared = table
+        .by_name("mooring.line_length")
+        .expect("the plant's name");
+    assert_eq!(shared.vr, vr::LINE_LENGTH);
+    let (paper, short) = (run_with_line(1.0, 60, 920.0), run_with_line(1.0, 60, 880.0));
+    assert!(
+        paper.iter().zip(&short).any(|(a, b)| (a - b).abs() > 1e-9),
+        "the yaw plan ignores the line length"
+    );
 }
 
 #[test]

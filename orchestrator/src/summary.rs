@@ -1,17 +1,170 @@
 //! The farm summary (`summary.json`): energy per turbine and farm, mean and final positions,
 //! time to target and RMSE per turbine, controller fallbacks and the worst margins to the
-//! paper's Table 1 limits and generator-speed range.
+//! Table 1 limits and generator-speed range that each turbine's controller ran with
+//! ([`crate::limits`]: the scenario's parameter values, else the controller FMU's defaults).
 //!
 //! The farm is recognised from the variable names: the plant instance exposes
 //! `turbine[i].power`, `.x`, `.y`, `.generator_speed`; turbine i's controller is the instance
 //! whose input is connected from `turbine[i].y`, and offers `pitch`, `yaw`, `generator_torque`,
 //! `fallback_count` and `target_y_used`.
 
+use crate::limits::{Limits, short};
 use crate::master::{Observer, Plan};
-use serde_json::json;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 const RPM: f64 = std::f64::consts::TAU / 60.0;
+
+/// The content of `summary.json`, written by [`FarmSummary`] and read back by
+/// [`Summary::read`]. Fields are in alphabetical order, the order of the keys in the file.
+/// Numbers that are not finite are written as `null` and read back as NaN.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Summary {
+    /// The arrival band around a target [m].
+    #[serde(rename = "arrival_band_m", with = "nullable")]
+    pub arrival_band: f64,
+    /// Whether the run reached its stop time.
+    pub completed: bool,
+    /// Time of the last completed step [s].
+    #[serde(rename = "end_time_s", with = "nullable")]
+    pub end_time: f64,
+    /// Energy of the farm [MWh].
+    #[serde(rename = "farm_energy_MWh", with = "nullable")]
+    pub farm_energy_mwh: f64,
+    /// Mean power of the farm [MW].
+    #[serde(rename = "farm_mean_power_MW", with = "nullable")]
+    pub farm_mean_power_mw: f64,
+    /// Per turbine, in the plant's order.
+    pub turbines: Vec<TurbineSummary>,
+}
+
+/// One turbine of a [`Summary`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TurbineSummary {
+    /// The controller instance connected to this turbine, if any.
+    pub controller: Option<String>,
+    /// Energy [MWh].
+    #[serde(rename = "energy_MWh", with = "nullable")]
+    pub energy_mwh: f64,
+    /// The controller's fallback count at the end (`None` without a controller).
+    pub fallbacks: Option<f64>,
+    /// Final surge position [m].
+    #[serde(rename = "final_x_m", with = "nullable")]
+    pub final_x: f64,
+    /// Final sway position [m].
+    #[serde(rename = "final_y_m", with = "nullable")]
+    pub final_y: f64,
+    /// Mean power [MW].
+    #[serde(rename = "mean_power_MW", with = "nullable")]
+    pub mean_power_mw: f64,
+    /// Mean surge position over the samples [m].
+    #[serde(rename = "mean_x_m", with = "nullable")]
+    pub mean_x: f64,
+    /// Mean sway position over the samples [m].
+    #[serde(rename = "mean_y_m", with = "nullable")]
+    pub mean_y: f64,
+    /// RMSE of the sway position after arrival [m] (`None`: never arrived).
+    #[serde(rename = "rmse_after_arrival_m")]
+    pub rmse_after_arrival: Option<f64>,
+    /// The last target the controller used [m] (`None` without one).
+    #[serde(rename = "target_y_m")]
+    pub target_y: Option<f64>,
+    /// Time from the start of the last target to the first entry into the band [s].
+    #[serde(rename = "time_to_target_s")]
+    pub time_to_target: Option<f64>,
+    /// 1-based turbine number.
+    pub turbine: usize,
+    /// Worst margin to each limit (negative: violated), by the limit's description.
+    pub worst_margins: BTreeMap<String, Margin>,
+}
+
+/// The worst margin to one limit.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Margin {
+    /// When it was seen [s].
+    #[serde(rename = "at_s", with = "nullable")]
+    pub at: f64,
+    /// The margin, in the limit's display unit (deg, deg/s, kN m, kN m/s, rpm).
+    #[serde(with = "nullable")]
+    pub margin: f64,
+}
+
+/// Why a summary cannot be read or written.
+#[derive(Debug, thiserror::Error)]
+pub enum SummaryError {
+    /// The file.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: std::path::PathBuf,
+        /// Why.
+        #[source]
+        source: std::io::Error,
+    },
+    /// Not a summary.
+    #[error("{}: {source}", path.display())]
+    Json {
+        /// The file.
+        path: std::path::PathBuf,
+        /// Why.
+        #[source]
+        source: serde_json::Error,
+    },
+}
+
+impl Summary {
+    /// Reads a `summary.json`.
+    ///
+    /// # Errors
+    /// An unreadable file or one that is not a summary.
+    pub fn read(path: &std::path::Path) -> Result<Self, SummaryError> {
+        let text = std::fs::read_to_string(path).map_err(|source| SummaryError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        serde_json::from_str(&text).map_err(|source| SummaryError::Json {
+            path: path.to_path_buf(),
+            source,
+        })
+    }
+
+    /// The file's text (pretty JSON and a final newline).
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("a summary is always serialisable") + "\n"
+    }
+
+    /// Writes the file through a temporary one, so that a reader never sees half of it.
+    ///
+    /// # Errors
+    /// I/O.
+    pub fn write(&self, path: &std::path::Path) -> std::io::Result<()> {
+        let tmp = path.with_extension("json.partial");
+        std::fs::write(&tmp, self.to_json())?;
+        std::fs::rename(&tmp, path)
+    }
+}
+
+/// `f64` fields that may be NaN or infinite: written as `null` (as JSON has no such numbers),
+/// read back as NaN.
+mod nullable {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+        if v.is_finite() {
+            s.serialize_f64(*v)
+        } else {
+            s.serialize_none()
+        }
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+    }
+}
 
 struct Turbine {
     power: usize,
@@ -24,12 +177,13 @@ struct Turbine {
     sum_y: f64,
     n: u64,
     last: (f64, f64, f64),
-    target: f64,
-    target_since: f64,
-    arrived: Option<f64>,
-    sq_after: f64,
-    n_after: u64,
-    margins: Vec<(&'static str, f64, f64)>,
+    /// Arrival at the last target the controller used, from when it began to use it.
+    tracker: Option<farm_metrics::Tracker>,
+    margins: Vec<(String, f64, f64)>,
+    /// The limits of the turbine's controller, in display units.
+    limits: Limits,
+    /// Its torque limit [N m].
+    torque_max: f64,
     /// Last command change: (time it was observed, pitch/yaw/torque).
     prev_cmd: Option<(f64, [f64; 3])>,
 }
@@ -78,11 +232,12 @@ impl FarmSummary {
             let x = plan.read(&p("x"))?;
             let y = plan.read(&p("y"))?;
             let speed = plan.read(&p("generator_speed"));
-            let ctl = plan
+            let ci = plan
                 .instances
                 .iter()
-                .position(|inst| inst.input_slots.contains(&y))
-                .map(|ci| plan.instances[ci].name.clone());
+                .position(|inst| inst.input_slots.contains(&y));
+            let limits = ci.map(|ci| Limits::of_instance(plan, ci));
+            let ctl = ci.map(|ci| plan.instances[ci].name.clone());
             let ctl = ctl.and_then(|c| {
                 Some(Ctl {
                     pitch: plan.read(&format!("{c}.pitch"))?,
@@ -104,25 +259,10 @@ impl FarmSummary {
                 sum_y: 0.0,
                 n: 0,
                 last: (0.0, 0.0, 0.0),
-                target: f64::NAN,
-                target_since: plan.t0,
-                arrived: None,
-                sq_after: 0.0,
-                n_after: 0,
-                margins: vec![
-                    ("pitch <= 0 deg", f64::INFINITY, f64::NAN),
-                    ("pitch >= -30 deg", f64::INFINITY, f64::NAN),
-                    ("pitch rate <= 8 deg/s", f64::INFINITY, f64::NAN),
-                    ("yaw within +-60 deg", f64::INFINITY, f64::NAN),
-                    ("yaw rate <= 0.3 deg/s", f64::INFINITY, f64::NAN),
-                    ("torque within 0..47.4029 kN m", f64::INFINITY, f64::NAN),
-                    ("torque rate <= 15 kN m/s", f64::INFINITY, f64::NAN),
-                    (
-                        "generator speed within 669.3..1173.7 rpm",
-                        f64::INFINITY,
-                        f64::NAN,
-                    ),
-                ],
+                tracker: None,
+                margins: margins(limits.as_ref()),
+                limits: limits.unwrap_or(Limits::NONE).display(),
+                torque_max: limits.map_or(f64::NAN, |l| l.torque_max),
                 prev_cmd: None,
             });
         }
@@ -135,12 +275,35 @@ impl FarmSummary {
             t_prev: plan.t0,
             t0: plan.t0,
             bus_prev: Vec::new(),
-            band: 2.0,
+            band: farm_metrics::ARRIVAL_BAND,
         })
     }
 }
 
-fn worst(m: &mut (&'static str, f64, f64), value: f64, t: f64) {
+/// The tracked margins (name, worst, when), in the order the observer updates them, named
+/// after the limits. A margin to a NaN limit is NaN, never the worst: it is left out.
+fn margins(limits: Option<&Limits>) -> Vec<(String, f64, f64)> {
+    let l = limits.unwrap_or(&Limits::NONE).display();
+    [
+        format!("pitch <= {} deg", short(l.pitch_max)),
+        format!("pitch >= {} deg", short(l.pitch_min)),
+        format!("pitch rate <= {} deg/s", short(l.pitch_rate)),
+        format!("yaw within +-{} deg", short(l.yaw_max)),
+        format!("yaw rate <= {} deg/s", short(l.yaw_rate)),
+        format!("torque within 0..{} kN m", short(l.torque_max)),
+        format!("torque rate <= {} kN m/s", short(l.torque_rate)),
+        format!(
+            "generator speed within {}..{} rpm",
+            short(l.speed_min),
+            short(l.speed_max)
+        ),
+    ]
+    .into_iter()
+    .map(|name| (name, f64::INFINITY, f64::NAN))
+    .collect()
+}
+
+fn worst(m: &mut (String, f64, f64), value: f64, t: f64) {
     if value < m.1 {
         m.1 = value;
         m.2 = t;
@@ -160,31 +323,28 @@ impl Observer for FarmSummary {
             tb.n += 1;
             tb.last = (p, x, y);
             if let Some(c) = &tb.ctl {
+                // A new target starts a new measurement, from now.
                 let target = c.target.map_or(f64::NAN, |s| bus[s]);
-                if target.is_finite() && (tb.target.is_nan() || (target - tb.target).abs() > 1e-9) {
-                    tb.target = target;
-                    tb.target_since = t;
-                    tb.arrived = None;
-                    tb.sq_after = 0.0;
-                    tb.n_after = 0;
+                if target.is_finite()
+                    && tb
+                        .tracker
+                        .as_ref()
+                        .is_none_or(|tr| (target - tr.target()).abs() > 1e-9)
+                {
+                    tb.tracker = Some(farm_metrics::Tracker::new(target, self.band, t));
                 }
-                if tb.target.is_finite() {
-                    let err = (y - tb.target).abs();
-                    if tb.arrived.is_none() && err <= self.band {
-                        tb.arrived = Some(t - tb.target_since);
-                    }
-                    if tb.arrived.is_some() {
-                        tb.sq_after += err * err;
-                        tb.n_after += 1;
-                    }
+                if let Some(tr) = &mut tb.tracker {
+                    tr.push(t, y);
                 }
+                let l = &tb.limits;
                 let cmd = [bus[c.pitch], bus[c.yaw], bus[c.torque]];
-                worst(&mut tb.margins[0], -cmd[0] / DEG, t);
-                worst(&mut tb.margins[1], cmd[0] / DEG + 30.0, t);
-                worst(&mut tb.margins[3], 60.0 - cmd[1].abs() / DEG, t);
+                let pitch = cmd[0] / DEG;
+                worst(&mut tb.margins[0], -(pitch - l.pitch_max), t);
+                worst(&mut tb.margins[1], pitch - l.pitch_min, t);
+                worst(&mut tb.margins[3], l.yaw_max - cmd[1].abs() / DEG, t);
                 worst(
                     &mut tb.margins[5],
-                    cmd[2].min(47_402.91 - cmd[2]) / 1000.0,
+                    cmd[2].min(tb.torque_max - cmd[2]) / 1000.0,
                     t,
                 );
                 // Rates between changes of the (discrete) commands: a controller's outputs hold
@@ -194,17 +354,17 @@ impl Observer for FarmSummary {
                         let span = (t - tc).max(1e-9);
                         worst(
                             &mut tb.margins[2],
-                            8.0 - (cmd[0] - prev[0]).abs() / DEG / span,
+                            l.pitch_rate - (cmd[0] - prev[0]).abs() / DEG / span,
                             t,
                         );
                         worst(
                             &mut tb.margins[4],
-                            0.3 - (cmd[1] - prev[1]).abs() / DEG / span,
+                            l.yaw_rate - (cmd[1] - prev[1]).abs() / DEG / span,
                             t,
                         );
                         worst(
                             &mut tb.margins[6],
-                            15.0 - (cmd[2] - prev[2]).abs() / 1000.0 / span,
+                            l.torque_rate - (cmd[2] - prev[2]).abs() / 1000.0 / span,
                             t,
                         );
                         tb.prev_cmd = Some((t, cmd));
@@ -217,7 +377,12 @@ impl Observer for FarmSummary {
                 let w = bus[s] / RPM;
                 // Rotor mode only (axial-induction mode has no rotor speed: 0).
                 if w > 0.0 && tick > 0 {
-                    worst(&mut tb.margins[7], (w - 669.3).min(1173.7 - w), t);
+                    let l = &tb.limits;
+                    worst(
+                        &mut tb.margins[7],
+                        (w - l.speed_min).min(l.speed_max - w),
+                        t,
+                    );
                 }
             }
         }
@@ -228,49 +393,56 @@ impl Observer for FarmSummary {
     }
 
     fn finish(&mut self, t: f64, completed: bool) -> std::io::Result<()> {
-        let mut farm_energy = 0.0;
-        let turbines: Vec<serde_json::Value> = self
+        let span = t - self.t0;
+        let mean_mw = |energy: f64| if span > 0.0 { energy / span / 1e6 } else { 0.0 };
+        let turbines: Vec<TurbineSummary> = self
             .turbines
             .iter()
             .enumerate()
             .map(|(i, tb)| {
-                farm_energy += tb.energy;
-                let margins: serde_json::Map<String, serde_json::Value> = tb
-                    .margins
-                    .iter()
-                    .filter(|m| m.1.is_finite())
-                    .map(|m| (m.0.to_string(), json!({"margin": m.1, "at_s": m.2})))
-                    .collect();
-                json!({
-                    "turbine": i + 1,
-                    "controller": tb.ctl.as_ref().map(|c| c.name.clone()),
-                    "energy_MWh": tb.energy / 3.6e9,
-                    "mean_power_MW": if t > self.t0 { tb.energy / (t - self.t0) / 1e6 } else { 0.0 },
-                    "mean_x_m": tb.sum_x / tb.n.max(1) as f64,
-                    "mean_y_m": tb.sum_y / tb.n.max(1) as f64,
-                    "final_x_m": tb.last.1,
-                    "final_y_m": tb.last.2,
-                    "target_y_m": if tb.target.is_finite() { json!(tb.target) } else { json!(null) },
-                    "time_to_target_s": tb.arrived,
-                    "rmse_after_arrival_m": if tb.n_after > 0 { json!((tb.sq_after / tb.n_after as f64).sqrt()) } else { json!(null) },
-                    "fallbacks": tb.ctl.as_ref().and_then(|c| c.fallbacks.map(|s| self.bus_prev.get(s).copied().unwrap_or(0.0))),
-                    "worst_margins": margins,
-                })
+                let arrival = tb.tracker.as_ref().and_then(|tr| tr.arrival());
+                TurbineSummary {
+                    controller: tb.ctl.as_ref().map(|c| c.name.clone()),
+                    energy_mwh: tb.energy / 3.6e9,
+                    fallbacks: tb.ctl.as_ref().and_then(|c| {
+                        c.fallbacks
+                            .map(|s| self.bus_prev.get(s).copied().unwrap_or(0.0))
+                    }),
+                    final_x: tb.last.1,
+                    final_y: tb.last.2,
+                    mean_power_mw: mean_mw(tb.energy),
+                    mean_x: tb.sum_x / tb.n.max(1) as f64,
+                    mean_y: tb.sum_y / tb.n.max(1) as f64,
+                    rmse_after_arrival: arrival.map(|a| a.rmse),
+                    target_y: tb.tracker.as_ref().map(|tr| tr.target()),
+                    time_to_target: arrival.map(|a| a.time),
+                    turbine: i + 1,
+                    worst_margins: tb
+                        .margins
+                        .iter()
+                        .filter(|m| m.1.is_finite())
+                        .map(|m| {
+                            (
+                                m.0.clone(),
+                                Margin {
+                                    at: m.2,
+                                    margin: m.1,
+                                },
+                            )
+                        })
+                        .collect(),
+                }
             })
             .collect();
-        let doc = json!({
-            "completed": completed,
-            "end_time_s": t,
-            "farm_energy_MWh": farm_energy / 3.6e9,
-            "farm_mean_power_MW": if t > self.t0 { farm_energy / (t - self.t0) / 1e6 } else { 0.0 },
-            "arrival_band_m": self.band,
-            "turbines": turbines,
-        });
-        let tmp = self.path.with_extension("json.partial");
-        std::fs::write(
-            &tmp,
-            serde_json::to_string_pretty(&doc).map_err(std::io::Error::other)? + "\n",
-        )?;
-        std::fs::rename(&tmp, &self.path)
+        let farm_energy: f64 = self.turbines.iter().map(|tb| tb.energy).sum();
+        Summary {
+            arrival_band: self.band,
+            completed,
+            end_time: t,
+            farm_energy_mwh: farm_energy / 3.6e9,
+            farm_mean_power_mw: mean_mw(farm_energy),
+            turbines,
+        }
+        .write(&self.path)
     }
 }

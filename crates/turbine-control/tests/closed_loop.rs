@@ -13,7 +13,7 @@ use turbine_control::{ControllerParams, PredictionModelKind, Targets};
 /// What one closed-loop run reports.
 #[derive(Debug, Clone)]
 struct Report {
-    /// First time within 2 m of the target [s].
+    /// First time within 2 m of the target [s] (farm_metrics::arrival).
     time_to_target: Option<f64>,
     /// RMSE of the sway after arrival [m].
     rmse_after: f64,
@@ -50,8 +50,8 @@ fn run(target_y: f64, turbulent: bool, kind: PredictionModelKind, duration: f64)
     };
     let n = (duration / ts).round() as usize;
     let mut prev = tb.controller.commands();
-    let mut arrived: Option<f64> = None;
-    let mut errs_after = Vec::new();
+    let start = tb.time();
+    let (mut times, mut sway) = (Vec::with_capacity(n), Vec::with_capacity(n));
     let mut worst_margin = f64::INFINITY;
     let mut worst = String::new();
     let mut power_err: f64 = 0.0;
@@ -61,13 +61,8 @@ fn run(target_y: f64, turbulent: bool, kind: PredictionModelKind, duration: f64)
     for k in 0..n {
         let t = tb.time();
         let o = *tb.outputs();
-        let err = (o.position[1] - target_y).abs();
-        if arrived.is_none() && err <= 2.0 {
-            arrived = Some(t);
-        }
-        if arrived.is_some() {
-            errs_after.push(err);
-        }
+        times.push(t);
+        sway.push(o.position[1]);
         let wg = o.generator_speed * rpm;
         speeds = (speeds.0.min(wg), speeds.1.max(wg));
         if t > 120.0 {
@@ -107,15 +102,11 @@ fn run(target_y: f64, turbulent: bool, kind: PredictionModelKind, duration: f64)
         }
         prev = c;
     }
-    let rmse = if errs_after.is_empty() {
-        f64::INFINITY
-    } else {
-        (errs_after.iter().map(|e| e * e).sum::<f64>() / errs_after.len() as f64).sqrt()
-    };
+    let arrival = farm_metrics::arrival(&times, &sway, target_y, farm_metrics::ARRIVAL_BAND, start);
     Report {
-        time_to_target: arrived,
-        rmse_after: rmse,
-        max_error_after: errs_after.iter().cloned().fold(0.0, f64::max),
+        time_to_target: arrival.map(|a| a.time),
+        rmse_after: arrival.map_or(f64::INFINITY, |a| a.rmse),
+        max_error_after: arrival.map_or(0.0, |a| a.max_error),
         worst_margin,
         worst_violation: worst,
         power_error_max: power_err,
