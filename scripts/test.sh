@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite: formatting, lints, rustdoc, unit/property/golden/integration tests, the
-# committed modelDescription files, packaging, the examples, and fmpy checks of every FMU. Exits
-# non-zero on any failure.
+# committed modelDescription files, packaging, the examples; the end-to-end tests in tests/
+# include the fmpy checks of both FMUs. Exits non-zero on any failure.
 #
 # Usage: bash scripts/test.sh [--fast]
 #   --fast (or FAST=1): skip the slow tier, the tests marked #[ignore = "slow tier: ..."] (the
@@ -42,7 +42,4 @@ cargo run --release --quiet -p plant-model --example plant_row
 cargo run --release --quiet -p turbine-control --example move_platform
 cargo run --release --quiet -p layout-control --example optimize_row
 cargo run --release --quiet -p fmi2-host --example step_fmu -- target/fmu/plant.fmu > /dev/null
-echo "== fmpy checks"
-"$VENV/bin/python" scripts/check_fmu.py target/fmu/plant.fmu --profile plant
-"$VENV/bin/python" scripts/check_fmu.py target/fmu/controller.fmu --profile controller
 echo "== all tests passed"

@@ -36,11 +36,11 @@ pub struct RunReport {
     pub ticks: u64,
     /// CSV rows written.
     pub rows: u64,
-    /// Wall time [s].
+    /// Wall time \[s].
     pub wall_time: f64,
-    /// Wall time of the stepping loop alone, after loading and initialisation [s].
+    /// Wall time of the stepping loop alone, after loading and initialisation \[s].
     pub loop_time: f64,
-    /// Simulated time [s].
+    /// Simulated time \[s].
     pub simulated: f64,
 }
 

@@ -24,13 +24,13 @@ pub const LIMIT_PARAMETERS: [&str; 9] = [
 /// the instance has no value for (a controller without that parameter).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Limits {
-    /// Lowest pitch [rad].
+    /// Lowest pitch \[rad].
     pub pitch_min: f64,
-    /// Highest pitch [rad].
+    /// Highest pitch \[rad].
     pub pitch_max: f64,
     /// Largest pitch rate [rad/s].
     pub pitch_rate: f64,
-    /// Largest |yaw| [rad].
+    /// Largest |yaw| \[rad].
     pub yaw_max: f64,
     /// Largest yaw rate [rad/s].
     pub yaw_rate: f64,

@@ -92,9 +92,9 @@ pub enum OptimizeError {
         supplied / 1e6
     )]
     DemandNotMet {
-        /// Demand [W].
+        /// Demand \[W].
         demand: f64,
-        /// What the best layout supplies [W].
+        /// What the best layout supplies \[W].
         supplied: f64,
         /// Episodes run.
         episodes: usize,
@@ -205,13 +205,13 @@ fn d_line() -> f64 {
 pub struct Setpoints {
     /// Objective used.
     pub objective: String,
-    /// Yaw per turbine [deg] (in the a-mode episode).
+    /// Yaw per turbine \[deg] (in the a-mode episode).
     pub yaw_deg: Vec<f64>,
-    /// Target positions [m] (the episode's equilibrium).
+    /// Target positions \[m] (the episode's equilibrium).
     pub target_x: Vec<f64>,
-    /// Target y [m].
+    /// Target y \[m].
     pub target_y: Vec<f64>,
-    /// Power targets [W]: min(rated, available at the target's rotor-normal wind) for
+    /// Power targets \[W]: min(rated, available at the target's rotor-normal wind) for
     /// scenario 1, an equal share of the demand for scenario 2.
     pub power_target: Vec<f64>,
     /// Rotor-normal wind at the targets [m/s].
@@ -295,7 +295,7 @@ fn optimize(f: OptimizeFile) -> Result<Setpoints, OptimizeError> {
 }
 
 /// Runs the wind farm controller's pattern search for an objective by name (`max_wind`, or
-/// `power_tracking` with a `demand` [W]) over the given episodes.
+/// `power_tracking` with a `demand` \[W]) over the given episodes.
 ///
 /// # Errors
 /// Unknown objectives, a missing or misplaced demand, impossible demands, bad episodes.
@@ -308,7 +308,7 @@ pub fn search(
     search_from(episode, objective, demand, gps, &[])
 }
 
-/// As [`search`], from each of `starts` (yaws [rad]; empty: zero yaw) in turn, keeping the best
+/// As [`search`], from each of `starts` (yaws \[rad]; empty: zero yaw) in turn, keeping the best
 /// (the first on ties). The objectives have several local optima (which turbine leaves which
 /// wake on which side); more starts find better ones at a proportional cost.
 ///

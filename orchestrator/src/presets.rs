@@ -74,7 +74,7 @@ pub struct Preset {
 }
 
 impl Preset {
-    /// Resolves a preset by name for the given mooring line length [m]. The `paper` preset is
+    /// Resolves a preset by name for the given mooring line length \[m]. The `paper` preset is
     /// calibrated on the paper's aligned 1x3 farm whatever layout it is later used with.
     ///
     /// # Errors

@@ -71,7 +71,7 @@ fn row_writer(line: &mut Vec<u8>) -> csv::Writer<&mut Vec<u8>> {
 
 impl Observer for CsvRecorder {
     fn observe(&mut self, tick: u64, t: f64, bus: &[f64]) -> std::io::Result<()> {
-        if tick % self.every != 0 {
+        if !tick.is_multiple_of(self.every) {
             return Ok(());
         }
         let mut row = row_writer(&mut self.line);
@@ -124,7 +124,7 @@ impl Observer for Progress {
         if let Some(bar) = &self.bar {
             bar.set_position(tick);
             // The message is redrawn at the bar's own rate; format only now and then.
-            if tick % 100 == 0 || tick == bar.length().unwrap_or(0) {
+            if tick.is_multiple_of(100) || tick == bar.length().unwrap_or(0) {
                 bar.set_message(format!("t = {t:.0} s"));
             }
         }

@@ -58,12 +58,12 @@ pub struct ScenarioError {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RunSection {
-    /// Start time [s] (default 0).
+    /// Start time \[s] (default 0).
     #[serde(default)]
     pub start_time: f64,
-    /// Stop time [s].
+    /// Stop time \[s].
     pub stop_time: f64,
-    /// Communication step h [s].
+    /// Communication step h \[s].
     pub step: f64,
     /// `jacobi` (default) or `gauss_seidel`.
     #[serde(default)]
@@ -157,7 +157,7 @@ pub struct ConnectionSection {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EventSection {
-    /// Time [s]; applied before the step that starts at this time (rounded to a tick).
+    /// Time \[s]; applied before the step that starts at this time (rounded to a tick).
     pub time: Spanned<f64>,
     /// `instance.variable` -> value.
     pub set: BTreeMap<String, Spanned<Value>>,
@@ -167,7 +167,7 @@ pub struct EventSection {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RecordSection {
-    /// Interval [s] (a multiple of the step; default: the step).
+    /// Interval \[s] (a multiple of the step; default: the step).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub interval: Option<f64>,
     /// `instance.variable` names (with `{i}` expanded over `for_each`); default: every output

@@ -22,18 +22,18 @@ const RPM: f64 = std::f64::consts::TAU / 60.0;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Summary {
-    /// The arrival band around a target [m].
+    /// The arrival band around a target \[m].
     #[serde(rename = "arrival_band_m", with = "nullable")]
     pub arrival_band: f64,
     /// Whether the run reached its stop time.
     pub completed: bool,
-    /// Time of the last completed step [s].
+    /// Time of the last completed step \[s].
     #[serde(rename = "end_time_s", with = "nullable")]
     pub end_time: f64,
-    /// Energy of the farm [MWh].
+    /// Energy of the farm \[MWh].
     #[serde(rename = "farm_energy_MWh", with = "nullable")]
     pub farm_energy_mwh: f64,
-    /// Mean power of the farm [MW].
+    /// Mean power of the farm \[MW].
     #[serde(rename = "farm_mean_power_MW", with = "nullable")]
     pub farm_mean_power_mw: f64,
     /// Per turbine, in the plant's order.
@@ -46,33 +46,33 @@ pub struct Summary {
 pub struct TurbineSummary {
     /// The controller instance connected to this turbine, if any.
     pub controller: Option<String>,
-    /// Energy [MWh].
+    /// Energy \[MWh].
     #[serde(rename = "energy_MWh", with = "nullable")]
     pub energy_mwh: f64,
     /// The controller's fallback count at the end (`None` without a controller).
     pub fallbacks: Option<f64>,
-    /// Final surge position [m].
+    /// Final surge position \[m].
     #[serde(rename = "final_x_m", with = "nullable")]
     pub final_x: f64,
-    /// Final sway position [m].
+    /// Final sway position \[m].
     #[serde(rename = "final_y_m", with = "nullable")]
     pub final_y: f64,
-    /// Mean power [MW].
+    /// Mean power \[MW].
     #[serde(rename = "mean_power_MW", with = "nullable")]
     pub mean_power_mw: f64,
-    /// Mean surge position over the samples [m].
+    /// Mean surge position over the samples \[m].
     #[serde(rename = "mean_x_m", with = "nullable")]
     pub mean_x: f64,
-    /// Mean sway position over the samples [m].
+    /// Mean sway position over the samples \[m].
     #[serde(rename = "mean_y_m", with = "nullable")]
     pub mean_y: f64,
-    /// RMSE of the sway position after arrival [m] (`None`: never arrived).
+    /// RMSE of the sway position after arrival \[m] (`None`: never arrived).
     #[serde(rename = "rmse_after_arrival_m")]
     pub rmse_after_arrival: Option<f64>,
-    /// The last target the controller used [m] (`None` without one).
+    /// The last target the controller used \[m] (`None` without one).
     #[serde(rename = "target_y_m")]
     pub target_y: Option<f64>,
-    /// Time from the start of the last target to the first entry into the band [s].
+    /// Time from the start of the last target to the first entry into the band \[s].
     #[serde(rename = "time_to_target_s")]
     pub time_to_target: Option<f64>,
     /// 1-based turbine number.
@@ -85,7 +85,7 @@ pub struct TurbineSummary {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Margin {
-    /// When it was seen [s].
+    /// When it was seen \[s].
     #[serde(rename = "at_s", with = "nullable")]
     pub at: f64,
     /// The margin, in the limit's display unit (deg, deg/s, kN m, kN m/s, rpm).

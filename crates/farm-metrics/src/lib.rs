@@ -26,19 +26,19 @@
 //! ```
 #![forbid(unsafe_code)]
 
-/// The paper's arrival band around a target [m].
+/// The paper's arrival band around a target \[m].
 pub const ARRIVAL_BAND: f64 = 2.0;
 
 /// When a platform arrived at its target, and how well it held it from then on.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Arrival {
-    /// Time from the start to the first sample within the band [s].
+    /// Time from the start to the first sample within the band \[s].
     pub time: f64,
     /// Index of that sample in the series.
     pub index: usize,
-    /// RMSE of `y - target` over that sample and every later one [m].
+    /// RMSE of `y - target` over that sample and every later one \[m].
     pub rmse: f64,
-    /// Largest `|y - target|` over the same samples [m].
+    /// Largest `|y - target|` over the same samples \[m].
     pub max_error: f64,
 }
 
@@ -75,7 +75,7 @@ pub struct Tracker {
 }
 
 impl Tracker {
-    /// For a target [m], a band [m] around it and the start time [s].
+    /// For a target \[m], a band \[m] around it and the start time \[s].
     pub fn new(target: f64, band: f64, start: f64) -> Self {
         Self {
             target,
@@ -89,12 +89,12 @@ impl Tracker {
         }
     }
 
-    /// The target this tracker measures against [m].
+    /// The target this tracker measures against \[m].
     pub fn target(&self) -> f64 {
         self.target
     }
 
-    /// The next sample: time [s] and position [m].
+    /// The next sample: time \[s] and position \[m].
     pub fn push(&mut self, t: f64, y: f64) {
         let index = self.seen;
         self.seen += 1;

@@ -360,16 +360,16 @@ impl TurbineController {
         }
         self.diag.events.extend(events);
         let mut power = power;
-        if let Some((p, yaw)) = feasible_power(y_t) {
-            if p < power {
-                self.diag.events.push(format!(
+        if let Some((p, yaw)) = feasible_power(y_t)
+            && p < power
+        {
+            self.diag.events.push(format!(
                     "power target {:.3} MW above what the rotor gives at the target's {:.1} deg yaw: using {:.3} MW",
                     power / 1e6,
                     yaw.to_degrees(),
                     p / 1e6
                 ));
-                power = p;
-            }
+            power = p;
         }
         // Largest yaw at which the rotor still gives this power (bounds the planned yaw).
         let ratio = (power / (AVAILABLE_POWER_SHARE * avail)).clamp(0.0, 1.0);

@@ -126,7 +126,7 @@ pub fn instantiate(plan: &Plan, log: LogSink) -> Result<Vec<Box<dyn Slave>>, Run
 }
 
 /// Runs a plan to its stop time and returns the ticks done and the wall time of the stepping
-/// loop alone (after initialisation) [s]. Observers see every tick; on failure they are finished
+/// loop alone (after initialisation) \[s]. Observers see every tick; on failure they are finished
 /// (files flushed, last row complete) before the error returns.
 ///
 /// # Errors

@@ -67,7 +67,7 @@ pub struct InstancePlan {
 impl InstancePlan {
     /// Whether the instance steps at tick `k`.
     pub fn due(&self, k: u64) -> bool {
-        k % self.decimation == 0
+        k.is_multiple_of(self.decimation)
     }
 }
 
@@ -101,9 +101,9 @@ pub struct Plan {
     pub record: Vec<(String, usize)>,
     /// Record every this many ticks.
     pub record_every: u64,
-    /// Start time [s].
+    /// Start time \[s].
     pub t0: f64,
-    /// Communication step [s].
+    /// Communication step \[s].
     pub h: f64,
     /// Number of ticks.
     pub ticks: u64,
@@ -198,12 +198,12 @@ impl Plan {
         })
     }
 
-    /// Time of tick `k` [s] (`t0 + k h`, never summed).
+    /// Time of tick `k` \[s] (`t0 + k h`, never summed).
     pub fn time(&self, k: u64) -> f64 {
         self.t0 + k as f64 * self.h
     }
 
-    /// The scenario's stop time [s].
+    /// The scenario's stop time \[s].
     pub fn stop_time(&self) -> f64 {
         self.file.scenario.run.stop_time
     }

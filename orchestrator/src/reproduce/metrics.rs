@@ -256,7 +256,7 @@ pub fn write_comparison(path: &Path, results: &[(String, Metrics)]) -> Result<()
 }
 
 /// The steady aligned static farm of a preset at the study's free stream, for the report:
-/// `steady_power_i` [MW], `steady_wind_speed_i` [m/s], `steady_ct_i` per turbine, and the
+/// `steady_power_i` \[MW], `steady_wind_speed_i` [m/s], `steady_ct_i` per turbine, and the
 /// optimiser episodes' induction at that wind (`episode_induction`: the regulated one of the
 /// preset, or its constant a).
 ///

@@ -134,11 +134,11 @@ fn io(path: &Path) -> impl Fn(std::io::Error) -> ReproduceError + '_ {
 
 /// Free stream of the case study [m/s].
 pub const MEAN_WIND: f64 = plant_model::reference::PAPER_MEAN_WIND;
-/// Scenario 2 farm demand [W].
+/// Scenario 2 farm demand \[W].
 pub const DEMAND: f64 = 13.0e6;
-/// Delay of turbine 3 in scenario 1 [s].
+/// Delay of turbine 3 in scenario 1 \[s].
 pub const DELAY_T3: f64 = 500.0;
-/// Time of the contour snapshots [s].
+/// Time of the contour snapshots \[s].
 pub const SNAPSHOT_TIME: f64 = 3500.0;
 /// Time of the contour snapshots of a study of `stop` seconds: the paper's 3500 s, or the
 /// end of a shorter study.
@@ -146,16 +146,16 @@ pub fn snapshot_time(stop: f64) -> f64 {
     SNAPSHOT_TIME.min(stop - 1.0)
 }
 
-/// Rated power [W] (scenario 1 power targets).
+/// Rated power \[W] (scenario 1 power targets).
 pub const RATED: f64 = plant_model::reference::RATED_POWER;
 /// Turbulence intensity of the free stream.
 pub const TURBULENCE_INTENSITY: f64 = 0.036;
-/// Von Karman length scale of the free stream [m].
+/// Von Karman length scale of the free stream \[m].
 pub const LENGTH_SCALE: f64 = 170.0;
-/// Grid spacing of the velocity snapshots [m].
+/// Grid spacing of the velocity snapshots \[m].
 pub const SNAPSHOT_SPACING: f64 = 10.0;
 /// Start-up time excluded from the initial powers and the peaks: before the controllers' first
-/// samples the plant runs on its start-value controls (rated torque on every rotor) [s].
+/// samples the plant runs on its start-value controls (rated torque on every rotor) \[s].
 pub const WARM_UP: f64 = 300.0;
 
 /// Settings of a reproduction.
@@ -167,7 +167,7 @@ pub struct Options {
     pub fmu_dir: PathBuf,
     /// Presets to run.
     pub presets: Vec<String>,
-    /// Simulated time [s] (3600; shorter for tests).
+    /// Simulated time \[s] (3600; shorter for tests).
     pub stop_time: f64,
     /// Von Karman seed of the free stream.
     pub seed: u32,

@@ -61,7 +61,7 @@ pub enum TemplateError {
 pub struct ReportInputs<'a> {
     /// The output folder, as given on the command line.
     pub out: &'a Path,
-    /// Simulated time of every run [s].
+    /// Simulated time of every run \[s].
     pub stop_time: f64,
     /// The controllers' yaw rate limit [deg/s] (the controller FMU's default).
     pub yaw_rate_limit: f64,

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 /// Columns of a run's time series.
 pub struct RunData {
     path: PathBuf,
-    /// Times [s].
+    /// Times \[s].
     pub t: Vec<f64>,
     cols: Series,
 }

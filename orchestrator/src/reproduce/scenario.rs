@@ -16,13 +16,13 @@ use std::path::Path;
 /// Controller settings of one turbine in one run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TurbineSetup {
-    /// Neutral position (centre of the anchor pattern) [m].
+    /// Neutral position (centre of the anchor pattern) \[m].
     pub neutral: [f64; 2],
-    /// Target position [m].
+    /// Target position \[m].
     pub target: [f64; 2],
-    /// Power target [W].
+    /// Power target \[W].
     pub power: f64,
-    /// Start delay [s].
+    /// Start delay \[s].
     pub delay: f64,
 }
 

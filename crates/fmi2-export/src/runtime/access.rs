@@ -17,7 +17,7 @@ macro_rules! getter {
         $(#[$doc])*
         ///
         /// # Safety
-        /// See the [module docs](self).
+        /// See the [module docs](crate::runtime).
         pub unsafe fn $name<M: CoSimModel>(
             c: fmi2Component,
             vr: *const fmi2ValueReference,
@@ -59,7 +59,7 @@ macro_rules! setter {
         $(#[$doc])*
         ///
         /// # Safety
-        /// See the [module docs](self).
+        /// See the [module docs](crate::runtime).
         pub unsafe fn $name<M: CoSimModel>(
             c: fmi2Component,
             vr: *const fmi2ValueReference,
@@ -95,7 +95,7 @@ setter!(
 /// `fmi2SetString`: NULL or non-UTF-8 strings are errors.
 ///
 /// # Safety
-/// See the [module docs](self).
+/// See the [module docs](crate::runtime).
 pub unsafe fn set_string<M: CoSimModel>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,

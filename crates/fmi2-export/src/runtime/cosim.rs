@@ -16,7 +16,7 @@ use crate::state;
 /// `fmi2SetRealInputDerivatives`: not supported.
 ///
 /// # Safety
-/// See the [module docs](self).
+/// See the [module docs](crate::runtime).
 pub unsafe fn set_real_input_derivatives<M: CoSimModel>(
     c: fmi2Component,
     _vr: *const fmi2ValueReference,
@@ -31,7 +31,7 @@ pub unsafe fn set_real_input_derivatives<M: CoSimModel>(
 /// `fmi2GetRealOutputDerivatives`: not supported.
 ///
 /// # Safety
-/// See the [module docs](self).
+/// See the [module docs](crate::runtime).
 pub unsafe fn get_real_output_derivatives<M: CoSimModel>(
     c: fmi2Component,
     _vr: *const fmi2ValueReference,
@@ -47,7 +47,7 @@ pub unsafe fn get_real_output_derivatives<M: CoSimModel>(
 /// time, then calls `CoSimModel::do_step`. The FMU time becomes `t + h` as given.
 ///
 /// # Safety
-/// See the [module docs](self).
+/// See the [module docs](crate::runtime).
 pub unsafe fn do_step<M: CoSimModel>(
     c: fmi2Component,
     current_communication_point: fmi2Real,
@@ -66,7 +66,7 @@ pub unsafe fn do_step<M: CoSimModel>(
 /// `fmi2CancelStep`: not supported (steps are synchronous).
 ///
 /// # Safety
-/// See the [module docs](self).
+/// See the [module docs](crate::runtime).
 pub unsafe fn cancel_step<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
     // SAFETY: forwarded contract (module docs).
     unsafe { unsupported::<M>(c, "fmi2CancelStep", "asynchronous steps") }
@@ -75,7 +75,7 @@ pub unsafe fn cancel_step<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
 /// Frame of the status queries: state check, NULL `value` check, then `body`.
 ///
 /// # Safety
-/// See the [module docs](self); `value` is NULL or points to a writable `T`.
+/// See the [module docs](crate::runtime); `value` is NULL or points to a writable `T`.
 unsafe fn status_query<M: CoSimModel, T>(
     c: fmi2Component,
     func: &'static str,
@@ -100,7 +100,7 @@ unsafe fn status_query<M: CoSimModel, T>(
 /// `fmi2GetStatus`: always `fmi2Discard` (no asynchronous steps, so no kind applies).
 ///
 /// # Safety
-/// See the [module docs](self).
+/// See the [module docs](crate::runtime).
 pub unsafe fn get_status<M: CoSimModel>(
     c: fmi2Component,
     s: fmi2StatusKind,
@@ -117,7 +117,7 @@ pub unsafe fn get_status<M: CoSimModel>(
 /// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime` answers; other kinds return `fmi2Discard`.
 ///
 /// # Safety
-/// See the [module docs](self).
+/// See the [module docs](crate::runtime).
 pub unsafe fn get_real_status<M: CoSimModel>(
     c: fmi2Component,
     s: fmi2StatusKind,
@@ -138,7 +138,7 @@ pub unsafe fn get_real_status<M: CoSimModel>(
 /// `fmi2GetIntegerStatus`: always `fmi2Discard`.
 ///
 /// # Safety
-/// See the [module docs](self).
+/// See the [module docs](crate::runtime).
 pub unsafe fn get_integer_status<M: CoSimModel>(
     c: fmi2Component,
     s: fmi2StatusKind,
@@ -156,7 +156,7 @@ pub unsafe fn get_integer_status<M: CoSimModel>(
 /// kinds return `fmi2Discard`.
 ///
 /// # Safety
-/// See the [module docs](self).
+/// See the [module docs](crate::runtime).
 pub unsafe fn get_boolean_status<M: CoSimModel>(
     c: fmi2Component,
     s: fmi2StatusKind,
@@ -181,7 +181,7 @@ pub unsafe fn get_boolean_status<M: CoSimModel>(
 /// `fmi2GetStringStatus`: always `fmi2Discard`.
 ///
 /// # Safety
-/// See the [module docs](self).
+/// See the [module docs](crate::runtime).
 pub unsafe fn get_string_status<M: CoSimModel>(
     c: fmi2Component,
     s: fmi2StatusKind,

@@ -12,7 +12,7 @@ use crate::state;
 /// table says `canGetAndSetFMUstate`).
 ///
 /// # Safety
-/// See the [module docs](self); `fmu_state` is NULL or points to a writable `fmi2FMUstate`.
+/// See the [module docs](crate::runtime); `fmu_state` is NULL or points to a writable `fmi2FMUstate`.
 pub unsafe fn get_fmu_state<M: CoSimModel>(
     c: fmi2Component,
     fmu_state: *mut fmi2FMUstate,
@@ -35,7 +35,7 @@ pub unsafe fn get_fmu_state<M: CoSimModel>(
 /// `fmi2SetFMUstate`: restores a state this instance handed out.
 ///
 /// # Safety
-/// See the [module docs](self).
+/// See the [module docs](crate::runtime).
 pub unsafe fn set_fmu_state<M: CoSimModel>(
     c: fmi2Component,
     fmu_state: fmi2FMUstate,
@@ -52,7 +52,7 @@ pub unsafe fn set_fmu_state<M: CoSimModel>(
 /// `fmi2FreeFMUstate`: frees the state and sets `*fmu_state` to NULL.
 ///
 /// # Safety
-/// See the [module docs](self); `fmu_state` is NULL or points to a writable `fmi2FMUstate`.
+/// See the [module docs](crate::runtime); `fmu_state` is NULL or points to a writable `fmi2FMUstate`.
 pub unsafe fn free_fmu_state<M: CoSimModel>(
     c: fmi2Component,
     fmu_state: *mut fmi2FMUstate,
@@ -75,7 +75,7 @@ pub unsafe fn free_fmu_state<M: CoSimModel>(
 /// Logs "not supported" and returns `fmi2Error` (after the NULL-component check).
 ///
 /// # Safety
-/// See the [module docs](self).
+/// See the [module docs](crate::runtime).
 pub(super) unsafe fn unsupported<M: CoSimModel>(
     c: fmi2Component,
     func: &'static str,
@@ -90,7 +90,7 @@ pub(super) unsafe fn unsupported<M: CoSimModel>(
 /// `fmi2SerializedFMUstateSize`: not supported.
 ///
 /// # Safety
-/// See the [module docs](self).
+/// See the [module docs](crate::runtime).
 pub unsafe fn serialized_fmu_state_size<M: CoSimModel>(
     c: fmi2Component,
     _fmu_state: fmi2FMUstate,
@@ -103,7 +103,7 @@ pub unsafe fn serialized_fmu_state_size<M: CoSimModel>(
 /// `fmi2SerializeFMUstate`: not supported.
 ///
 /// # Safety
-/// See the [module docs](self).
+/// See the [module docs](crate::runtime).
 pub unsafe fn serialize_fmu_state<M: CoSimModel>(
     c: fmi2Component,
     _fmu_state: fmi2FMUstate,
@@ -117,7 +117,7 @@ pub unsafe fn serialize_fmu_state<M: CoSimModel>(
 /// `fmi2DeSerializeFMUstate`: not supported.
 ///
 /// # Safety
-/// See the [module docs](self).
+/// See the [module docs](crate::runtime).
 pub unsafe fn de_serialize_fmu_state<M: CoSimModel>(
     c: fmi2Component,
     _serialized_state: *const fmi2Byte,
@@ -131,7 +131,7 @@ pub unsafe fn de_serialize_fmu_state<M: CoSimModel>(
 /// `fmi2GetDirectionalDerivative`: not supported.
 ///
 /// # Safety
-/// See the [module docs](self).
+/// See the [module docs](crate::runtime).
 pub unsafe fn get_directional_derivative<M: CoSimModel>(
     c: fmi2Component,
     _v_unknown_ref: *const fmi2ValueReference,

@@ -148,7 +148,7 @@ pub unsafe fn instantiate<M: CoSimModel>(
 /// owns) is dropped.
 ///
 /// # Safety
-/// See the [module docs](self); `c` must not be used afterwards.
+/// See the [module docs](crate::runtime); `c` must not be used afterwards.
 pub unsafe fn free_instance<M: CoSimModel>(c: fmi2Component) {
     // SAFETY: forwarded contract (module docs).
     let Some(inst) = (unsafe { instance_mut::<M>(c) }) else {
@@ -175,7 +175,7 @@ pub unsafe fn free_instance<M: CoSimModel>(c: fmi2Component) {
 /// by the instance, without the function prefix.
 ///
 /// # Safety
-/// See the [module docs](self).
+/// See the [module docs](crate::runtime).
 pub unsafe fn last_error<M: CoSimModel>(c: fmi2Component) -> Option<String> {
     // SAFETY: forwarded contract (module docs).
     unsafe { instance_mut::<M>(c) }.and_then(|i| i.last_error().map(str::to_string))

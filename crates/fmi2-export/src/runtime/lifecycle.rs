@@ -11,7 +11,7 @@ use crate::state;
 /// `fmi2SetupExperiment`: stores the start time and (if defined) the stop time.
 ///
 /// # Safety
-/// See the [module docs](self).
+/// See the [module docs](crate::runtime).
 pub unsafe fn setup_experiment<M: CoSimModel>(
     c: fmi2Component,
     tolerance_defined: fmi2Boolean,
@@ -36,7 +36,7 @@ pub unsafe fn setup_experiment<M: CoSimModel>(
 /// `fmi2EnterInitializationMode`: calls `CoSimModel::enter_initialization`.
 ///
 /// # Safety
-/// See the [module docs](self).
+/// See the [module docs](crate::runtime).
 pub unsafe fn enter_initialization_mode<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
     // SAFETY: forwarded contract (module docs).
     run(
@@ -50,7 +50,7 @@ pub unsafe fn enter_initialization_mode<M: CoSimModel>(c: fmi2Component) -> fmi2
 /// `fmi2ExitInitializationMode`: calls `CoSimModel::exit_initialization`.
 ///
 /// # Safety
-/// See the [module docs](self).
+/// See the [module docs](crate::runtime).
 pub unsafe fn exit_initialization_mode<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
     // SAFETY: forwarded contract (module docs).
     run(
@@ -64,7 +64,7 @@ pub unsafe fn exit_initialization_mode<M: CoSimModel>(c: fmi2Component) -> fmi2S
 /// `fmi2Terminate`: calls `CoSimModel::terminate`.
 ///
 /// # Safety
-/// See the [module docs](self).
+/// See the [module docs](crate::runtime).
 pub unsafe fn terminate<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
     // SAFETY: forwarded contract (module docs).
     run(
@@ -78,7 +78,7 @@ pub unsafe fn terminate<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
 /// `fmi2Reset`: a fresh model from `CoSimModel::instantiate`, state *instantiated*, time 0.
 ///
 /// # Safety
-/// See the [module docs](self).
+/// See the [module docs](crate::runtime).
 pub unsafe fn reset<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
     // SAFETY: forwarded contract (module docs).
     run(

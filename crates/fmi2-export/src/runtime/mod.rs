@@ -188,7 +188,7 @@ pub fn get_version() -> *const c_char {
 /// `fmi2SetDebugLogging`: `nCategories == 0` switches all categories.
 ///
 /// # Safety
-/// See the [module docs](self).
+/// See the [module docs](crate::runtime).
 pub unsafe fn set_debug_logging<M: CoSimModel>(
     c: fmi2Component,
     logging_on: fmi2Boolean,

@@ -1,40 +1,17 @@
 //! End-to-end: the packaged plant and controller FMUs (run `cargo xtask package all` first; the
-//! test script does) co-simulated by the orchestrator through the C ABI.
+//! test script does) co-simulated by the orchestrator through the C ABI, and an FMU of another
+//! exporter (pythonfmu) in the loop.
 
+mod common;
+
+use common::{fmu_dir, quiet, require_fmus, root};
 use orchestrator::plot::Series;
 use orchestrator::summary::Summary;
 use std::path::{Path, PathBuf};
 use tempfile::TempDir;
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .unwrap()
-        .to_path_buf()
-}
-
-fn require_fmus() {
-    for f in ["plant.fmu", "controller.fmu"] {
-        let p = root().join("target/fmu").join(f);
-        assert!(
-            p.exists(),
-            "{} is missing: run `cargo xtask package all` first",
-            p.display()
-        );
-    }
-}
-
-fn quiet() -> fmi2_host::LogSink {
-    std::sync::Arc::new(|_r: &fmi2_host::LogRecord| {})
-}
-
 fn tmp() -> TempDir {
     tempfile::tempdir().unwrap()
-}
-
-/// The packaged FMUs' folder, for scenarios written outside the source tree.
-fn fmu_dir() -> String {
-    format!("{}/", root().join("target/fmu").display())
 }
 
 /// A copy of a shipped scenario with some lines replaced, written into `dir` as
@@ -43,7 +20,8 @@ fn variant(dir: &Path, name: &str, edits: &[(&str, &str)], tag: &str) -> PathBuf
     let src = root().join("scenarios").join(name);
     let mut text = std::fs::read_to_string(&src).unwrap();
     for (from, to) in edits {
-        assert!(text.contains(from), "{from} not in {name}");
+        let n = text.matches(from).count();
+        assert_eq!(n, 1, "{from} appears {n} times in {name}, not once");
         text = text.replace(from, to);
     }
     let dst = dir.join(format!("{tag}-{name}"));
@@ -96,7 +74,7 @@ fn without_repositioning_the_platforms_stay_put() {
     // A String parameter through the master: the plant writes its velocity field at 600 s.
     let snapshot = out.join("snapshot_600s.csv");
     let set = format!(
-        "\"mooring.line_length\" = 920.0, \"snapshot.time\" = 600.0, \"snapshot.file\" = \"{}\" }}",
+        "\"wind.source\" = 3, \"mooring.line_length\" = 920.0, \"snapshot.time\" = 600.0, \"snapshot.file\" = \"{}\" }}",
         snapshot.display()
     );
     let sc = variant(
@@ -104,7 +82,10 @@ fn without_repositioning_the_platforms_stay_put() {
         "paper_1x3_static.toml",
         &[
             ("stop_time = 3600.0", "stop_time = 1200.0"),
-            ("\"mooring.line_length\" = 920.0 }", set.as_str()),
+            (
+                "\"wind.source\" = 3, \"mooring.line_length\" = 920.0 }",
+                set.as_str(),
+            ),
             // Turbine 1's controller runs with its own pitch range (25 deg instead of 30).
             (
                 "neutral_x = 0.0, neutral_y = 0.0,",
@@ -286,7 +267,7 @@ variables = ["plant.farm.power", "gain.y", "gain.steps"]
         .output()
         .expect("the project venv (scripts/test.sh creates it)");
     let libpython = String::from_utf8(libdir.stdout).unwrap().trim().to_string();
-    let run = std::process::Command::new(env!("CARGO_BIN_EXE_orchestrator"))
+    let run = common::orchestrator()
         .args([
             "run",
             sc.to_str().unwrap(),
@@ -331,7 +312,7 @@ fn the_command_line_reports_bad_scenarios_with_exit_code_2() {
         "cli",
     );
     let out = tmp.path().join("cli");
-    let run = std::process::Command::new(env!("CARGO_BIN_EXE_orchestrator"))
+    let run = common::orchestrator()
         .args(["run", sc.to_str().unwrap(), "--out", out.to_str().unwrap()])
         .output()
         .unwrap();
@@ -341,9 +322,6 @@ fn the_command_line_reports_bad_scenarios_with_exit_code_2() {
         err.contains("cli-paper_1x3_static.toml:") && err.contains("colour"),
         "{err}"
     );
-    let help = std::process::Command::new(env!("CARGO_BIN_EXE_orchestrator"))
-        .arg("--help")
-        .output()
-        .unwrap();
+    let help = common::orchestrator().arg("--help").output().unwrap();
     assert!(help.status.success() && String::from_utf8_lossy(&help.stdout).contains("inspect"));
 }

@@ -1,4 +1,6 @@
-//! The project's own FMUs (`cargo xtask package all`) driven through `fmi2-host`.
+//! The project's own FMUs (`cargo xtask package all`) driven through `fmi2-host`: both
+//! modelDescriptions as an importer reads them, the plant's run and refused inputs, independent
+//! controller instances from one library, instance lifetimes, calls in the wrong state.
 
 mod common;
 

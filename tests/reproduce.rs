@@ -2,26 +2,17 @@
 //! package all` first; the test script does), its files, the bars of the `paper` preset, and
 //! bad input.
 //!
-//! The full hour is short enough for CI (about 20 s per preset), so the bars are checked on the
-//! real run, not a shortened one.
+//! The bars are checked on the real one-hour study, not a shortened one (about 20 s per preset):
+//! that test is in the slow tier (`#[ignore]`), which `bash scripts/test.sh` and CI run and
+//! `bash scripts/test.sh --fast` (or a plain `cargo test`) skips.
 
 use orchestrator::reproduce::COMPARISON_HEADER;
 use orchestrator::summary::Summary;
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::Path;
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .unwrap()
-        .to_path_buf()
-}
+mod common;
 
-fn orchestrator() -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_orchestrator"));
-    c.current_dir(root());
-    c
-}
+use common::orchestrator;
 
 fn table(path: &Path) -> Vec<(String, String, f64, Option<f64>)> {
     let mut reader = csv::Reader::from_path(path).unwrap();
@@ -42,6 +33,7 @@ fn table(path: &Path) -> Vec<(String, String, f64, Option<f64>)> {
 }
 
 #[test]
+#[ignore = "slow tier: the full one-hour study (scripts/test.sh runs it)"]
 fn paper_preset_reproduces_the_case_study_within_the_bars() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("reproduce");
