@@ -2,6 +2,8 @@
 //! binary and the project's Python venv.
 #![allow(dead_code)] // each test file uses its own part
 
+pub mod md;
+
 use fmi2_host::{LogRecord, LogSink};
 use std::path::{Path, PathBuf};
 use std::process::Command;
