@@ -4,7 +4,8 @@
 
 mod common;
 
-use common::{collecting_sink, fmu_path};
+use common::fmu_path;
+use fmi2_host::memory_sink as collecting_sink;
 use fmi2_host::{Causality, Fmu, Outcome, Status, VariableType, null_sink};
 
 fn vr(fmu: &Fmu, name: &str) -> u32 {

@@ -4,7 +4,8 @@
 
 mod common;
 
-use common::{fmu_dir, quiet, require_fmus, root};
+use common::{fmu_dir, require_fmus, root};
+use fmi2_host::null_sink as quiet;
 use orchestrator::plot::Series;
 use orchestrator::summary::Summary;
 use std::path::{Path, PathBuf};

@@ -4,10 +4,8 @@
 
 pub mod md;
 
-use fmi2_host::{LogRecord, LogSink};
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use std::sync::{Arc, Mutex};
 
 /// The workspace root.
 pub fn root() -> PathBuf {
@@ -68,17 +66,4 @@ pub fn venv_python() -> PathBuf {
         p.display()
     );
     p
-}
-
-/// A log sink that keeps every record.
-pub fn collecting_sink() -> (LogSink, Arc<Mutex<Vec<LogRecord>>>) {
-    let store = Arc::new(Mutex::new(Vec::new()));
-    let s = store.clone();
-    let sink: LogSink = Arc::new(move |r: &LogRecord| s.lock().unwrap().push(r.clone()));
-    (sink, store)
-}
-
-/// A log sink that drops every record.
-pub fn quiet() -> LogSink {
-    Arc::new(|_r: &LogRecord| {})
 }

@@ -96,6 +96,19 @@ pub fn null_sink() -> LogSink {
     Arc::new(|_: &LogRecord| {})
 }
 
+/// A sink that keeps every record, and the store it keeps them in (for tests and tools that
+/// inspect what an FMU logged).
+pub fn memory_sink() -> (LogSink, Arc<std::sync::Mutex<Vec<LogRecord>>>) {
+    let store = Arc::new(std::sync::Mutex::new(Vec::new()));
+    let kept = store.clone();
+    let sink: LogSink = Arc::new(move |r: &LogRecord| {
+        if let Ok(mut v) = kept.lock() {
+            v.push(r.clone());
+        }
+    });
+    (sink, store)
+}
+
 /// `fmi2Status`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Status {

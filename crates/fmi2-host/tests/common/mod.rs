@@ -1,10 +1,8 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
-use fmi2_host::{LogRecord, LogSink};
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::sync::{Arc, Mutex};
 
 /// `target/fmu/<name>.fmu` of the workspace; panics (fails the test) if it is missing.
 pub fn fmu_path(name: &str) -> PathBuf {
@@ -19,13 +17,7 @@ pub fn fmu_path(name: &str) -> PathBuf {
     p
 }
 
-/// A sink that stores every record, and the store.
-pub fn collecting_sink() -> (LogSink, Arc<Mutex<Vec<LogRecord>>>) {
-    let store = Arc::new(Mutex::new(Vec::new()));
-    let s = store.clone();
-    let sink: LogSink = Arc::new(move |r: &LogRecord| s.lock().unwrap().push(r.clone()));
-    (sink, store)
-}
+pub use fmi2_host::memory_sink as collecting_sink;
 
 /// A scratch file path unique to this test process and `tag`, removed on drop.
 pub struct Scratch(pub PathBuf);
