@@ -85,7 +85,7 @@ fmi2_export::variables! {
         SOLVER_STATUS = 30, "solver_status", Integer, Output, Discrete,
             [depends_on(inputs()),
              describe("0 solved, 1 almost solved, 2 fallback, 3 holding, 4 invalid measurement")],
-            get(|m| m.diagnostics().map_or(turbine_control::controller::status::HOLD, |d| d.solver_status));
+            get(|m| m.diagnostics().map_or(turbine_control::controller::Status::Hold, |d| d.solver_status).code());
         ITERATIONS = 31, "solve_iterations", Integer, Output, Discrete,
             [depends_on(inputs()), describe("Interior-point iterations of the last QP")],
             get(|m| m.diagnostics().map_or(0, |d| i32::try_from(d.iterations).unwrap_or(i32::MAX)));

@@ -41,7 +41,7 @@ fn main() {
             qp_times.push(d.qp_time);
             iters.push(f64::from(d.iterations));
         }
-        if d.solver_status >= 2 {
+        if d.solver_status.code() >= 2 {
             unsolved += 1;
         }
         if let Some(mpc) = tb.controller.active_mpc() {

@@ -1,0 +1,454 @@
+//! One turbine's controller: gain-scheduled MPC for pitch and yaw (position control, section
+//! 3.2.2), the constant-power regulator for the generator torque (eq 12, section 3.2.1), a start
+//! delay, and a fallback when a QP is not solved.
+//!
+//! Scheduling: the prediction model is trimmed and linearised at `schedule_points` sway
+//! positions from the start (or current) position to the target; the active point is the one
+//! nearest the estimated sway. The schedule is rebuilt when a new target or power target arrives,
+//! and when the low-passed wind drifts from the one it was built for.
+//!
+//! Power: `tau_g = P / (eta_g w_g)` with `P = min(P_target, P_available)`, saturated and
+//! rate-limited as in Table 1. Every applied input is clipped to Table 1 (saturation and rate),
+//! whatever the QP returned.
+//!
+//! Files: `schedule.rs` (target clipping, reachability, the schedule of linearisation points),
+//! `regulator.rs` (Table 1 clipping and the eq-12 torque law with available-power tracking),
+//! `fallback.rs` (what acts when a QP is not solved).
+
+mod fallback;
+mod regulator;
+mod schedule;
+#[cfg(test)]
+mod tests;
+
+pub use regulator::{AVAILABLE_POWER_SHARE, MIN_POWER_TARGET, SPEED_DROOP_START};
+use schedule::SchedulePoint;
+
+use crate::ControlError;
+use crate::estimator::{DISTURBANCES, measured_states};
+use crate::floating15::Floating15;
+use crate::mpc::{Mpc, MpcInputs};
+use crate::params::{ControllerParams, PredictionModelKind};
+use crate::prediction::{PredictionModel, ReducedModel, TurbineData};
+use clarabel::solver::SolverStatus;
+use nalgebra::DVector;
+use plant_model::aero::CpCtTable;
+use plant_model::farm::FarmParams;
+use std::sync::Arc;
+use std::time::Instant;
+
+/// Plant measurements at a sample (SI; positions absolute, as the plant reports them).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Measurements {
+    /// Platform x \[m].
+    pub x: f64,
+    /// Platform y \[m].
+    pub y: f64,
+    /// Platform velocity x [m/s].
+    pub vx: f64,
+    /// Platform velocity y [m/s].
+    pub vy: f64,
+    /// Rotor speed [rad/s].
+    pub rotor_speed: f64,
+    /// Generator speed [rad/s].
+    pub generator_speed: f64,
+    /// Incident wind speed at the rotor [m/s].
+    pub wind_speed: f64,
+}
+
+impl Measurements {
+    /// The first non-finite field, if any.
+    pub fn invalid_field(&self) -> Option<&'static str> {
+        let f = [
+            ("x", self.x),
+            ("y", self.y),
+            ("vx", self.vx),
+            ("vy", self.vy),
+            ("rotor_speed", self.rotor_speed),
+            ("generator_speed", self.generator_speed),
+            ("wind_speed", self.wind_speed),
+        ];
+        f.iter().find(|(_, v)| !v.is_finite()).map(|(n, _)| *n)
+    }
+}
+
+/// Targets from the wind farm controller.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Targets {
+    /// Target x \[m] (constrained, not tracked: the paper controls the sway only).
+    pub x: f64,
+    /// Target y \[m].
+    pub y: f64,
+    /// Electrical power target \[W].
+    pub power: f64,
+}
+
+/// Commands to the plant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Commands {
+    /// Collective pitch \[rad].
+    pub pitch: f64,
+    /// Generator torque (HSS) [N m].
+    pub generator_torque: f64,
+    /// Nacelle yaw \[rad].
+    pub yaw: f64,
+}
+
+/// What the controller did at the last sample (the FMU's `solver_status` is its code).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Status {
+    /// The QP was solved.
+    #[default]
+    Solved,
+    /// Solved to reduced accuracy (move used).
+    AlmostSolved,
+    /// Not solved: the fallback acted.
+    Fallback,
+    /// Holding (start delay not yet over, or before the first sample).
+    Hold,
+    /// Invalid measurements: the last plan is followed.
+    InvalidInput,
+}
+
+impl Status {
+    /// The integer code: 0 solved, 1 almost solved, 2 fallback, 3 holding, 4 invalid input.
+    pub fn code(self) -> i32 {
+        match self {
+            Status::Solved => 0,
+            Status::AlmostSolved => 1,
+            Status::Fallback => 2,
+            Status::Hold => 3,
+            Status::InvalidInput => 4,
+        }
+    }
+}
+
+/// Per-sample diagnostics.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Diagnostics {
+    /// What the last sample did.
+    pub solver_status: Status,
+    /// Interior-point iterations of the last solve.
+    pub iterations: u32,
+    /// Wall time of the whole sample (estimator, scheduling, QP) \[s].
+    pub solve_time: f64,
+    /// Wall time of the QP alone (free response, data update, Clarabel) \[s].
+    pub qp_time: f64,
+    /// QPs not solved so far.
+    pub fallback_count: u64,
+    /// Slack of the soft constraints in the last solve.
+    pub slack: f64,
+    /// Active schedule point (0 = start position).
+    pub schedule_index: usize,
+    /// Target sway actually used (after clipping to the reachable range) \[m].
+    pub target_y: f64,
+    /// Power target actually used \[W].
+    pub power_target: f64,
+    /// Messages for the log since the last sample (clipped targets, fallbacks, reschedules).
+    pub events: Vec<String>,
+}
+
+/// The controller of one turbine.
+pub struct TurbineController {
+    params: ControllerParams,
+    model: Box<dyn PredictionModel>,
+    data: TurbineData,
+    neutral: [f64; 2],
+    schedule: Vec<SchedulePoint>,
+    active: usize,
+    schedule_wind: f64,
+    schedule_power: f64,
+    target_y: f64,
+    requested: Option<Targets>,
+    start_y: Option<f64>,
+    wind_filtered: Option<f64>,
+    last: Commands,
+    plan: Vec<[f64; 2]>,
+    plan_index: usize,
+    invalid_run: usize,
+    posterior: Option<DVector<f64>>,
+    diag: Diagnostics,
+    power_demand: f64,
+    yaw_power_limit: f64,
+}
+
+impl std::fmt::Debug for TurbineController {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("TurbineController")
+            .field("model", &self.model.name())
+            .field("target_y", &self.target_y)
+            .finish()
+    }
+}
+
+impl TurbineController {
+    /// A controller for a turbine whose anchor pattern is centred at `neutral`, starting from the
+    /// commands `initial` (what the plant holds before the first sample).
+    ///
+    /// # Errors
+    /// Invalid parameters.
+    pub fn new(
+        params: ControllerParams,
+        plant: FarmParams,
+        table: Arc<CpCtTable>,
+        neutral: [f64; 2],
+        initial: Commands,
+    ) -> Result<Self, ControlError> {
+        params.validate()?;
+        for (n, v) in [("neutral_x", neutral[0]), ("neutral_y", neutral[1])] {
+            crate::check_range(n, v, -1e6, 1e6, "m")?;
+        }
+        let data = TurbineData::new(plant, table)?;
+        let model: Box<dyn PredictionModel> = match params.model {
+            PredictionModelKind::Reduced => Box::new(ReducedModel { data: data.clone() }),
+            PredictionModelKind::Floating15 => Box::new(Floating15::new(data.clone())),
+        };
+        Ok(Self {
+            params,
+            model,
+            data,
+            neutral,
+            schedule: Vec::new(),
+            active: 0,
+            schedule_wind: f64::NAN,
+            schedule_power: f64::NAN,
+            target_y: f64::NAN,
+            requested: None,
+            start_y: None,
+            wind_filtered: None,
+            last: initial,
+            plan: Vec::new(),
+            plan_index: 0,
+            invalid_run: 0,
+            posterior: None,
+            diag: Diagnostics::default(),
+            power_demand: f64::NAN,
+            yaw_power_limit: f64::INFINITY,
+        })
+    }
+
+    /// Parameters.
+    pub fn params(&self) -> &ControllerParams {
+        &self.params
+    }
+
+    /// Diagnostics of the last sample.
+    pub fn diagnostics(&self) -> &Diagnostics {
+        &self.diag
+    }
+
+    /// The MPC of the active schedule point (for benchmarks and offline replay).
+    pub fn active_mpc(&self) -> Option<&Mpc> {
+        self.schedule.get(self.active).map(|p| &p.mpc)
+    }
+
+    /// The commands currently applied.
+    pub fn commands(&self) -> Commands {
+        self.last
+    }
+
+    fn rotor_ref(&self) -> f64 {
+        self.params.generator_speed_ref / self.model.gearbox_ratio()
+    }
+
+    /// One controller sample at time `t` \[s].
+    ///
+    /// # Errors
+    /// More than `max_invalid_samples` consecutive invalid measurements, or no schedule can be
+    /// built (the error names the reason).
+    pub fn step(
+        &mut self,
+        t: f64,
+        m: &Measurements,
+        targets: &Targets,
+    ) -> Result<Commands, ControlError> {
+        let started = Instant::now();
+        self.diag.events.clear();
+        let ts = self.params.sample_time;
+        if let Some(field) = m.invalid_field() {
+            self.invalid_run += 1;
+            self.diag.solver_status = Status::InvalidInput;
+            self.diag.events.push(format!(
+                "measurement {field} is not finite at t = {t} s: holding the last plan ({} of {})",
+                self.invalid_run, self.params.max_invalid_samples
+            ));
+            if self.invalid_run > self.params.max_invalid_samples {
+                return Err(ControlError::Parameter(format!(
+                    "measurement {field} not finite for {} consecutive samples (limit {})",
+                    self.invalid_run, self.params.max_invalid_samples
+                )));
+            }
+            let c = self.follow_plan();
+            return Ok(self.apply(c, targets.power, m.generator_speed, false));
+        }
+        self.invalid_run = 0;
+        for (n, v) in [
+            ("target_x", targets.x),
+            ("target_y", targets.y),
+            ("power_target", targets.power),
+        ] {
+            if !v.is_finite() {
+                return Err(ControlError::Parameter(format!("{n} = {v} is not finite")));
+            }
+        }
+        let alpha = if self.params.wind_filter_time > 0.0 {
+            (ts / self.params.wind_filter_time).min(1.0)
+        } else {
+            1.0
+        };
+        let wf = match self.wind_filtered {
+            Some(w) => w + alpha * (m.wind_speed - w),
+            None => m.wind_speed,
+        };
+        self.wind_filtered = Some(wf);
+        let y_off = m.y - self.neutral[1];
+        let start_y = *self.start_y.get_or_insert(y_off);
+        // Before the start delay the turbine holds its start position.
+        let holding = t + 1e-9 < self.params.start_delay;
+        let effective = if holding {
+            Targets {
+                x: targets.x,
+                y: start_y + self.neutral[1],
+                power: targets.power,
+            }
+        } else {
+            *targets
+        };
+        let need = self.schedule.is_empty()
+            || self.requested.is_none_or(|r| r != effective)
+            || (wf - self.schedule_wind).abs() > self.params.reschedule_wind;
+        if need {
+            let from = if self.schedule.is_empty() {
+                y_off
+            } else {
+                self.schedule[self.active].op.state[self.model.layout().y]
+                    .min(y_off.max(-1e9))
+                    .max(y_off.min(1e9))
+            };
+            self.reschedule(from, &effective, wf.max(3.0))?;
+            self.requested = Some(effective);
+        }
+        self.diag.target_y = self.target_y + self.neutral[1];
+        // Measured deviations of the active point.
+        let l = self.model.layout();
+        let new_active = self.nearest(y_off);
+        if new_active != self.active {
+            if let Some(p) = self.posterior.take() {
+                let nx = self.model.nx();
+                let mut x = p;
+                for i in 0..nx {
+                    x[i] += self.schedule[self.active].op.state[i]
+                        - self.schedule[new_active].op.state[i];
+                }
+                self.schedule[new_active].estimator.set_prior(x);
+            }
+            self.active = new_active;
+        }
+        let target_op = self.schedule.last().expect("non-empty").op.clone();
+        let pt = &mut self.schedule[self.active];
+        let op = &pt.op;
+        let meas_abs = [m.x - self.neutral[0], y_off, m.vx, m.vy, m.rotor_speed];
+        let idx = measured_states(&l);
+        let mut ydev = DVector::zeros(idx.len());
+        for (k, i) in idx.iter().enumerate() {
+            ydev[k] = meas_abs[k] - op.state[*i];
+        }
+        if self.posterior.is_none() {
+            // First sample: start the filter at the measurement, other states at the trim.
+            let nx = self.model.nx();
+            let mut x0 = DVector::zeros(nx + DISTURBANCES);
+            for (k, i) in idx.iter().enumerate() {
+                x0[*i] = ydev[k];
+            }
+            pt.estimator.set_prior(x0);
+        }
+        let post = pt.estimator.correct(&ydev);
+        let nx = self.model.nx();
+        let p = &self.params;
+        let inputs = MpcInputs {
+            x0: post.rows(0, nx).into_owned(),
+            disturbance: post.rows(nx, DISTURBANCES).into_owned(),
+            wind: m.wind_speed - op.wind,
+            pitch_prev: self.last.pitch - op.inputs[0],
+            yaw_prev: self.last.yaw - op.inputs[1],
+            y_ref: self.target_y - op.state[l.y],
+            speed_ref: p.generator_speed_ref - self.model.generator_speed(&op.state),
+            input_ref: [
+                target_op.inputs[0] - op.inputs[0],
+                target_op.inputs[1] - op.inputs[1],
+            ],
+            pitch_limits: [p.pitch_min - op.inputs[0], p.pitch_max - op.inputs[0]],
+            yaw_limits: {
+                // Within the excursion around the target trim yaw and the power limit, but always
+                // containing the current and the target yaw (so the bounds are feasible).
+                let lim = p.yaw_max.min(self.yaw_power_limit);
+                let lo = (target_op.inputs[1] - p.yaw_excursion_max)
+                    .max(-lim)
+                    .min(target_op.inputs[1])
+                    .min(self.last.yaw);
+                let hi = (target_op.inputs[1] + p.yaw_excursion_max)
+                    .min(lim)
+                    .max(target_op.inputs[1])
+                    .max(self.last.yaw);
+                [lo - op.inputs[1], hi - op.inputs[1]]
+            },
+            // The QP keeps a margin inside the speed range (`speed_margin`), so that turbulence
+            // between samples and the soft constraint's residual slack stay inside the range.
+            speed_limits: [
+                p.generator_speed_min * (1.0 + p.speed_margin)
+                    - self.model.generator_speed(&op.state),
+                p.generator_speed_max * (1.0 - p.speed_margin)
+                    - self.model.generator_speed(&op.state),
+            ],
+            surge_limits: [p.surge_min - op.state[l.x], p.surge_max - op.state[l.x]],
+            pitch_rate_max: p.pitch_rate_max,
+            yaw_rate: p.yaw_rate_max,
+        };
+        let qp_started = Instant::now();
+        let sol = pt.mpc.solve(&inputs);
+        self.diag.qp_time = qp_started.elapsed().as_secs_f64();
+        let usable = matches!(
+            sol.status,
+            SolverStatus::Solved | SolverStatus::AlmostSolved
+        ) && sol.pitch.is_finite()
+            && sol.yaw.is_finite();
+        let cmd = if usable {
+            self.diag.solver_status = if sol.status == SolverStatus::Solved {
+                Status::Solved
+            } else {
+                Status::AlmostSolved
+            };
+            pt.mpc.plan_into(&inputs, &mut self.plan);
+            for d in self.plan.iter_mut() {
+                d[0] += op.inputs[0];
+                d[1] += op.inputs[1];
+            }
+            self.plan_index = 1;
+            self.diag.slack = sol.slack;
+            [sol.pitch + op.inputs[0], sol.yaw + op.inputs[1]]
+        } else {
+            self.diag.fallback_count += 1;
+            self.diag.solver_status = Status::Fallback;
+            self.diag.events.push(format!(
+                "t = {t} s: QP not solved ({:?}); fallback {}",
+                sol.status, self.diag.fallback_count
+            ));
+            self.follow_plan_or_trim(&post, nx)
+        };
+        self.diag.iterations = sol.iterations;
+        self.diag.schedule_index = self.active;
+        let out = self.apply(cmd, self.schedule_power, m.generator_speed, true);
+        // Time update with the input actually applied.
+        let pt = &mut self.schedule[self.active];
+        let op = &pt.op;
+        pt.estimator.predict(
+            &post,
+            [out.pitch - op.inputs[0], out.yaw - op.inputs[1]],
+            m.wind_speed - op.wind,
+        );
+        self.posterior = Some(post);
+        self.diag.power_target = self.power_demand;
+        self.diag.solve_time = started.elapsed().as_secs_f64();
+        Ok(out)
+    }
+}
