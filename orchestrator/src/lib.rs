@@ -26,6 +26,7 @@ pub mod record;
 pub mod reproduce;
 pub mod scenario;
 pub mod summary;
+pub mod sweep;
 
 use std::path::Path;
 

@@ -80,6 +80,51 @@ enum Cmd {
         /// A run's output folder.
         dir: PathBuf,
     },
+    /// Run a base scenario over a matrix of winds, TIs, directions, seeds and master algorithms:
+    /// writes DIR/sweep.csv (one row per case and turbine), DIR/sweep.md and every case's run.
+    /// Each list is an axis; missing axes keep the base's values. For job arrays: `--plan DIR`,
+    /// then `--run-case DIR K` for each case (any machine), then `--collect DIR`.
+    Sweep {
+        /// The base scenario (with --out or --plan).
+        #[arg(long)]
+        base: Option<PathBuf>,
+        /// Mean downwind wind speeds [m/s] (switches the plant to its Von Karman generator).
+        #[arg(long, value_delimiter = ',')]
+        wind: Option<Vec<f64>>,
+        /// Turbulence intensities.
+        #[arg(long, value_delimiter = ',')]
+        ti: Option<Vec<f64>>,
+        /// Mean wind directions from the x axis [deg] (cross-wind U tan(direction)).
+        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+        direction: Option<Vec<f64>>,
+        /// Seeds of the Von Karman phases.
+        #[arg(long, value_delimiter = ',')]
+        seed: Option<Vec<u32>>,
+        /// Master algorithms: gauss_seidel, jacobi.
+        #[arg(long, value_delimiter = ',', value_parser = parse_algorithm)]
+        algorithm: Option<Vec<orchestrator::scenario::Algorithm>>,
+        /// Stop time of every case [s] (default: the base's).
+        #[arg(long)]
+        stop_time: Option<f64>,
+        /// Cases run at once (default: the machine's cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Plan, run and collect the whole sweep into this folder.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Only write the plan and the cases' scenarios into this folder.
+        #[arg(long, value_name = "DIR", conflicts_with_all = ["out", "run_case", "collect"])]
+        plan: Option<PathBuf>,
+        /// Run case K of the plan in DIR.
+        #[arg(long, num_args = 2, value_names = ["DIR", "K"], conflicts_with_all = ["out", "collect"])]
+        run_case: Option<Vec<String>>,
+        /// Merge the cases of the plan in DIR into sweep.csv and sweep.md.
+        #[arg(long, value_name = "DIR", conflicts_with = "out")]
+        collect: Option<PathBuf>,
+        /// Only errors from the FMUs' logs.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Print an FMU's variables, capabilities and default experiment.
     Inspect {
         /// The .fmu file.
@@ -97,6 +142,14 @@ fn sink(quiet: bool) -> fmi2_host::LogSink {
         })
     } else {
         fmi2_host::stderr_sink()
+    }
+}
+
+fn parse_algorithm(s: &str) -> Result<orchestrator::scenario::Algorithm, String> {
+    match s {
+        "gauss_seidel" => Ok(orchestrator::scenario::Algorithm::GaussSeidel),
+        "jacobi" => Ok(orchestrator::scenario::Algorithm::Jacobi),
+        other => Err(format!("'{other}' is not gauss_seidel or jacobi")),
     }
 }
 
@@ -183,6 +236,71 @@ fn run(cmd: Cmd) -> anyhow::Result<()> {
             }
         }
         Cmd::Inspect { fmu } => print!("{}", inspect(&fmi2_host::Fmu::open(&fmu)?)),
+        Cmd::Sweep {
+            base,
+            wind,
+            ti,
+            direction,
+            seed,
+            algorithm,
+            stop_time,
+            jobs,
+            out,
+            plan,
+            run_case,
+            collect,
+            quiet,
+        } => {
+            use orchestrator::sweep;
+            let axes = sweep::Axes {
+                wind,
+                ti,
+                direction_deg: direction,
+                seed,
+                algorithm,
+            };
+            let need_base = || {
+                base.clone()
+                    .context("--base FILE is needed to plan a sweep")
+            };
+            if let Some(dir) = plan {
+                let p = sweep::plan(&need_base()?, &axes, stop_time, &dir)?;
+                println!(
+                    "wrote {} and {} case scenarios under {}",
+                    dir.join("plan.json").display(),
+                    p.cases.len(),
+                    dir.join("cases").display()
+                );
+            } else if let Some(rc) = run_case {
+                let dir = PathBuf::from(&rc[0]);
+                let k: usize = rc[1]
+                    .parse()
+                    .with_context(|| format!("--run-case: '{}' is not a case number", rc[1]))?;
+                sweep::run_case(&dir, k, sink(quiet))?;
+            } else if let Some(dir) = collect {
+                let rows = sweep::collect(&dir)?;
+                println!(
+                    "wrote {} ({} rows) and {}",
+                    dir.join("sweep.csv").display(),
+                    rows.len(),
+                    dir.join("sweep.md").display()
+                );
+            } else {
+                let dir =
+                    out.context("one of --out DIR, --plan DIR, --run-case DIR K, --collect DIR")?;
+                let jobs = jobs
+                    .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+                let t0 = std::time::Instant::now();
+                let rows = sweep::sweep(&need_base()?, &axes, stop_time, jobs, &dir, sink(quiet))?;
+                let cases = rows.iter().map(|r| r.case).max().map_or(0, |c| c + 1);
+                println!(
+                    "{cases} cases on {jobs} jobs in {:.1} s: wrote {} and {}",
+                    t0.elapsed().as_secs_f64(),
+                    dir.join("sweep.csv").display(),
+                    dir.join("sweep.md").display()
+                );
+            }
+        }
     }
     Ok(())
 }

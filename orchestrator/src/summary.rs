@@ -66,10 +66,25 @@ pub struct TurbineSummary {
     /// Mean sway position over the samples \[m].
     #[serde(rename = "mean_y_m", with = "nullable")]
     pub mean_y: f64,
+    /// Largest electrical power of any sample \[MW].
+    #[serde(rename = "power_max_MW", with = "nullable")]
+    pub power_max_mw: f64,
     /// RMSE of the sway position after arrival \[m] (`None`: never arrived).
     #[serde(rename = "rmse_after_arrival_m")]
     pub rmse_after_arrival: Option<f64>,
-    /// The last target the controller used \[m] (`None` without one).
+    /// Generator speed range over the samples after the first \[rpm] (`None` without rotor
+    /// speed, as in axial-induction mode).
+    #[serde(rename = "speed_max_rpm")]
+    pub speed_max_rpm: Option<f64>,
+    /// Smallest generator speed \[rpm] (see `speed_max_rpm`).
+    #[serde(rename = "speed_min_rpm")]
+    pub speed_min_rpm: Option<f64>,
+    /// The sway target the controller was given at the start \[m]: the scenario's `target_y`,
+    /// else the controller FMU's start value (`None` without a controller).
+    #[serde(rename = "target_requested_m")]
+    pub target_requested: Option<f64>,
+    /// The last target the controller used, after clipping to the reachable range \[m]
+    /// (`None` without one).
     #[serde(rename = "target_y_m")]
     pub target_y: Option<f64>,
     /// Time from the start of the last target to the first entry into the band \[s].
@@ -186,6 +201,12 @@ struct Turbine {
     torque_max: f64,
     /// Last command change: (time it was observed, pitch/yaw/torque).
     prev_cmd: Option<(f64, [f64; 3])>,
+    /// Generator speed range seen [rpm] (rotor mode).
+    speed_range: Option<(f64, f64)>,
+    /// Largest power seen [W].
+    power_max: f64,
+    /// The target the controller was given at the start [m].
+    target_requested: Option<f64>,
 }
 
 struct Ctl {
@@ -237,6 +258,7 @@ impl FarmSummary {
                 .iter()
                 .position(|inst| inst.input_slots.contains(&y));
             let limits = ci.map(|ci| Limits::of_instance(plan, ci));
+            let target_requested = ci.and_then(|ci| crate::limits::parameter(plan, ci, "target_y"));
             let ctl = ci.map(|ci| plan.instances[ci].name.clone());
             let ctl = ctl.and_then(|c| {
                 Some(Ctl {
@@ -264,6 +286,9 @@ impl FarmSummary {
                 limits: limits.unwrap_or(Limits::NONE).display(),
                 torque_max: limits.map_or(f64::NAN, |l| l.torque_max),
                 prev_cmd: None,
+                speed_range: None,
+                power_max: f64::NEG_INFINITY,
+                target_requested,
             });
         }
         if turbines.is_empty() {
@@ -321,6 +346,7 @@ impl Observer for FarmSummary {
             tb.sum_x += x;
             tb.sum_y += y;
             tb.n += 1;
+            tb.power_max = tb.power_max.max(p);
             tb.last = (p, x, y);
             if let Some(c) = &tb.ctl {
                 // A new target starts a new measurement, from now.
@@ -377,6 +403,10 @@ impl Observer for FarmSummary {
                 let w = bus[s] / RPM;
                 // Rotor mode only (axial-induction mode has no rotor speed: 0).
                 if w > 0.0 && tick > 0 {
+                    tb.speed_range = Some(match tb.speed_range {
+                        Some((lo, hi)) => (lo.min(w), hi.max(w)),
+                        None => (w, w),
+                    });
                     let l = &tb.limits;
                     worst(
                         &mut tb.margins[7],
@@ -413,7 +443,11 @@ impl Observer for FarmSummary {
                     mean_power_mw: mean_mw(tb.energy),
                     mean_x: tb.sum_x / tb.n.max(1) as f64,
                     mean_y: tb.sum_y / tb.n.max(1) as f64,
+                    power_max_mw: tb.power_max / 1e6,
                     rmse_after_arrival: arrival.map(|a| a.rmse),
+                    speed_max_rpm: tb.speed_range.map(|r| r.1),
+                    speed_min_rpm: tb.speed_range.map(|r| r.0),
+                    target_requested: tb.target_requested,
                     target_y: tb.tracker.as_ref().map(|tr| tr.target()),
                     time_to_target: arrival.map(|a| a.time),
                     turbine: i + 1,

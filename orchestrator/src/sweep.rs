@@ -1,0 +1,691 @@
+//! `orchestrator sweep`: a base scenario run over a matrix of winds, turbulence intensities,
+//! wind directions, seeds and master algorithms, one row per case and turbine.
+//!
+//! Each axis is a list; a missing axis keeps the base scenario's value. Any wind axis switches
+//! the plant to its built-in Von Karman generator (`wind.source = 1`) with mean downwind speed
+//! `U` (the `--wind` value, else the base's `wind.mean_u`, else the paper's 14 m/s), mean
+//! cross-wind `U tan(direction)`, the given TI and seed, and the wake's reference speed `U`
+//! (FOWFSim-Dyn's `k_t = k_D U_ref` with `U_ref` the mean wind).
+//!
+//! Layout of `DIR`:
+//! * `plan.json`: the base file, the axes and the cases (written first, by [`plan`]);
+//! * `cases/NNN/scenario.toml`: case `NNN`'s scenario, rerunnable with `orchestrator run`;
+//! * `cases/NNN/timeseries.csv`, `summary.json`: its run ([`run_case`]); a case that failed
+//!   has `error.txt` instead of (or beside a partial) `summary.json`;
+//! * `sweep.csv`, `sweep.md`: every case collected ([`collect`]).
+//!
+//! `plan` + `run_case` for each case (any order, any machine sharing `DIR`) + `collect` give
+//! the same `sweep.csv` as [`sweep`], which does the three in one process.
+
+use crate::scenario::{Algorithm, Scenario, ScenarioError, ScenarioFile, Value, spanned};
+use crate::summary::{Summary, TurbineSummary};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// The matrix: each axis is `None` (the base scenario's value) or its values.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Axes {
+    /// Mean downwind wind speeds \[m/s].
+    pub wind: Option<Vec<f64>>,
+    /// Turbulence intensities \[-].
+    pub ti: Option<Vec<f64>>,
+    /// Mean wind directions from the x axis \[deg] (mean cross-wind `U tan(direction)`).
+    pub direction_deg: Option<Vec<f64>>,
+    /// Seeds of the Von Karman phases.
+    pub seed: Option<Vec<u32>>,
+    /// Master algorithms.
+    pub algorithm: Option<Vec<Algorithm>>,
+}
+
+/// One case of the matrix (`None`: the base scenario's value).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Case {
+    /// 0-based case number.
+    pub index: usize,
+    /// Mean downwind speed \[m/s].
+    pub wind_mean: Option<f64>,
+    /// Turbulence intensity.
+    pub ti: Option<f64>,
+    /// Direction \[deg].
+    pub direction_deg: Option<f64>,
+    /// Seed.
+    pub seed: Option<u32>,
+    /// Algorithm.
+    pub algorithm: Algorithm,
+}
+
+impl Case {
+    /// Whether the case sets the plant's wind.
+    fn sets_wind(&self) -> bool {
+        self.wind_mean.is_some()
+            || self.ti.is_some()
+            || self.direction_deg.is_some()
+            || self.seed.is_some()
+    }
+
+    /// The case's folder name.
+    pub fn folder(&self) -> String {
+        format!("{:03}", self.index)
+    }
+}
+
+/// `plan.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepPlan {
+    /// The base scenario (absolute).
+    pub base: PathBuf,
+    /// Stop time of every case \[s] (`None`: the base's).
+    pub stop_time: Option<f64>,
+    /// The axes.
+    pub axes: Axes,
+    /// The cases, in order.
+    pub cases: Vec<Case>,
+}
+
+/// One row of `sweep.csv`: a turbine of a case.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Row {
+    /// Case number.
+    pub case: usize,
+    /// Mean downwind speed \[m/s] (empty: the base's).
+    pub wind_mean: Option<f64>,
+    /// Turbulence intensity (empty: the base's).
+    pub ti: Option<f64>,
+    /// Direction \[deg] (empty: the base's).
+    pub direction_deg: Option<f64>,
+    /// Seed (empty: the base's).
+    pub seed: Option<u32>,
+    /// Master algorithm.
+    pub algorithm: String,
+    /// 1-based turbine (empty for a case that failed before any turbine ran).
+    pub turbine: Option<usize>,
+    /// The sway target the controller was given \[m].
+    pub target_requested_m: Option<f64>,
+    /// The target it used after clipping to the reachable range \[m].
+    pub target_used_m: Option<f64>,
+    /// 1 when the turbine entered the arrival band of the used target, else 0.
+    pub reached: u8,
+    /// Time from the start of the used target to arrival \[s].
+    pub time_to_target_s: Option<f64>,
+    /// RMSE after arrival \[m].
+    pub rmse_m: Option<f64>,
+    /// Smallest generator speed \[rpm].
+    pub speed_min_rpm: Option<f64>,
+    /// Largest generator speed \[rpm].
+    pub speed_max_rpm: Option<f64>,
+    /// Largest electrical power \[MW].
+    #[serde(rename = "power_max_MW")]
+    pub power_max_mw: Option<f64>,
+    /// Worst margin of any control input to its Table 1 limit, relative to that limit (pitch
+    /// range, yaw limit, torque limit, each rate limit; negative: a limit broken).
+    pub worst_input_margin: Option<f64>,
+    /// Worst generator-speed margin \[rpm] (negative: outside the range).
+    pub speed_margin_rpm: Option<f64>,
+    /// QPs not solved.
+    pub fallbacks: Option<f64>,
+    /// Energy \[MWh].
+    #[serde(rename = "energy_MWh")]
+    pub energy_mwh: Option<f64>,
+    /// Whether the run reached its stop time (1) or not (0).
+    pub completed: u8,
+    /// Why the case failed (empty when it did not).
+    pub error: String,
+}
+
+/// Why a sweep cannot be planned, run or collected.
+#[derive(Debug, thiserror::Error)]
+pub enum SweepError {
+    /// A bad axis value or option; the message names it and the limit.
+    #[error("{0}")]
+    Input(String),
+    /// The base scenario.
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    /// A file or folder.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file or folder.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: std::io::Error,
+    },
+    /// `plan.json` or `sweep.csv`.
+    #[error("{}: {message}", path.display())]
+    Format {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        message: String,
+    },
+}
+
+fn io(path: &Path) -> impl FnOnce(std::io::Error) -> SweepError + '_ {
+    move |source| SweepError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+/// Limits of the axes (the plant's own ranges; a cross-wind over 30 deg leaves the 1-D wakes'
+/// small-angle validity, and more than 10,000 cases is almost surely a typing mistake).
+const DIRECTION_MAX_DEG: f64 = 30.0;
+const CASES_MAX: usize = 10_000;
+
+/// The cases of `axes`, in order: wind, TI, direction, seed, algorithm (the last varies
+/// fastest).
+///
+/// # Errors
+/// An axis value outside the plant's range, an empty axis, or too many cases.
+pub fn cases(axes: &Axes, base_algorithm: Algorithm) -> Result<Vec<Case>, SweepError> {
+    let check = |name: &str, v: &[f64], b: plant_model::Bounds| -> Result<(), SweepError> {
+        for x in v {
+            if !x.is_finite() || *x < b.min || *x > b.max {
+                return Err(SweepError::Input(format!(
+                    "--{name} {x} outside [{}, {}] {}",
+                    b.min, b.max, b.unit
+                )));
+            }
+        }
+        Ok(())
+    };
+    let vk = plant_model::wind::VonKarmanParams::MEAN_U;
+    if let Some(w) = &axes.wind {
+        check("wind", w, vk)?;
+    }
+    if let Some(t) = &axes.ti {
+        check(
+            "ti",
+            t,
+            plant_model::wind::VonKarmanParams::TURBULENCE_INTENSITY,
+        )?;
+    }
+    if let Some(d) = &axes.direction_deg {
+        check(
+            "direction",
+            d,
+            plant_model::Bounds::new("direction", -DIRECTION_MAX_DEG, DIRECTION_MAX_DEG, "deg"),
+        )?;
+    }
+    let some_or_none = |v: &Option<Vec<f64>>, name: &str| -> Result<Vec<Option<f64>>, SweepError> {
+        match v {
+            None => Ok(vec![None]),
+            Some(v) if v.is_empty() => Err(SweepError::Input(format!("--{name}: no value"))),
+            Some(v) => Ok(v.iter().copied().map(Some).collect()),
+        }
+    };
+    let winds = some_or_none(&axes.wind, "wind")?;
+    let tis = some_or_none(&axes.ti, "ti")?;
+    let dirs = some_or_none(&axes.direction_deg, "direction")?;
+    let seeds: Vec<Option<u32>> = match &axes.seed {
+        None => vec![None],
+        Some(s) if s.is_empty() => return Err(SweepError::Input("--seed: no value".into())),
+        Some(s) => s.iter().copied().map(Some).collect(),
+    };
+    let algorithms = match &axes.algorithm {
+        None => vec![base_algorithm],
+        Some(a) if a.is_empty() => return Err(SweepError::Input("--algorithm: no value".into())),
+        Some(a) => a.clone(),
+    };
+    let n = winds.len() * tis.len() * dirs.len() * seeds.len() * algorithms.len();
+    if n > CASES_MAX {
+        return Err(SweepError::Input(format!(
+            "{n} cases: more than {CASES_MAX}"
+        )));
+    }
+    let mut out = Vec::with_capacity(n);
+    for &wind_mean in &winds {
+        for &ti in &tis {
+            for &direction_deg in &dirs {
+                for &seed in &seeds {
+                    for &algorithm in &algorithms {
+                        out.push(Case {
+                            index: out.len(),
+                            wind_mean,
+                            ti,
+                            direction_deg,
+                            seed,
+                            algorithm,
+                        });
+                    }
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// The instance of the plant in `s`: the one with a `wind.source` parameter, else the one named
+/// `plant`.
+fn plant_instance(s: &Scenario) -> Option<usize> {
+    s.instance
+        .iter()
+        .position(|i| i.parameters.contains_key("wind.source"))
+        .or_else(|| s.instance.iter().position(|i| i.name.get_ref() == "plant"))
+}
+
+/// The scenario of `case`: the base with the case's wind, algorithm and stop time, and every
+/// FMU path absolute (so the file runs from its case folder).
+///
+/// # Errors
+/// A base without a recognisable plant instance when the case sets the wind.
+pub fn case_scenario(
+    base: &ScenarioFile,
+    case: &Case,
+    stop_time: Option<f64>,
+) -> Result<Scenario, SweepError> {
+    let mut s = base.scenario.clone();
+    for f in &mut s.fmu {
+        let abs = base.fmu_path(f);
+        f.path = spanned(abs.display().to_string());
+    }
+    s.run.algorithm = case.algorithm;
+    if let Some(t) = stop_time {
+        s.run.stop_time = t;
+    }
+    if case.sets_wind() {
+        let p = plant_instance(&s).ok_or_else(|| {
+            base.error("no plant instance (one with a \"wind.source\" parameter, or named \"plant\"): the wind axes need one")
+        })?;
+        let params = &mut s.instance[p].parameters;
+        let base_u = params
+            .get("wind.mean_u")
+            .map(|v| v.get_ref().as_f64())
+            .unwrap_or(plant_model::reference::PAPER_MEAN_WIND);
+        let u = case.wind_mean.unwrap_or(base_u);
+        let mut set = |name: &str, v: Value| {
+            params.insert(name.to_string(), spanned(v));
+        };
+        set("wind.source", Value::Int(1));
+        set("wind.mean_u", Value::Real(u));
+        set("wake.reference_speed", Value::Real(u));
+        if let Some(d) = case.direction_deg {
+            set("wind.mean_v", Value::Real(u * d.to_radians().tan()));
+        }
+        if let Some(ti) = case.ti {
+            set("wind.turbulence_intensity", Value::Real(ti));
+        }
+        if let Some(seed) = case.seed {
+            set("wind.seed", Value::Int(i64::from(seed)));
+        }
+    }
+    Ok(s)
+}
+
+/// Writes `DIR/plan.json` and every case's `scenario.toml`.
+///
+/// # Errors
+/// A bad base scenario or axis, or I/O.
+pub fn plan(
+    base: &Path,
+    axes: &Axes,
+    stop_time: Option<f64>,
+    dir: &Path,
+) -> Result<SweepPlan, SweepError> {
+    // Absolute, so that the cases' FMU paths are too.
+    let base = std::fs::canonicalize(base).map_err(io(base))?;
+    let file = ScenarioFile::load(&base)?;
+    if let Some(t) = stop_time
+        && !(t.is_finite() && t > file.scenario.run.start_time)
+    {
+        return Err(SweepError::Input(format!(
+            "--stop-time {t} s must be after the start time {} s",
+            file.scenario.run.start_time
+        )));
+    }
+    let cases = cases(axes, file.scenario.run.algorithm)?;
+    let plan = SweepPlan {
+        base,
+        stop_time,
+        axes: axes.clone(),
+        cases,
+    };
+    std::fs::create_dir_all(dir.join("cases")).map_err(io(dir))?;
+    for case in &plan.cases {
+        let s = case_scenario(&file, case, stop_time)?;
+        let text = toml::to_string(&s).map_err(|e| SweepError::Format {
+            path: plan.base.clone(),
+            message: e.to_string(),
+        })?;
+        let folder = dir.join("cases").join(case.folder());
+        std::fs::create_dir_all(&folder).map_err(io(&folder))?;
+        let path = folder.join("scenario.toml");
+        std::fs::write(
+            &path,
+            format!(
+                "# Case {} of `orchestrator sweep` over {}: {}\n\n{text}",
+                case.index,
+                plan.base.display(),
+                describe(case)
+            ),
+        )
+        .map_err(io(&path))?;
+    }
+    let path = dir.join("plan.json");
+    let json = serde_json::to_string_pretty(&plan).expect("a plan serialises");
+    std::fs::write(&path, json + "\n").map_err(io(&path))?;
+    Ok(plan)
+}
+
+fn describe(case: &Case) -> String {
+    let f = |v: Option<f64>| v.map_or("base".to_string(), |x| x.to_string());
+    format!(
+        "wind {} m/s, TI {}, direction {} deg, seed {}, {}",
+        f(case.wind_mean),
+        f(case.ti),
+        f(case.direction_deg),
+        case.seed.map_or("base".to_string(), |s| s.to_string()),
+        algorithm_name(case.algorithm)
+    )
+}
+
+fn algorithm_name(a: Algorithm) -> &'static str {
+    match a {
+        Algorithm::Jacobi => "jacobi",
+        Algorithm::GaussSeidel => "gauss_seidel",
+    }
+}
+
+/// Reads `DIR/plan.json`.
+///
+/// # Errors
+/// A missing or malformed plan.
+pub fn read_plan(dir: &Path) -> Result<SweepPlan, SweepError> {
+    let path = dir.join("plan.json");
+    let text = std::fs::read_to_string(&path).map_err(io(&path))?;
+    serde_json::from_str(&text).map_err(|e| SweepError::Format {
+        path,
+        message: e.to_string(),
+    })
+}
+
+/// Runs case `k` of the plan in `DIR` into `DIR/cases/NNN`. A failed run is not an error here:
+/// it leaves `error.txt` (and whatever the run wrote), which [`collect`] turns into a row.
+///
+/// # Errors
+/// No such case, or the case folder cannot be written.
+pub fn run_case(dir: &Path, k: usize, log: fmi2_host::LogSink) -> Result<(), SweepError> {
+    let plan = read_plan(dir)?;
+    let case = plan.cases.get(k).ok_or_else(|| {
+        SweepError::Input(format!(
+            "case {k} outside [0, {}] of {}",
+            plan.cases.len().saturating_sub(1),
+            dir.join("plan.json").display()
+        ))
+    })?;
+    let folder = dir.join("cases").join(case.folder());
+    let err = folder.join("error.txt");
+    let _ = std::fs::remove_file(&err);
+    if let Err(e) = crate::run_scenario(&folder.join("scenario.toml"), &folder, Some(1), log) {
+        std::fs::write(&err, format!("{e}\n")).map_err(io(&err))?;
+    }
+    Ok(())
+}
+
+/// The rows of one case from its folder.
+fn case_rows(dir: &Path, case: &Case) -> Vec<Row> {
+    let folder = dir.join("cases").join(case.folder());
+    let error = std::fs::read_to_string(folder.join("error.txt"))
+        .map(|e| e.trim().to_string())
+        .unwrap_or_default();
+    let row = |t: Option<&TurbineSummary>, completed: bool, error: String| {
+        let (input, speed) = t.map_or((None, None), margins);
+        Row {
+            case: case.index,
+            wind_mean: case.wind_mean,
+            ti: case.ti,
+            direction_deg: case.direction_deg,
+            seed: case.seed,
+            algorithm: algorithm_name(case.algorithm).to_string(),
+            turbine: t.map(|t| t.turbine),
+            target_requested_m: t.and_then(|t| t.target_requested),
+            target_used_m: t.and_then(|t| t.target_y),
+            reached: u8::from(t.is_some_and(|t| t.time_to_target.is_some())),
+            time_to_target_s: t.and_then(|t| t.time_to_target),
+            rmse_m: t.and_then(|t| t.rmse_after_arrival),
+            speed_min_rpm: t.and_then(|t| t.speed_min_rpm),
+            speed_max_rpm: t.and_then(|t| t.speed_max_rpm),
+            power_max_mw: t.map(|t| t.power_max_mw).filter(|p| p.is_finite()),
+            worst_input_margin: input,
+            speed_margin_rpm: speed,
+            fallbacks: t.and_then(|t| t.fallbacks),
+            energy_mwh: t.map(|t| t.energy_mwh),
+            completed: u8::from(completed),
+            error: error.clone(),
+        }
+    };
+    match Summary::read(&folder.join("summary.json")) {
+        Ok(s) if !s.turbines.is_empty() => s
+            .turbines
+            .iter()
+            .map(|t| row(Some(t), s.completed, error.clone()))
+            .collect(),
+        Ok(_) => vec![row(None, false, "no turbines in the summary".into())],
+        Err(e) if error.is_empty() => vec![row(None, false, format!("not run: {e}"))],
+        Err(_) => vec![row(None, false, error)],
+    }
+}
+
+/// The worst relative input margin and the worst speed margin \[rpm] of a turbine summary.
+/// The margins' names carry their limits (`pitch >= -30 deg`, `yaw rate <= 0.3 deg/s`, ...).
+fn margins(t: &TurbineSummary) -> (Option<f64>, Option<f64>) {
+    let mut input: Option<f64> = None;
+    let mut speed = None;
+    for (name, m) in &t.worst_margins {
+        if !m.margin.is_finite() {
+            continue;
+        }
+        if name.starts_with("generator speed") {
+            speed = Some(m.margin);
+            continue;
+        }
+        let scale = limit_scale(name).unwrap_or(1.0);
+        let rel = m.margin / scale;
+        input = Some(input.map_or(rel, |w| w.min(rel)));
+    }
+    (input, speed)
+}
+
+/// The size of the limit in a margin's name: its largest number (30 for `pitch >= -30 deg`,
+/// 47.403 for `torque within 0..47.403 kN m`), so that margins of different units compare.
+fn limit_scale(name: &str) -> Option<f64> {
+    name.split(|c: char| !(c.is_ascii_digit() || c == '.' || c == 'e' || c == '-'))
+        .flat_map(|w| w.split(".."))
+        .filter_map(|w| w.parse::<f64>().ok())
+        .map(f64::abs)
+        .filter(|x| *x > 0.0)
+        .reduce(f64::max)
+}
+
+/// Merges every case into `DIR/sweep.csv` and `DIR/sweep.md`.
+///
+/// # Errors
+/// A missing plan, or I/O.
+pub fn collect(dir: &Path) -> Result<Vec<Row>, SweepError> {
+    let plan = read_plan(dir)?;
+    let rows: Vec<Row> = plan.cases.iter().flat_map(|c| case_rows(dir, c)).collect();
+    let path = dir.join("sweep.csv");
+    let mut w = csv::Writer::from_path(&path).map_err(|e| SweepError::Format {
+        path: path.clone(),
+        message: e.to_string(),
+    })?;
+    for r in &rows {
+        w.serialize(r).map_err(|e| SweepError::Format {
+            path: path.clone(),
+            message: e.to_string(),
+        })?;
+    }
+    w.flush().map_err(io(&path))?;
+    let md = dir.join("sweep.md");
+    std::fs::write(&md, report(&plan, &rows)).map_err(io(&md))?;
+    Ok(rows)
+}
+
+/// Plans, runs every case on `jobs` threads (each case's folder is complete when it ends) and
+/// collects.
+///
+/// # Errors
+/// As [`plan`] and [`collect`]; a failed case is a row with its error, not an error.
+pub fn sweep(
+    base: &Path,
+    axes: &Axes,
+    stop_time: Option<f64>,
+    jobs: usize,
+    dir: &Path,
+    log: fmi2_host::LogSink,
+) -> Result<Vec<Row>, SweepError> {
+    if jobs == 0 || jobs > 256 {
+        return Err(SweepError::Input(format!("--jobs {jobs} outside [1, 256]")));
+    }
+    let plan = plan(base, axes, stop_time, dir)?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .map_err(|e| SweepError::Input(format!("--jobs {jobs}: {e}")))?;
+    let results: Vec<Result<(), SweepError>> = pool.install(|| {
+        use rayon::prelude::*;
+        (0..plan.cases.len())
+            .into_par_iter()
+            .map(|k| run_case(dir, k, log.clone()))
+            .collect()
+    });
+    for r in results {
+        r?;
+    }
+    collect(dir)
+}
+
+/// `sweep.md`: the matrix, and the worst case of each limit.
+fn report(plan: &SweepPlan, rows: &[Row]) -> String {
+    let mut s = format!(
+        "# Sweep of {}\n\n{} cases, {} rows ({} failed cases).\n\n",
+        plan.base.display(),
+        plan.cases.len(),
+        rows.len(),
+        rows.iter()
+            .filter(|r| !r.error.is_empty())
+            .map(|r| r.case)
+            .collect::<std::collections::BTreeSet<_>>()
+            .len()
+    );
+    let worst = |key: &dyn Fn(&Row) -> Option<f64>, low: bool| {
+        rows.iter()
+            .filter_map(|r| key(r).map(|v| (v, r)))
+            .reduce(|a, b| if (b.0 < a.0) == low { b } else { a })
+    };
+    let line = |what: &str, w: Option<(f64, &Row)>| match w {
+        Some((v, r)) => format!(
+            "| {what} | {v:.4} | {} | {} |\n",
+            r.case,
+            r.turbine.map_or("-".to_string(), |t| t.to_string())
+        ),
+        None => format!("| {what} | - | - | - |\n"),
+    };
+    s.push_str("| worst | value | case | turbine |\n| --- | ---: | ---: | ---: |\n");
+    s.push_str(&line(
+        "lowest generator speed [rpm]",
+        worst(&|r| r.speed_min_rpm, true),
+    ));
+    s.push_str(&line(
+        "highest generator speed [rpm]",
+        worst(&|r| r.speed_max_rpm, false),
+    ));
+    s.push_str(&line(
+        "speed margin [rpm]",
+        worst(&|r| r.speed_margin_rpm, true),
+    ));
+    s.push_str(&line(
+        "input margin (relative)",
+        worst(&|r| r.worst_input_margin, true),
+    ));
+    s.push_str(&line(
+        "highest power [MW]",
+        worst(&|r| r.power_max_mw, false),
+    ));
+    s.push_str(&line("fallbacks", worst(&|r| r.fallbacks, false)));
+    s.push_str(&line(
+        "time to target [s]",
+        worst(&|r| r.time_to_target_s, false),
+    ));
+    s.push_str(&line("RMSE after arrival [m]", worst(&|r| r.rmse_m, false)));
+    let unreached = rows
+        .iter()
+        .filter(|r| r.turbine.is_some() && r.reached == 0)
+        .count();
+    s.push_str(&format!(
+        "\n{unreached} turbine rows never reached their target.\n"
+    ));
+    let failed: Vec<&Row> = rows.iter().filter(|r| !r.error.is_empty()).collect();
+    if !failed.is_empty() {
+        s.push_str("\n## Failed cases\n\n");
+        for r in failed {
+            s.push_str(&format!("* case {}: {}\n", r.case, r.error));
+        }
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_matrix_is_every_combination_in_order() {
+        let axes = Axes {
+            wind: Some(vec![10.0, 14.0]),
+            direction_deg: Some(vec![0.0, 5.0, -10.0]),
+            algorithm: Some(vec![Algorithm::GaussSeidel, Algorithm::Jacobi]),
+            ..Axes::default()
+        };
+        let c = cases(&axes, Algorithm::Jacobi).unwrap();
+        assert_eq!(c.len(), 12);
+        assert_eq!(
+            (c[0].wind_mean, c[0].direction_deg),
+            (Some(10.0), Some(0.0))
+        );
+        assert_eq!(c[1].algorithm, Algorithm::Jacobi);
+        assert_eq!(c[11].index, 11);
+        assert_eq!(
+            (c[11].wind_mean, c[11].direction_deg),
+            (Some(14.0), Some(-10.0))
+        );
+        assert!(c.iter().all(|c| c.ti.is_none() && c.seed.is_none()));
+        // No axis: one case, the base's algorithm.
+        let one = cases(&Axes::default(), Algorithm::GaussSeidel).unwrap();
+        assert_eq!(one.len(), 1);
+        assert_eq!(one[0].algorithm, Algorithm::GaussSeidel);
+    }
+
+    #[test]
+    fn bad_axes_are_refused_naming_the_value_and_the_limit() {
+        let e = |axes: Axes| cases(&axes, Algorithm::Jacobi).unwrap_err().to_string();
+        let m = e(Axes {
+            wind: Some(vec![14.0, 70.0]),
+            ..Axes::default()
+        });
+        assert!(m.contains("--wind 70") && m.contains("60"), "{m}");
+        let m = e(Axes {
+            direction_deg: Some(vec![45.0]),
+            ..Axes::default()
+        });
+        assert!(m.contains("--direction 45") && m.contains("30"), "{m}");
+        let m = e(Axes {
+            ti: Some(vec![f64::NAN]),
+            ..Axes::default()
+        });
+        assert!(m.contains("--ti NaN"), "{m}");
+        let m = e(Axes {
+            seed: Some(vec![]),
+            ..Axes::default()
+        });
+        assert!(m.contains("--seed: no value"), "{m}");
+    }
+
+    #[test]
+    fn a_margin_name_gives_its_limit() {
+        assert_eq!(limit_scale("pitch >= -30 deg"), Some(30.0));
+        assert_eq!(limit_scale("torque within 0..47.403 kN m"), Some(47.403));
+        assert_eq!(limit_scale("yaw rate <= 0.3 deg/s"), Some(0.3));
+        assert_eq!(limit_scale("pitch <= 0 deg"), None);
+    }
+}

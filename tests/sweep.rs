@@ -1,0 +1,141 @@
+//! `orchestrator sweep` through the packaged FMUs: the in-process sweep and the same sweep as a
+//! plan whose cases run as separate processes (`xargs -P 2`, as a job-array engine would run
+//! them) give the same `sweep.csv`; a case that fails is a row with its error.
+
+mod common;
+
+use common::{orchestrator, require_fmus, root};
+use std::process::Command;
+
+const AXES: [&str; 6] = [
+    "--wind",
+    "2,14",
+    "--algorithm",
+    "gauss_seidel,jacobi",
+    "--stop-time",
+    "120",
+];
+
+fn ok(c: &mut Command) -> String {
+    let out = c.output().expect("run the orchestrator");
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(out.status.success(), "{c:?} failed:\n{text}");
+    text
+}
+
+#[test]
+fn a_planned_sweep_run_case_by_case_collects_the_in_process_table() {
+    require_fmus();
+    let tmp = tempfile::tempdir().unwrap();
+    let (whole, planned) = (tmp.path().join("whole"), tmp.path().join("planned"));
+    let base = root().join("scenarios/paper_1x3_fixed_targets.toml");
+    ok(orchestrator()
+        .args(["sweep", "--base", base.to_str().unwrap()])
+        .args(AXES)
+        .args(["--jobs", "2", "--quiet", "--out", whole.to_str().unwrap()]));
+    ok(orchestrator()
+        .args(["sweep", "--base", base.to_str().unwrap()])
+        .args(AXES)
+        .args(["--plan", planned.to_str().unwrap()]));
+    // The job array: each case its own process, two at a time, in any order.
+    let exe = orchestrator().get_program().to_owned();
+    let xargs = Command::new("sh")
+        .arg("-c")
+        .arg(format!(
+            "printf '3\\n1\\n2\\n0\\n' | xargs -P 2 -I K '{}' sweep --quiet --run-case '{}' K",
+            exe.to_str().unwrap(),
+            planned.display()
+        ))
+        .output()
+        .unwrap();
+    assert!(
+        xargs.status.success(),
+        "{}",
+        String::from_utf8_lossy(&xargs.stderr)
+    );
+    ok(orchestrator().args(["sweep", "--collect", planned.to_str().unwrap()]));
+
+    let table = |d: &std::path::Path| std::fs::read_to_string(d.join("sweep.csv")).unwrap();
+    assert_eq!(table(&whole), table(&planned));
+
+    let mut reader = csv::Reader::from_path(whole.join("sweep.csv")).unwrap();
+    let header: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
+    for col in [
+        "case",
+        "wind_mean",
+        "ti",
+        "direction_deg",
+        "seed",
+        "algorithm",
+        "turbine",
+        "target_requested_m",
+        "target_used_m",
+        "reached",
+        "time_to_target_s",
+        "rmse_m",
+        "speed_min_rpm",
+        "speed_max_rpm",
+        "power_max_MW",
+        "worst_input_margin",
+        "fallbacks",
+        "energy_MWh",
+    ] {
+        assert!(
+            header.iter().any(|h| h == col),
+            "no column {col} in {header:?}"
+        );
+    }
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
+    assert_eq!(rows.len(), 12, "4 cases x 3 turbines");
+    for r in &rows {
+        let wind: f64 = r[col("wind_mean")].parse().unwrap();
+        if wind == 2.0 {
+            // Below cut-in: the controllers refuse to start; the case is a row with its error.
+            assert_eq!(&r[col("completed")], "0");
+            assert!(r[col("error")].contains("fmi2DoStep"), "{r:?}");
+        } else {
+            assert_eq!(&r[col("completed")], "1", "{r:?}");
+            assert_eq!(&r[col("error")], "");
+            let speed: f64 = r[col("speed_max_rpm")].parse().unwrap();
+            assert!((1000.0..1300.0).contains(&speed), "{r:?}");
+        }
+    }
+    // Every case folder is complete and rerunnable.
+    for k in ["000", "001", "002", "003"] {
+        assert!(whole.join("cases").join(k).join("scenario.toml").exists());
+    }
+    assert!(whole.join("cases/003/summary.json").exists());
+    let md = std::fs::read_to_string(whole.join("sweep.md")).unwrap();
+    assert!(md.contains("4 cases, 12 rows (2 failed cases)"), "{md}");
+}
+
+#[test]
+fn bad_sweeps_are_refused_naming_the_limit() {
+    let tmp = tempfile::tempdir().unwrap();
+    let base = root().join("scenarios/paper_1x3_fixed_targets.toml");
+    let refused = |args: &[&str]| {
+        let out = orchestrator().args(args).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        String::from_utf8_lossy(&out.stderr).to_string()
+    };
+    let out = tmp.path().join("s");
+    let e = refused(&[
+        "sweep",
+        "--base",
+        base.to_str().unwrap(),
+        "--direction",
+        "40",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(e.contains("--direction 40") && e.contains("30"), "{e}");
+    let e = refused(&["sweep", "--run-case", tmp.path().to_str().unwrap(), "0"]);
+    assert!(e.contains("plan.json"), "{e}");
+    let e = refused(&["sweep", "--out", out.to_str().unwrap()]);
+    assert!(e.contains("--base"), "{e}");
+}
