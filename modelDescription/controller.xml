@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="controller" guid="{84899f2f-2ea8-58e7-91d9-07427a94d5cb}" description="Floating wind turbine controller: constant-power regulator (eq 12) and gain-scheduled MPC on Clarabel moving the platform with pitch and yaw (eq 17, Table 1)" version="0.1.0" generationTool="fowf-fmu fmi2 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="controller" guid="{af0444a0-af4f-555b-9947-446e014a4db2}" description="Floating wind turbine controller: constant-power regulator (eq 12) and gain-scheduled MPC on Clarabel moving the platform with pitch and yaw (eq 17, Table 1)" version="0.1.0" generationTool="fowf-fmu fmi2 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="controller" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="false" canSerializeFMUstate="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -260,6 +260,10 @@
       <Integer min="2" max="20" start="4"/>
     </ScalarVariable>
     <!-- index 54 -->
+    <ScalarVariable name="rated_power" valueReference="133" description="Rated electrical power: a power target above it is clipped to it and reported" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="W" displayUnit="MW" min="100000" max="100000000" start="5000000"/>
+    </ScalarVariable>
+    <!-- index 55 -->
     <ScalarVariable name="max_invalid_samples" valueReference="132" description="Consecutive non-finite measurements tolerated before fmi2Error" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="1000" start="3"/>
     </ScalarVariable>

@@ -235,6 +235,10 @@ fmi2_export::variables! {
             [limits(P::SCHEDULE_POINTS.min, P::SCHEDULE_POINTS.max),
              describe("Linearisation points from the start to the target position")],
             field(|m| m.params.schedule_points);
+        RATED_POWER = 133, "rated_power", Real, Parameter, Fixed,
+            [unit("W", Some("MW")), limits(P::RATED_POWER.min, P::RATED_POWER.max),
+             describe("Rated electrical power: a power target above it is clipped to it and reported")],
+            field(|m| m.params.rated_power);
         MAX_INVALID = 132, "max_invalid_samples", Integer, Parameter, Fixed,
             [limits(P::MAX_INVALID_SAMPLES.min, P::MAX_INVALID_SAMPLES.max),
              describe("Consecutive non-finite measurements tolerated before fmi2Error")],

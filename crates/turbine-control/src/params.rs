@@ -81,6 +81,8 @@ pub struct ControllerParams {
     /// Start delay \[s]: until then the turbine holds its initial position (paper: 500 s for
     /// turbine 3 in scenario 1).
     pub start_delay: f64,
+    /// Rated electrical power \[W]: a power target above it is clipped to it (and reported).
+    pub rated_power: f64,
     /// Linearisation points between the initial and target positions (>= 2: both ends).
     pub schedule_points: usize,
     /// Rebuild the schedule when the filtered wind drifts by more than this [m/s].
@@ -129,6 +131,7 @@ impl Default for ControllerParams {
             sway_max: 150.0,
             trim_yaw_max: 30f64.to_radians(),
             start_delay: 0.0,
+            rated_power: plant_model::reference::RATED_POWER,
             schedule_points: 4,
             reschedule_wind: 0.75,
             wind_filter_time: 30.0,
@@ -199,6 +202,8 @@ impl ControllerParams {
     pub const SURGE_MAX: Bounds = Bounds::new("surge_max", -500.0, 500.0, "m");
     /// Range of `start_delay`.
     pub const START_DELAY: Bounds = Bounds::new("start_delay", 0.0, 1e6, "s");
+    /// Range of `rated_power`.
+    pub const RATED_POWER: Bounds = Bounds::new("rated_power", 1e5, 1e8, "W");
     /// Range of `schedule_points`.
     pub const SCHEDULE_POINTS: Bounds = Bounds::new("schedule_points", 2.0, 20.0, "-");
     /// Range of `max_invalid_samples`.
@@ -291,6 +296,7 @@ impl ControllerParams {
         check_range("sway_max", self.sway_max, 1.0, 500.0, "m")?;
         check_range("trim_yaw_max", self.trim_yaw_max, 1e-3, self.yaw_max, "rad")?;
         check(Self::START_DELAY, self.start_delay)?;
+        check(Self::RATED_POWER, self.rated_power)?;
         check(Self::SCHEDULE_POINTS, self.schedule_points as f64)?;
         check_range("reschedule_wind", self.reschedule_wind, 0.01, 10.0, "m/s")?;
         check_range("wind_filter_time", self.wind_filter_time, 0.0, 3600.0, "s")?;

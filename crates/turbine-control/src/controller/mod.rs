@@ -30,6 +30,7 @@ use crate::floating15::Floating15;
 use crate::mpc::{Mpc, MpcInputs};
 use crate::params::{ControllerParams, PredictionModelKind};
 use crate::prediction::{PredictionModel, ReducedModel, TurbineData};
+use crate::trim::available_power;
 use clarabel::solver::SolverStatus;
 use nalgebra::DVector;
 use plant_model::aero::CpCtTable;
@@ -170,6 +171,8 @@ pub struct TurbineController {
     diag: Diagnostics,
     power_demand: f64,
     yaw_power_limit: f64,
+    /// The power target above rated last reported as clipped \[W].
+    rated_clip_reported: Option<f64>,
 }
 
 impl std::fmt::Debug for TurbineController {
@@ -214,6 +217,7 @@ impl TurbineController {
             schedule_power: f64::NAN,
             target_y: f64::NAN,
             requested: None,
+            rated_clip_reported: None,
             start_y: None,
             wind_filtered: None,
             last: initial,
@@ -251,6 +255,36 @@ impl TurbineController {
         self.params.generator_speed_ref / self.model.gearbox_ratio()
     }
 
+    /// The targets with the power target clipped to rated; a newly requested power above rated
+    /// is reported once, with the available power at the current wind capped at rated.
+    fn limit_to_rated(&mut self, targets: &Targets) -> Targets {
+        let rated = self.params.rated_power;
+        if targets.power <= rated {
+            self.rated_clip_reported = None;
+            return *targets;
+        }
+        if self.rated_clip_reported != Some(targets.power) {
+            self.rated_clip_reported = Some(targets.power);
+            let wind = self.wind_filtered.unwrap_or(0.0);
+            let avail = if wind > 0.0 {
+                available_power(&self.data, wind, self.rotor_ref()).min(rated)
+            } else {
+                f64::NAN
+            };
+            self.diag.events.push(format!(
+                "power target {:.3} MW above the rated {:.3} MW: clipped to {:.3} MW (available at {wind:.2} m/s, capped at rated: {:.3} MW)",
+                targets.power / 1e6,
+                rated / 1e6,
+                rated / 1e6,
+                avail / 1e6
+            ));
+        }
+        Targets {
+            power: rated,
+            ..*targets
+        }
+    }
+
     /// One controller sample at time `t` \[s].
     ///
     /// # Errors
@@ -279,7 +313,8 @@ impl TurbineController {
                 )));
             }
             let c = self.follow_plan();
-            return Ok(self.apply(c, targets.power, m.generator_speed, false));
+            let power = targets.power.min(self.params.rated_power);
+            return Ok(self.apply(c, power, m.generator_speed, false));
         }
         self.invalid_run = 0;
         for (n, v) in [
@@ -291,6 +326,7 @@ impl TurbineController {
                 return Err(ControlError::Parameter(format!("{n} = {v} is not finite")));
             }
         }
+        let targets = &self.limit_to_rated(targets);
         let alpha = if self.params.wind_filter_time > 0.0 {
             (ts / self.params.wind_filter_time).min(1.0)
         } else {

@@ -138,3 +138,31 @@ fn the_start_delay_holds_the_start_position() {
     c.step(500.0, &rated(), &t).unwrap();
     assert!((c.diagnostics().target_y - 70.0).abs() < 1e-9);
 }
+
+#[test]
+fn a_power_target_above_rated_is_clipped_to_rated_and_reported_once() {
+    let mut c = controller(ControllerParams::default());
+    let m = rated();
+    let target = |p: f64| Targets {
+        x: m.x,
+        y: 0.0,
+        power: p,
+    };
+    c.step(0.0, &m, &target(20.0e6)).unwrap();
+    let d = c.diagnostics();
+    assert!(d.power_target <= 5.0e6 + 1e-6, "{}", d.power_target);
+    let msg = d
+        .events
+        .iter()
+        .find(|e| e.contains("above the rated"))
+        .expect("reported");
+    assert!(msg.contains("20.000 MW") && msg.contains("clipped to 5.000 MW"), "{msg}");
+    // The same request is not reported again; a new one is.
+    c.step(1.0, &m, &target(20.0e6)).unwrap();
+    assert!(!c.diagnostics().events.iter().any(|e| e.contains("above the rated")));
+    c.step(2.0, &m, &target(8.0e6)).unwrap();
+    assert!(c.diagnostics().events.iter().any(|e| e.contains("8.000 MW above the rated")));
+    // At or below rated nothing is said.
+    c.step(3.0, &m, &target(5.0e6)).unwrap();
+    assert!(!c.diagnostics().events.iter().any(|e| e.contains("above the rated")));
+}
