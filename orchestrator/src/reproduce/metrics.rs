@@ -23,6 +23,14 @@ pub struct Metrics {
     pub worst_input_margin: f64,
     /// Which input and run gave it.
     pub worst_input: String,
+    /// Worst margin to the generator-speed range over the four runs \[rpm] (>= 0: inside).
+    pub worst_speed_margin: f64,
+    /// Which run and turbine gave it, with the speed range.
+    pub worst_speed: String,
+    /// Largest electrical power of any turbine over the four runs \[MW].
+    pub peak_power: f64,
+    /// Which run and turbine gave it.
+    pub peak_power_at: String,
 }
 
 impl Metrics {
@@ -75,6 +83,27 @@ fn arrival(d: &RunData, i: usize, target: f64, delay: f64) -> Result<(f64, f64),
         farm_metrics::arrival(&d.t, y, target, farm_metrics::ARRIVAL_BAND, delay)
             .map_or((f64::NAN, f64::NAN), |a| (a.time, a.rmse)),
     )
+}
+
+/// Worst generator-speed margin (name, rpm) and peak power (turbine, MW) in a run's summary.
+fn speed_and_power(dir: &Path) -> Result<((String, f64), (String, f64)), SummaryError> {
+    let summary = Summary::read(&dir.join("summary.json"))?;
+    let mut speed = (String::new(), f64::INFINITY);
+    let mut power = (String::new(), f64::NEG_INFINITY);
+    for t in &summary.turbines {
+        for (k, m) in &t.worst_margins {
+            if k.starts_with("generator speed") && m.margin < speed.1 {
+                speed = (
+                    format!("turbine {} {k}, at {} s", t.turbine, m.at),
+                    m.margin,
+                );
+            }
+        }
+        if t.power_max_mw > power.1 {
+            power = (format!("turbine {}", t.turbine), t.power_max_mw);
+        }
+    }
+    Ok((speed, power))
 }
 
 /// Worst Table 1 margin of the control inputs in a run's summary (name, margin).
@@ -206,10 +235,25 @@ pub fn metrics(
             worst = (format!("{}: {what}", r.name()), m);
         }
     }
+    let mut speed = (String::new(), f64::INFINITY);
+    let mut power = (String::new(), f64::NEG_INFINITY);
+    for r in Run::ALL {
+        let ((sw, sm), (pw, pm)) = speed_and_power(&dir.join(r.name()))?;
+        if sm < speed.1 {
+            speed = (format!("{}: {sw}", r.name()), sm);
+        }
+        if pm > power.1 {
+            power = (format!("{}: {pw}", r.name()), pm);
+        }
+    }
     Ok(Metrics {
         values: v,
         worst_input_margin: worst.1,
         worst_input: worst.0,
+        worst_speed_margin: speed.1,
+        worst_speed: speed.0,
+        peak_power: power.1,
+        peak_power_at: power.0,
     })
 }
 

@@ -203,14 +203,22 @@ fn table(results: &[(String, Metrics)]) -> String {
     s.trim_end().to_string()
 }
 
-/// The worst Table 1 margin of each preset.
+/// The worst Table 1 margin, generator-speed margin and peak power of each preset.
 fn margins(results: &[(String, Metrics)]) -> String {
     results
         .iter()
         .map(|(name, m)| {
             format!(
-                "Worst Table 1 margin of any control input (`{name}`, all four runs): {:.4} ({}).",
-                m.worst_input_margin, m.worst_input
+                "`{name}`, all four runs: worst Table 1 margin of any control input {:.4} ({}); \
+                 worst generator-speed margin {:.1} rpm ({}; negative: outside the range); \
+                 peak electrical power {:.3} MW ({}; rated {:.0} MW).",
+                m.worst_input_margin,
+                m.worst_input,
+                m.worst_speed_margin,
+                m.worst_speed,
+                m.peak_power,
+                m.peak_power_at,
+                plant_model::reference::RATED_POWER / 1e6
             )
         })
         .collect::<Vec<_>>()
@@ -238,6 +246,10 @@ mod tests {
             values: values.iter().map(|(q, v)| (q.to_string(), *v)).collect(),
             worst_input_margin: 0.0,
             worst_input: "s1_static: turbine 2 pitch <= 0 deg".into(),
+            worst_speed_margin: 1.5,
+            worst_speed: "s1_static: turbine 1 generator speed within 669.3..1173.7 rpm".into(),
+            peak_power: 5.0,
+            peak_power_at: "s1_static: turbine 1".into(),
         }
     }
 

@@ -156,13 +156,31 @@ fn a_power_target_above_rated_is_clipped_to_rated_and_reported_once() {
         .iter()
         .find(|e| e.contains("above the rated"))
         .expect("reported");
-    assert!(msg.contains("20.000 MW") && msg.contains("clipped to 5.000 MW"), "{msg}");
+    assert!(
+        msg.contains("20.000 MW") && msg.contains("clipped to 5.000 MW"),
+        "{msg}"
+    );
     // The same request is not reported again; a new one is.
     c.step(1.0, &m, &target(20.0e6)).unwrap();
-    assert!(!c.diagnostics().events.iter().any(|e| e.contains("above the rated")));
+    assert!(
+        !c.diagnostics()
+            .events
+            .iter()
+            .any(|e| e.contains("above the rated"))
+    );
     c.step(2.0, &m, &target(8.0e6)).unwrap();
-    assert!(c.diagnostics().events.iter().any(|e| e.contains("8.000 MW above the rated")));
+    assert!(
+        c.diagnostics()
+            .events
+            .iter()
+            .any(|e| e.contains("8.000 MW above the rated"))
+    );
     // At or below rated nothing is said.
     c.step(3.0, &m, &target(5.0e6)).unwrap();
-    assert!(!c.diagnostics().events.iter().any(|e| e.contains("above the rated")));
+    assert!(
+        !c.diagnostics()
+            .events
+            .iter()
+            .any(|e| e.contains("above the rated"))
+    );
 }
