@@ -85,8 +85,11 @@ fn arrival(d: &RunData, i: usize, target: f64, delay: f64) -> Result<(f64, f64),
     )
 }
 
+/// Where a worst value was seen, and the value.
+type Worst = (String, f64);
+
 /// Worst generator-speed margin (name, rpm) and peak power (turbine, MW) in a run's summary.
-fn speed_and_power(dir: &Path) -> Result<((String, f64), (String, f64)), SummaryError> {
+fn speed_and_power(dir: &Path) -> Result<(Worst, Worst), SummaryError> {
     let summary = Summary::read(&dir.join("summary.json"))?;
     let mut speed = (String::new(), f64::INFINITY);
     let mut power = (String::new(), f64::NEG_INFINITY);
