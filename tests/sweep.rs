@@ -110,6 +110,11 @@ fn a_planned_sweep_run_case_by_case_collects_the_in_process_table() {
         assert!(whole.join("cases").join(k).join("scenario.toml").exists());
     }
     assert!(whole.join("cases/003/summary.json").exists());
+    let png = std::fs::read(whole.join("sweep_speed_margin.png")).unwrap();
+    assert!(
+        png.starts_with(b"\x89PNG") && png.len() > 2000,
+        "the speed-margin figure"
+    );
     let md = std::fs::read_to_string(whole.join("sweep.md")).unwrap();
     assert!(md.contains("4 cases, 12 rows (2 failed cases)"), "{md}");
 }

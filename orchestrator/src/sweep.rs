@@ -12,7 +12,9 @@
 //! * `cases/NNN/scenario.toml`: case `NNN`'s scenario, rerunnable with `orchestrator run`;
 //! * `cases/NNN/timeseries.csv`, `summary.json`: its run ([`run_case`]); a case that failed
 //!   has `error.txt` instead of (or beside a partial) `summary.json`;
-//! * `sweep.csv`, `sweep.md`: every case collected ([`collect`]).
+//! * `sweep.csv`, `sweep.md`, `sweep_speed_margin.png`: every case collected ([`collect`]):
+//!   the rows, the worst case of each limit, and the worst generator-speed margin over wind x
+//!   direction.
 //!
 //! `plan` + `run_case` for each case (any order, any machine sharing `DIR`) + `collect` give
 //! the same `sweep.csv` as [`sweep`], which does the three in one process.
@@ -518,7 +520,103 @@ pub fn collect(dir: &Path) -> Result<Vec<Row>, SweepError> {
     w.flush().map_err(io(&path))?;
     let md = dir.join("sweep.md");
     std::fs::write(&md, report(&plan, &rows)).map_err(io(&md))?;
+    let png = dir.join(FIGURE);
+    speed_margin_figure(&png, &plan, &rows).map_err(|e| SweepError::Format {
+        path: png.clone(),
+        message: e.to_string(),
+    })?;
     Ok(rows)
+}
+
+/// The axis value at a tick placed on a whole index (`None` between cells).
+fn at_index(values: &[Option<f64>], x: f64) -> Option<Option<f64>> {
+    let i = x.round();
+    ((x - i).abs() < 1e-6 && i >= 0.0)
+        .then(|| values.get(i as usize).copied())
+        .flatten()
+}
+
+/// The figure `collect` writes.
+pub const FIGURE: &str = "sweep_speed_margin.png";
+
+/// The worst generator-speed margin \[rpm] of each (wind, direction) cell over the other axes
+/// and the turbines, as a coloured grid with the values written in (red: outside the range).
+fn speed_margin_figure(path: &Path, plan: &SweepPlan, rows: &[Row]) -> Result<(), String> {
+    use plotters::prelude::*;
+    let key = |v: Option<f64>| v.map_or("base".to_string(), |x| format!("{x}"));
+    let mut winds: Vec<Option<f64>> = plan.cases.iter().map(|c| c.wind_mean).collect();
+    let mut dirs: Vec<Option<f64>> = plan.cases.iter().map(|c| c.direction_deg).collect();
+    let order =
+        |a: &Option<f64>, b: &Option<f64>| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal);
+    winds.sort_by(order);
+    winds.dedup();
+    dirs.sort_by(order);
+    dirs.dedup();
+    let cell = |w: Option<f64>, d: Option<f64>| -> Option<f64> {
+        rows.iter()
+            .filter(|r| r.wind_mean == w && r.direction_deg == d)
+            .filter_map(|r| r.speed_margin_rpm)
+            .reduce(f64::min)
+    };
+    let e = |x: &dyn std::fmt::Display| x.to_string();
+    let (nx, ny) = (winds.len(), dirs.len());
+    let root = BitMapBackend::new(path, (160 * nx as u32 + 220, 110 * ny as u32 + 160))
+        .into_drawing_area();
+    root.fill(&WHITE).map_err(|x| e(&x))?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            "worst generator-speed margin [rpm] (negative: outside the range)",
+            ("sans-serif", 20),
+        )
+        .margin(20)
+        .x_label_area_size(50)
+        .y_label_area_size(80)
+        .build_cartesian_2d(-0.5..nx as f64 - 0.5, -0.5..ny as f64 - 0.5)
+        .map_err(|x| e(&x))?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_labels(nx)
+        .y_labels(ny)
+        .x_label_formatter(&|x| at_index(&winds, *x).map_or(String::new(), key))
+        .y_label_formatter(&|y| at_index(&dirs, *y).map_or(String::new(), key))
+        .x_desc("mean wind [m/s]")
+        .y_desc("direction [deg]")
+        .draw()
+        .map_err(|x| e(&x))?;
+    for (i, w) in winds.iter().enumerate() {
+        for (j, d) in dirs.iter().enumerate() {
+            let (x, y) = (i as f64, j as f64);
+            let m = cell(*w, *d);
+            let colour = match m {
+                None => RGBColor(200, 200, 200),
+                Some(m) if m < 0.0 => {
+                    let k = (m.abs() / 50.0).min(1.0);
+                    RGBColor(255, (200.0 * (1.0 - k)) as u8, (200.0 * (1.0 - k)) as u8)
+                }
+                Some(m) => {
+                    let k = (m / 50.0).min(1.0);
+                    RGBColor((200.0 * (1.0 - k)) as u8, 220, (200.0 * (1.0 - k)) as u8)
+                }
+            };
+            chart
+                .draw_series(std::iter::once(Rectangle::new(
+                    [(x - 0.47, y - 0.47), (x + 0.47, y + 0.47)],
+                    colour.filled(),
+                )))
+                .map_err(|x| e(&x))?;
+            let label = m.map_or("-".to_string(), |m| format!("{m:.1}"));
+            chart
+                .draw_series(std::iter::once(Text::new(
+                    label,
+                    (x - 0.15, y + 0.05),
+                    ("sans-serif", 22),
+                )))
+                .map_err(|x| e(&x))?;
+        }
+    }
+    root.present().map_err(|x| e(&x))?;
+    Ok(())
 }
 
 /// Plans, runs every case on `jobs` threads (each case's folder is complete when it ends) and
