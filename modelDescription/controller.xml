@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="controller" guid="{af0444a0-af4f-555b-9947-446e014a4db2}" description="Floating wind turbine controller: constant-power regulator (eq 12) and gain-scheduled MPC on Clarabel moving the platform with pitch and yaw (eq 17, Table 1)" version="0.1.0" generationTool="fowf-fmu fmi2 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="controller" guid="{2837f0d8-c8a1-549a-94ed-8c688fc0b5ba}" description="Floating wind turbine controller: constant-power regulator (eq 12) and gain-scheduled MPC on Clarabel moving the platform with pitch and yaw (eq 17, Table 1)" version="0.1.0" generationTool="fowf-fmu fmi2 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="controller" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="false" canSerializeFMUstate="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -264,6 +264,10 @@
       <Real unit="W" displayUnit="MW" min="100000" max="100000000" start="5000000"/>
     </ScalarVariable>
     <!-- index 55 -->
+    <ScalarVariable name="command_delay" valueReference="134" description="Samples between a command and its effect on the plant: 0 under a controllers-first Gauss-Seidel master, 1 under a Jacobi master (compensated in the estimator, the MPC&apos;s initial state and the torque law)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="1" start="0"/>
+    </ScalarVariable>
+    <!-- index 56 -->
     <ScalarVariable name="max_invalid_samples" valueReference="132" description="Consecutive non-finite measurements tolerated before fmi2Error" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="1000" start="3"/>
     </ScalarVariable>

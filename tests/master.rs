@@ -326,3 +326,52 @@ fn the_command_line_reports_bad_scenarios_with_exit_code_2() {
     let help = common::orchestrator().arg("--help").output().unwrap();
     assert!(help.status.success() && String::from_utf8_lossy(&help.stdout).contains("inspect"));
 }
+
+/// Under a Jacobi master the plant applies each command one sample after the controller
+/// computed it. Above rated that delay makes the speed loop ring (the generator speed leaves its
+/// range by well over 100 rpm at 18 m/s); `command_delay = 1` compensates it in the estimator,
+/// the MPC's initial state and the torque law.
+#[test]
+fn the_command_delay_compensation_holds_the_speed_under_jacobi() {
+    require_fmus();
+    let tmp = tmp();
+    let worst_speed_margin = |delay: &str| {
+        let sc = variant(
+            tmp.path(),
+            "paper_1x3_fixed_targets.toml",
+            &[
+                ("stop_time = 3600.0", "stop_time = 900.0"),
+                ("algorithm = \"gauss_seidel\"", "algorithm = \"jacobi\""),
+                (
+                    "\"wind.source\" = 3,",
+                    "\"wind.source\" = 1, \"wind.mean_u\" = 18.0, \"wake.reference_speed\" = 18.0,",
+                ),
+            ],
+            &format!("delay{delay}"),
+        );
+        let text = std::fs::read_to_string(&sc).unwrap().replace(
+            "power_target = 5.0e6,",
+            &format!("power_target = 5.0e6, command_delay = {delay},"),
+        );
+        std::fs::write(&sc, text).unwrap();
+        let out = tmp.path().join(format!("out{delay}"));
+        orchestrator::run_scenario(&sc, &out, None, quiet()).unwrap();
+        summary(&out)
+            .turbines
+            .iter()
+            .flat_map(|t| t.worst_margins.iter())
+            .filter(|(k, _)| k.starts_with("generator speed"))
+            .map(|(_, m)| m.margin)
+            .fold(f64::INFINITY, f64::min)
+    };
+    let (plain, compensated) = (worst_speed_margin("0"), worst_speed_margin("1"));
+    println!("worst speed margin: {plain:.1} rpm uncompensated, {compensated:.1} rpm compensated");
+    assert!(
+        plain < -100.0,
+        "the delay rings the speed loop: {plain} rpm"
+    );
+    assert!(
+        compensated > plain + 100.0 && compensated > -30.0,
+        "{compensated} rpm"
+    );
+}

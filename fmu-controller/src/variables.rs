@@ -239,6 +239,10 @@ fmi2_export::variables! {
             [unit("W", Some("MW")), limits(P::RATED_POWER.min, P::RATED_POWER.max),
              describe("Rated electrical power: a power target above it is clipped to it and reported")],
             field(|m| m.params.rated_power);
+        COMMAND_DELAY = 134, "command_delay", Integer, Parameter, Fixed,
+            [limits(P::COMMAND_DELAY.min, P::COMMAND_DELAY.max),
+             describe("Samples between a command and its effect on the plant: 0 under a controllers-first Gauss-Seidel master, 1 under a Jacobi master (compensated in the estimator, the MPC's initial state and the torque law)")],
+            field(|m| m.params.command_delay);
         MAX_INVALID = 132, "max_invalid_samples", Integer, Parameter, Fixed,
             [limits(P::MAX_INVALID_SAMPLES.min, P::MAX_INVALID_SAMPLES.max),
              describe("Consecutive non-finite measurements tolerated before fmi2Error")],

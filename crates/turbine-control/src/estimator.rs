@@ -100,8 +100,13 @@ impl Estimator {
 
     /// Time update from the posterior with the applied input and wind deviations.
     pub fn predict(&mut self, posterior: &DVector<f64>, u: [f64; 2], v: f64) {
-        self.prior =
-            &self.a * posterior + &self.b * DVector::from_vec(vec![u[0], u[1]]) + &self.e * v;
+        self.prior = self.propagate(posterior, u, v);
+    }
+
+    /// The state one sample after `x` under input `u` and wind `v` (deviations), without
+    /// changing the filter.
+    pub fn propagate(&self, x: &DVector<f64>, u: [f64; 2], v: f64) -> DVector<f64> {
+        &self.a * x + &self.b * DVector::from_vec(vec![u[0], u[1]]) + &self.e * v
     }
 
     /// Overwrites the prior (schedule switch, initialisation).

@@ -91,6 +91,11 @@ pub struct ControllerParams {
     pub wind_filter_time: f64,
     /// Consecutive invalid measurements tolerated (plan held) before an error.
     pub max_invalid_samples: usize,
+    /// Samples between a command's computation and its effect on the plant (0: at once, as
+    /// under a controllers-first Gauss-Seidel master; 1: one sample later, as under a Jacobi
+    /// master). With 1 the estimator's time update and the MPC's initial state use the command
+    /// the plant is still applying, and the torque law uses the predicted generator speed.
+    pub command_delay: usize,
     /// Samples the last plan is followed after a failed QP before the safe trim input.
     pub fallback_hold: usize,
     /// Clarabel iteration limit.
@@ -136,6 +141,7 @@ impl Default for ControllerParams {
             reschedule_wind: 0.75,
             wind_filter_time: 30.0,
             max_invalid_samples: 3,
+            command_delay: 0,
             fallback_hold: 10,
             max_iterations: 60,
             tolerance: 1e-5,
@@ -208,6 +214,8 @@ impl ControllerParams {
     pub const SCHEDULE_POINTS: Bounds = Bounds::new("schedule_points", 2.0, 20.0, "-");
     /// Range of `max_invalid_samples`.
     pub const MAX_INVALID_SAMPLES: Bounds = Bounds::new("max_invalid_samples", 0.0, 1000.0, "-");
+    /// Range of `command_delay`.
+    pub const COMMAND_DELAY: Bounds = Bounds::new("command_delay", 0.0, 1.0, "samples");
 }
 
 /// The regulator's generator-speed reference \[rpm] (3.7 % below the upper limit).
@@ -301,6 +309,7 @@ impl ControllerParams {
         check_range("reschedule_wind", self.reschedule_wind, 0.01, 10.0, "m/s")?;
         check_range("wind_filter_time", self.wind_filter_time, 0.0, 3600.0, "s")?;
         check(Self::MAX_INVALID_SAMPLES, self.max_invalid_samples as f64)?;
+        check(Self::COMMAND_DELAY, self.command_delay as f64)?;
         check_range(
             "max_iterations",
             f64::from(self.max_iterations),

@@ -401,9 +401,27 @@ impl TurbineController {
         let post = pt.estimator.correct(&ydev);
         let nx = self.model.nx();
         let p = &self.params;
+        // With a command delay the plant applies the previous command over the coming
+        // interval: plan from the state it leads to.
+        let wind_dev = m.wind_speed - op.wind;
+        let previous = [self.last.pitch - op.inputs[0], self.last.yaw - op.inputs[1]];
+        let start = if p.command_delay > 0 {
+            pt.estimator.propagate(&post, previous, wind_dev)
+        } else {
+            post.clone()
+        };
+        let speed_ahead = if p.command_delay > 0 {
+            let (now, ahead): (Vec<f64>, Vec<f64>) = (0..nx)
+                .map(|i| (post[i] + op.state[i], start[i] + op.state[i]))
+                .unzip();
+            m.generator_speed + self.model.generator_speed(&ahead)
+                - self.model.generator_speed(&now)
+        } else {
+            m.generator_speed
+        };
         let inputs = MpcInputs {
-            x0: post.rows(0, nx).into_owned(),
-            disturbance: post.rows(nx, DISTURBANCES).into_owned(),
+            x0: start.rows(0, nx).into_owned(),
+            disturbance: start.rows(nx, DISTURBANCES).into_owned(),
             wind: m.wind_speed - op.wind,
             pitch_prev: self.last.pitch - op.inputs[0],
             yaw_prev: self.last.yaw - op.inputs[1],
@@ -473,15 +491,16 @@ impl TurbineController {
         };
         self.diag.iterations = sol.iterations;
         self.diag.schedule_index = self.active;
-        let out = self.apply(cmd, self.schedule_power, m.generator_speed, true);
-        // Time update with the input actually applied.
+        let out = self.apply(cmd, self.schedule_power, speed_ahead, true);
+        // Time update with the input the plant applies over the coming interval.
         let pt = &mut self.schedule[self.active];
         let op = &pt.op;
-        pt.estimator.predict(
-            &post,
-            [out.pitch - op.inputs[0], out.yaw - op.inputs[1]],
-            m.wind_speed - op.wind,
-        );
+        let applied = if self.params.command_delay > 0 {
+            previous
+        } else {
+            [out.pitch - op.inputs[0], out.yaw - op.inputs[1]]
+        };
+        pt.estimator.predict(&post, applied, m.wind_speed - op.wind);
         self.posterior = Some(post);
         self.diag.power_target = self.power_demand;
         self.diag.solve_time = started.elapsed().as_secs_f64();
