@@ -138,6 +138,22 @@ impl CoSimModel for Controller {
         self.var_get_integer(vr)
     }
 
+    fn set_boolean(&mut self, vr: u32, value: bool) -> Result<(), ModelError> {
+        self.var_set_boolean(vr, value)
+    }
+
+    fn get_boolean(&self, vr: u32) -> Result<bool, ModelError> {
+        self.var_get_boolean(vr)
+    }
+
+    fn set_string(&mut self, vr: u32, value: &str) -> Result<(), ModelError> {
+        self.var_set_string(vr, value.to_string())
+    }
+
+    fn get_string(&self, vr: u32) -> Result<String, ModelError> {
+        self.var_get_string(vr)
+    }
+
     fn enter_initialization(
         &mut self,
         start_time: f64,

@@ -332,28 +332,27 @@ mod tests {
         }
     }
 
+    /// Through the `CoSimModel` methods the runtime calls, so a type the adapter does not
+    /// forward to the table fails here, not at run time.
     #[test]
     fn every_variable_answers_its_getter_and_parameters_their_setter() {
+        use fmi2_export::CoSimModel;
         let mut p = Plant::new(&Layout::paper_1x3());
         let t = table(&p);
         for v in &t.variables {
             let ok = match v.ty {
-                fmi2::ScalarType::Real => p.var_get_real(v.vr).map(|_| ()),
-                fmi2::ScalarType::Integer => p.var_get_integer(v.vr).map(|_| ()),
-                fmi2::ScalarType::Boolean => p.var_get_boolean(v.vr).map(|_| ()),
-                fmi2::ScalarType::String => p.var_get_string(v.vr).map(|_| ()),
+                fmi2::ScalarType::Real => p.get_real(v.vr).map(|_| ()),
+                fmi2::ScalarType::Integer => p.get_integer(v.vr).map(|_| ()),
+                fmi2::ScalarType::Boolean => p.get_boolean(v.vr).map(|_| ()),
+                fmi2::ScalarType::String => p.get_string(v.vr).map(|_| ()),
             };
             assert!(ok.is_ok(), "{}: {ok:?}", v.name);
-            if v.start.is_some() {
-                let ok = match v.ty {
-                    fmi2::ScalarType::Real => p.var_set_real(v.vr, v.start_as_f64().unwrap()),
-                    fmi2::ScalarType::Integer => {
-                        p.var_set_integer(v.vr, v.start_as_f64().unwrap() as i32)
-                    }
-                    fmi2::ScalarType::Boolean => {
-                        p.var_set_boolean(v.vr, v.start_as_f64().unwrap() != 0.0)
-                    }
-                    fmi2::ScalarType::String => p.var_set_string(v.vr, String::new()),
+            if let Some(start) = &v.start {
+                let ok = match start {
+                    fmi2::Start::Real(x) => p.set_real(v.vr, *x),
+                    fmi2::Start::Integer(x) => p.set_integer(v.vr, *x),
+                    fmi2::Start::Boolean(x) => p.set_boolean(v.vr, *x),
+                    fmi2::Start::String(x) => p.set_string(v.vr, x),
                 };
                 assert!(ok.is_ok(), "{}: {ok:?}", v.name);
             }
