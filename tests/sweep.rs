@@ -115,7 +115,7 @@ fn a_planned_sweep_run_case_by_case_collects_the_in_process_table() {
         png.starts_with(b"\x89PNG") && png.len() > 2000,
         "the speed-margin figure"
     );
-    let md = std::fs::read_to_string(whole.join("sweep.md")).unwrap();
+    let md = std::fs::read_to_string(whole.join(orchestrator::sweep::SUMMARY)).unwrap();
     assert!(md.contains("4 cases, 12 rows (2 failed cases)"), "{md}");
 }
 

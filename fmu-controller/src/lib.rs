@@ -122,37 +122,7 @@ impl CoSimModel for Controller {
         variables::MEASUREMENTS.contains(&vr)
     }
 
-    fn set_real(&mut self, vr: u32, value: f64) -> Result<(), ModelError> {
-        self.var_set_real(vr, value)
-    }
-
-    fn get_real(&self, vr: u32) -> Result<f64, ModelError> {
-        self.var_get_real(vr)
-    }
-
-    fn set_integer(&mut self, vr: u32, value: i32) -> Result<(), ModelError> {
-        self.var_set_integer(vr, value)
-    }
-
-    fn get_integer(&self, vr: u32) -> Result<i32, ModelError> {
-        self.var_get_integer(vr)
-    }
-
-    fn set_boolean(&mut self, vr: u32, value: bool) -> Result<(), ModelError> {
-        self.var_set_boolean(vr, value)
-    }
-
-    fn get_boolean(&self, vr: u32) -> Result<bool, ModelError> {
-        self.var_get_boolean(vr)
-    }
-
-    fn set_string(&mut self, vr: u32, value: &str) -> Result<(), ModelError> {
-        self.var_set_string(vr, value.to_string())
-    }
-
-    fn get_string(&self, vr: u32) -> Result<String, ModelError> {
-        self.var_get_string(vr)
-    }
+    fmi2_export::table_access!();
 
     fn enter_initialization(
         &mut self,

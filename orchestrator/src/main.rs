@@ -81,7 +81,8 @@ enum Cmd {
         dir: PathBuf,
     },
     /// Run a base scenario over a matrix of winds, TIs, directions, seeds and master algorithms:
-    /// writes DIR/sweep.csv (one row per case and turbine), DIR/sweep.md and every case's run.
+    /// writes sweep.csv (one row per case and turbine), a Markdown summary of the worst cases and
+    /// every case's run into the output folder.
     /// Each list is an axis; missing axes keep the base's values. For job arrays: `--plan DIR`,
     /// then `--run-case DIR K` for each case (any machine), then `--collect DIR`.
     Sweep {
@@ -118,7 +119,7 @@ enum Cmd {
         /// Run case K of the plan in DIR.
         #[arg(long, num_args = 2, value_names = ["DIR", "K"], conflicts_with_all = ["out", "collect"])]
         run_case: Option<Vec<String>>,
-        /// Merge the cases of the plan in DIR into sweep.csv and sweep.md.
+        /// Merge the cases of the plan in DIR into sweep.csv and the Markdown summary.
         #[arg(long, value_name = "DIR", conflicts_with = "out")]
         collect: Option<PathBuf>,
         /// Only errors from the FMUs' logs.
@@ -283,7 +284,7 @@ fn run(cmd: Cmd) -> anyhow::Result<()> {
                     "wrote {} ({} rows) and {}",
                     dir.join("sweep.csv").display(),
                     rows.len(),
-                    dir.join("sweep.md").display()
+                    dir.join(sweep::SUMMARY).display()
                 );
             } else {
                 let dir =
@@ -297,7 +298,7 @@ fn run(cmd: Cmd) -> anyhow::Result<()> {
                     "{cases} cases on {jobs} jobs in {:.1} s: wrote {} and {}",
                     t0.elapsed().as_secs_f64(),
                     dir.join("sweep.csv").display(),
-                    dir.join("sweep.md").display()
+                    dir.join(sweep::SUMMARY).display()
                 );
             }
         }

@@ -245,6 +245,46 @@ macro_rules! variables {
     };
 }
 
+/// The eight `get_*`/`set_*` methods of a [`CoSimModel`](crate::CoSimModel) impl, forwarded
+/// to the dispatch [`variables!`] generated, so that no base type can be left unforwarded.
+/// Invoke it inside the `impl CoSimModel for ...` block:
+///
+/// ```ignore
+/// impl fmi2_export::CoSimModel for Lag {
+///     fmi2_export::table_access!();
+///     // variables, instantiate, exit_initialization, do_step ...
+/// }
+/// ```
+#[macro_export]
+macro_rules! table_access {
+    () => {
+        fn set_real(&mut self, vr: u32, value: f64) -> Result<(), $crate::ModelError> {
+            self.var_set_real(vr, value)
+        }
+        fn get_real(&self, vr: u32) -> Result<f64, $crate::ModelError> {
+            self.var_get_real(vr)
+        }
+        fn set_integer(&mut self, vr: u32, value: i32) -> Result<(), $crate::ModelError> {
+            self.var_set_integer(vr, value)
+        }
+        fn get_integer(&self, vr: u32) -> Result<i32, $crate::ModelError> {
+            self.var_get_integer(vr)
+        }
+        fn set_boolean(&mut self, vr: u32, value: bool) -> Result<(), $crate::ModelError> {
+            self.var_set_boolean(vr, value)
+        }
+        fn get_boolean(&self, vr: u32) -> Result<bool, $crate::ModelError> {
+            self.var_get_boolean(vr)
+        }
+        fn set_string(&mut self, vr: u32, value: &str) -> Result<(), $crate::ModelError> {
+            self.var_set_string(vr, value.to_string())
+        }
+        fn get_string(&self, vr: u32) -> Result<String, $crate::ModelError> {
+            self.var_get_string(vr)
+        }
+    };
+}
+
 /// Internal: the typed getters and setters of [`variables!`].
 #[doc(hidden)]
 #[macro_export]

@@ -7,7 +7,7 @@ use super::{DELAY_T3, DEMAND, ReproduceError, WARM_UP, io};
 use crate::optimize::Setpoints;
 use crate::plot::PlotError;
 use crate::presets::Preset;
-use crate::summary::{Summary, SummaryError};
+use crate::summary::Summary;
 use layout_control::calibrate::{SteadyRegulator, static_farm};
 use plant_model::Layout;
 use plant_model::aero::CpCtTable;
@@ -89,8 +89,7 @@ fn arrival(d: &RunData, i: usize, target: f64, delay: f64) -> Result<(f64, f64),
 type Worst = (String, f64);
 
 /// Worst generator-speed margin (name, rpm) and peak power (turbine, MW) in a run's summary.
-fn speed_and_power(dir: &Path) -> Result<(Worst, Worst), SummaryError> {
-    let summary = Summary::read(&dir.join("summary.json"))?;
+fn speed_and_power(summary: &Summary) -> (Worst, Worst) {
     let mut speed = (String::new(), f64::INFINITY);
     let mut power = (String::new(), f64::NEG_INFINITY);
     for t in &summary.turbines {
@@ -106,12 +105,11 @@ fn speed_and_power(dir: &Path) -> Result<(Worst, Worst), SummaryError> {
             power = (format!("turbine {}", t.turbine), t.power_max_mw);
         }
     }
-    Ok((speed, power))
+    (speed, power)
 }
 
 /// Worst Table 1 margin of the control inputs in a run's summary (name, margin).
-fn input_margin(dir: &Path) -> Result<(String, f64), SummaryError> {
-    let summary = Summary::read(&dir.join("summary.json"))?;
+fn input_margin(summary: &Summary) -> Worst {
     let mut worst = (String::new(), f64::INFINITY);
     for t in &summary.turbines {
         for (k, m) in &t.worst_margins {
@@ -123,7 +121,7 @@ fn input_margin(dir: &Path) -> Result<(String, f64), SummaryError> {
             }
         }
     }
-    Ok(worst)
+    worst
 }
 
 /// When the last turbine arrived; NaN when one never did (the quantities measured after it are
@@ -232,16 +230,15 @@ pub fn metrics(
     v.push(("s2_static_max_power".into(), static_max / 1e6));
     v.push(("s1_settled_at".into(), settled));
     let mut worst = (String::new(), f64::INFINITY);
-    for r in Run::ALL {
-        let (what, m) = input_margin(&dir.join(r.name()))?;
-        if m < worst.1 || m.is_nan() {
-            worst = (format!("{}: {what}", r.name()), m);
-        }
-    }
     let mut speed = (String::new(), f64::INFINITY);
     let mut power = (String::new(), f64::NEG_INFINITY);
     for r in Run::ALL {
-        let ((sw, sm), (pw, pm)) = speed_and_power(&dir.join(r.name()))?;
+        let summary = Summary::read(&dir.join(r.name()).join("summary.json"))?;
+        let (what, m) = input_margin(&summary);
+        if m < worst.1 || m.is_nan() {
+            worst = (format!("{}: {what}", r.name()), m);
+        }
+        let ((sw, sm), (pw, pm)) = speed_and_power(&summary);
         if sm < speed.1 {
             speed = (format!("{}: {sw}", r.name()), sm);
         }

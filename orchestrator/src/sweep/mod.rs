@@ -12,7 +12,8 @@
 //! * `cases/NNN/scenario.toml`: case `NNN`'s scenario, rerunnable with `orchestrator run`;
 //! * `cases/NNN/timeseries.csv`, `summary.json`: its run ([`run_case`]); a case that failed
 //!   has `error.txt` instead of (or beside a partial) `summary.json`;
-//! * `sweep.csv`, `sweep.md`, `sweep_speed_margin.png`: every case collected ([`collect`]):
+//! * `sweep.csv`, the Markdown summary [`SUMMARY`] and the figure [`FIGURE`]: every case
+//!   collected ([`collect`]):
 //!   the rows, the worst case of each limit, and the worst generator-speed margin over wind x
 //!   direction.
 //!
@@ -418,6 +419,11 @@ pub fn run_case(dir: &Path, k: usize, log: fmi2_host::LogSink) -> Result<(), Swe
             dir.join("plan.json").display()
         ))
     })?;
+    run_planned(dir, case, log)
+}
+
+/// Runs one case of a plan already read.
+fn run_planned(dir: &Path, case: &Case, log: fmi2_host::LogSink) -> Result<(), SweepError> {
     let folder = dir.join("cases").join(case.folder());
     let err = folder.join("error.txt");
     let _ = std::fs::remove_file(&err);
@@ -502,7 +508,7 @@ fn limit_scale(name: &str) -> Option<f64> {
         .reduce(f64::max)
 }
 
-/// Merges every case into `DIR/sweep.csv` and `DIR/sweep.md`.
+/// Merges every case into `sweep.csv` and the summary [`SUMMARY`] in `dir`.
 ///
 /// # Errors
 /// A missing plan, or I/O.
@@ -521,7 +527,7 @@ pub fn collect(dir: &Path) -> Result<Vec<Row>, SweepError> {
         })?;
     }
     w.flush().map_err(io(&path))?;
-    let md = dir.join("sweep.md");
+    let md = dir.join(SUMMARY);
     std::fs::write(&md, report(&plan, &rows)).map_err(io(&md))?;
     let png = dir.join(FIGURE);
     speed_margin_figure(&png, &plan, &rows).map_err(|e| SweepError::Format {
@@ -530,6 +536,9 @@ pub fn collect(dir: &Path) -> Result<Vec<Row>, SweepError> {
     })?;
     Ok(rows)
 }
+
+/// The Markdown summary `collect` writes into the sweep's folder: the worst case of each limit.
+pub const SUMMARY: &str = "sweep.md";
 
 /// The figure `collect` writes.
 pub const FIGURE: &str = "sweep_speed_margin.png";
@@ -557,9 +566,9 @@ pub fn sweep(
         .map_err(|e| SweepError::Input(format!("--jobs {jobs}: {e}")))?;
     let results: Vec<Result<(), SweepError>> = pool.install(|| {
         use rayon::prelude::*;
-        (0..plan.cases.len())
-            .into_par_iter()
-            .map(|k| run_case(dir, k, log.clone()))
+        plan.cases
+            .par_iter()
+            .map(|case| run_planned(dir, case, log.clone()))
             .collect()
     });
     for r in results {

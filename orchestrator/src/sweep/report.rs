@@ -1,4 +1,5 @@
-//! What `collect` writes besides `sweep.csv`: `sweep.md` (the worst case of each limit) and the
+//! What `collect` writes besides `sweep.csv`: the summary ([`SUMMARY`](super::SUMMARY), the worst
+//! case of each limit) and the
 //! worst generator-speed margin over wind x direction as a figure.
 
 use super::{Row, SweepPlan};
@@ -96,7 +97,7 @@ pub(super) fn speed_margin_figure(
     Ok(())
 }
 
-/// `sweep.md`: the matrix, and the worst case of each limit.
+/// The summary's text: the matrix, and the worst case of each limit.
 pub(super) fn report(plan: &SweepPlan, rows: &[Row]) -> String {
     let mut s = format!(
         "# Sweep of {}\n\n{} cases, {} rows ({} failed cases).\n\n",

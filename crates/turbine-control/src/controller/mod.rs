@@ -405,10 +405,12 @@ impl TurbineController {
         // interval: plan from the state it leads to.
         let wind_dev = m.wind_speed - op.wind;
         let previous = [self.last.pitch - op.inputs[0], self.last.yaw - op.inputs[1]];
+        let ahead;
         let start = if p.command_delay > 0 {
-            pt.estimator.propagate(&post, previous, wind_dev)
+            ahead = pt.estimator.propagate(&post, previous, wind_dev);
+            &ahead
         } else {
-            post.clone()
+            &post
         };
         let speed_ahead = if p.command_delay > 0 {
             let (now, ahead): (Vec<f64>, Vec<f64>) = (0..nx)
