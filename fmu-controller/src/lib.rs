@@ -91,6 +91,7 @@ impl Controller {
                 rotor_speed: rated_speed / GEARBOX_RATIO,
                 generator_speed: rated_speed,
                 wind_speed: PAPER_MEAN_WIND,
+                wind_direction: 0.0,
             },
             targets: Targets {
                 x: INITIAL_SURGE_OFFSET,

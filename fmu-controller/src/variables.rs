@@ -20,7 +20,7 @@ pub const MODEL_IDENTIFIER: &str = "controller";
 const POSITION_LIMIT: f64 = 1e6;
 
 /// The measured inputs (they may carry NaN: the controller holds its plan and counts).
-pub const MEASUREMENTS: [u32; 7] = [
+pub const MEASUREMENTS: [u32; 8] = [
     vr::X,
     vr::Y,
     vr::VX,
@@ -28,6 +28,7 @@ pub const MEASUREMENTS: [u32; 7] = [
     vr::ROTOR_SPEED,
     vr::GENERATOR_SPEED,
     vr::WIND_SPEED,
+    vr::WIND_DIRECTION,
 ];
 
 /// Every input: every output depends directly on each of them.
@@ -64,6 +65,10 @@ fmi2_export::variables! {
             [unit("m/s", None),
              describe("Incident wind speed at the rotor (plant turbine[i].wind_speed)")],
             field(|m| m.measured.wind_speed);
+        WIND_DIRECTION = 8, "wind_direction", Real, Input, Continuous,
+            [unit("rad", Some("deg")),
+             describe("Direction of the incident wind from the x axis (plant turbine[i].wind_direction; 0 if not connected)")],
+            field(|m| m.measured.wind_direction);
         TARGET_X = 10, "target_x", Real, Input, Continuous,
             [unit("m", None), describe("Target x (constrained, not tracked)")],
             field(|m| m.targets.x);

@@ -13,7 +13,7 @@ use crate::{Plant, WIND_IN_U_BOUNDS, WIND_IN_V_BOUNDS};
 use fmi2::table::{standard_log_categories, standard_units};
 use fmi2::{DefaultExperiment, VarTable};
 use fmi2_export::ModelError;
-use plant_model::farm::{ActuationMode, Controls, FarmParams, PlatformParams};
+use plant_model::farm::{ActuationMode, Controls, FarmParams, PlatformParams, RotorParams};
 use plant_model::wake::{
     RotorAverage, RotorBoundary, Stencil, Superposition, WakeInit, WakeParams,
 };
@@ -98,6 +98,11 @@ fmi2_export::variables! {
              limits(PlatformParams::LINEAR_DAMPING.min, PlatformParams::LINEAR_DAMPING.max),
              describe("Linear surge/sway damper of FOWFSim-Dyn")],
             field(|m| m.params.platform.linear_damping);
+        INITIAL_ROTOR_SPEED = 23, "rotor.initial_rotor_speed", Real, Parameter, Fixed,
+            [unit("rad/s", Some("rpm")),
+             limits(RotorParams::INITIAL_ROTOR_SPEED.min, RotorParams::INITIAL_ROTOR_SPEED.max),
+             describe("Rotor speed of every turbine at the start time (paper: rated, 12.1 rpm)")],
+            field(|m| m.params.rotor.initial_rotor_speed);
         PLATFORM_FIXED = 22, "platform.fixed", Boolean, Parameter, Fixed,
             [describe("Hold every platform at its initial position")],
             field(|m| m.params.platform.fixed);
@@ -259,6 +264,10 @@ fmi2_export::variables! {
         T_TIP_SPEED_RATIO = 35, "tip_speed_ratio", Real, Output, Continuous,
             [unit("1", None), depends_on(vec![]), describe("Tip-speed ratio lambda = w_r R / V_perp (rotor mode)")],
             get(|m, i| m.output(i).tip_speed_ratio);
+        T_WIND_DIRECTION = 36, "wind_direction", Real, Output, Continuous,
+            [unit("rad", Some("deg")), depends_on(vec![]),
+             describe("Direction of the incident effective wind from the x axis, atan2(V_y, V_x) (a nacelle vane's reading plus the yaw)")],
+            get(|m, i| { let o = m.output(i); o.inflow[1].atan2(o.inflow[0]) });
     }
 }
 

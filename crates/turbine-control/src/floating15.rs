@@ -274,7 +274,8 @@ impl PredictionModel for Floating15 {
         // Rotor at the hub.
         let arm_h = r * self.hub;
         let v_hub = vel + omega.cross(&arm_h);
-        let v_rel = Vector3::new(v, 0.0, 0.0) - v_hub;
+        let (sin, cos) = self.data.wind_direction.sin_cos();
+        let v_rel = Vector3::new(v * cos, v * sin, 0.0) - v_hub;
         let n = r * Vector3::new(u[1].cos(), u[1].sin(), 0.0);
         let rotor = &self.data.params.rotor;
         let half_rho_a = 0.5 * rotor.air_density * rotor.area();
@@ -335,6 +336,10 @@ impl PredictionModel for Floating15 {
 
     fn name(&self) -> &'static str {
         "floating15"
+    }
+
+    fn set_wind_direction(&mut self, direction: f64) {
+        self.data.wind_direction = direction;
     }
 }
 

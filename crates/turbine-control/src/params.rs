@@ -96,6 +96,10 @@ pub struct ControllerParams {
     /// master). With 1 the estimator's time update and the MPC's initial state use the command
     /// the plant is still applying, and the torque law uses the predicted generator speed.
     pub command_delay: usize,
+    /// The speed guard (docs/controller.md §11.2): the pitch is moved, within its rate limit,
+    /// when the rotor speed predicted over the coming interval would leave the band the MPC
+    /// plans in.
+    pub speed_guard: bool,
     /// Samples the last plan is followed after a failed QP before the safe trim input.
     pub fallback_hold: usize,
     /// Clarabel iteration limit.
@@ -142,6 +146,7 @@ impl Default for ControllerParams {
             wind_filter_time: 30.0,
             max_invalid_samples: 3,
             command_delay: 0,
+            speed_guard: true,
             fallback_hold: 10,
             max_iterations: 60,
             tolerance: 1e-5,

@@ -70,6 +70,8 @@ pub trait PredictionModel: Send + Sync {
     fn balance_rows(&self) -> Vec<usize>;
     /// A short name.
     fn name(&self) -> &'static str;
+    /// Sets the mean wind direction from the x axis \[rad] the wind `v` blows along.
+    fn set_wind_direction(&mut self, direction: f64);
 }
 
 /// Shared turbine data of the prediction models (from the plant's parameter set).
@@ -81,6 +83,9 @@ pub struct TurbineData {
     pub table: Arc<CpCtTable>,
     /// Mooring (tabulated catenary, eq 8).
     pub mooring: MooringSystem,
+    /// Direction of the wind from the x axis \[rad]: the models' wind `v` blows along
+    /// `(cos, sin)` of it.
+    pub wind_direction: f64,
 }
 
 impl TurbineData {
@@ -96,6 +101,7 @@ impl TurbineData {
             params,
             table,
             mooring,
+            wind_direction: 0.0,
         })
     }
 
@@ -148,7 +154,8 @@ impl PredictionModel for ReducedModel {
     fn derivative(&self, x: &[f64], u: [f64; 2], v: f64, power: f64, dx: &mut [f64]) {
         let p = &self.data.params;
         let (vx, vy, w) = (x[2], x[3], x[4]);
-        let (thrust, torque) = self.data.rotor([v - vx, -vy], w, u[0], u[1]);
+        let (sin, cos) = self.data.wind_direction.sin_cos();
+        let (thrust, torque) = self.data.rotor([v * cos - vx, v * sin - vy], w, u[0], u[1]);
         let moor = self.data.mooring.force(x[0], x[1]);
         let m = p.platform.mass + p.platform.added_mass;
         let damp = p.platform.drag_factor * vx.hypot(vy) + p.platform.linear_damping;
@@ -183,5 +190,9 @@ impl PredictionModel for ReducedModel {
 
     fn name(&self) -> &'static str {
         "reduced"
+    }
+
+    fn set_wind_direction(&mut self, direction: f64) {
+        self.data.wind_direction = direction;
     }
 }

@@ -26,6 +26,7 @@ impl Measurements {
             rotor_speed: o.rotor_speed,
             generator_speed: o.generator_speed,
             wind_speed: o.inflow[0].hypot(o.inflow[1]),
+            wind_direction: o.inflow[1].atan2(o.inflow[0]),
         }
     }
 }

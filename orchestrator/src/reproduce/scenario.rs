@@ -118,6 +118,7 @@ pub fn scenario(
         "rotor_speed",
         "generator_speed",
         "wind_speed",
+        "wind_direction",
     ]
     .iter()
     .map(|v| {

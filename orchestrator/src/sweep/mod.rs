@@ -286,6 +286,16 @@ pub fn case_scenario(
         f.path = spanned(abs.display().to_string());
     }
     s.run.algorithm = case.algorithm;
+    if case.algorithm == Algorithm::Jacobi {
+        // Under Jacobi a command reaches the plant one sample after the measurement it was
+        // computed from: the controllers compensate it (docs/controller.md §11.1).
+        for i in controller_instances(&s, plant_instance(&s)) {
+            s.instance[i]
+                .parameters
+                .entry("command_delay".to_string())
+                .or_insert_with(|| spanned(Value::Int(1)));
+        }
+    }
     if let Some(t) = stop_time {
         s.run.stop_time = t;
     }
@@ -314,8 +324,55 @@ pub fn case_scenario(
         if let Some(seed) = case.seed {
             set("wind.seed", Value::Int(i64::from(seed)));
         }
+        start_at_operating_point(&mut s, p, u)?;
     }
     Ok(s)
+}
+
+/// Starts a case in the operating point of its mean wind `wind` (the base's start is that of its
+/// own wind: the paper's is the 14 m/s trim with the rotor at the 1173.7 rpm limit itself, from
+/// which a stronger wind overspeeds the rotor before a controller one sample late under Jacobi
+/// can act): every rotor at the controllers' speed reference, every controller's initial pitch
+/// and torque the stall-side trim for 97 % of rated power (or of what the wind gives) at that
+/// speed.
+/// Controllers are the instances that set `neutral_x`; values the base sets are kept.
+fn start_at_operating_point(s: &mut Scenario, plant: usize, wind: f64) -> Result<(), SweepError> {
+    use plant_model::trim::{PitchBranch, available_power, rotor_trim};
+    let farm = plant_model::farm::FarmParams::default();
+    let table = plant_model::aero::CpCtTable::fowfsim();
+    let generator_speed =
+        turbine_control::params::GENERATOR_SPEED_REF_RPM * plant_model::reference::RPM;
+    let rotor_speed = generator_speed / farm.rotor.gearbox_ratio;
+    // The share of rated (or of what the wind gives) the regulator asks for: a waked rotor, in
+    // less wind, speeds up on this stall-side pitch until its controller acts, and the 3 % keep
+    // its power under rated meanwhile.
+    let share = turbine_control::controller::AVAILABLE_POWER_SHARE;
+    let power = share
+        * available_power(&farm.rotor, &table, wind, rotor_speed)
+            .min(plant_model::reference::RATED_POWER);
+    let trim = rotor_trim(&farm, &table, wind, rotor_speed, power, PitchBranch::Stall)
+        .map_err(|e| SweepError::Input(format!("no start trim at {wind} m/s: {e}")))?;
+    let controllers = controller_instances(s, Some(plant));
+    let mut keep_or_set = |i: usize, name: &str, v: f64| {
+        s.instance[i]
+            .parameters
+            .entry(name.to_string())
+            .or_insert_with(|| spanned(Value::Real(v)));
+    };
+    keep_or_set(plant, "rotor.initial_rotor_speed", rotor_speed);
+    for i in controllers {
+        keep_or_set(i, "initial_pitch", trim.pitch);
+        keep_or_set(i, "initial_generator_torque", trim.generator_torque);
+    }
+    Ok(())
+}
+
+/// The turbine controllers of a scenario: the instances other than the plant that set
+/// `neutral_x` (every controller of a farm must).
+fn controller_instances(s: &Scenario, plant: Option<usize>) -> Vec<usize> {
+    (0..s.instance.len())
+        .filter(|&i| Some(i) != plant && s.instance[i].parameters.contains_key("neutral_x"))
+        .collect()
 }
 
 /// Writes `DIR/plan.json` and every case's `scenario.toml`.

@@ -57,6 +57,10 @@ impl Default for RotorParams {
 }
 
 impl RotorParams {
+    /// Range of `initial_rotor_speed`.
+    pub const INITIAL_ROTOR_SPEED: Bounds =
+        Bounds::new("rotor.initial_rotor_speed", 0.0, 10.0, "rad/s");
+
     /// Swept area [m^2].
     pub fn area(&self) -> f64 {
         std::f64::consts::PI * 0.25 * self.diameter * self.diameter
@@ -166,13 +170,7 @@ impl FarmParams {
             "-",
         )?;
         crate::check_range("rotor.cut_in_speed", r.cut_in_speed, 0.0, 20.0, "m/s")?;
-        crate::check_range(
-            "rotor.initial_rotor_speed",
-            r.initial_rotor_speed,
-            0.0,
-            10.0,
-            "rad/s",
-        )?;
+        RotorParams::INITIAL_ROTOR_SPEED.check(r.initial_rotor_speed)?;
         let p = &self.platform;
         crate::check_range("platform.mass", p.mass, 1e3, 1e10, "kg")?;
         crate::check_range("platform.added_mass", p.added_mass, 0.0, 1e10, "kg")?;

@@ -21,7 +21,10 @@ mod schedule;
 #[cfg(test)]
 mod tests;
 
-pub use regulator::{AVAILABLE_POWER_SHARE, MIN_POWER_TARGET, SPEED_DROOP_START};
+pub use regulator::{AVAILABLE_POWER_SHARE, MIN_POWER_TARGET, POWER_HEADROOM, SPEED_DROOP_START};
+
+/// Rebuild the schedule when the low-passed wind direction drifts by more than this \[deg].
+pub const RESCHEDULE_DIRECTION_DEG: f64 = 2.0;
 use schedule::SchedulePoint;
 
 use crate::ControlError;
@@ -55,6 +58,8 @@ pub struct Measurements {
     pub generator_speed: f64,
     /// Incident wind speed at the rotor [m/s].
     pub wind_speed: f64,
+    /// Direction of the incident wind from the x axis \[rad] (0: along x).
+    pub wind_direction: f64,
 }
 
 impl Measurements {
@@ -68,6 +73,7 @@ impl Measurements {
             ("rotor_speed", self.rotor_speed),
             ("generator_speed", self.generator_speed),
             ("wind_speed", self.wind_speed),
+            ("wind_direction", self.wind_direction),
         ];
         f.iter().find(|(_, v)| !v.is_finite()).map(|(n, _)| *n)
     }
@@ -145,6 +151,8 @@ pub struct Diagnostics {
     pub target_y: f64,
     /// Power target actually used \[W].
     pub power_target: f64,
+    /// Samples so far at which the speed guard overrode the MPC's pitch.
+    pub guard_samples: u64,
     /// Messages for the log since the last sample (clipped targets, fallbacks, reschedules).
     pub events: Vec<String>,
 }
@@ -158,11 +166,14 @@ pub struct TurbineController {
     schedule: Vec<SchedulePoint>,
     active: usize,
     schedule_wind: f64,
+    schedule_direction: f64,
     schedule_power: f64,
     target_y: f64,
     requested: Option<Targets>,
     start_y: Option<f64>,
     wind_filtered: Option<f64>,
+    /// Low-passed wind direction \[rad] (as the wind speed).
+    direction_filtered: Option<f64>,
     last: Commands,
     plan: Vec<[f64; 2]>,
     plan_index: usize,
@@ -173,6 +184,18 @@ pub struct TurbineController {
     yaw_power_limit: f64,
     /// The power target above rated last reported as clipped \[W].
     rated_clip_reported: Option<f64>,
+    /// Samples at which the speed guard moved the pitch.
+    guard_samples: u64,
+    /// The guard's prediction of the generator speed at the next sample [rad/s].
+    predicted_speed: Option<f64>,
+    /// Learnt bias of the guard's generator acceleration [rad/s^2].
+    speed_bias: f64,
+    /// RMS of the one-sample change of the measured wind [m/s].
+    wind_step_rms: f64,
+    /// The last valid wind measurement [m/s].
+    last_wind: Option<f64>,
+    /// The last valid generator speed measurement [rad/s].
+    last_generator_speed: Option<f64>,
 }
 
 impl std::fmt::Debug for TurbineController {
@@ -214,10 +237,18 @@ impl TurbineController {
             schedule: Vec::new(),
             active: 0,
             schedule_wind: f64::NAN,
+            schedule_direction: f64::NAN,
+            direction_filtered: None,
             schedule_power: f64::NAN,
             target_y: f64::NAN,
             requested: None,
             rated_clip_reported: None,
+            guard_samples: 0,
+            last_generator_speed: None,
+            predicted_speed: None,
+            speed_bias: 0.0,
+            wind_step_rms: 0.0,
+            last_wind: None,
             start_y: None,
             wind_filtered: None,
             last: initial,
@@ -314,7 +345,8 @@ impl TurbineController {
             }
             let c = self.follow_plan();
             let power = targets.power.min(self.params.rated_power);
-            return Ok(self.apply(c, power, m.generator_speed, false));
+            let speed = self.last_generator_speed.unwrap_or(self.params.generator_speed_ref);
+            return Ok(self.apply(c, power, speed, None));
         }
         self.invalid_run = 0;
         for (n, v) in [
@@ -337,6 +369,11 @@ impl TurbineController {
             None => m.wind_speed,
         };
         self.wind_filtered = Some(wf);
+        let direction = match self.direction_filtered {
+            Some(d) => d + alpha * (m.wind_direction - d),
+            None => m.wind_direction,
+        };
+        self.direction_filtered = Some(direction);
         let y_off = m.y - self.neutral[1];
         let start_y = *self.start_y.get_or_insert(y_off);
         // Before the start delay the turbine holds its start position.
@@ -352,7 +389,8 @@ impl TurbineController {
         };
         let need = self.schedule.is_empty()
             || self.requested.is_none_or(|r| r != effective)
-            || (wf - self.schedule_wind).abs() > self.params.reschedule_wind;
+            || (wf - self.schedule_wind).abs() > self.params.reschedule_wind
+            || (direction - self.schedule_direction).abs() > RESCHEDULE_DIRECTION_DEG.to_radians();
         if need {
             let from = if self.schedule.is_empty() {
                 y_off
@@ -361,6 +399,9 @@ impl TurbineController {
                     .min(y_off.max(-1e9))
                     .max(y_off.min(1e9))
             };
+            self.schedule_direction = direction;
+            self.model.set_wind_direction(direction);
+            self.data.wind_direction = direction;
             self.reschedule(from, &effective, wf.max(3.0))?;
             self.requested = Some(effective);
         }
@@ -437,13 +478,16 @@ impl TurbineController {
             yaw_limits: {
                 // Within the excursion around the target trim yaw and the power limit, but always
                 // containing the current and the target yaw (so the bounds are feasible).
-                let lim = p.yaw_max.min(self.yaw_power_limit);
+                // (The power limit is on the yaw relative to the wind.)
+                let phi = self.schedule_direction;
                 let lo = (target_op.inputs[1] - p.yaw_excursion_max)
-                    .max(-lim)
+                    .max(-p.yaw_max)
+                    .max(phi - self.yaw_power_limit)
                     .min(target_op.inputs[1])
                     .min(self.last.yaw);
                 let hi = (target_op.inputs[1] + p.yaw_excursion_max)
-                    .min(lim)
+                    .min(p.yaw_max)
+                    .min(phi + self.yaw_power_limit)
                     .max(target_op.inputs[1])
                     .max(self.last.yaw);
                 [lo - op.inputs[1], hi - op.inputs[1]]
@@ -493,7 +537,17 @@ impl TurbineController {
         };
         self.diag.iterations = sol.iterations;
         self.diag.schedule_index = self.active;
-        let out = self.apply(cmd, self.schedule_power, speed_ahead, true);
+        // The demand follows the power target and the available power every sample; the
+        // schedule's power is only where the linearisation is taken.
+        self.update_speed_bias(m.generator_speed, m.wind_speed);
+        let out = self.apply(
+            cmd,
+            targets.power,
+            speed_ahead,
+            Some(regulator::RotorState::from_measurements(m)),
+        );
+        self.last_generator_speed = Some(m.generator_speed);
+        self.diag.guard_samples = self.guard_samples;
         // Time update with the input the plant applies over the coming interval.
         let pt = &mut self.schedule[self.active];
         let op = &pt.op;

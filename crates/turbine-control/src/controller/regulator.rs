@@ -1,10 +1,22 @@
-//! The regulator: every command clipped to Table 1 (saturation and rate), and the generator
-//! torque of eq (12), `tau_g = P / (eta_g w_g)`, with the demand `P` the power target limited to
-//! the share of the available power the rotor gives at the current yaw.
+//! The regulator: every command clipped to Table 1 (saturation and rate), the generator torque of
+//! eq (12), `tau_g = P / (eta_g w_g)`, and the speed guard.
+//!
+//! * Demand: `P = min(P_target, 0.97 P_avail(V cos(gamma)))`, recomputed every sample from the
+//!   low-passed wind (no plateau held between schedule rebuilds), falling with the speed squared
+//!   below 97 % of the speed reference (which makes constant power stabilising).
+//! * Torque: `tau_g = P / (eta_g w_g(t + T_s))` with the generator speed predicted at the end of
+//!   the interval the torque is held over, so the electrical power sampled there is at most the
+//!   demand when the rotor accelerates.
+//! * Speed guard: the rotor speed is predicted over the interval(s) until the new command has
+//!   acted (`J dw/dt = Q_aero(V_rel, w, beta, gamma) - N tau_g`, the plant's own rotor equation,
+//!   with the measured wind held); if it leaves the band the MPC plans in
+//!   (`[1 + m, 1 - m] x` the speed range, `m = speed_margin`), the pitch is moved, within its rate
+//!   limit, just far enough to stay inside. The MPC's linearisation cannot do this near 0 deg,
+//!   where `dCp/dbeta` is a tenth of its value at the trim pitch (docs/controller.md §11.2).
 
 use crate::trim::available_power;
 
-use super::{Commands, TurbineController};
+use super::{Commands, Measurements, TurbineController};
 
 /// Share of the available power the regulator asks for: the 3 % left over keeps the rotor on the
 /// stable side of its power curve when the wind dips between samples.
@@ -17,23 +29,103 @@ pub const MIN_POWER_TARGET: f64 = 0.05e6;
 /// Share of the speed reference below which the power demand falls with the speed squared.
 pub const SPEED_DROOP_START: f64 = 0.97;
 
+/// Gain of the speed prediction's bias filter per sample (a 5-sample time constant: slower
+/// than a gust, faster than the wake and the schedule drift).
+const SPEED_BIAS_GAIN: f64 = 0.02;
+/// Wind uncertainty the guard covers, in RMS one-sample wind changes.
+const GUARD_WIND_SIGMAS: f64 = 2.0;
+/// Wind uncertainty the torque covers, so that the power sampled at the end of the interval is
+/// at most the demand.
+const POWER_WIND_SIGMAS: f64 = 2.0;
+/// Share of rated power the demand stays below: the wind changes the torque cannot foresee
+/// (beyond `POWER_WIND_SIGMAS`) stay under rated.
+pub const POWER_HEADROOM: f64 = 0.004;
+/// Relative margin inside the speed range the guard's worst case keeps (0.5 %: 6 rpm).
+const GUARD_HARD_MARGIN: f64 = 0.005;
+/// Gain of the RMS filter of the one-sample wind change (a one-minute window).
+const WIND_STEP_GAIN: f64 = 1.0 / 60.0;
+/// Fixed-point iterations of the torque that gives the demand at the predicted end speed.
+const TORQUE_ITERATIONS: usize = 3;
+/// The RMS one-sample wind change assumed before any is measured, as a share of the wind (that
+/// of TI 0.10 at L = 170 m, 14 m/s, over 1 s; the filter replaces it within a minute).
+const WIND_STEP_PRIOR: f64 = 0.04;
+/// Euler sub-steps per sample of the guard's rotor-speed prediction.
+const GUARD_SUBSTEPS: usize = 4;
+/// Bisections of the guard's pitch interval (2^-20 of at most 16 deg: far below a millidegree).
+const GUARD_BISECTIONS: usize = 20;
+
+/// The rotor the guard predicts: measured wind and platform velocity, held over the prediction.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct RotorState {
+    /// Generator speed now [rad/s].
+    pub(super) generator_speed: f64,
+    /// Wind relative to the platform, platform frame [m/s].
+    pub(super) relative_wind: [f64; 2],
+}
+
+impl RotorState {
+    pub(super) fn from_measurements(m: &Measurements) -> Self {
+        Self {
+            generator_speed: m.generator_speed,
+            relative_wind: [
+                m.wind_speed * m.wind_direction.cos() - m.vx,
+                m.wind_speed * m.wind_direction.sin() - m.vy,
+            ],
+        }
+    }
+}
+
 impl TurbineController {
-    /// Clips to Table 1 (saturation and rate) and computes the generator torque (eq 12).
+    /// Generator speed [rad/s] after holding each `(pitch, yaw, torque)` for one sample, from
+    /// `rotor`.
+    fn predict_generator_speed(&self, rotor: &RotorState, segments: &[[f64; 3]]) -> f64 {
+        let r = &self.data.params.rotor;
+        let n = r.gearbox_ratio;
+        let dt = self.params.sample_time / GUARD_SUBSTEPS as f64;
+        let bias = self.speed_bias / n;
+        let mut w = rotor.generator_speed / n;
+        for &[pitch, yaw, torque] in segments {
+            for _ in 0..GUARD_SUBSTEPS {
+                let (_, q) = self.data.rotor(rotor.relative_wind, w, pitch, yaw);
+                w = (w + dt * ((q - n * torque) / r.drivetrain_inertia + bias)).max(1e-3);
+            }
+        }
+        w * n
+    }
+
+    /// Learns the prediction's acceleration bias from the speed measured now and the one
+    /// predicted for now at the last sample (wake, cross-wind and model errors the rotor
+    /// equation does not see).
+    pub(super) fn update_speed_bias(&mut self, measured: f64, wind: f64) {
+        match self.last_wind {
+            Some(previous) => {
+                let step2 = (wind - previous).powi(2);
+                let ms = self.wind_step_rms.powi(2);
+                self.wind_step_rms = (ms + WIND_STEP_GAIN * (step2 - ms)).sqrt();
+            }
+            None => self.wind_step_rms = WIND_STEP_PRIOR * wind.abs(),
+        }
+        self.last_wind = Some(wind);
+        if let Some(predicted) = self.predicted_speed.take() {
+            let error = (measured - predicted) / self.params.sample_time;
+            self.speed_bias += SPEED_BIAS_GAIN * (error - self.speed_bias);
+        }
+    }
+
+    /// Clips to Table 1 (saturation and rate), computes the generator torque (eq 12) and, with
+    /// valid measurements, applies the speed guard.
     pub(super) fn apply(
         &mut self,
         cmd: [f64; 2],
         power: f64,
         generator_speed: f64,
-        _fresh: bool,
+        rotor: Option<RotorState>,
     ) -> Commands {
         let p = &self.params;
         let ts = p.sample_time;
-        let pitch = cmd[0]
-            .clamp(
-                self.last.pitch - p.pitch_rate_max * ts,
-                self.last.pitch + p.pitch_rate_max * ts,
-            )
-            .clamp(p.pitch_min, p.pitch_max);
+        let pitch_lo = (self.last.pitch - p.pitch_rate_max * ts).max(p.pitch_min);
+        let pitch_hi = (self.last.pitch + p.pitch_rate_max * ts).min(p.pitch_max);
+        let mut pitch = cmd[0].clamp(pitch_lo, pitch_hi);
         let yaw = cmd[1]
             .clamp(
                 self.last.yaw - p.yaw_rate_max * ts,
@@ -44,27 +136,142 @@ impl TurbineController {
         let wg = generator_speed.max(p.generator_speed_min * 0.5);
         // The power the rotor can give at the current yaw (rotor-normal wind ~ wind cos(yaw),
         // docs/controller.md §8): demanding more under constant power would pull the rotor
-        // into stall. Below 97 % of the speed reference the demand falls with the speed
-        // squared, which makes the torque law stabilising instead of destabilising.
-        let wind = self.wind_filtered.unwrap_or(0.0) * yaw.cos();
+        // into stall.
+        let direction = self.direction_filtered.unwrap_or(0.0);
+        let wind = self.wind_filtered.unwrap_or(0.0) * (yaw - direction).cos();
         let available =
             AVAILABLE_POWER_SHARE * available_power(&self.data, wind.max(0.1), self.rotor_ref());
         let speed_factor = (wg / (SPEED_DROOP_START * p.generator_speed_ref))
             .min(1.0)
             .powi(2);
-        let demand = power.min(available) * speed_factor;
+        let demand = power.min(available).min(p.rated_power * (1.0 - POWER_HEADROOM)) * speed_factor;
         self.power_demand = demand;
-        let tau = if demand.is_finite() {
-            demand / (eta * wg)
-        } else {
-            self.last.generator_torque
+        let (torque_lo, torque_hi) = (
+            (self.last.generator_torque - p.torque_rate_max * ts).max(0.0),
+            (self.last.generator_torque + p.torque_rate_max * ts).min(p.torque_max),
+        );
+        let torque_at = |speed: f64| {
+            if demand.is_finite() {
+                (demand / (eta * speed.max(p.generator_speed_min * 0.5))).clamp(torque_lo, torque_hi)
+            } else {
+                self.last.generator_torque.clamp(torque_lo, torque_hi)
+            }
         };
-        let tau = tau
-            .clamp(
-                self.last.generator_torque - p.torque_rate_max * ts,
-                self.last.generator_torque + p.torque_rate_max * ts,
-            )
-            .clamp(0.0, p.torque_max);
+        let mut tau = torque_at(wg);
+        let mut moved = false;
+        if let Some(rotor) = rotor.filter(|_| p.speed_guard) {
+            // Over [t, t + T_s] the plant applies the previous command when it arrives one
+            // sample late (`command_delay`), then the new one.
+            let held = [
+                self.last.pitch,
+                self.last.yaw,
+                self.last.generator_torque,
+            ];
+            let delayed = p.command_delay > 0;
+            // The wind may move by `spread` before the command has acted: two RMS one-sample
+            // changes per sample of prediction.
+            let samples: f64 = if delayed { 2.0 } else { 1.0 };
+            let sigma = self.wind_step_rms * samples.sqrt();
+            let (spread, power_spread) = (GUARD_WIND_SIGMAS * sigma, POWER_WIND_SIGMAS * sigma);
+            let at_wind = |dv: f64| RotorState {
+                relative_wind: [rotor.relative_wind[0] + dv, rotor.relative_wind[1]],
+                ..rotor
+            };
+            let winds = [
+                at_wind(0.0),
+                at_wind(-spread),
+                at_wind(spread),
+                at_wind(-power_spread),
+                at_wind(power_spread),
+            ];
+            // (nominal, lowest, highest) generator speed when the new command has acted, and
+            // the highest for the torque.
+            let end_speeds = |pitch: f64, tau: f64| {
+                let new = [pitch, yaw, tau];
+                let mut out = [0.0; 5];
+                for (o, r) in out.iter_mut().zip(&winds) {
+                    *o = if delayed {
+                        self.predict_generator_speed(r, &[held, new])
+                    } else {
+                        self.predict_generator_speed(r, &[new])
+                    };
+                }
+                let high = out[1].max(out[2]).max(out[0]);
+                (
+                    out[0],
+                    out[1].min(out[2]).min(out[0]),
+                    high,
+                    out[3].max(out[4]).max(high),
+                )
+            };
+            type Speeds = (f64, f64, f64, f64);
+            // The nominal speed stays in the band the MPC plans in, the worst case inside the
+            // range less a small margin.
+            let band = [
+                p.generator_speed_min * (1.0 + p.speed_margin),
+                p.generator_speed_max * (1.0 - p.speed_margin),
+            ];
+            let hard = [
+                p.generator_speed_min * (1.0 + GUARD_HARD_MARGIN),
+                p.generator_speed_max * (1.0 - GUARD_HARD_MARGIN),
+            ];
+            let too_fast = |(nominal, _, high, _): Speeds| nominal > band[1] || high > hard[1];
+            let too_slow = |(nominal, low, _, _): Speeds| nominal < band[0] || low < hard[0];
+            // Power sampled when the torque has acted is at most the demand in the worst case.
+            let torque_for = |pitch: f64, mut tau: f64| {
+                // `tau w_end(tau) = P / eta_g`: a fixed point (w_end changes by under 0.1 %
+                // of the torque's change), three iterations reach it to 1e-9.
+                for _ in 0..TORQUE_ITERATIONS {
+                    tau = torque_at(end_speeds(pitch, tau).3);
+                }
+                tau
+            };
+            tau = torque_for(pitch, tau);
+            let predicted = end_speeds(pitch, tau);
+            // Aerodynamic torque rises with pitch on [-30, 0] deg (from stall toward feather),
+            // so the end speeds are monotone in the pitch: bisect for the boundary.
+            let bisect = |mut ok: f64, mut bad: f64, fails: &dyn Fn(Speeds) -> bool| {
+                for _ in 0..GUARD_BISECTIONS {
+                    let mid = 0.5 * (ok + bad);
+                    if fails(end_speeds(mid, tau)) { bad = mid } else { ok = mid }
+                }
+                ok
+            };
+            let guarded = if too_fast(predicted) {
+                if too_fast(end_speeds(pitch_lo, tau)) {
+                    pitch_lo
+                } else {
+                    bisect(pitch_lo, pitch, &too_fast)
+                }
+            } else if too_slow(predicted) {
+                if too_slow(end_speeds(pitch_hi, tau)) {
+                    pitch_hi
+                } else {
+                    bisect(pitch_hi, pitch, &too_slow)
+                }
+            } else {
+                pitch
+            };
+            if guarded != pitch {
+                moved = true;
+                pitch = guarded;
+                tau = torque_for(pitch, tau);
+            }
+        }
+        if moved {
+            self.guard_samples += 1;
+        }
+        // What the plant holds over the coming interval, for the bias filter at the next sample.
+        let first = if p.command_delay > 0 {
+            [
+                self.last.pitch,
+                self.last.yaw,
+                self.last.generator_torque,
+            ]
+        } else {
+            [pitch, yaw, tau]
+        };
+        self.predicted_speed = rotor.map(|r| self.predict_generator_speed(&r, &[first]));
         self.last = Commands {
             pitch,
             generator_torque: tau,

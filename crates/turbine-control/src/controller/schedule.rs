@@ -118,12 +118,13 @@ impl TurbineController {
         let model = self.model.as_ref();
         let (w_ref, yaw_lim) = (self.rotor_ref(), self.params.trim_yaw_max);
         let data = &self.data;
+        let direction = data.wind_direction;
         let feasible_power = |y: f64| -> Option<(f64, f64)> {
             let mut p = power;
             for _ in 0..POWER_REDUCTIONS {
                 match trim(model, y, w_ref, wind, p) {
-                    Ok(op) if op.inputs[1].abs() <= yaw_lim => {
-                        let yaw = op.inputs[1].abs() + TRIM_YAW_MARGIN_DEG.to_radians();
+                    Ok(op) if (op.inputs[1] - direction).abs() <= yaw_lim => {
+                        let yaw = (op.inputs[1] - direction).abs() + TRIM_YAW_MARGIN_DEG.to_radians();
                         let at_yaw =
                             AVAILABLE_POWER_SHARE * available_power(data, wind * yaw.cos(), w_ref);
                         if at_yaw >= p {
@@ -157,12 +158,24 @@ impl TurbineController {
             y_t = lo;
         }
         self.diag.events.extend(events);
+        let n = self.params.schedule_points;
+        let ys: Vec<f64> = (0..n)
+            .map(|i| {
+                let y = y_from + (y_t - y_from) * i as f64 / (n - 1) as f64;
+                if reachable(y) { y } else { y_t }
+            })
+            .collect();
+        // One power for every point: the least the rotor gives along the way (in a cross-wind
+        // the start, yawed relative to the wind, may give less than the target).
         let mut power = power;
-        if let Some((p, yaw)) = feasible_power(y_t)
+        if let Some((p, yaw)) = ys
+            .iter()
+            .filter_map(|&y| feasible_power(y))
+            .min_by(|a, b| a.0.total_cmp(&b.0))
             && p < power
         {
             self.diag.events.push(format!(
-                    "power target {:.3} MW above what the rotor gives at the target's {:.1} deg yaw: using {:.3} MW",
+                    "power target {:.3} MW above what the rotor gives on the way to the target ({:.1} deg yaw): using {:.3} MW",
                     power / 1e6,
                     yaw.to_degrees(),
                     p / 1e6
@@ -172,11 +185,8 @@ impl TurbineController {
         // Largest yaw at which the rotor still gives this power (bounds the planned yaw).
         let ratio = (power / (AVAILABLE_POWER_SHARE * avail)).clamp(0.0, 1.0);
         self.yaw_power_limit = ratio.cbrt().acos();
-        let n = self.params.schedule_points;
         let mut points = Vec::with_capacity(n);
-        for i in 0..n {
-            let y = y_from + (y_t - y_from) * i as f64 / (n - 1) as f64;
-            let y = if reachable(y) { y } else { y_t };
+        for y in ys {
             points.push(self.build_point(y, wind, power)?);
         }
         // Carry the estimate over in absolute terms.

@@ -26,6 +26,7 @@ fn rated() -> Measurements {
         rotor_speed: wg / 97.0,
         generator_speed: wg,
         wind_speed: 14.0,
+        wind_direction: 0.0,
     }
 }
 
