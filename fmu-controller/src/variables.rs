@@ -103,6 +103,9 @@ fmi2_export::variables! {
         FALLBACKS = 33, "fallback_count", Integer, Output, Discrete,
             [depends_on(inputs()), describe("QPs not solved so far")],
             get(|m| m.diagnostics().map_or(0, |d| i32::try_from(d.fallback_count).unwrap_or(i32::MAX)));
+        GUARD_SAMPLES = 38, "guard_samples", Integer, Output, Discrete,
+            [depends_on(inputs()), describe("Samples so far at which the speed guard moved the pitch away from the MPC's")],
+            get(|m| m.diagnostics().map_or(0, |d| i32::try_from(d.guard_samples).unwrap_or(i32::MAX)));
         SCHEDULE_INDEX = 34, "schedule_index", Integer, Output, Discrete,
             [depends_on(inputs()), describe("Active linearisation point (0 = start position)")],
             get(|m| m.diagnostics().map_or(0, |d| i32::try_from(d.schedule_index).unwrap_or(i32::MAX)));
@@ -248,6 +251,9 @@ fmi2_export::variables! {
             [limits(P::COMMAND_DELAY.min, P::COMMAND_DELAY.max),
              describe("Samples between a command and its effect on the plant: 0 under a controllers-first Gauss-Seidel master, 1 under a Jacobi master (compensated in the estimator, the MPC's initial state and the torque law)")],
             field(|m| m.params.command_delay);
+        SPEED_GUARD = 135, "speed_guard", Boolean, Parameter, Fixed,
+            [describe("Speed guard: the pitch moves, within its rate limit, when the rotor speed predicted over the coming interval(s) would leave the band the MPC plans in")],
+            field(|m| m.params.speed_guard);
         MAX_INVALID = 132, "max_invalid_samples", Integer, Parameter, Fixed,
             [limits(P::MAX_INVALID_SAMPLES.min, P::MAX_INVALID_SAMPLES.max),
              describe("Consecutive non-finite measurements tolerated before fmi2Error")],

@@ -60,6 +60,10 @@ enum Cmd {
         /// Seed of the Von Karman free stream.
         #[arg(long, default_value_t = 1)]
         seed: u32,
+        /// The controllers' prediction models: the first is the study's (the paper's 15-state
+        /// model by default), the others run the same study beside it (`<preset>-<model>/`).
+        #[arg(long, value_delimiter = ',', default_value = "floating15,reduced", value_parser = parse_model)]
+        models: Vec<turbine_control::PredictionModelKind>,
         /// Only errors from the FMUs' logs.
         #[arg(long)]
         quiet: bool,
@@ -187,6 +191,15 @@ fn message(e: &anyhow::Error) -> String {
     text
 }
 
+/// A prediction model by name.
+fn parse_model(s: &str) -> Result<turbine_control::PredictionModelKind, String> {
+    match s {
+        "floating15" => Ok(turbine_control::PredictionModelKind::Floating15),
+        "reduced" => Ok(turbine_control::PredictionModelKind::Reduced),
+        _ => Err(format!("unknown prediction model '{s}' (known: floating15, reduced)")),
+    }
+}
+
 fn run(cmd: Cmd) -> anyhow::Result<()> {
     match cmd {
         Cmd::Reproduce {
@@ -195,6 +208,7 @@ fn run(cmd: Cmd) -> anyhow::Result<()> {
             presets,
             stop_time,
             seed,
+            models,
             quiet,
         } => {
             let opts = orchestrator::reproduce::Options {
@@ -203,6 +217,7 @@ fn run(cmd: Cmd) -> anyhow::Result<()> {
                 presets,
                 stop_time,
                 seed,
+                models,
             };
             orchestrator::reproduce::reproduce(&opts, sink(quiet))?;
             println!(

@@ -92,6 +92,10 @@ pub struct TurbineSummary {
     pub time_to_target: Option<f64>,
     /// 1-based turbine number.
     pub turbine: usize,
+    /// Pitch travel per hour: the summed absolute pitch change over the run, scaled to one
+    /// hour \[deg/h] (`None` without a controller).
+    #[serde(rename = "pitch_travel_deg_per_h", default)]
+    pub pitch_travel_deg_per_h: Option<f64>,
     /// Worst margin to each limit (negative: violated), by the limit's description.
     pub worst_margins: BTreeMap<String, Margin>,
 }
@@ -207,6 +211,8 @@ struct Turbine {
     power_max: f64,
     /// The target the controller was given at the start [m].
     target_requested: Option<f64>,
+    /// Summed absolute pitch change \[rad].
+    pitch_travel: f64,
 }
 
 struct Ctl {
@@ -289,6 +295,7 @@ impl FarmSummary {
                 speed_range: None,
                 power_max: f64::NEG_INFINITY,
                 target_requested,
+                pitch_travel: 0.0,
             });
         }
         if turbines.is_empty() {
@@ -375,6 +382,9 @@ impl Observer for FarmSummary {
                 );
                 // Rates between changes of the (discrete) commands: a controller's outputs hold
                 // between its samples, so the rate is the change over the time since the last one.
+                if let Some((_, prev)) = tb.prev_cmd {
+                    tb.pitch_travel += (cmd[0] - prev[0]).abs();
+                }
                 match tb.prev_cmd {
                     Some((tc, prev)) if cmd != prev => {
                         let span = (t - tc).max(1e-9);
@@ -398,6 +408,7 @@ impl Observer for FarmSummary {
                     Some(_) => {}
                     None => tb.prev_cmd = Some((t, cmd)),
                 }
+
             }
             if let Some(s) = tb.speed {
                 let w = bus[s] / RPM;
@@ -451,6 +462,13 @@ impl Observer for FarmSummary {
                     target_y: tb.tracker.as_ref().map(|tr| tr.target()),
                     time_to_target: arrival.map(|a| a.time),
                     turbine: i + 1,
+                    pitch_travel_deg_per_h: tb.ctl.as_ref().map(|_| {
+                        if span > 0.0 {
+                            tb.pitch_travel / DEG * 3600.0 / span
+                        } else {
+                            0.0
+                        }
+                    }),
                     worst_margins: tb
                         .margins
                         .iter()

@@ -267,7 +267,15 @@ pub fn fmt(v: f64) -> String {
 }
 
 /// The header of `paper_comparison.csv`.
-pub const COMPARISON_HEADER: [&str; 5] = ["quantity", "unit", "paper", "fowfsim", "paper_preset"];
+pub const COMPARISON_HEADER: [&str; 7] = [
+    "quantity",
+    "unit",
+    "paper",
+    "fowfsim",
+    "paper_preset",
+    "fowfsim_reduced",
+    "paper_preset_reduced",
+];
 
 /// Writes `paper_comparison.csv`: the [`ROWS`], with the paper's value and each preset's.
 ///
@@ -292,6 +300,8 @@ pub fn write_comparison(path: &Path, results: &[(String, Metrics)]) -> Result<()
             fmt(*paper),
             get("fowfsim", q),
             get("paper", q),
+            get("fowfsim-reduced", q),
+            get("paper-reduced", q),
         ])
         .map_err(|e| io(path)(csv_io(e)))?;
     }

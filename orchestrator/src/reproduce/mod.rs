@@ -43,6 +43,9 @@ pub enum ReproduceError {
     /// An empty preset list.
     #[error("no preset to run (known: {})", PRESETS.join(", "))]
     NoPreset,
+    /// An empty list of prediction models.
+    #[error("no prediction model to run (known: floating15, reduced)")]
+    NoModel,
     /// An unknown preset, or one that cannot be resolved.
     #[error(transparent)]
     Preset(#[from] PresetError),
@@ -171,6 +174,17 @@ pub struct Options {
     pub stop_time: f64,
     /// Von Karman seed of the free stream.
     pub seed: u32,
+    /// The controllers' prediction models: the first is the study's (its runs are in
+    /// `<preset>/`), each other one's runs are in `<preset>-<model>/`, reported side by side.
+    pub models: Vec<turbine_control::PredictionModelKind>,
+}
+
+/// The folder suffix and results name of a prediction model.
+pub fn model_name(model: turbine_control::PredictionModelKind) -> &'static str {
+    match model {
+        turbine_control::PredictionModelKind::Reduced => "reduced",
+        turbine_control::PredictionModelKind::Floating15 => "floating15",
+    }
 }
 
 #[cfg(test)]

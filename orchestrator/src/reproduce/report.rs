@@ -29,7 +29,12 @@ use std::path::Path;
 pub const TEMPLATE: &str = include_str!("../../../docs/report_template.md");
 
 /// The columns of the table: (placeholder prefix and CSV column, preset name).
-const PRESET_COLUMNS: [(&str, &str); 2] = [("fowfsim", "fowfsim"), ("paper_preset", "paper")];
+const PRESET_COLUMNS: [(&str, &str); 4] = [
+    ("fowfsim", "fowfsim"),
+    ("paper_preset", "paper"),
+    ("fowfsim_reduced", "fowfsim-reduced"),
+    ("paper_preset_reduced", "paper-reduced"),
+];
 
 /// What fills one placeholder.
 #[derive(Debug, Clone, PartialEq)]
@@ -182,7 +187,7 @@ fn number(v: f64, decimals: usize) -> String {
 /// The comparison table (the rows of `paper_comparison.csv` and the report-only ones).
 fn table(results: &[(String, Metrics)]) -> String {
     let mut s = String::from(
-        "| quantity | unit | paper | fowfsim | paper preset |\n| --- | --- | ---: | ---: | ---: |\n",
+        "| quantity | unit | paper | fowfsim | paper preset | fowfsim, reduced model | paper preset, reduced model |\n| --- | --- | ---: | ---: | ---: | ---: | ---: |\n",
     );
     let get = |p: &str, q: &str| {
         results

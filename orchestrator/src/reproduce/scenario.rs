@@ -35,6 +35,7 @@ pub fn scenario(
     turbines: &[TurbineSetup],
     opts: &Options,
     snapshot: &Path,
+    model: turbine_control::PredictionModelKind,
 ) -> Scenario {
     let each: Vec<i64> = (1..=turbines.len() as i64).collect();
     let real = |v: f64| spanned(Value::Real(v));
@@ -49,6 +50,12 @@ pub fn scenario(
                 ("target_x".to_string(), real(t.target[0])),
                 ("target_y".to_string(), real(t.target[1])),
                 ("power_target".to_string(), real(t.power)),
+                (
+                    "model".to_string(),
+                    spanned(Value::Int(i64::from(
+                        model == turbine_control::PredictionModelKind::Floating15,
+                    ))),
+                ),
             ]);
             // The parameters shared with the plant, from the same values as the plant's.
             for (name, v) in preset.controller_parameters() {
@@ -224,6 +231,7 @@ mod tests {
             presets: vec!["fowfsim".into()],
             stop_time: 3600.0,
             seed: 7,
+            models: vec![turbine_control::PredictionModelKind::Floating15],
         };
         let turbines: Vec<TurbineSetup> = (0..3)
             .map(|i| TurbineSetup {
@@ -243,6 +251,7 @@ mod tests {
             &turbines,
             &opts,
             Path::new("/out/field.csv"),
+            turbine_control::PredictionModelKind::Floating15,
         );
         let text = scenario_text(&sc, &preset, &opts).unwrap();
         assert!(text.starts_with("# Written by `orchestrator reproduce` (preset 'fowfsim')"));

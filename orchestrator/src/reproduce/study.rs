@@ -59,6 +59,9 @@ pub fn reproduce(
     if opts.presets.is_empty() {
         return Err(ReproduceError::NoPreset);
     }
+    if opts.models.is_empty() {
+        return Err(ReproduceError::NoModel);
+    }
     for p in &opts.presets {
         if !PRESETS.contains(&p.as_str()) {
             return Err(PresetError::Unknown(p.clone()).into());
@@ -121,48 +124,59 @@ pub fn reproduce(
         let s2 = search(&episode, "power_tracking", Some(DEMAND), &gps)
             .map_err(optimize_error("scenario 2"))?;
         write_json(&dir.join("s2_setpoints.json"), &s2)?;
-        for run in Run::ALL {
-            let run_dir = dir.join(run.name());
-            std::fs::create_dir_all(&run_dir).map_err(io(&run_dir))?;
-            let setups = setups(&layout, run, &s1, &s2);
-            let path = run_dir.join("scenario.toml");
-            let scenario = scenario(
-                &preset,
-                &plant_fmu,
-                &controller_fmu,
-                &setups,
-                opts,
-                &run_dir.join("field.csv"),
-            );
-            let text =
-                scenario_text(&scenario, &preset, opts).map_err(|source| ReproduceError::Toml {
-                    path: path.clone(),
-                    source,
+        for (k, &model) in opts.models.iter().enumerate() {
+            let (dir, result_name) = if k == 0 {
+                (dir.clone(), name.clone())
+            } else {
+                let n = format!("{name}-{}", super::model_name(model));
+                (out.join(&n), n)
+            };
+            std::fs::create_dir_all(&dir).map_err(io(&dir))?;
+            for run in Run::ALL {
+                let run_dir = dir.join(run.name());
+                std::fs::create_dir_all(&run_dir).map_err(io(&run_dir))?;
+                let setups = setups(&layout, run, &s1, &s2);
+                let path = run_dir.join("scenario.toml");
+                let scenario = scenario(
+                    &preset,
+                    &plant_fmu,
+                    &controller_fmu,
+                    &setups,
+                    opts,
+                    &run_dir.join("field.csv"),
+                    model,
+                );
+                let text = scenario_text(&scenario, &preset, opts).map_err(|source| {
+                    ReproduceError::Toml {
+                        path: path.clone(),
+                        source,
+                    }
                 })?;
-            std::fs::write(&path, text).map_err(io(&path))?;
-            eprintln!(
-                "[{name}] {}: co-simulating {} s",
-                run.name(),
-                opts.stop_time
-            );
-            let r = crate::run_scenario(&path, &run_dir, None, log.clone()).map_err(|e| {
-                ReproduceError::Run {
-                    preset: name.clone(),
-                    run: run.name(),
-                    source: Box::new(e),
-                }
-            })?;
-            eprintln!(
-                "[{name}] {}: {} steps in {:.1} s",
-                run.name(),
-                r.ticks,
-                r.wall_time
-            );
+                std::fs::write(&path, text).map_err(io(&path))?;
+                eprintln!(
+                    "[{result_name}] {}: co-simulating {} s",
+                    run.name(),
+                    opts.stop_time
+                );
+                let r = crate::run_scenario(&path, &run_dir, None, log.clone()).map_err(|e| {
+                    ReproduceError::Run {
+                        preset: result_name.clone(),
+                        run: run.name(),
+                        source: Box::new(e),
+                    }
+                })?;
+                eprintln!(
+                    "[{result_name}] {}: {} steps in {:.1} s",
+                    run.name(),
+                    r.ticks,
+                    r.wall_time
+                );
+            }
+            let mut m = metrics(&dir, &s1, &s2, opts.stop_time)?;
+            m.values.extend(steady.iter().cloned());
+            figures(&dir, &s1, &s2, snapshot_time(opts.stop_time))?;
+            results.push((result_name, m));
         }
-        let mut m = metrics(&dir, &s1, &s2, opts.stop_time)?;
-        m.values.extend(steady);
-        figures(&dir, &s1, &s2, snapshot_time(opts.stop_time))?;
-        results.push((name.clone(), m));
     }
     write_comparison(&out.join("paper_comparison.csv"), &results)?;
     let inputs = ReportInputs {

@@ -132,6 +132,8 @@ pub struct Row {
     /// Energy \[MWh].
     #[serde(rename = "energy_MWh")]
     pub energy_mwh: Option<f64>,
+    /// Pitch travel per hour \[deg/h].
+    pub pitch_travel_deg_per_h: Option<f64>,
     /// Whether the run reached its stop time (1) or not (0).
     pub completed: u8,
     /// Why the case failed (empty when it did not).
@@ -518,6 +520,7 @@ fn case_rows(dir: &Path, case: &Case) -> Vec<Row> {
             speed_margin_rpm: speed,
             fallbacks: t.and_then(|t| t.fallbacks),
             energy_mwh: t.map(|t| t.energy_mwh),
+            pitch_travel_deg_per_h: t.and_then(|t| t.pitch_travel_deg_per_h),
             completed: u8::from(completed),
             error: error.clone(),
         }

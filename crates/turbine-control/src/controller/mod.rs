@@ -168,6 +168,9 @@ pub struct TurbineController {
     schedule_wind: f64,
     schedule_direction: f64,
     schedule_power: f64,
+    /// The share of the available power the schedule planned for when the positioning needed
+    /// less than the target (`None`: the target, or all the wind gives).
+    schedule_share: Option<f64>,
     target_y: f64,
     requested: Option<Targets>,
     start_y: Option<f64>,
@@ -240,6 +243,7 @@ impl TurbineController {
             schedule_direction: f64::NAN,
             direction_filtered: None,
             schedule_power: f64::NAN,
+            schedule_share: None,
             target_y: f64::NAN,
             requested: None,
             rated_clip_reported: None,

@@ -26,6 +26,10 @@ pub const AVAILABLE_POWER_SHARE: f64 = 0.97;
 /// tracking.
 pub const MIN_POWER_TARGET: f64 = 0.05e6;
 
+/// Relative rise of the below-rated demand per relative generator speed above the reference (10:
+/// 1 % over the reference asks for 10 % more power).
+pub const SPEED_POWER_GAIN: f64 = 10.0;
+
 /// Share of the speed reference below which the power demand falls with the speed squared.
 pub const SPEED_DROOP_START: f64 = 0.97;
 
@@ -144,7 +148,25 @@ impl TurbineController {
         let speed_factor = (wg / (SPEED_DROOP_START * p.generator_speed_ref))
             .min(1.0)
             .powi(2);
-        let demand = power.min(available).min(p.rated_power * (1.0 - POWER_HEADROOM)) * speed_factor;
+        // Below rated the demand rises with the speed above the reference, so that the torque,
+        // not the pitch, takes up a gust: the rotor stays on its trim pitch instead of
+        // chattering between 0 deg and stall to shed the share it was not asked for.
+        let overspeed = (wg / p.generator_speed_ref - 1.0).max(0.0);
+        // Where the schedule had to plan for less than the target (a yawed rotor that must keep
+        // its thrust to hold the position), the demand keeps that share of the available power
+        // as the wind changes.
+        let power = match self.schedule_share {
+            Some(share) => power.min(
+                share
+                    * AVAILABLE_POWER_SHARE
+                    * available_power(&self.data, self.wind_filtered.unwrap_or(0.0).max(0.1), self.rotor_ref()),
+            ),
+            None => power,
+        };
+        let demand = (available * (1.0 + SPEED_POWER_GAIN * overspeed))
+            .min(power)
+            .min(p.rated_power * (1.0 - POWER_HEADROOM))
+            * speed_factor;
         self.power_demand = demand;
         let (torque_lo, torque_hi) = (
             (self.last.generator_torque - p.torque_rate_max * ts).max(0.0),

@@ -21,6 +21,9 @@ const TRIM_YAW_MARGIN_DEG: f64 = 2.0;
 const POWER_STEP_FEASIBLE: f64 = 0.98;
 /// Factor on the power target when no trim exists at it.
 const POWER_STEP_NO_TRIM: f64 = 0.85;
+/// Share of the available power from which the planned operating point is kept through lulls
+/// (at or above it the rotor has little thrust to spare for the position).
+const THRUST_RESERVE_SHARE: f64 = 0.8;
 /// Bisections of the reachable sway range (2^-30 of the span: far below a millimetre).
 const REACH_BISECTIONS: usize = 30;
 
@@ -212,6 +215,14 @@ impl TurbineController {
         }
         self.schedule_wind = wind;
         self.schedule_power = power;
+        // The share of the available power the positioning leaves (when it left less than the
+        // target, or when the rotor works near what the wind gives), so that the demand follows
+        // the wind at that share: in a lull the rotor keeps its thrust coefficient, and with it
+        // the sway force that holds the position, instead of pitching to 0 deg for power.
+        let share = power / (AVAILABLE_POWER_SHARE * avail);
+        self.schedule_share = (power < target.power.min(AVAILABLE_POWER_SHARE * avail)
+            || share >= THRUST_RESERVE_SHARE)
+            .then_some(share.min(1.0));
         self.target_y = y_t;
         self.diag.events.push(format!(
             "schedule: {} points from y = {:.2} to {:.2} m (offsets), wind {wind:.2} m/s, power {:.3} MW",
