@@ -106,6 +106,9 @@ fmi2_export::variables! {
         GUARD_SAMPLES = 38, "guard_samples", Integer, Output, Discrete,
             [depends_on(inputs()), describe("Samples so far at which the speed guard moved the pitch away from the MPC's")],
             get(|m| m.diagnostics().map_or(0, |d| i32::try_from(d.guard_samples).unwrap_or(i32::MAX)));
+        CUT_OUT = 39, "cut_out", Integer, Output, Discrete,
+            [depends_on(inputs()), describe("1 while cut out (mean wind above cut_out_speed until below cut_in_speed), else 0")],
+            get(|m| m.diagnostics().map_or(0, |d| i32::from(d.cut_out)));
         SCHEDULE_INDEX = 34, "schedule_index", Integer, Output, Discrete,
             [depends_on(inputs()), describe("Active linearisation point (0 = start position)")],
             get(|m| m.diagnostics().map_or(0, |d| i32::try_from(d.schedule_index).unwrap_or(i32::MAX)));
@@ -254,6 +257,18 @@ fmi2_export::variables! {
         SPEED_GUARD = 135, "speed_guard", Boolean, Parameter, Fixed,
             [describe("Speed guard: the pitch moves, within its rate limit, when the rotor speed predicted over the coming interval(s) would leave the band the MPC plans in")],
             field(|m| m.params.speed_guard);
+        CUT_OUT_SPEED = 136, "cut_out_speed", Real, Parameter, Fixed,
+            [unit("m/s", None), limits(P::CUT_OUT_SPEED.min, P::CUT_OUT_SPEED.max),
+             describe("Cut-out above this mean wind over cut_out_window: no repositioning, rotor slowed (pitch to pitch_min, torque to 0 at their rate limits)")],
+            field(|m| m.params.cut_out_speed);
+        CUT_IN_SPEED = 137, "cut_in_speed", Real, Parameter, Fixed,
+            [unit("m/s", None), limits(P::CUT_IN_SPEED.min, P::CUT_IN_SPEED.max),
+             describe("Resume normal operation when the mean wind over cut_out_window falls below this")],
+            field(|m| m.params.cut_in_speed);
+        CUT_OUT_WINDOW = 138, "cut_out_window", Real, Parameter, Fixed,
+            [unit("s", None), limits(P::CUT_OUT_WINDOW.min, P::CUT_OUT_WINDOW.max),
+             describe("Averaging window of the cut-out decision (the 10-min mean)")],
+            field(|m| m.params.cut_out_window);
         MAX_INVALID = 132, "max_invalid_samples", Integer, Parameter, Fixed,
             [limits(P::MAX_INVALID_SAMPLES.min, P::MAX_INVALID_SAMPLES.max),
              describe("Consecutive non-finite measurements tolerated before fmi2Error")],

@@ -46,6 +46,10 @@ pub struct Summary {
 pub struct TurbineSummary {
     /// The controller instance connected to this turbine, if any.
     pub controller: Option<String>,
+    /// Time the controller spent cut out (storm wind) \[s] (`None` without a controller that
+    /// reports it).
+    #[serde(rename = "cut_out_s", default)]
+    pub cut_out_s: Option<f64>,
     /// Energy \[MWh].
     #[serde(rename = "energy_MWh", with = "nullable")]
     pub energy_mwh: f64,
@@ -66,6 +70,10 @@ pub struct TurbineSummary {
     /// Mean sway position over the samples \[m].
     #[serde(rename = "mean_y_m", with = "nullable")]
     pub mean_y: f64,
+    /// Pitch travel per hour: the summed absolute pitch change over the run, scaled to one
+    /// hour \[deg/h] (`None` without a controller).
+    #[serde(rename = "pitch_travel_deg_per_h", default)]
+    pub pitch_travel_deg_per_h: Option<f64>,
     /// Largest electrical power of any sample \[MW].
     #[serde(rename = "power_max_MW", with = "nullable")]
     pub power_max_mw: f64,
@@ -92,10 +100,6 @@ pub struct TurbineSummary {
     pub time_to_target: Option<f64>,
     /// 1-based turbine number.
     pub turbine: usize,
-    /// Pitch travel per hour: the summed absolute pitch change over the run, scaled to one
-    /// hour \[deg/h] (`None` without a controller).
-    #[serde(rename = "pitch_travel_deg_per_h", default)]
-    pub pitch_travel_deg_per_h: Option<f64>,
     /// Worst margin to each limit (negative: violated), by the limit's description.
     pub worst_margins: BTreeMap<String, Margin>,
 }
@@ -213,6 +217,10 @@ struct Turbine {
     target_requested: Option<f64>,
     /// Summed absolute pitch change \[rad].
     pitch_travel: f64,
+    /// Time spent cut out \[s].
+    cut_out_time: f64,
+    /// Whether the controller was cut out at the last sample.
+    cut_out: bool,
 }
 
 struct Ctl {
@@ -222,6 +230,7 @@ struct Ctl {
     torque: usize,
     fallbacks: Option<usize>,
     target: Option<usize>,
+    cut_out: Option<usize>,
 }
 
 /// The summary observer.
@@ -273,6 +282,7 @@ impl FarmSummary {
                     torque: plan.read(&format!("{c}.generator_torque"))?,
                     fallbacks: plan.read(&format!("{c}.fallback_count")),
                     target: plan.read(&format!("{c}.target_y_used")),
+                    cut_out: plan.read(&format!("{c}.cut_out")),
                     name: c,
                 })
             });
@@ -296,6 +306,8 @@ impl FarmSummary {
                 power_max: f64::NEG_INFINITY,
                 target_requested,
                 pitch_travel: 0.0,
+                cut_out_time: 0.0,
+                cut_out: false,
             });
         }
         if turbines.is_empty() {
@@ -356,6 +368,11 @@ impl Observer for FarmSummary {
             tb.power_max = tb.power_max.max(p);
             tb.last = (p, x, y);
             if let Some(c) = &tb.ctl {
+                let cut_out = c.cut_out.is_some_and(|s| bus[s] > 0.5);
+                if tb.cut_out && tick > 0 {
+                    tb.cut_out_time += dt;
+                }
+                tb.cut_out = cut_out;
                 // A new target starts a new measurement, from now.
                 let target = c.target.map_or(f64::NAN, |s| bus[s]);
                 if target.is_finite()
@@ -412,8 +429,9 @@ impl Observer for FarmSummary {
             }
             if let Some(s) = tb.speed {
                 let w = bus[s] / RPM;
-                // Rotor mode only (axial-induction mode has no rotor speed: 0).
-                if w > 0.0 && tick > 0 {
+                // Rotor mode only (axial-induction mode has no rotor speed: 0); a cut-out rotor
+                // idles outside the range.
+                if w > 0.0 && tick > 0 && !tb.cut_out {
                     tb.speed_range = Some(match tb.speed_range {
                         Some((lo, hi)) => (lo.min(w), hi.max(w)),
                         None => (w, w),
@@ -462,6 +480,11 @@ impl Observer for FarmSummary {
                     target_y: tb.tracker.as_ref().map(|tr| tr.target()),
                     time_to_target: arrival.map(|a| a.time),
                     turbine: i + 1,
+                    cut_out_s: tb
+                        .ctl
+                        .as_ref()
+                        .and_then(|c| c.cut_out)
+                        .map(|_| tb.cut_out_time),
                     pitch_travel_deg_per_h: tb.ctl.as_ref().map(|_| {
                         if span > 0.0 {
                             tb.pitch_travel / DEG * 3600.0 / span

@@ -100,6 +100,14 @@ pub struct ControllerParams {
     /// when the rotor speed predicted over the coming interval would leave the band the MPC
     /// plans in.
     pub speed_guard: bool,
+    /// Cut-out: above this mean wind over `cut_out_window` the turbine stops repositioning and
+    /// slows its rotor (pitch to `pitch_min`, torque to 0, both at their Table 1 rates, nacelle
+    /// to the wind) [m/s] (25).
+    pub cut_out_speed: f64,
+    /// Resume normal operation when the mean wind falls below this [m/s] (20).
+    pub cut_in_speed: f64,
+    /// Averaging window of the cut-out decision \[s] (600: the 10-min mean).
+    pub cut_out_window: f64,
     /// Samples the last plan is followed after a failed QP before the safe trim input.
     pub fallback_hold: usize,
     /// Clarabel iteration limit.
@@ -147,6 +155,9 @@ impl Default for ControllerParams {
             max_invalid_samples: 3,
             command_delay: 0,
             speed_guard: true,
+            cut_out_speed: 25.0,
+            cut_in_speed: 20.0,
+            cut_out_window: 600.0,
             fallback_hold: 10,
             max_iterations: 60,
             tolerance: 1e-5,
@@ -219,6 +230,12 @@ impl ControllerParams {
     pub const SCHEDULE_POINTS: Bounds = Bounds::new("schedule_points", 2.0, 20.0, "-");
     /// Range of `max_invalid_samples`.
     pub const MAX_INVALID_SAMPLES: Bounds = Bounds::new("max_invalid_samples", 0.0, 1000.0, "-");
+    /// Range of `cut_out_speed`.
+    pub const CUT_OUT_SPEED: Bounds = Bounds::new("cut_out_speed", 1.0, 100.0, "m/s");
+    /// Range of `cut_in_speed` (and below `cut_out_speed`).
+    pub const CUT_IN_SPEED: Bounds = Bounds::new("cut_in_speed", 0.5, 100.0, "m/s");
+    /// Range of `cut_out_window`.
+    pub const CUT_OUT_WINDOW: Bounds = Bounds::new("cut_out_window", 1.0, 86_400.0, "s");
     /// Range of `command_delay`.
     pub const COMMAND_DELAY: Bounds = Bounds::new("command_delay", 0.0, 1.0, "samples");
 }
@@ -315,6 +332,14 @@ impl ControllerParams {
         check_range("wind_filter_time", self.wind_filter_time, 0.0, 3600.0, "s")?;
         check(Self::MAX_INVALID_SAMPLES, self.max_invalid_samples as f64)?;
         check(Self::COMMAND_DELAY, self.command_delay as f64)?;
+        check(Self::CUT_OUT_SPEED, self.cut_out_speed)?;
+        within(
+            Self::CUT_IN_SPEED,
+            self.cut_in_speed,
+            Self::CUT_IN_SPEED.min,
+            self.cut_out_speed - 0.5,
+        )?;
+        check(Self::CUT_OUT_WINDOW, self.cut_out_window)?;
         check_range(
             "max_iterations",
             f64::from(self.max_iterations),

@@ -56,6 +56,23 @@ impl SingleTurbine {
     /// # Errors
     /// Invalid controller parameters.
     pub fn new(params: ControllerParams, turbulent: bool) -> Result<Self, ControlError> {
+        let wind = if turbulent {
+            WindField::Series(Arc::new(
+                VonKarmanParams::default()
+                    .synthesise(true)
+                    .map_err(|e| ControlError::Parameter(e.to_string()))?,
+            ))
+        } else {
+            WindField::Constant { u: 14.0, v: 0.0 }
+        };
+        Self::with_wind(params, wind)
+    }
+
+    /// Builds the loop in the wind `wind` (change it later through `plant.set_wind`).
+    ///
+    /// # Errors
+    /// Invalid controller parameters.
+    pub fn with_wind(params: ControllerParams, wind: WindField) -> Result<Self, ControlError> {
         let table = Arc::new(CpCtTable::fowfsim());
         let grid = GridLayout {
             rows: 1,
@@ -69,15 +86,6 @@ impl SingleTurbine {
         let plant_params = FarmParams {
             actuation: ActuationMode::Rotor,
             ..FarmParams::default()
-        };
-        let wind = if turbulent {
-            WindField::Series(Arc::new(
-                VonKarmanParams::default()
-                    .synthesise(true)
-                    .map_err(|e| ControlError::Parameter(e.to_string()))?,
-            ))
-        } else {
-            WindField::Constant { u: 14.0, v: 0.0 }
         };
         let mut plant = FarmModel::new(&layout, plant_params.clone(), wind, table.clone())
             .map_err(|e| ControlError::Parameter(e.to_string()))?;

@@ -15,6 +15,7 @@
 //! `regulator.rs` (Table 1 clipping and the eq-12 torque law with available-power tracking),
 //! `fallback.rs` (what acts when a QP is not solved).
 
+mod cut_out;
 mod fallback;
 mod regulator;
 mod schedule;
@@ -115,10 +116,13 @@ pub enum Status {
     Hold,
     /// Invalid measurements: the last plan is followed.
     InvalidInput,
+    /// Cut out: the mean wind is above `cut_out_speed` (no repositioning, rotor slowing).
+    CutOut,
 }
 
 impl Status {
-    /// The integer code: 0 solved, 1 almost solved, 2 fallback, 3 holding, 4 invalid input.
+    /// The integer code: 0 solved, 1 almost solved, 2 fallback, 3 holding, 4 invalid input,
+    /// 5 cut out.
     pub fn code(self) -> i32 {
         match self {
             Status::Solved => 0,
@@ -126,6 +130,7 @@ impl Status {
             Status::Fallback => 2,
             Status::Hold => 3,
             Status::InvalidInput => 4,
+            Status::CutOut => 5,
         }
     }
 }
@@ -153,6 +158,8 @@ pub struct Diagnostics {
     pub power_target: f64,
     /// Samples so far at which the speed guard overrode the MPC's pitch.
     pub guard_samples: u64,
+    /// Whether the turbine is cut out.
+    pub cut_out: bool,
     /// Messages for the log since the last sample (clipped targets, fallbacks, reschedules).
     pub events: Vec<String>,
 }
@@ -199,6 +206,9 @@ pub struct TurbineController {
     last_wind: Option<f64>,
     /// The last valid generator speed measurement [rad/s].
     last_generator_speed: Option<f64>,
+    /// The winds of the cut-out window, oldest first, and their sum.
+    wind_window: std::collections::VecDeque<f64>,
+    wind_window_sum: f64,
 }
 
 impl std::fmt::Debug for TurbineController {
@@ -249,6 +259,8 @@ impl TurbineController {
             rated_clip_reported: None,
             guard_samples: 0,
             last_generator_speed: None,
+            wind_window: std::collections::VecDeque::new(),
+            wind_window_sum: 0.0,
             predicted_speed: None,
             speed_bias: 0.0,
             wind_step_rms: 0.0,
@@ -378,6 +390,10 @@ impl TurbineController {
             None => m.wind_direction,
         };
         self.direction_filtered = Some(direction);
+        if let Some(c) = self.cut_out_sample(t, m) {
+            self.diag.solve_time = started.elapsed().as_secs_f64();
+            return Ok(c);
+        }
         let y_off = m.y - self.neutral[1];
         let start_y = *self.start_y.get_or_insert(y_off);
         // Before the start delay the turbine holds its start position.
@@ -469,7 +485,11 @@ impl TurbineController {
         let inputs = MpcInputs {
             x0: start.rows(0, nx).into_owned(),
             disturbance: start.rows(nx, DISTURBANCES).into_owned(),
-            wind: m.wind_speed - op.wind,
+            // The wind held over the horizon: the low-passed one is the better forecast of the
+            // next 150 s than the last sample (a waked rotor's inflow jumps from sample to
+            // sample; fed forward, it moved the pitch by 35 % more for nothing). The estimator
+            // still sees every sample's wind.
+            wind: wf - op.wind,
             pitch_prev: self.last.pitch - op.inputs[0],
             yaw_prev: self.last.yaw - op.inputs[1],
             y_ref: self.target_y - op.state[l.y],

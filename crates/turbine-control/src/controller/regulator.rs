@@ -145,9 +145,15 @@ impl TurbineController {
         let wind = self.wind_filtered.unwrap_or(0.0) * (yaw - direction).cos();
         let available =
             AVAILABLE_POWER_SHARE * available_power(&self.data, wind.max(0.1), self.rotor_ref());
-        let speed_factor = (wg / (SPEED_DROOP_START * p.generator_speed_ref))
-            .min(1.0)
-            .powi(2);
+        // Below the speed range the generator is off line (a rotor starting from standstill
+        // on the stall-side pitch has a starting torque of a few kN m only).
+        let speed_factor = if generator_speed < p.generator_speed_min {
+            0.0
+        } else {
+            (wg / (SPEED_DROOP_START * p.generator_speed_ref))
+                .min(1.0)
+                .powi(2)
+        };
         // Below rated the demand rises with the speed above the reference, so that the torque,
         // not the pitch, takes up a gust: the rotor stays on its trim pitch instead of
         // chattering between 0 deg and stall to shed the share it was not asked for.

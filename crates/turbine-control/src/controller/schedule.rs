@@ -188,6 +188,10 @@ impl TurbineController {
         // Largest yaw at which the rotor still gives this power (bounds the planned yaw).
         let ratio = (power / (AVAILABLE_POWER_SHARE * avail)).clamp(0.0, 1.0);
         self.yaw_power_limit = ratio.cbrt().acos();
+        let share = power / (AVAILABLE_POWER_SHARE * avail);
+        self.schedule_share = (power < target.power.min(AVAILABLE_POWER_SHARE * avail)
+            || share >= THRUST_RESERVE_SHARE)
+            .then_some(share.min(1.0));
         let mut points = Vec::with_capacity(n);
         for y in ys {
             points.push(self.build_point(y, wind, power)?);
@@ -219,10 +223,6 @@ impl TurbineController {
         // target, or when the rotor works near what the wind gives), so that the demand follows
         // the wind at that share: in a lull the rotor keeps its thrust coefficient, and with it
         // the sway force that holds the position, instead of pitching to 0 deg for power.
-        let share = power / (AVAILABLE_POWER_SHARE * avail);
-        self.schedule_share = (power < target.power.min(AVAILABLE_POWER_SHARE * avail)
-            || share >= THRUST_RESERVE_SHARE)
-            .then_some(share.min(1.0));
         self.target_y = y_t;
         self.diag.events.push(format!(
             "schedule: {} points from y = {:.2} to {:.2} m (offsets), wind {wind:.2} m/s, power {:.3} MW",

@@ -185,3 +185,136 @@ fn a_power_target_above_rated_is_clipped_to_rated_and_reported_once() {
             .any(|e| e.contains("above the rated"))
     );
 }
+
+mod envelope {
+    //! The regulator's guarantees in winds the controller was not tuned on: a gust step, a lull
+    //! below rated, a storm (closed loop with the plant's turbine, no FMI).
+    use crate::controller::{Status, Targets};
+    use crate::params::ControllerParams;
+    use crate::testbed::SingleTurbine;
+    use plant_model::reference::{GENERATOR_SPEED_MAX_RPM, GENERATOR_SPEED_MIN_RPM, RPM};
+    use plant_model::wind::WindField;
+
+    const HOLD: Targets = Targets {
+        x: 84.0,
+        y: 0.0,
+        power: 5.0e6,
+    };
+
+    fn constant(u: f64) -> WindField {
+        WindField::Constant { u, v: 0.0 }
+    }
+
+    /// Worst generator speed [rpm] (lowest, highest) and highest power [W] over `samples`.
+    fn run(tb: &mut SingleTurbine, samples: usize, targets: &Targets) -> (f64, f64, f64) {
+        let (mut lo, mut hi, mut p) = (f64::INFINITY, 0.0f64, 0.0f64);
+        for _ in 0..samples {
+            tb.step(targets).unwrap();
+            let o = tb.outputs();
+            lo = lo.min(o.generator_speed / RPM);
+            hi = hi.max(o.generator_speed / RPM);
+            p = p.max(o.power);
+        }
+        (lo, hi, p)
+    }
+
+    /// A 12 -> 16 m/s gust at rated (over 8 s): the speed guard pitches the rotor before the
+    /// generator overspeeds; without it the same gust takes the rotor over the limit.
+    #[test]
+    fn the_speed_guard_holds_a_gust_inside_the_range_and_rated_power() {
+        let outcome = |guard: bool| {
+            let params = ControllerParams {
+                speed_guard: guard,
+                ..ControllerParams::default()
+            };
+            let mut tb = SingleTurbine::with_wind(params, constant(12.0)).unwrap();
+            run(&mut tb, 300, &HOLD);
+            // 12 -> 16 m/s over 8 s, then held.
+            let mut r = (f64::INFINITY, 0.0f64, 0.0f64);
+            for k in 1..=128 {
+                tb.plant.set_wind(constant(12.0 + 0.5 * f64::from(k.min(8))));
+                let s = run(&mut tb, 1, &HOLD);
+                r = (r.0.min(s.0), r.1.max(s.1), r.2.max(s.2));
+            }
+            (r, tb.controller.diagnostics().guard_samples)
+        };
+        let ((lo, hi, p), moved) = outcome(true);
+        assert!(
+            lo >= GENERATOR_SPEED_MIN_RPM && hi <= GENERATOR_SPEED_MAX_RPM,
+            "guarded: {lo:.1}..{hi:.1} rpm"
+        );
+        assert!(p <= 5.0e6, "guarded: peak power {p} W");
+        assert!(moved > 0, "the guard never acted");
+        let ((_, hi_unguarded, _), _) = outcome(false);
+        assert!(
+            hi_unguarded > hi,
+            "unguarded {hi_unguarded:.1} rpm vs guarded {hi:.1} rpm"
+        );
+    }
+
+    /// Below rated the demand follows the wind every sample, without waiting for a new
+    /// schedule (0.5 m/s is under the 0.75 m/s rescheduling threshold).
+    #[test]
+    fn below_rated_the_demand_follows_the_wind_between_schedules() {
+        let mut tb = SingleTurbine::with_wind(ControllerParams::default(), constant(10.0)).unwrap();
+        run(&mut tb, 400, &HOLD);
+        let before = tb.controller.diagnostics().power_target;
+        tb.plant.set_wind(constant(10.5));
+        run(&mut tb, 200, &HOLD);
+        let after = tb.controller.diagnostics().power_target;
+        assert!(
+            after > 1.05 * before,
+            "demand {before:.0} W at 10 m/s, {after:.0} W at 10.5 m/s"
+        );
+        assert!(after < 5.0e6);
+    }
+
+    /// A 27 m/s storm: cut-out once the 10-min mean passes 25 m/s, with pitch and torque moving
+    /// at their rate limits at most; back to normal operation once the mean falls below 20 m/s.
+    #[test]
+    fn a_storm_cuts_out_after_the_ten_minute_mean_and_resumes_below_20() {
+        let p = ControllerParams::default();
+        let mut tb = SingleTurbine::with_wind(p.clone(), constant(27.0)).unwrap();
+        let mut cut_at = None;
+        let mut last = tb.controller.commands();
+        for k in 0..900 {
+            let c = tb.step(&HOLD).unwrap();
+            assert!((c.pitch - last.pitch).abs() <= p.pitch_rate_max * p.sample_time + 1e-12);
+            assert!(
+                (c.generator_torque - last.generator_torque).abs()
+                    <= p.torque_rate_max * p.sample_time + 1e-9
+            );
+            last = c;
+            let d = tb.controller.diagnostics();
+            if d.cut_out && cut_at.is_none() {
+                cut_at = Some(k);
+                assert!(d.events.iter().any(|e| e.contains("cut-out")), "{:?}", d.events);
+            }
+        }
+        let cut_at = cut_at.expect("no cut-out in 900 s of 27 m/s");
+        assert!((599..=601).contains(&cut_at), "cut out at sample {cut_at}");
+        assert_eq!(tb.controller.diagnostics().solver_status, Status::CutOut);
+        assert!(last.generator_torque == 0.0 && last.pitch == p.pitch_min);
+        let slowed = tb.outputs().generator_speed / RPM;
+        assert!(slowed < 0.5 * GENERATOR_SPEED_MIN_RPM, "{slowed} rpm");
+        // The storm passes: 14 m/s until the mean is below 20 m/s, then normal operation.
+        tb.plant.set_wind(constant(14.0));
+        let mut resumed = None;
+        for k in 0..1200 {
+            tb.step(&HOLD).unwrap();
+            let d = tb.controller.diagnostics();
+            if !d.cut_out && resumed.is_none() {
+                resumed = Some(k);
+                assert!(d.events.iter().any(|e| e.contains("resuming")), "{:?}", d.events);
+            }
+        }
+        let resumed = resumed.expect("never resumed");
+        // (27 - 20) / (27 - 14) of the window.
+        assert!((320..=330).contains(&resumed), "resumed after {resumed} samples");
+        let speed = tb.outputs().generator_speed / RPM;
+        assert!(
+            (GENERATOR_SPEED_MIN_RPM..=GENERATOR_SPEED_MAX_RPM).contains(&speed),
+            "{speed} rpm after resuming"
+        );
+    }
+}
