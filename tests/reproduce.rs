@@ -14,19 +14,26 @@ mod common;
 
 use common::orchestrator;
 
-fn table(path: &Path) -> Vec<(String, String, f64, Option<f64>)> {
+/// The rows of `paper_comparison.csv`: quantity, unit, the paper's value, and the `paper`
+/// preset's with the study's (15-state) model and with the reduced model.
+type Row = (String, String, f64, Option<f64>, Option<f64>);
+
+fn table(path: &Path) -> Vec<Row> {
     let mut reader = csv::Reader::from_path(path).unwrap();
     assert_eq!(reader.headers().unwrap(), &COMPARISON_HEADER[..]);
+    let column = |name: &str| COMPARISON_HEADER.iter().position(|c| *c == name).unwrap();
+    let (primary, reduced) = (column("paper_preset"), column("paper_preset_reduced"));
     reader
         .records()
         .map(|r| {
             let f = r.unwrap();
-            assert_eq!(f.len(), 5, "{f:?}");
+            assert_eq!(f.len(), COMPARISON_HEADER.len(), "{f:?}");
             (
                 f[0].to_string(),
                 f[1].to_string(),
                 f[2].parse().unwrap_or(f64::NAN),
-                f[4].parse().ok(),
+                f[primary].parse().ok(),
+                f[reduced].parse().ok(),
             )
         })
         .collect()
@@ -47,8 +54,28 @@ fn paper_preset_reproduces_the_case_study_within_the_bars() {
         "{}",
         String::from_utf8_lossy(&run.stderr)
     );
-    // Every file the reproduction writes (docs/validation.md §4.2).
-    let dir = out.join("paper");
+    // Every file the reproduction writes (docs/validation.md §4.2), for the study's model and
+    // for the reduced one beside it.
+    for dir in [out.join("paper"), out.join("paper-reduced")] {
+        study_files_within_the_limits(&dir);
+    }
+    let report = std::fs::read_to_string(out.join("REPORT.md")).unwrap();
+    assert!(report.contains("fig10_s1_contours.png") && report.contains("s1_energy_gain"));
+    let rows = table(&out.join("paper_comparison.csv"));
+    for (q, _, paper, got, reduced) in &rows {
+        println!(
+            "{q:<24} paper {paper:>8.2}  15-state {:>8.2}  reduced {:>8.2}",
+            got.unwrap_or(f64::NAN),
+            reduced.unwrap_or(f64::NAN)
+        );
+    }
+    within_the_bars(&rows, |r| r.3, "15-state");
+    within_the_bars(&rows, |r| r.4, "reduced");
+}
+
+/// The files of one model's study, and every sample of every run inside the limits: Table 1,
+/// the generator-speed range, rated power, no fallback.
+fn study_files_within_the_limits(dir: &Path) {
     for f in [
         "calibration.json",
         "s1_setpoints.json",
@@ -88,19 +115,28 @@ fn paper_preset_reproduces_the_case_study_within_the_bars() {
         // Every control input within Table 1 at every sample (the summary's worst margins).
         for t in &s.turbines {
             for (k, m) in &t.worst_margins {
-                if k.starts_with("generator speed") {
-                    continue;
-                }
                 let v = m.margin;
-                assert!(v >= -1e-9, "{r} turbine {}: {k} margin {v}", t.turbine);
+                assert!(
+                    v >= -1e-9,
+                    "{} {r} turbine {}: {k} margin {v}",
+                    dir.display(),
+                    t.turbine
+                );
             }
+            assert!(
+                t.power_max_mw <= 5.0,
+                "{r} turbine {}: {} MW",
+                t.turbine,
+                t.power_max_mw
+            );
             assert_eq!(t.fallbacks, Some(0.0), "{r}");
         }
     }
-    let report = std::fs::read_to_string(out.join("REPORT.md")).unwrap();
-    assert!(report.contains("fig10_s1_contours.png") && report.contains("s1_energy_gain"));
+}
+
+/// The bars of the reproduction on one model's column of the comparison table.
+fn within_the_bars(rows: &[Row], column: impl Fn(&Row) -> Option<f64>, model: &str) {
     // Exactly the rows of the comparison table (docs/validation.md §3.1), in order.
-    let rows = table(&out.join("paper_comparison.csv"));
     let mut want: Vec<String> = (1..=3).map(|i| format!("initial_power_{i}")).collect();
     for s in ["s1", "s2"] {
         for q in ["target_y", "time_to_target", "rmse"] {
@@ -123,15 +159,9 @@ fn paper_preset_reproduces_the_case_study_within_the_bars() {
     let v = |q: &str| {
         rows.iter()
             .find(|r| r.0 == q)
-            .and_then(|r| r.3)
-            .unwrap_or_else(|| panic!("{q} has no paper-preset value"))
+            .and_then(&column)
+            .unwrap_or_else(|| panic!("{q} has no paper-preset value ({model} model)"))
     };
-    for (q, _, paper, got) in &rows {
-        println!(
-            "{q:<24} paper {paper:>8.2}  paper preset {:>8.2}",
-            got.unwrap_or(f64::NAN)
-        );
-    }
     // The calibration hits (5, 3, 3) MW in steady state; the turbulent closed-loop means
     // differ by the turbulence and the controllers' transients.
     for (i, p) in [5.0, 3.0, 3.0].iter().enumerate() {
@@ -168,14 +198,17 @@ fn paper_preset_reproduces_the_case_study_within_the_bars() {
     for s in ["s1", "s2"] {
         for i in 1..=3 {
             let t = v(&format!("{s}_time_to_target_{i}"));
-            assert!(t.is_finite() && t <= 900.0, "{s}_time_to_target_{i} = {t}");
+            assert!(
+                t.is_finite() && t <= 900.0,
+                "{model}: {s}_time_to_target_{i} = {t}"
+            );
             let r = v(&format!("{s}_rmse_{i}"));
-            assert!(r <= 2.0, "{s}_rmse_{i} = {r}");
+            assert!(r <= 2.0, "{model}: {s}_rmse_{i} = {r}");
         }
     }
     let gain = v("s1_energy_gain");
-    assert!(gain >= 20.0, "s1_energy_gain = {gain}");
-    assert!(v("s2_tracking_error") <= 2.0);
+    assert!(gain >= 20.0, "{model}: s1_energy_gain = {gain}");
+    assert!(v("s2_tracking_error") <= 2.0, "{model}");
     assert!(v("s2_static_max_power") < 13.0);
 }
 

@@ -144,3 +144,37 @@ fn bad_sweeps_are_refused_naming_the_limit() {
     let e = refused(&["sweep", "--out", out.to_str().unwrap()]);
     assert!(e.contains("--base"), "{e}");
 }
+
+/// The envelope in the suite: 3 winds (below, at and above rated) x 2 wind directions x 2
+/// seeds x both master algorithms, 30 minutes each, TI 0.06 — values the controller was not
+/// developed on (it was on seed 1, 0 and 10 deg, TI 0.036). Every sample of every case keeps
+/// the generator-speed range, Table 1, rated power and has no fallback; every target is reached.
+#[test]
+#[ignore = "slow tier: 24 half-hour cases (scripts/test.sh runs it)"]
+fn the_envelope_sweep_has_no_violation() {
+    require_fmus();
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("envelope");
+    let base = root().join("scenarios/paper_1x3_fixed_targets.toml");
+    ok(orchestrator()
+        .args(["sweep", "--base", base.to_str().unwrap()])
+        .args(["--wind", "11,15,20", "--direction", "-7,4", "--seed", "3,4"])
+        .args(["--ti", "0.06", "--algorithm", "gauss_seidel,jacobi"])
+        .args(["--stop-time", "1800", "--jobs", "2", "--quiet"])
+        .args(["--out", out.to_str().unwrap()]));
+    let mut reader = csv::Reader::from_path(out.join("sweep.csv")).unwrap();
+    let header: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
+    assert_eq!(rows.len(), 72, "24 cases x 3 turbines");
+    let num = |r: &csv::StringRecord, c: &str| -> f64 { r[col(c)].parse().unwrap() };
+    for r in &rows {
+        assert_eq!(&r[col("completed")], "1", "{r:?}");
+        assert!(num(r, "speed_margin_rpm") >= 0.0, "speed: {r:?}");
+        assert!(num(r, "worst_input_margin") >= -1e-9, "inputs: {r:?}");
+        assert!(num(r, "power_max_MW") <= 5.0, "power: {r:?}");
+        assert_eq!(num(r, "fallbacks"), 0.0, "{r:?}");
+        assert_eq!(&r[col("reached")], "1", "{r:?}");
+        assert!(num(r, "time_to_target_s") <= 900.0, "{r:?}");
+    }
+}

@@ -196,7 +196,9 @@ fn parse_model(s: &str) -> Result<turbine_control::PredictionModelKind, String> 
     match s {
         "floating15" => Ok(turbine_control::PredictionModelKind::Floating15),
         "reduced" => Ok(turbine_control::PredictionModelKind::Reduced),
-        _ => Err(format!("unknown prediction model '{s}' (known: floating15, reduced)")),
+        _ => Err(format!(
+            "unknown prediction model '{s}' (known: floating15, reduced)"
+        )),
     }
 }
 

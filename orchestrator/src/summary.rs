@@ -425,7 +425,6 @@ impl Observer for FarmSummary {
                     Some(_) => {}
                     None => tb.prev_cmd = Some((t, cmd)),
                 }
-
             }
             if let Some(s) = tb.speed {
                 let w = bus[s] / RPM;

@@ -352,8 +352,11 @@ fn start_at_operating_point(s: &mut Scenario, plant: usize, wind: f64) -> Result
     let power = share
         * available_power(&farm.rotor, &table, wind, rotor_speed)
             .min(plant_model::reference::RATED_POWER);
-    let trim = rotor_trim(&farm, &table, wind, rotor_speed, power, PitchBranch::Stall)
-        .map_err(|e| SweepError::Input(format!("no start trim at {wind} m/s: {e}")))?;
+    // No trim (a wind below cut-in): the case starts from the base's start and fails or not
+    // in its own run, as a row of the table.
+    let Ok(trim) = rotor_trim(&farm, &table, wind, rotor_speed, power, PitchBranch::Stall) else {
+        return Ok(());
+    };
     let controllers = controller_instances(s, Some(plant));
     let mut keep_or_set = |i: usize, name: &str, v: f64| {
         s.instance[i]

@@ -157,35 +157,51 @@ pub(super) fn report(plan: &SweepPlan, rows: &[Row]) -> String {
     // Pitch travel of each case's busiest turbine over its calmest (chatter shows as a ratio
     // far above 1 on an otherwise quiet row).
     let mut ratio: Option<(f64, usize)> = None;
-    for case in rows.iter().map(|r| r.case).collect::<std::collections::BTreeSet<_>>() {
+    for case in rows
+        .iter()
+        .map(|r| r.case)
+        .collect::<std::collections::BTreeSet<_>>()
+    {
         let travel: Vec<f64> = rows
             .iter()
             .filter(|r| r.case == case)
             .filter_map(|r| r.pitch_travel_deg_per_h)
             .collect();
-        let (lo, hi) = travel
-            .iter()
-            .fold((f64::INFINITY, 0.0f64), |(lo, hi), &t| (lo.min(t), hi.max(t)));
+        let (lo, hi) = travel.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &t| {
+            (lo.min(t), hi.max(t))
+        });
         if travel.len() > 1 && lo > 0.0 && ratio.is_none_or(|(r, _)| hi / lo > r) {
             ratio = Some((hi / lo, case));
         }
     }
     s.push_str(&match ratio {
-        Some((r, case)) => format!("| pitch travel, busiest / calmest turbine | {r:.4} | {case} | - |\n"),
+        Some((r, case)) => {
+            format!("| pitch travel, busiest / calmest turbine | {r:.4} | {case} | - |\n")
+        }
         None => "| pitch travel, busiest / calmest turbine | - | - | - |\n".to_string(),
     });
     // Violations: rows outside a limit, by limit.
     let rated = plant_model::reference::RATED_POWER / 1e6;
-    let count = |f: &dyn Fn(&Row) -> bool| rows.iter().filter(|r| r.turbine.is_some() && f(r)).count();
+    let count =
+        |f: &dyn Fn(&Row) -> bool| rows.iter().filter(|r| r.turbine.is_some() && f(r)).count();
     s.push_str("\n| limit | rows violating |\n| --- | ---: |\n");
     for (what, n) in [
-        ("generator speed range".to_string(), count(&|r| r.speed_margin_rpm.is_some_and(|m| m < 0.0))),
-        ("Table 1 inputs and rates".to_string(), count(&|r| r.worst_input_margin.is_some_and(|m| m < 0.0))),
+        (
+            "generator speed range".to_string(),
+            count(&|r| r.speed_margin_rpm.is_some_and(|m| m < 0.0)),
+        ),
+        (
+            "Table 1 inputs and rates".to_string(),
+            count(&|r| r.worst_input_margin.is_some_and(|m| m < 0.0)),
+        ),
         (
             format!("electrical power <= rated ({rated} MW)"),
             count(&|r| r.power_max_mw.is_some_and(|p| p > rated)),
         ),
-        ("fallbacks = 0".to_string(), count(&|r| r.fallbacks.is_some_and(|f| f > 0.0))),
+        (
+            "fallbacks = 0".to_string(),
+            count(&|r| r.fallbacks.is_some_and(|f| f > 0.0)),
+        ),
     ] {
         s.push_str(&format!("| {what} | {n} |\n"));
     }

@@ -49,12 +49,17 @@ impl TurbineController {
         } else {
             return None;
         }
-        let toward = |from: f64, to: f64, rate: f64| from + (to - from).clamp(-rate * ts, rate * ts);
+        let toward =
+            |from: f64, to: f64, rate: f64| from + (to - from).clamp(-rate * ts, rate * ts);
         let direction = self.direction_filtered.unwrap_or(0.0);
         let c = Commands {
             pitch: toward(self.last.pitch, p.pitch_min, p.pitch_rate_max),
             generator_torque: toward(self.last.generator_torque, 0.0, p.torque_rate_max),
-            yaw: toward(self.last.yaw, direction.clamp(-p.yaw_max, p.yaw_max), p.yaw_rate_max),
+            yaw: toward(
+                self.last.yaw,
+                direction.clamp(-p.yaw_max, p.yaw_max),
+                p.yaw_rate_max,
+            ),
         };
         self.last = c;
         self.power_demand = 0.0;

@@ -361,7 +361,9 @@ impl TurbineController {
             }
             let c = self.follow_plan();
             let power = targets.power.min(self.params.rated_power);
-            let speed = self.last_generator_speed.unwrap_or(self.params.generator_speed_ref);
+            let speed = self
+                .last_generator_speed
+                .unwrap_or(self.params.generator_speed_ref);
             return Ok(self.apply(c, power, speed, None));
         }
         self.invalid_run = 0;

@@ -165,7 +165,11 @@ impl TurbineController {
             Some(share) => power.min(
                 share
                     * AVAILABLE_POWER_SHARE
-                    * available_power(&self.data, self.wind_filtered.unwrap_or(0.0).max(0.1), self.rotor_ref()),
+                    * available_power(
+                        &self.data,
+                        self.wind_filtered.unwrap_or(0.0).max(0.1),
+                        self.rotor_ref(),
+                    ),
             ),
             None => power,
         };
@@ -180,7 +184,8 @@ impl TurbineController {
         );
         let torque_at = |speed: f64| {
             if demand.is_finite() {
-                (demand / (eta * speed.max(p.generator_speed_min * 0.5))).clamp(torque_lo, torque_hi)
+                (demand / (eta * speed.max(p.generator_speed_min * 0.5)))
+                    .clamp(torque_lo, torque_hi)
             } else {
                 self.last.generator_torque.clamp(torque_lo, torque_hi)
             }
@@ -190,11 +195,7 @@ impl TurbineController {
         if let Some(rotor) = rotor.filter(|_| p.speed_guard) {
             // Over [t, t + T_s] the plant applies the previous command when it arrives one
             // sample late (`command_delay`), then the new one.
-            let held = [
-                self.last.pitch,
-                self.last.yaw,
-                self.last.generator_torque,
-            ];
+            let held = [self.last.pitch, self.last.yaw, self.last.generator_torque];
             let delayed = p.command_delay > 0;
             // The wind may move by `spread` before the command has acted: two RMS one-sample
             // changes per sample of prediction.
@@ -261,7 +262,11 @@ impl TurbineController {
             let bisect = |mut ok: f64, mut bad: f64, fails: &dyn Fn(Speeds) -> bool| {
                 for _ in 0..GUARD_BISECTIONS {
                     let mid = 0.5 * (ok + bad);
-                    if fails(end_speeds(mid, tau)) { bad = mid } else { ok = mid }
+                    if fails(end_speeds(mid, tau)) {
+                        bad = mid
+                    } else {
+                        ok = mid
+                    }
                 }
                 ok
             };
@@ -291,11 +296,7 @@ impl TurbineController {
         }
         // What the plant holds over the coming interval, for the bias filter at the next sample.
         let first = if p.command_delay > 0 {
-            [
-                self.last.pitch,
-                self.last.yaw,
-                self.last.generator_torque,
-            ]
+            [self.last.pitch, self.last.yaw, self.last.generator_torque]
         } else {
             [pitch, yaw, tau]
         };

@@ -127,7 +127,8 @@ impl TurbineController {
             for _ in 0..POWER_REDUCTIONS {
                 match trim(model, y, w_ref, wind, p) {
                     Ok(op) if (op.inputs[1] - direction).abs() <= yaw_lim => {
-                        let yaw = (op.inputs[1] - direction).abs() + TRIM_YAW_MARGIN_DEG.to_radians();
+                        let yaw =
+                            (op.inputs[1] - direction).abs() + TRIM_YAW_MARGIN_DEG.to_radians();
                         let at_yaw =
                             AVAILABLE_POWER_SHARE * available_power(data, wind * yaw.cos(), w_ref);
                         if at_yaw >= p {

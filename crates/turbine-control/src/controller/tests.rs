@@ -232,7 +232,8 @@ mod envelope {
             // 12 -> 16 m/s over 8 s, then held.
             let mut r = (f64::INFINITY, 0.0f64, 0.0f64);
             for k in 1..=128 {
-                tb.plant.set_wind(constant(12.0 + 0.5 * f64::from(k.min(8))));
+                tb.plant
+                    .set_wind(constant(12.0 + 0.5 * f64::from(k.min(8))));
                 let s = run(&mut tb, 1, &HOLD);
                 r = (r.0.min(s.0), r.1.max(s.1), r.2.max(s.2));
             }
@@ -288,7 +289,11 @@ mod envelope {
             let d = tb.controller.diagnostics();
             if d.cut_out && cut_at.is_none() {
                 cut_at = Some(k);
-                assert!(d.events.iter().any(|e| e.contains("cut-out")), "{:?}", d.events);
+                assert!(
+                    d.events.iter().any(|e| e.contains("cut-out")),
+                    "{:?}",
+                    d.events
+                );
             }
         }
         let cut_at = cut_at.expect("no cut-out in 900 s of 27 m/s");
@@ -305,12 +310,19 @@ mod envelope {
             let d = tb.controller.diagnostics();
             if !d.cut_out && resumed.is_none() {
                 resumed = Some(k);
-                assert!(d.events.iter().any(|e| e.contains("resuming")), "{:?}", d.events);
+                assert!(
+                    d.events.iter().any(|e| e.contains("resuming")),
+                    "{:?}",
+                    d.events
+                );
             }
         }
         let resumed = resumed.expect("never resumed");
         // (27 - 20) / (27 - 14) of the window.
-        assert!((320..=330).contains(&resumed), "resumed after {resumed} samples");
+        assert!(
+            (320..=330).contains(&resumed),
+            "resumed after {resumed} samples"
+        );
         let speed = tb.outputs().generator_speed / RPM;
         assert!(
             (GENERATOR_SPEED_MIN_RPM..=GENERATOR_SPEED_MAX_RPM).contains(&speed),
