@@ -97,6 +97,10 @@ pub(super) fn speed_margin_figure(
     Ok(())
 }
 
+/// Relative input margins above minus this count as kept (floating-point rounding of a rate
+/// exactly at its limit).
+pub const INPUT_MARGIN_TOLERANCE: f64 = 1e-9;
+
 /// The summary's text: the matrix, and the worst case of each limit.
 pub(super) fn report(plan: &SweepPlan, rows: &[Row]) -> String {
     let mut s = format!(
@@ -192,7 +196,11 @@ pub(super) fn report(plan: &SweepPlan, rows: &[Row]) -> String {
         ),
         (
             "Table 1 inputs and rates".to_string(),
-            count(&|r| r.worst_input_margin.is_some_and(|m| m < 0.0)),
+            // (Rounding: a rate exactly at its limit gives -2e-16.)
+            count(&|r| {
+                r.worst_input_margin
+                    .is_some_and(|m| m < -INPUT_MARGIN_TOLERANCE)
+            }),
         ),
         (
             format!("electrical power <= rated ({rated} MW)"),

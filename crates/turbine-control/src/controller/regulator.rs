@@ -37,7 +37,7 @@ pub const SPEED_DROOP_START: f64 = 0.97;
 /// than a gust, faster than the wake and the schedule drift).
 const SPEED_BIAS_GAIN: f64 = 0.02;
 /// Wind uncertainty the guard covers, in RMS one-sample wind changes.
-const GUARD_WIND_SIGMAS: f64 = 2.0;
+const GUARD_WIND_SIGMAS: f64 = 3.0;
 /// Wind uncertainty the torque covers, so that the power sampled at the end of the interval is
 /// at most the demand.
 const POWER_WIND_SIGMAS: f64 = 2.0;
@@ -53,6 +53,8 @@ const TORQUE_ITERATIONS: usize = 3;
 /// The RMS one-sample wind change assumed before any is measured, as a share of the wind (that
 /// of TI 0.10 at L = 170 m, 14 m/s, over 1 s; the filter replaces it within a minute).
 const WIND_STEP_PRIOR: f64 = 0.04;
+/// Samples of recovery (pitch back at its rate limit) the guard's low-side check looks ahead.
+const GUARD_RECOVERY: usize = 3;
 /// Euler sub-steps per sample of the guard's rotor-speed prediction.
 const GUARD_SUBSTEPS: usize = 4;
 /// Bisections of the guard's pitch interval (2^-20 of at most 16 deg: far below a millidegree).
@@ -83,18 +85,40 @@ impl TurbineController {
     /// Generator speed [rad/s] after holding each `(pitch, yaw, torque)` for one sample, from
     /// `rotor`.
     fn predict_generator_speed(&self, rotor: &RotorState, segments: &[[f64; 3]]) -> f64 {
+        self.predict_speeds(rotor, segments, segments.len()).0
+    }
+
+    /// As [`Self::predict_generator_speed`], with the lowest speed at the ends of the segments
+    /// from `first` on: (speed at the end of segment `first`, that lowest speed) [rad/s].
+    fn predict_speeds(
+        &self,
+        rotor: &RotorState,
+        segments: &[[f64; 3]],
+        first: usize,
+    ) -> (f64, f64) {
         let r = &self.data.params.rotor;
         let n = r.gearbox_ratio;
         let dt = self.params.sample_time / GUARD_SUBSTEPS as f64;
         let bias = self.speed_bias / n;
         let mut w = rotor.generator_speed / n;
-        for &[pitch, yaw, torque] in segments {
+        let (mut at_first, mut lowest) = (f64::NAN, f64::INFINITY);
+        for (k, &[pitch, yaw, torque]) in segments.iter().enumerate() {
             for _ in 0..GUARD_SUBSTEPS {
                 let (_, q) = self.data.rotor(rotor.relative_wind, w, pitch, yaw);
                 w = (w + dt * ((q - n * torque) / r.drivetrain_inertia + bias)).max(1e-3);
             }
+            if k + 1 == first.max(1) {
+                at_first = w * n;
+            }
+            if k + 1 >= first.max(1) {
+                lowest = lowest.min(w * n);
+            }
         }
-        w * n
+        if at_first.is_nan() {
+            at_first = w * n;
+            lowest = lowest.min(at_first);
+        }
+        (at_first, lowest)
     }
 
     /// Learns the prediction's acceleration bias from the speed measured now and the one
@@ -214,26 +238,41 @@ impl TurbineController {
                 at_wind(power_spread),
             ];
             // (nominal, lowest, highest) generator speed when the new command has acted, and
-            // the highest for the torque.
+            // the highest for the torque. The lowest is that of the new command followed by the
+            // fastest recovery (the pitch back toward `pitch_max` at its rate limit for
+            // `GUARD_RECOVERY` samples): a pitch deep in stall that only brakes the rotor after
+            // the interval it was checked over must not be allowed.
             let end_speeds = |pitch: f64, tau: f64| {
                 let new = [pitch, yaw, tau];
-                let mut out = [0.0; 5];
-                for (o, r) in out.iter_mut().zip(&winds) {
-                    *o = if delayed {
-                        self.predict_generator_speed(r, &[held, new])
-                    } else {
-                        self.predict_generator_speed(r, &[new])
-                    };
+                let mut segments = Vec::with_capacity(2 + GUARD_RECOVERY);
+                if delayed {
+                    segments.push(held);
                 }
-                let high = out[1].max(out[2]).max(out[0]);
+                segments.push(new);
+                let first = segments.len();
+                for k in 1..=GUARD_RECOVERY {
+                    let recovering = (pitch + k as f64 * p.pitch_rate_max * ts).min(p.pitch_max);
+                    segments.push([recovering, yaw, tau]);
+                }
+                let mut end = [0.0; 5];
+                let mut low = [0.0; 3];
+                for (i, r) in winds.iter().enumerate() {
+                    if i < 3 {
+                        (end[i], low[i]) = self.predict_speeds(r, &segments, first);
+                    } else {
+                        end[i] = self.predict_generator_speed(r, &segments[..first]);
+                    }
+                }
+                let high = end[1].max(end[2]).max(end[0]);
                 (
-                    out[0],
-                    out[1].min(out[2]).min(out[0]),
-                    high,
-                    out[3].max(out[4]).max(high),
+                    low[0],
+                    low[1].min(low[2]).min(low[0]),
+                    high.max(end[0]),
+                    end[3].max(end[4]).max(high),
+                    end[0],
                 )
             };
-            type Speeds = (f64, f64, f64, f64);
+            type Speeds = (f64, f64, f64, f64, f64);
             // The nominal speed stays in the band the MPC plans in, the worst case inside the
             // range less a small margin.
             let band = [
@@ -244,14 +283,16 @@ impl TurbineController {
                 p.generator_speed_min * (1.0 + GUARD_HARD_MARGIN),
                 p.generator_speed_max * (1.0 - GUARD_HARD_MARGIN),
             ];
-            let too_fast = |(nominal, _, high, _): Speeds| nominal > band[1] || high > hard[1];
-            let too_slow = |(nominal, low, _, _): Speeds| nominal < band[0] || low < hard[0];
+            let too_fast = |(_, _, high, _, nominal): Speeds| nominal > band[1] || high > hard[1];
+            let too_slow = |(nominal, low, _, _, _): Speeds| nominal < band[0] || low < hard[0];
             // Power sampled when the torque has acted is at most the demand in the worst case.
             let torque_for = |pitch: f64, mut tau: f64| {
                 // `tau w_end(tau) = P / eta_g`: a fixed point (w_end changes by under 0.1 %
                 // of the torque's change), three iterations reach it to 1e-9.
                 for _ in 0..TORQUE_ITERATIONS {
-                    tau = torque_at(end_speeds(pitch, tau).3);
+                    // Not above the torque for the speed now: a decelerating rotor must not
+                    // be braked harder by the generator than the power needs.
+                    tau = torque_at(end_speeds(pitch, tau).3.max(wg));
                 }
                 tau
             };
