@@ -1,18 +1,21 @@
 //! The regulator: every command clipped to Table 1 (saturation and rate), the generator torque of
-//! eq (12), `tau_g = P / (eta_g w_g)`, and the speed guard.
+//! eq (12), `tau_g = P / (eta_g w_g)`, and the speed guard (docs/controller.md §8).
 //!
-//! * Demand: `P = min(P_target, 0.97 P_avail(V cos(gamma)))`, recomputed every sample from the
-//!   low-passed wind (no plateau held between schedule rebuilds), falling with the speed squared
-//!   below 97 % of the speed reference (which makes constant power stabilising).
-//! * Torque: `tau_g = P / (eta_g w_g(t + T_s))` with the generator speed predicted at the end of
-//!   the interval the torque is held over, so the electrical power sampled there is at most the
-//!   demand when the rotor accelerates.
+//! * Demand: `P = min(P_target, 0.996 P_rated, s 0.97 P_avail(V),
+//!   0.97 P_avail(V cos(gamma - phi)) (1 + 10 overspeed)) f(w_g)`, recomputed every sample from
+//!   the low-passed wind (no plateau held between schedule rebuilds); `s` the thrust reserve the
+//!   schedule keeps for the position; `f` falls with the speed squared below 97 % of the speed
+//!   reference and is 0 below the speed range (generator off line).
+//! * Torque: `tau_g = P / (eta_g w_g(t + T_s))` with the highest generator speed predicted at the
+//!   end of the interval the torque is held over (not below the speed now), so the electrical
+//!   power sampled there is at most the demand.
 //! * Speed guard: the rotor speed is predicted over the interval(s) until the new command has
 //!   acted (`J dw/dt = Q_aero(V_rel, w, beta, gamma) - N tau_g`, the plant's own rotor equation,
-//!   with the measured wind held); if it leaves the band the MPC plans in
-//!   (`[1 + m, 1 - m] x` the speed range, `m = speed_margin`), the pitch is moved, within its rate
-//!   limit, just far enough to stay inside. The MPC's linearisation cannot do this near 0 deg,
-//!   where `dCp/dbeta` is a tenth of its value at the trim pitch (docs/controller.md §11.2).
+//!   the measured wind held and spread by +-3 RMS one-sample changes); if it leaves the band the
+//!   MPC plans in (`[1 + m, 1 - m]` x the speed range) or, in the worst wind, the range less
+//!   0.5 %, the pitch is moved, within its rate limit, just far enough to stay inside. The MPC's
+//!   linearisation cannot do this near 0 deg, where `dCp/dbeta` is a tenth of its value at the
+//!   trim pitch.
 
 use crate::trim::available_power;
 
@@ -41,8 +44,9 @@ const GUARD_WIND_SIGMAS: f64 = 3.0;
 /// Wind uncertainty the torque covers, so that the power sampled at the end of the interval is
 /// at most the demand.
 const POWER_WIND_SIGMAS: f64 = 2.0;
-/// Share of rated power the demand stays below: the wind changes the torque cannot foresee
-/// (beyond `POWER_WIND_SIGMAS`) stay under rated.
+/// Share of rated power the demand stays below, per sample between measurement and effect (one
+/// under Gauss-Seidel, two with `command_delay = 1`): the wind changes the torque cannot foresee
+/// stay under rated.
 pub const POWER_HEADROOM: f64 = 0.004;
 /// Relative margin inside the speed range the guard's worst case keeps (0.5 %: 6 rpm).
 const GUARD_HARD_MARGIN: f64 = 0.005;
@@ -199,7 +203,7 @@ impl TurbineController {
         };
         let demand = (available * (1.0 + SPEED_POWER_GAIN * overspeed))
             .min(power)
-            .min(p.rated_power * (1.0 - POWER_HEADROOM))
+            .min(p.rated_power * (1.0 - POWER_HEADROOM * (1 + p.command_delay) as f64))
             * speed_factor;
         self.power_demand = demand;
         let (torque_lo, torque_hi) = (
@@ -221,8 +225,8 @@ impl TurbineController {
             // sample late (`command_delay`), then the new one.
             let held = [self.last.pitch, self.last.yaw, self.last.generator_torque];
             let delayed = p.command_delay > 0;
-            // The wind may move by `spread` before the command has acted: two RMS one-sample
-            // changes per sample of prediction.
+            // The wind may move by `spread` before the command has acted: `GUARD_WIND_SIGMAS`
+            // RMS one-sample changes, times sqrt(samples of prediction).
             let samples: f64 = if delayed { 2.0 } else { 1.0 };
             let sigma = self.wind_step_rms * samples.sqrt();
             let (spread, power_spread) = (GUARD_WIND_SIGMAS * sigma, POWER_WIND_SIGMAS * sigma);
