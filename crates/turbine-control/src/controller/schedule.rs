@@ -23,7 +23,7 @@ const POWER_STEP_FEASIBLE: f64 = 0.98;
 const POWER_STEP_NO_TRIM: f64 = 0.85;
 /// Share of the available power from which the planned operating point is kept through lulls
 /// (at or above it the rotor has little thrust to spare for the position).
-const THRUST_RESERVE_SHARE: f64 = 0.8;
+const THRUST_RESERVE_SHARE: f64 = 0.85;
 /// Bisections of the reachable sway range (2^-30 of the span: far below a millimetre).
 const REACH_BISECTIONS: usize = 30;
 
