@@ -1,7 +1,7 @@
 //! The regulator: every command clipped to Table 1 (saturation and rate), the generator torque of
 //! eq (12), `tau_g = P / (eta_g w_g)`, and the speed guard (docs/controller.md §8).
 //!
-//! * Demand: `P = min(P_target, 0.996 P_rated, s 0.97 P_avail(V),
+//! * Demand: `P = min(P_target, (1 - 0.004 (1 + delay)) P_rated, s 0.97 P_avail(V),
 //!   0.97 P_avail(V cos(gamma - phi)) (1 + 10 overspeed)) f(w_g)`, recomputed every sample from
 //!   the low-passed wind (no plateau held between schedule rebuilds); `s` the thrust reserve the
 //!   schedule keeps for the position; `f` falls with the speed squared below 97 % of the speed
