@@ -76,10 +76,10 @@ fn paper_preset_reproduces_the_case_study_within_the_bars() {
 /// The files of one model's study, and every sample of every run inside the limits: Table 1,
 /// the generator-speed range, rated power, no fallback.
 fn study_files_within_the_limits(dir: &Path) {
-    for f in [
-        "calibration.json",
-        "s1_setpoints.json",
-        "s2_setpoints.json",
+    // The calibration and the set-points are the preset's, written once, in its own folder.
+    let primary = !dir.to_string_lossy().ends_with("-reduced");
+    let preset_files = ["calibration.json", "s1_setpoints.json", "s2_setpoints.json"];
+    for f in preset_files.iter().filter(|_| primary).chain(&[
         "fig08_s1_sway.png",
         "fig09_s1_wind.png",
         "fig10_s1_contours.png",
@@ -88,7 +88,7 @@ fn study_files_within_the_limits(dir: &Path) {
         "fig13_s2_sway.png",
         "fig14_s2_contours.png",
         "fig15_s2_power.png",
-    ] {
+    ]) {
         let p = dir.join(f);
         assert!(
             p.metadata().map(|m| m.len() > 100).unwrap_or(false),
