@@ -1,7 +1,7 @@
 //! The regulator: every command clipped to Table 1 (saturation and rate), the generator torque of
 //! eq (12), `tau_g = P / (eta_g w_g)`, and the speed guard (docs/controller.md §8).
 //!
-//! * Demand: `P = min(P_target, (1 - 0.004 (1 + delay)) P_rated, s 0.97 P_avail(V),
+//! * Demand: `P = min(P_target, (1 - 0.004 (1 + 2 delay)) P_rated, s 0.97 P_avail(V),
 //!   0.97 P_avail(V cos(gamma - phi)) (1 + 10 overspeed)) f(w_g)`, recomputed every sample from
 //!   the low-passed wind (no plateau held between schedule rebuilds); `s` the thrust reserve the
 //!   schedule keeps for the position; `f` falls with the speed squared below 97 % of the speed
@@ -44,9 +44,10 @@ const GUARD_WIND_SIGMAS: f64 = 3.0;
 /// Wind uncertainty the torque covers, so that the power sampled at the end of the interval is
 /// at most the demand.
 const POWER_WIND_SIGMAS: f64 = 2.0;
-/// Share of rated power the demand stays below, per sample between measurement and effect (one
-/// under Gauss-Seidel, two with `command_delay = 1`): the wind changes the torque cannot foresee
-/// stay under rated.
+/// Share of rated power the demand stays below under Gauss-Seidel (three times it with
+/// `command_delay = 1`, where the wind has two samples to change before the torque acts, and
+/// twice the spread showed 0.2 % overshoots at TI 0.10): the wind changes the torque cannot
+/// foresee stay under rated.
 pub const POWER_HEADROOM: f64 = 0.004;
 /// Relative margin inside the speed range the guard's worst case keeps (0.5 %: 6 rpm).
 const GUARD_HARD_MARGIN: f64 = 0.005;
@@ -203,7 +204,7 @@ impl TurbineController {
         };
         let demand = (available * (1.0 + SPEED_POWER_GAIN * overspeed))
             .min(power)
-            .min(p.rated_power * (1.0 - POWER_HEADROOM * (1 + p.command_delay) as f64))
+            .min(p.rated_power * (1.0 - POWER_HEADROOM * (1 + 2 * p.command_delay) as f64))
             * speed_factor;
         self.power_demand = demand;
         let (torque_lo, torque_hi) = (
