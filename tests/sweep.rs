@@ -46,7 +46,9 @@ fn a_planned_sweep_run_case_by_case_collects_the_in_process_table() {
     let xargs = Command::new("sh")
         .arg("-c")
         .arg(format!(
-            "printf '3\\n1\\n2\\n0\\n' | xargs -P 2 -I K '{}' sweep --quiet --run-case '{}' K",
+            // (A replacement string no temporary path can contain: `-I K` once replaced the K
+            // of a random folder name.)
+            "printf '3\\n1\\n2\\n0\\n' | xargs -P 2 -I @CASE@ '{}' sweep --quiet --run-case '{}' @CASE@",
             exe.to_str().unwrap(),
             planned.display()
         ))

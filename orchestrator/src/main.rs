@@ -62,7 +62,7 @@ enum Cmd {
         seed: u32,
         /// The controllers' prediction models: the first is the study's (the paper's 15-state
         /// model by default), the others run the same study beside it (`<preset>-<model>/`).
-        #[arg(long, value_delimiter = ',', default_value = "floating15,reduced", value_parser = parse_model)]
+        #[arg(long, value_delimiter = ',', default_value = "floating15,reduced", value_parser = clap::builder::ValueParser::new(str::parse::<turbine_control::PredictionModelKind>))]
         models: Vec<turbine_control::PredictionModelKind>,
         /// Only errors from the FMUs' logs.
         #[arg(long)]
@@ -189,17 +189,6 @@ fn message(e: &anyhow::Error) -> String {
         }
     }
     text
-}
-
-/// A prediction model by name.
-fn parse_model(s: &str) -> Result<turbine_control::PredictionModelKind, String> {
-    match s {
-        "floating15" => Ok(turbine_control::PredictionModelKind::Floating15),
-        "reduced" => Ok(turbine_control::PredictionModelKind::Reduced),
-        _ => Err(format!(
-            "unknown prediction model '{s}' (known: floating15, reduced)"
-        )),
-    }
 }
 
 fn run(cmd: Cmd) -> anyhow::Result<()> {

@@ -16,6 +16,36 @@ pub enum PredictionModelKind {
     Floating15,
 }
 
+impl PredictionModelKind {
+    /// Every model.
+    pub const ALL: [PredictionModelKind; 2] = [Self::Reduced, Self::Floating15];
+
+    /// The model's name (as in serde and on command lines).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Reduced => "reduced",
+            Self::Floating15 => "floating15",
+        }
+    }
+}
+
+impl std::str::FromStr for PredictionModelKind {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        Self::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| {
+                let known: Vec<&str> = Self::ALL.iter().map(|m| m.name()).collect();
+                format!(
+                    "unknown prediction model '{s}' (known: {})",
+                    known.join(", ")
+                )
+            })
+    }
+}
+
 /// All controller parameters.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]

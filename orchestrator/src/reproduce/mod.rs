@@ -179,14 +179,6 @@ pub struct Options {
     pub models: Vec<turbine_control::PredictionModelKind>,
 }
 
-/// The folder suffix and results name of a prediction model.
-pub fn model_name(model: turbine_control::PredictionModelKind) -> &'static str {
-    match model {
-        turbine_control::PredictionModelKind::Reduced => "reduced",
-        turbine_control::PredictionModelKind::Floating15 => "floating15",
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

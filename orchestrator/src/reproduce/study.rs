@@ -128,7 +128,7 @@ pub fn reproduce(
             let (dir, result_name) = if k == 0 {
                 (dir.clone(), name.clone())
             } else {
-                let n = format!("{name}-{}", super::model_name(model));
+                let n = format!("{name}-{}", model.name());
                 (out.join(&n), n)
             };
             std::fs::create_dir_all(&dir).map_err(io(&dir))?;

@@ -292,10 +292,7 @@ pub fn case_scenario(
         // Under Jacobi a command reaches the plant one sample after the measurement it was
         // computed from: the controllers compensate it (docs/controller.md §11.1).
         for i in controller_instances(&s, plant_instance(&s)) {
-            s.instance[i]
-                .parameters
-                .entry("command_delay".to_string())
-                .or_insert_with(|| spanned(Value::Int(1)));
+            set_unless_given(&mut s, i, "command_delay", Value::Int(1));
         }
     }
     if let Some(t) = stop_time {
@@ -357,19 +354,30 @@ fn start_at_operating_point(s: &mut Scenario, plant: usize, wind: f64) -> Result
     let Ok(trim) = rotor_trim(&farm, &table, wind, rotor_speed, power, PitchBranch::Stall) else {
         return Ok(());
     };
-    let controllers = controller_instances(s, Some(plant));
-    let mut keep_or_set = |i: usize, name: &str, v: f64| {
-        s.instance[i]
-            .parameters
-            .entry(name.to_string())
-            .or_insert_with(|| spanned(Value::Real(v)));
-    };
-    keep_or_set(plant, "rotor.initial_rotor_speed", rotor_speed);
-    for i in controllers {
-        keep_or_set(i, "initial_pitch", trim.pitch);
-        keep_or_set(i, "initial_generator_torque", trim.generator_torque);
+    set_unless_given(
+        s,
+        plant,
+        "rotor.initial_rotor_speed",
+        Value::Real(rotor_speed),
+    );
+    for i in controller_instances(s, Some(plant)) {
+        set_unless_given(s, i, "initial_pitch", Value::Real(trim.pitch));
+        set_unless_given(
+            s,
+            i,
+            "initial_generator_torque",
+            Value::Real(trim.generator_torque),
+        );
     }
     Ok(())
+}
+
+/// Sets parameter `name` of instance `i` to `v` unless the base scenario gives it.
+fn set_unless_given(s: &mut Scenario, i: usize, name: &str, v: Value) {
+    s.instance[i]
+        .parameters
+        .entry(name.to_string())
+        .or_insert_with(|| spanned(v));
 }
 
 /// The turbine controllers of a scenario: the instances other than the plant that set

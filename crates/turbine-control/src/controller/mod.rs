@@ -174,7 +174,6 @@ pub struct TurbineController {
     active: usize,
     schedule_wind: f64,
     schedule_direction: f64,
-    schedule_power: f64,
     /// The share of the available power the schedule planned for when the positioning needed
     /// less than the target (`None`: the target, or all the wind gives).
     schedule_share: Option<f64>,
@@ -252,7 +251,6 @@ impl TurbineController {
             schedule_wind: f64::NAN,
             schedule_direction: f64::NAN,
             direction_filtered: None,
-            schedule_power: f64::NAN,
             schedule_share: None,
             target_y: f64::NAN,
             requested: None,

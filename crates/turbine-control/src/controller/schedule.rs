@@ -219,7 +219,6 @@ impl TurbineController {
             }
         }
         self.schedule_wind = wind;
-        self.schedule_power = power;
         // The share of the available power the positioning leaves (when it left less than the
         // target, or when the rotor works near what the wind gives), so that the demand follows
         // the wind at that share: in a lull the rotor keeps its thrust coefficient, and with it
