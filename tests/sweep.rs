@@ -180,3 +180,42 @@ fn the_envelope_sweep_has_no_violation() {
         assert!(num(r, "time_to_target_s") <= 900.0, "{r:?}");
     }
 }
+
+/// The two cases of the full envelope (1 h, TI 0.10, Jacobi) that broke a limit before the speed
+/// guard's worst case started from the highest recent wind and the target's reachability was
+/// judged in a design wind: 22 m/s, seed 3 (a waked inflow dipping 19.7 -> 12.5 -> 16.4 m/s for
+/// one sample took turbine 3 to 1210 rpm) and 10 m/s, 10 deg, seed 1 (turbine 2 never reached its
+/// -89 m target: the target was clipped in every lull and restored after it). Both now keep
+/// every limit; the second's turbine 2 reaches its target late (the one open gap of the
+/// envelope, docs/controller.md §8.1), and the time it reports is measured from the request.
+#[test]
+#[ignore = "slow tier: 2 one-hour cases (scripts/test.sh runs it)"]
+fn the_envelopes_former_failures_keep_every_limit() {
+    require_fmus();
+    let tmp = tempfile::tempdir().unwrap();
+    let base = root().join("scenarios/paper_1x3_fixed_targets.toml");
+    for (wind, direction, seed) in [("22", "0", "3"), ("10", "10", "1")] {
+        let out = tmp.path().join(format!("w{wind}"));
+        ok(orchestrator()
+            .args(["sweep", "--base", base.to_str().unwrap()])
+            .args(["--wind", wind, "--direction", direction, "--seed", seed])
+            .args(["--ti", "0.10", "--algorithm", "jacobi"])
+            .args(["--stop-time", "3600", "--jobs", "1", "--quiet"])
+            .args(["--out", out.to_str().unwrap()]));
+        let mut reader = csv::Reader::from_path(out.join("sweep.csv")).unwrap();
+        let header: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
+        let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+        let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
+        assert_eq!(rows.len(), 3, "one case x 3 turbines");
+        let num = |r: &csv::StringRecord, c: &str| -> f64 { r[col(c)].parse().unwrap() };
+        for r in &rows {
+            assert!(num(r, "speed_margin_rpm") >= 0.0, "speed: {r:?}");
+            assert!(num(r, "worst_input_margin") >= -1e-9, "inputs: {r:?}");
+            assert!(num(r, "power_max_MW") <= 5.0, "power: {r:?}");
+            assert_eq!(num(r, "fallbacks"), 0.0, "{r:?}");
+            assert_eq!(&r[col("reached")], "1", "{r:?}");
+            // Measured from the request, not from the last time a clip moved the target.
+            assert!(num(r, "time_to_target_s") >= 300.0, "{r:?}");
+        }
+    }
+}

@@ -116,6 +116,10 @@ fmi2_export::variables! {
             [unit("m", None), depends_on(inputs()),
              describe("Target y after clipping to the reachable range")],
             get(|m| m.diagnostics().map(|d| d.target_y).filter(|y| y.is_finite()).unwrap_or(m.targets.y));
+        TARGET_Y_REQUESTED = 139, "target_y_requested", Real, Output, Discrete,
+            [unit("m", None), depends_on(inputs()),
+             describe("Target y the controller works toward before clipping (the target_y input; the start position before start_delay)")],
+            get(|m| m.diagnostics().map(|d| d.target_y_requested).filter(|y| y.is_finite()).unwrap_or(m.targets.y));
         POWER_TARGET_USED = 36, "power_target_used", Real, Output, Discrete,
             [unit("W", Some("MW")), depends_on(inputs()),
              describe("Power target after limiting to the available power")],

@@ -200,8 +200,13 @@ struct Turbine {
     sum_y: f64,
     n: u64,
     last: (f64, f64, f64),
-    /// Arrival at the last target the controller used, from when it began to use it.
+    /// Arrival at the last target the controller used, from when the target it was asked for
+    /// last changed.
     tracker: Option<farm_metrics::Tracker>,
+    /// The requested target of the tracker and the positions `(t, y)` since its start: when
+    /// only the used target moves (the controller clipped the same request differently), the
+    /// arrival is measured again from that start.
+    tracked_since: Option<(f64, Vec<(f64, f64)>)>,
     margins: Vec<(String, f64, f64)>,
     /// The limits of the turbine's controller, in display units.
     limits: Limits,
@@ -230,6 +235,7 @@ struct Ctl {
     torque: usize,
     fallbacks: Option<usize>,
     target: Option<usize>,
+    requested: Option<usize>,
     cut_out: Option<usize>,
 }
 
@@ -282,6 +288,7 @@ impl FarmSummary {
                     torque: plan.read(&format!("{c}.generator_torque"))?,
                     fallbacks: plan.read(&format!("{c}.fallback_count")),
                     target: plan.read(&format!("{c}.target_y_used")),
+                    requested: plan.read(&format!("{c}.target_y_requested")),
                     cut_out: plan.read(&format!("{c}.cut_out")),
                     name: c,
                 })
@@ -298,6 +305,7 @@ impl FarmSummary {
                 n: 0,
                 last: (0.0, 0.0, 0.0),
                 tracker: None,
+                tracked_since: None,
                 margins: margins(limits.as_ref()),
                 limits: limits.unwrap_or(Limits::NONE).display(),
                 torque_max: limits.map_or(f64::NAN, |l| l.torque_max),
@@ -373,18 +381,36 @@ impl Observer for FarmSummary {
                     tb.cut_out_time += dt;
                 }
                 tb.cut_out = cut_out;
-                // A new target starts a new measurement, from now.
+                // A new request starts a new measurement, from now; a new clip of the same
+                // request measures again from the request's start.
                 let target = c.target.map_or(f64::NAN, |s| bus[s]);
+                let requested = c.requested.map_or(target, |s| bus[s]);
                 if target.is_finite()
                     && tb
                         .tracker
                         .as_ref()
                         .is_none_or(|tr| (target - tr.target()).abs() > 1e-9)
                 {
-                    tb.tracker = Some(farm_metrics::Tracker::new(target, self.band, t));
+                    let same_request = tb
+                        .tracked_since
+                        .as_ref()
+                        .is_some_and(|(r, _)| (requested - r).abs() <= 1e-9);
+                    if !same_request {
+                        tb.tracked_since = Some((requested, Vec::new()));
+                    }
+                    let history = tb.tracked_since.as_ref().map_or(&[][..], |h| &h.1[..]);
+                    let start = history.first().map_or(t, |s| s.0);
+                    let mut tracker = farm_metrics::Tracker::new(target, self.band, start);
+                    for &(ts, ys) in history {
+                        tracker.push(ts, ys);
+                    }
+                    tb.tracker = Some(tracker);
                 }
                 if let Some(tr) = &mut tb.tracker {
                     tr.push(t, y);
+                }
+                if let Some((_, history)) = &mut tb.tracked_since {
+                    history.push((t, y));
                 }
                 let l = &tb.limits;
                 let cmd = [bus[c.pitch], bus[c.yaw], bus[c.torque]];

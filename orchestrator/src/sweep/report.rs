@@ -101,6 +101,10 @@ pub(super) fn speed_margin_figure(
 /// exactly at its limit).
 pub const INPUT_MARGIN_TOLERANCE: f64 = 1e-9;
 
+/// Time after the start delay within which a target counts as reached in time [s] (the
+/// robust-control envelope's requirement).
+pub const ARRIVAL_DEADLINE_S: f64 = 900.0;
+
 /// The summary's text: the matrix, and the worst case of each limit.
 pub(super) fn report(plan: &SweepPlan, rows: &[Row]) -> String {
     let mut s = format!(
@@ -209,6 +213,10 @@ pub(super) fn report(plan: &SweepPlan, rows: &[Row]) -> String {
         (
             "fallbacks = 0".to_string(),
             count(&|r| r.fallbacks.is_some_and(|f| f > 0.0)),
+        ),
+        (
+            format!("target reached within {ARRIVAL_DEADLINE_S:.0} s of the start delay"),
+            count(&|r| r.time_to_target_s.is_some_and(|t| t > ARRIVAL_DEADLINE_S)),
         ),
     ] {
         s.push_str(&format!("| {what} | {n} |\n"));

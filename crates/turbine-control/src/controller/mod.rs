@@ -26,6 +26,15 @@ pub use regulator::{AVAILABLE_POWER_SHARE, MIN_POWER_TARGET, POWER_HEADROOM, SPE
 
 /// Rebuild the schedule when the low-passed wind direction drifts by more than this \[deg].
 pub const RESCHEDULE_DIRECTION_DEG: f64 = 2.0;
+
+/// Integral time of the sway reference's correction [s] (slower than the platform's sway
+/// response, so that it does not ring with it).
+const SWAY_BIAS_TIME: f64 = 200.0;
+/// Sway error [m] within which the correction integrates (near the target, not in transit).
+const SWAY_BIAS_BAND: f64 = 5.0;
+/// Largest correction of the sway reference [m].
+const SWAY_BIAS_MAX: f64 = 5.0;
+
 use schedule::SchedulePoint;
 
 use crate::ControlError;
@@ -154,6 +163,9 @@ pub struct Diagnostics {
     pub schedule_index: usize,
     /// Target sway actually used (after clipping to the reachable range) \[m].
     pub target_y: f64,
+    /// Target sway the controller works toward before clipping: the `target_y` input, or the
+    /// start position while it holds it before the start delay \[m].
+    pub target_y_requested: f64,
     /// Power target actually used \[W].
     pub power_target: f64,
     /// Samples so far at which the speed guard overrode the MPC's pitch.
@@ -177,7 +189,19 @@ pub struct TurbineController {
     /// The share of the available power the schedule planned for when the positioning needed
     /// less than the target (`None`: the target, or all the wind gives).
     schedule_share: Option<f64>,
+    /// The schedule plans below rated power.
+    below_rated: bool,
     target_y: f64,
+    /// The target the controller reports as used [m offset]: the requested one clipped to the
+    /// range reachable at the design wind (`schedule::REACH_WIND_TIME` mean less one standard
+    /// deviation), with the requested offset it was clipped from.
+    reported_target: Option<schedule::ReportedTarget>,
+    /// Integral correction of the MPC's sway reference [m] and the requested target offset it
+    /// was learnt for (see [`Self::update_sway_bias`]).
+    sway_bias: (f64, f64),
+    /// Slow mean and variance of the low-passed wind speed and direction, for the
+    /// reachability's design wind.
+    reach_wind: Option<[f64; 4]>,
     requested: Option<Targets>,
     start_y: Option<f64>,
     wind_filtered: Option<f64>,
@@ -201,8 +225,9 @@ pub struct TurbineController {
     speed_bias: f64,
     /// RMS of the one-sample change of the measured wind [m/s].
     wind_step_rms: f64,
-    /// The last valid wind measurement [m/s].
-    last_wind: Option<f64>,
+    /// The last valid wind measurements, oldest first (at most
+    /// `regulator::GUARD_WIND_HISTORY`) [m/s].
+    recent_winds: std::collections::VecDeque<f64>,
     /// The last valid generator speed measurement [rad/s].
     last_generator_speed: Option<f64>,
     /// The winds of the cut-out window, oldest first, and their sum.
@@ -253,6 +278,10 @@ impl TurbineController {
             direction_filtered: None,
             schedule_share: None,
             target_y: f64::NAN,
+            reported_target: None,
+            sway_bias: (0.0, f64::NAN),
+            below_rated: false,
+            reach_wind: None,
             requested: None,
             rated_clip_reported: None,
             guard_samples: 0,
@@ -262,7 +291,7 @@ impl TurbineController {
             predicted_speed: None,
             speed_bias: 0.0,
             wind_step_rms: 0.0,
-            last_wind: None,
+            recent_winds: std::collections::VecDeque::new(),
             start_y: None,
             wind_filtered: None,
             last: initial,
@@ -270,7 +299,12 @@ impl TurbineController {
             plan_index: 0,
             invalid_run: 0,
             posterior: None,
-            diag: Diagnostics::default(),
+            // Before the first step the FMU reports the targets it was given.
+            diag: Diagnostics {
+                target_y: f64::NAN,
+                target_y_requested: f64::NAN,
+                ..Diagnostics::default()
+            },
             power_demand: f64::NAN,
             yaw_power_limit: f64::INFINITY,
         })
@@ -294,6 +328,27 @@ impl TurbineController {
     /// The commands currently applied.
     pub fn commands(&self) -> Commands {
         self.last
+    }
+
+    /// The sway reference's integral correction: the MPC's prediction misses part of what holds
+    /// the platform in a turbulent, yawed or waked inflow (the trim is taken in the low-passed
+    /// wind; thrust and power act through nonlinear means), which left it 2-4 m short of
+    /// targets near the edge of the reachable range. A slow integral of the sway error near the
+    /// target shifts the reference until the mean error is gone. It restarts with a new
+    /// request and holds while a lull clips the target.
+    fn update_sway_bias(&mut self, y_off: f64, holding: bool) -> f64 {
+        let used = self.reported_target.map_or(self.target_y, |r| r.used);
+        let requested = self.reported_target.map_or(self.target_y, |r| r.requested);
+        let (bias, learnt_for) = self.sway_bias;
+        let mut bias = if learnt_for == requested { bias } else { 0.0 };
+        let error = self.target_y - y_off;
+        let lull = used != self.target_y;
+        if !holding && !lull && error.abs() < SWAY_BIAS_BAND {
+            bias = (bias + error * self.params.sample_time / SWAY_BIAS_TIME)
+                .clamp(-SWAY_BIAS_MAX, SWAY_BIAS_MAX);
+        }
+        self.sway_bias = (bias, requested);
+        bias
     }
 
     fn rotor_ref(&self) -> f64 {
@@ -390,6 +445,7 @@ impl TurbineController {
             None => m.wind_direction,
         };
         self.direction_filtered = Some(direction);
+        let design = self.update_design_wind(wf, direction);
         if let Some(c) = self.cut_out_sample(t, m) {
             self.diag.solve_time = started.elapsed().as_secs_f64();
             return Ok(c);
@@ -420,12 +476,17 @@ impl TurbineController {
                     .max(y_off.min(1e9))
             };
             self.schedule_direction = direction;
-            self.model.set_wind_direction(direction);
-            self.data.wind_direction = direction;
-            self.reschedule(from, &effective, wf.max(3.0))?;
+            self.set_wind_direction(direction);
+            let design = schedule::DesignWind {
+                speed: design.speed.max(3.0),
+                ..design
+            };
+            self.reschedule(from, &effective, wf.max(3.0), design)?;
             self.requested = Some(effective);
         }
-        self.diag.target_y = self.target_y + self.neutral[1];
+        self.diag.target_y =
+            self.reported_target.map_or(self.target_y, |r| r.used) + self.neutral[1];
+        self.diag.target_y_requested = effective.y;
         // Measured deviations of the active point.
         let l = self.model.layout();
         let new_active = self.nearest(y_off);
@@ -442,6 +503,7 @@ impl TurbineController {
             self.active = new_active;
         }
         let target_op = self.schedule.last().expect("non-empty").op.clone();
+        let sway_bias = self.update_sway_bias(y_off, holding);
         let pt = &mut self.schedule[self.active];
         let op = &pt.op;
         let meas_abs = [m.x - self.neutral[0], y_off, m.vx, m.vy, m.rotor_speed];
@@ -492,7 +554,7 @@ impl TurbineController {
             wind: wf - op.wind,
             pitch_prev: self.last.pitch - op.inputs[0],
             yaw_prev: self.last.yaw - op.inputs[1],
-            y_ref: self.target_y - op.state[l.y],
+            y_ref: self.target_y + sway_bias - op.state[l.y],
             speed_ref: p.generator_speed_ref - self.model.generator_speed(&op.state),
             input_ref: [
                 target_op.inputs[0] - op.inputs[0],

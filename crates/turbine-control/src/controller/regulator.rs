@@ -11,7 +11,8 @@
 //!   power sampled there is at most the demand.
 //! * Speed guard: the rotor speed is predicted over the interval(s) until the new command has
 //!   acted (`J dw/dt = Q_aero(V_rel, w, beta, gamma) - N tau_g`, the plant's own rotor equation,
-//!   the measured wind held and spread by +-3 RMS one-sample changes); if it leaves the band the
+//!   the measured wind held and spread by +-3 RMS one-sample changes, the high side from the
+//!   highest of the last three measurements); if it leaves the band the
 //!   MPC plans in (`[1 + m, 1 - m]` x the speed range) or, in the worst wind, the range less
 //!   0.5 %, the pitch is moved, within its rate limit, just far enough to stay inside. The MPC's
 //!   linearisation cannot do this near 0 deg, where `dCp/dbeta` is a tenth of its value at the
@@ -58,6 +59,12 @@ const TORQUE_ITERATIONS: usize = 3;
 /// The RMS one-sample wind change assumed before any is measured, as a share of the wind (that
 /// of TI 0.10 at L = 170 m, 14 m/s, over 1 s; the filter replaces it within a minute).
 const WIND_STEP_PRIOR: f64 = 0.04;
+/// Measured winds whose highest the guard's high worst case starts from (the last three): a single sample
+/// far off the others (waked inflow under high turbulence jumps by 7 m/s for one sample) must not
+/// set a pitch that overspeeds the rotor when the wind returns.
+pub(super) const GUARD_WIND_HISTORY: usize = 3;
+/// Winds, evenly spaced over the guard's worst-case range, its prediction is checked at.
+const GUARD_WIND_POINTS: usize = 7;
 /// Samples of recovery (pitch back at its rate limit) the guard's low-side check looks ahead.
 const GUARD_RECOVERY: usize = 3;
 /// Euler sub-steps per sample of the guard's rotor-speed prediction.
@@ -130,7 +137,7 @@ impl TurbineController {
     /// predicted for now at the last sample (wake, cross-wind and model errors the rotor
     /// equation does not see).
     pub(super) fn update_speed_bias(&mut self, measured: f64, wind: f64) {
-        match self.last_wind {
+        match self.recent_winds.back().copied() {
             Some(previous) => {
                 let step2 = (wind - previous).powi(2);
                 let ms = self.wind_step_rms.powi(2);
@@ -138,7 +145,10 @@ impl TurbineController {
             }
             None => self.wind_step_rms = WIND_STEP_PRIOR * wind.abs(),
         }
-        self.last_wind = Some(wind);
+        self.recent_winds.push_back(wind);
+        while self.recent_winds.len() > GUARD_WIND_HISTORY {
+            self.recent_winds.pop_front();
+        }
         if let Some(predicted) = self.predicted_speed.take() {
             let error = (measured - predicted) / self.params.sample_time;
             self.speed_bias += SPEED_BIAS_GAIN * (error - self.speed_bias);
@@ -186,23 +196,28 @@ impl TurbineController {
         // Below rated the demand rises with the speed above the reference, so that the torque,
         // not the pitch, takes up a gust: the rotor stays on its trim pitch instead of
         // chattering between 0 deg and stall to shed the share it was not asked for.
+        // Below rated the demand rises with the speed above the reference, so that the torque,
+        // not the pitch, takes up a gust: the rotor stays on its trim pitch instead of
+        // chattering between 0 deg and stall to shed the share it was not asked for.
         let overspeed = (wg / p.generator_speed_ref - 1.0).max(0.0);
         // Where the schedule had to plan for less than the target (a yawed rotor that must keep
         // its thrust to hold the position), the demand keeps that share of the available power
         // as the wind changes.
-        let power = match self.schedule_share {
-            Some(share) => power.min(
+        let reserve = match self.schedule_share {
+            Some(share) => {
                 share
                     * AVAILABLE_POWER_SHARE
                     * available_power(
                         &self.data,
                         self.wind_filtered.unwrap_or(0.0).max(0.1),
                         self.rotor_ref(),
-                    ),
-            ),
-            None => power,
+                    )
+            }
+            None => f64::INFINITY,
         };
-        let demand = (available * (1.0 + SPEED_POWER_GAIN * overspeed))
+        // The overspeed term acts on what the wind gives, so that it also lifts a demand held
+        // at the thrust reserve; the power target and rated power still cap it.
+        let demand = (available.min(reserve) * (1.0 + SPEED_POWER_GAIN * overspeed))
             .min(power)
             .min(p.rated_power * (1.0 - POWER_HEADROOM * (1 + 2 * p.command_delay) as f64))
             * speed_factor;
@@ -235,16 +250,22 @@ impl TurbineController {
                 relative_wind: [rotor.relative_wind[0] + dv, rotor.relative_wind[1]],
                 ..rotor
             };
-            let winds = [
-                at_wind(0.0),
-                at_wind(-spread),
-                at_wind(spread),
-                at_wind(-power_spread),
-                at_wind(power_spread),
-            ];
-            // (nominal, lowest, highest) generator speed when the new command has acted, and
-            // the highest for the torque. The lowest is that of the new command followed by the
-            // fastest recovery (the pitch back toward `pitch_max` at its rate limit for
+            // The worst cases span the wind from the measurement less the spread to the highest
+            // of the recent measurements plus the spread (after a one-sample dip the wind
+            // returns). On the stall side the aerodynamic torque at a fixed pitch peaks inside
+            // that range (Cp falls steeply with the tip-speed ratio), so it is sampled through,
+            // not only at its ends.
+            let now = self.recent_winds.back().copied().unwrap_or(0.0);
+            let recent_hi = self.recent_winds.iter().fold(now, |hi, &v| hi.max(v));
+            let (lo, hi) = (-spread, recent_hi - now + spread);
+            let worst: Vec<RotorState> = (0..GUARD_WIND_POINTS)
+                .map(|i| at_wind(lo + (hi - lo) * i as f64 / (GUARD_WIND_POINTS - 1) as f64))
+                .collect();
+            let nominal = at_wind(0.0);
+            let power_winds = [at_wind(-power_spread), at_wind(power_spread)];
+            // (nominal lowest, lowest, highest, highest for the torque, nominal) generator speed
+            // when the new command has acted. The lowest is that of the new command followed by
+            // the fastest recovery (the pitch back toward `pitch_max` at its rate limit for
             // `GUARD_RECOVERY` samples): a pitch deep in stall that only brakes the rotor after
             // the interval it was checked over must not be allowed.
             let end_speeds = |pitch: f64, tau: f64| {
@@ -259,23 +280,17 @@ impl TurbineController {
                     let recovering = (pitch + k as f64 * p.pitch_rate_max * ts).min(p.pitch_max);
                     segments.push([recovering, yaw, tau]);
                 }
-                let mut end = [0.0; 5];
-                let mut low = [0.0; 3];
-                for (i, r) in winds.iter().enumerate() {
-                    if i < 3 {
-                        (end[i], low[i]) = self.predict_speeds(r, &segments, first);
-                    } else {
-                        end[i] = self.predict_generator_speed(r, &segments[..first]);
-                    }
+                let (end_nominal, low_nominal) = self.predict_speeds(&nominal, &segments, first);
+                let (mut high, mut low) = (end_nominal, low_nominal);
+                for r in &worst {
+                    let (end, lowest) = self.predict_speeds(r, &segments, first);
+                    high = high.max(end);
+                    low = low.min(lowest);
                 }
-                let high = end[1].max(end[2]).max(end[0]);
-                (
-                    low[0],
-                    low[1].min(low[2]).min(low[0]),
-                    high.max(end[0]),
-                    end[3].max(end[4]).max(high),
-                    end[0],
-                )
+                let power_high = power_winds.iter().fold(high, |h, r| {
+                    h.max(self.predict_generator_speed(r, &segments[..first]))
+                });
+                (low_nominal, low, high, power_high, end_nominal)
             };
             type Speeds = (f64, f64, f64, f64, f64);
             // The nominal speed stays in the band the MPC plans in, the worst case inside the
@@ -323,10 +338,17 @@ impl TurbineController {
                     bisect(pitch_lo, pitch, &too_fast)
                 }
             } else if too_slow(predicted) {
-                if too_slow(end_speeds(pitch_hi, tau)) {
+                let raised = if too_slow(end_speeds(pitch_hi, tau)) {
                     pitch_hi
                 } else {
                     bisect(pitch_hi, pitch, &too_slow)
+                };
+                // An overspeed is the worse of the two: the pitch is raised only as far as the
+                // high side allows.
+                if too_fast(end_speeds(raised, tau)) {
+                    bisect(pitch, raised, &too_fast)
+                } else {
+                    raised
                 }
             } else {
                 pitch

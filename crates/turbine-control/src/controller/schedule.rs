@@ -24,6 +24,50 @@ const POWER_STEP_NO_TRIM: f64 = 0.85;
 /// Share of the available power from which the planned operating point is kept through lulls
 /// (at or above it the rotor has little thrust to spare for the position).
 const THRUST_RESERVE_SHARE: f64 = 0.85;
+/// Time constant of the wind statistics the reachability is judged at [s], and the number of
+/// their standard deviations the design wind lies to the adverse side: a target the rotor can
+/// hold only in the wind's better half would be lost in every lull or veer.
+pub(super) const REACH_WIND_TIME: f64 = 300.0;
+/// Time constant of the design wind's mean when the wind rises [s] (that of the low-passed wind).
+const REACH_WIND_RISE_TIME: f64 = 30.0;
+const REACH_WIND_SIGMAS: f64 = 1.0;
+/// Change of the design wind [m/s] after which the reachability of the target is judged again.
+const REACH_WIND_STEP: f64 = 0.5;
+/// A clipped target moves back toward the request only by more than this [m] (the 2-m arrival
+/// band): a clip that relaxes and tightens with each gust and lull would never be arrived at.
+const REACH_RELAX: f64 = 2.0;
+
+/// The target used and what it was judged at.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct ReportedTarget {
+    /// Requested sway offset [m].
+    pub(super) requested: f64,
+    /// The offset used: the requested one clipped to the range reachable at the design wind [m].
+    pub(super) used: f64,
+    /// The design wind of the judgement.
+    design: DesignWind,
+}
+
+/// The wind a target's reachability is judged at: the slow mean speed less one standard
+/// deviation, and the slow mean direction give or take one standard deviation.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct DesignWind {
+    /// Speed [m/s].
+    pub(super) speed: f64,
+    /// Mean direction [rad].
+    pub(super) direction: f64,
+    /// Spread of the direction [rad].
+    pub(super) direction_spread: f64,
+}
+/// Factor on the MPC's pitch-rate weight where the schedule plans below rated power (a power
+/// target or the wind limits it; below `BELOW_RATED_SHARE` of rated): near the fine pitch
+/// `dCp/dbeta` is almost 0, so a pitch move buys little speed control and the QP, solved again
+/// every sample with a fresh estimate of a waked rotor's turbulent inflow, moved the pitch back
+/// and forth (1700 deg/h at `paper/s1_static` turbine 2, against 290 deg/h of the free-stream
+/// turbine above rated). The overspeed term of the torque takes up the gusts instead.
+const BELOW_RATED_PITCH_RATE_FACTOR: f64 = 5.0;
+/// Share of rated power below which a schedule counts as below rated.
+const BELOW_RATED_SHARE: f64 = 0.98;
 /// Bisections of the reachable sway range (2^-30 of the span: far below a millimetre).
 const REACH_BISECTIONS: usize = 30;
 
@@ -73,25 +117,125 @@ impl TurbineController {
             Some(g) => unit(g),
             None => unit(l.rotor_speed) * self.model.gearbox_ratio(),
         };
-        let mpc = Mpc::new(
-            &d,
-            &k_pitch,
-            &bd,
-            unit(l.y),
-            c_speed,
-            unit(l.x),
-            &self.params,
-        )?;
+        let mut params = self.params.clone();
+        if self.below_rated {
+            params.weight_pitch_rate *= BELOW_RATED_PITCH_RATE_FACTOR;
+        }
+        let mpc = Mpc::new(&d, &k_pitch, &bd, unit(l.y), c_speed, unit(l.x), &params)?;
         let estimator = Estimator::new(&d, &l, self.params.sample_time)?;
         Ok(SchedulePoint { op, mpc, estimator })
     }
 
-    /// Clips the target to the reachable range and builds the schedule from `y_from` to it.
+    /// Updates the slow statistics of the low-passed wind speed and direction (what the
+    /// platform, with its minute-long sway response, feels) and returns the design wind the
+    /// reachability is judged at.
+    pub(super) fn update_design_wind(&mut self, speed: f64, direction: f64) -> DesignWind {
+        let ts = self.params.sample_time;
+        let update = |stat: Option<(f64, f64)>, x: f64, rise_time: f64| match stat {
+            Some((mean, var)) => {
+                let d = x - mean;
+                let time = if d > 0.0 { rise_time } else { REACH_WIND_TIME };
+                let gain = (ts / time).min(1.0);
+                (mean + gain * d, (1.0 - gain) * (var + gain * d * d))
+            }
+            None => (x, 0.0),
+        };
+        // The mean speed follows a rise within `REACH_WIND_RISE_TIME`: a platform leaving a
+        // wake is judged in the wind it moves into, not in the wake's 5-min mean.
+        let (speed_mean, speed_var) = update(
+            self.reach_wind.map(|w| (w[0], w[1])),
+            speed,
+            REACH_WIND_RISE_TIME,
+        );
+        let (dir_mean, dir_var) = update(
+            self.reach_wind.map(|w| (w[2], w[3])),
+            direction,
+            REACH_WIND_TIME,
+        );
+        self.reach_wind = Some([speed_mean, speed_var, dir_mean, dir_var]);
+        DesignWind {
+            speed: speed_mean - REACH_WIND_SIGMAS * speed_var.sqrt(),
+            direction: dir_mean,
+            direction_spread: REACH_WIND_SIGMAS * dir_var.sqrt(),
+        }
+    }
+
+    /// Points the prediction model's and the turbine data's wind along `direction` [rad].
+    pub(super) fn set_wind_direction(&mut self, direction: f64) {
+        self.model.set_wind_direction(direction);
+        self.data.wind_direction = direction;
+    }
+
+    /// The power the rotor can plan for at sway offset `y` [m] in `wind` [m/s] along the
+    /// model's wind direction, with the trim's nacelle yaw: the power target limited to what
+    /// the wind gives and reduced until the yawed rotor gives it (`None`: no trim with moderate
+    /// yaw). Yawing costs rotor-normal wind: a waked turbine moving far may not make its target.
+    fn feasible_power(
+        &self,
+        y: f64,
+        wind: f64,
+        power_target: f64,
+        yaw_lim: f64,
+    ) -> Option<(f64, f64)> {
+        let model = self.model.as_ref();
+        let w_ref = self.rotor_ref();
+        let data = &self.data;
+        let direction = data.wind_direction;
+        let mut p = power_target
+            .min(AVAILABLE_POWER_SHARE * available_power(data, wind, w_ref))
+            .max(MIN_POWER_TARGET);
+        for _ in 0..POWER_REDUCTIONS {
+            match trim(model, y, w_ref, wind, p) {
+                Ok(op) if (op.inputs[1] - direction).abs() <= yaw_lim => {
+                    let yaw = (op.inputs[1] - direction).abs() + TRIM_YAW_MARGIN_DEG.to_radians();
+                    let at_yaw =
+                        AVAILABLE_POWER_SHARE * available_power(data, wind * yaw.cos(), w_ref);
+                    if at_yaw >= p {
+                        return Some((p, op.inputs[1]));
+                    }
+                    p = at_yaw.min(POWER_STEP_FEASIBLE * p);
+                }
+                Ok(_) => return None,
+                Err(_) => p *= POWER_STEP_NO_TRIM,
+            }
+            if p < MIN_POWER_TARGET {
+                return None;
+            }
+        }
+        None
+    }
+
+    /// The offset nearest `y` on the way from `y_from` (or from neutral, when `y_from` is not
+    /// reachable either) that is reachable in `wind` [m/s]: the reachable offsets are an
+    /// interval around neutral, so bisection finds its end.
+    fn clip_offset(&self, y_from: f64, y: f64, wind: f64, power_target: f64, yaw_lim: f64) -> f64 {
+        let reachable = |y: f64| {
+            self.feasible_power(y, wind, power_target, yaw_lim)
+                .is_some()
+        };
+        if reachable(y) {
+            return y;
+        }
+        let (mut lo, mut hi) = (y_from, y);
+        if !reachable(lo) {
+            lo = 0.0;
+        }
+        for _ in 0..REACH_BISECTIONS {
+            let mid = 0.5 * (lo + hi);
+            if reachable(mid) { lo = mid } else { hi = mid }
+        }
+        lo
+    }
+
+    /// Clips the target to the range reachable at the design wind (reported as the target
+    /// used) and at the wind now (what the schedule plans for in a lull), and builds the
+    /// schedule from `y_from` to it.
     pub(super) fn reschedule(
         &mut self,
         y_from: f64,
         target: &Targets,
         wind: f64,
+        design: DesignWind,
     ) -> Result<(), ControlError> {
         let avail = available_power(&self.data, wind, self.rotor_ref());
         let power = target
@@ -115,53 +259,73 @@ impl TurbineController {
             ));
             y_t = c;
         }
-        // The target must have a trim with moderate yaw at a power the yawed rotor can still
-        // give (yawing costs rotor-normal wind: a waked turbine moving far may not make its
-        // power target); bisect toward the start otherwise.
-        let model = self.model.as_ref();
-        let (w_ref, yaw_lim) = (self.rotor_ref(), self.params.trim_yaw_max);
-        let data = &self.data;
-        let direction = data.wind_direction;
-        let feasible_power = |y: f64| -> Option<(f64, f64)> {
-            let mut p = power;
-            for _ in 0..POWER_REDUCTIONS {
-                match trim(model, y, w_ref, wind, p) {
-                    Ok(op) if (op.inputs[1] - direction).abs() <= yaw_lim => {
-                        let yaw =
-                            (op.inputs[1] - direction).abs() + TRIM_YAW_MARGIN_DEG.to_radians();
-                        let at_yaw =
-                            AVAILABLE_POWER_SHARE * available_power(data, wind * yaw.cos(), w_ref);
-                        if at_yaw >= p {
-                            return Some((p, op.inputs[1]));
-                        }
-                        p = at_yaw.min(POWER_STEP_FEASIBLE * p);
-                    }
-                    Ok(_) => return None,
-                    Err(_) => p *= POWER_STEP_NO_TRIM,
-                }
-                if p < MIN_POWER_TARGET {
-                    return None;
-                }
-            }
-            None
-        };
-        let reachable = |y: f64| feasible_power(y).is_some();
         let mut events = Vec::new();
-        if !reachable(y_t) {
-            let (mut lo, mut hi) = (y_from, y_t);
-            if !reachable(lo) {
-                lo = 0.0;
+        // The target used: reachable at the design wind speed along both design directions.
+        // It is judged again when the request or the design wind (speed by `REACH_WIND_STEP`,
+        // mean direction by `RESCHEDULE_DIRECTION_DEG`) has moved, and then moves toward the
+        // request only by more than `REACH_RELAX` (away from it, as far as needed): the
+        // reported target does not wander with the turbulence.
+        let previous = self.reported_target.filter(|r| r.requested == y_t);
+        let keep = previous.filter(|r| {
+            (r.design.speed - design.speed).abs() <= REACH_WIND_STEP
+                && (r.design.direction - design.direction).abs()
+                    <= super::RESCHEDULE_DIRECTION_DEG.to_radians()
+        });
+        let used = match keep {
+            Some(r) => r.used,
+            None => {
+                let now = self.data.wind_direction;
+                let mut used = y_t;
+                for side in [-1.0, 1.0] {
+                    self.set_wind_direction(design.direction + side * design.direction_spread);
+                    used = self.clip_offset(
+                        y_from,
+                        used,
+                        design.speed,
+                        target.power,
+                        self.params.trim_yaw_max,
+                    );
+                }
+                self.set_wind_direction(now);
+                // Toward the request only by more than the relaxation step.
+                if let Some(r) = previous
+                    && (used - y_t).abs() < (r.used - y_t).abs()
+                    && (used - r.used).abs() <= REACH_RELAX
+                    && used != y_t
+                {
+                    used = r.used;
+                }
+                if used != y_t && previous.is_none_or(|r| r.used != used) {
+                    events.push(format!(
+                        "target y offset {y_t:.2} m is not reachable in the design wind ({:.2} m/s \
+                         from {:.1} +- {:.1} deg: the {REACH_WIND_TIME:.0}-s statistics of the low-passed \
+                         wind, {REACH_WIND_SIGMAS} standard deviation to the adverse side): clipped to {used:.2} m",
+                        design.speed,
+                        design.direction.to_degrees(),
+                        design.direction_spread.to_degrees()
+                    ));
+                }
+                self.reported_target = Some(ReportedTarget {
+                    requested: y_t,
+                    used,
+                    design,
+                });
+                used
             }
-            for _ in 0..REACH_BISECTIONS {
-                let mid = 0.5 * (lo + hi);
-                if reachable(mid) { lo = mid } else { hi = mid }
-            }
+        };
+        let yaw_lim = self.params.trim_yaw_max;
+        let feasible_power = |y: f64| self.feasible_power(y, wind, target.power, yaw_lim);
+        let reachable = |y: f64| feasible_power(y).is_some();
+        // In a lull below the design wind the schedule plans for what the wind now allows.
+        let y_t = if reachable(used) {
+            used
+        } else {
+            let lull = self.clip_offset(y_from, used, wind, target.power, yaw_lim);
             events.push(format!(
-                "target y offset {y_t:.2} m is not reachable at {wind:.2} m/s: clipped to {lo:.2} m"
+                "target y offset {used:.2} m is not reachable at {wind:.2} m/s: holding {lull:.2} m until the wind returns"
             ));
-            y_t = lo;
-        }
-        self.diag.events.extend(events);
+            lull
+        };
         let n = self.params.schedule_points;
         let ys: Vec<f64> = (0..n)
             .map(|i| {
@@ -178,14 +342,17 @@ impl TurbineController {
             .min_by(|a, b| a.0.total_cmp(&b.0))
             && p < power
         {
-            self.diag.events.push(format!(
-                    "power target {:.3} MW above what the rotor gives on the way to the target ({:.1} deg yaw): using {:.3} MW",
-                    power / 1e6,
-                    yaw.to_degrees(),
-                    p / 1e6
-                ));
+            events.push(format!(
+                "power target {:.3} MW above what the rotor gives on the way to the target ({:.1} deg yaw): using {:.3} MW",
+                power / 1e6,
+                yaw.to_degrees(),
+                p / 1e6
+            ));
             power = p;
         }
+        self.diag.events.extend(events);
+        // Below rated the pitch is held near its trim (see `BELOW_RATED_PITCH_RATE_FACTOR`).
+        self.below_rated = power < BELOW_RATED_SHARE * self.params.rated_power;
         // Largest yaw at which the rotor still gives this power (bounds the planned yaw).
         let ratio = (power / (AVAILABLE_POWER_SHARE * avail)).clamp(0.0, 1.0);
         self.yaw_power_limit = ratio.cbrt().acos();

@@ -52,6 +52,86 @@ fn unreachable_targets_are_clipped_and_logged() {
     assert!(d.target_y < 150.0 + 1e-9, "{}", d.target_y);
 }
 
+/// The design wind: the slow mean less one standard deviation; the mean follows a rise within
+/// 30 s and a fall within 5 min; the direction's spread is its standard deviation.
+#[test]
+fn the_design_wind_is_the_slow_mean_less_a_standard_deviation() {
+    let mut c = controller(ControllerParams::default());
+    let d = c.update_design_wind(10.0, 0.0);
+    assert_eq!((d.speed, d.direction, d.direction_spread), (10.0, 0.0, 0.0));
+    // Alternating 9 and 11 m/s (mean 10, standard deviation 1) along +-0.05 rad.
+    let mut d = d;
+    for k in 0..20_000 {
+        let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
+        d = c.update_design_wind(10.0 + sign, 0.05 * sign);
+    }
+    // The asymmetric mean sits above 10 m/s (rises count ten times as fast as falls).
+    assert!(d.speed > 8.5 && d.speed < 10.5, "{d:?}");
+    assert!((d.direction_spread - 0.05).abs() < 0.005, "{d:?}");
+    // A step from 10 to 14 m/s: the mean follows within a minute.
+    let mut c = controller(ControllerParams::default());
+    c.update_design_wind(10.0, 0.0);
+    let mut d = c.update_design_wind(14.0, 0.0);
+    for _ in 0..60 {
+        d = c.update_design_wind(14.0, 0.0);
+    }
+    let mean = c.reach_wind.unwrap()[0];
+    assert!(mean > 13.4, "mean {mean} after 60 s of 14 m/s");
+    // A step down from 14 to 10 m/s: after a minute the mean has fallen by under a quarter.
+    for _ in 0..600 {
+        c.update_design_wind(14.0, 0.0);
+    }
+    for _ in 0..60 {
+        d = c.update_design_wind(10.0, 0.0);
+    }
+    let mean = c.reach_wind.unwrap()[0];
+    assert!(
+        mean > 13.0 && mean < 13.5,
+        "mean {mean} a minute into 10 m/s"
+    );
+    assert!(d.speed < mean, "{d:?}");
+}
+
+/// The target used holds through small changes of the wind: a request judged again at winds
+/// 0.3 m/s apart keeps its clip; judged again, it relaxes by more than 2 m, and tightens at once.
+#[test]
+fn the_target_used_does_not_wander_with_the_wind() {
+    let mut c = controller(ControllerParams::default());
+    let far = Targets {
+        x: 84.0,
+        y: 149.0,
+        power: 5e6,
+    };
+    let design = |speed: f64| schedule::DesignWind {
+        speed,
+        direction: 0.0,
+        direction_spread: 0.0,
+    };
+    c.reschedule(0.0, &far, 9.0, design(9.0)).unwrap();
+    let first = c.reported_target.unwrap().used;
+    assert!(first < 149.0, "149 m reachable at 9 m/s: {first}");
+    c.reschedule(0.0, &far, 9.3, design(9.3)).unwrap();
+    assert_eq!(
+        c.reported_target.unwrap().used,
+        first,
+        "judged again within 0.5 m/s"
+    );
+    // Judged again (the design wind moved by 0.6 m/s).
+    c.reschedule(0.0, &far, 9.6, design(9.6)).unwrap();
+    let relaxed = c.reported_target.unwrap().used;
+    let fresh = {
+        let mut d = controller(ControllerParams::default());
+        d.reschedule(0.0, &far, 9.6, design(9.6)).unwrap();
+        d.reported_target.unwrap().used
+    };
+    // (About 6 m of reach per m/s here: 0.6 m/s relaxes by more than the 2 m step.)
+    assert!(fresh - first > 2.0, "{first} -> {fresh}");
+    assert_eq!(relaxed, fresh);
+    // A lower design wind tightens the clip at once.
+    c.reschedule(0.0, &far, 8.0, design(8.0)).unwrap();
+    assert!(c.reported_target.unwrap().used < first);
+}
+
 #[test]
 fn impossible_power_is_limited_to_the_available_power() {
     let mut c = controller(ControllerParams::default());
