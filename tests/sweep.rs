@@ -186,8 +186,8 @@ fn the_envelope_sweep_has_no_violation() {
 /// judged in a design wind: 22 m/s, seed 3 (a waked inflow dipping 19.7 -> 12.5 -> 16.4 m/s for
 /// one sample took turbine 3 to 1210 rpm) and 10 m/s, 10 deg, seed 1 (turbine 2 never reached its
 /// -89 m target: the target was clipped in every lull and restored after it). Both now keep
-/// every limit; the second's turbine 2 reaches its target late (the one open gap of the
-/// envelope, docs/controller.md §8.1), and the time it reports is measured from the request.
+/// every limit and reach every target within 900 s; the time reported is measured from the
+/// request (before, it restarted at every new clip and read 0 s).
 #[test]
 #[ignore = "slow tier: 2 one-hour cases (scripts/test.sh runs it)"]
 fn the_envelopes_former_failures_keep_every_limit() {
@@ -215,7 +215,8 @@ fn the_envelopes_former_failures_keep_every_limit() {
             assert_eq!(num(r, "fallbacks"), 0.0, "{r:?}");
             assert_eq!(&r[col("reached")], "1", "{r:?}");
             // Measured from the request, not from the last time a clip moved the target.
-            assert!(num(r, "time_to_target_s") >= 300.0, "{r:?}");
+            let time = num(r, "time_to_target_s");
+            assert!((300.0..=900.0).contains(&time), "{r:?}");
         }
     }
 }
