@@ -114,7 +114,7 @@ fmi2_export::variables! {
             get(|m| m.diagnostics().map_or(0, |d| i32::try_from(d.schedule_index).unwrap_or(i32::MAX)));
         TARGET_Y_USED = 35, "target_y_used", Real, Output, Discrete,
             [unit("m", None), depends_on(inputs()),
-             describe("Target y after clipping to the reachable range")],
+             describe("Target y used: the request clipped to the range reachable in the design wind (a lull may hold a closer point meanwhile)")],
             get(|m| m.diagnostics().map(|d| d.target_y).filter(|y| y.is_finite()).unwrap_or(m.targets.y));
         TARGET_Y_REQUESTED = 139, "target_y_requested", Real, Output, Discrete,
             [unit("m", None), depends_on(inputs()),

@@ -200,9 +200,13 @@ struct Turbine {
     sum_y: f64,
     n: u64,
     last: (f64, f64, f64),
-    /// Arrival at the target the controller used at each sample, from when the target it was
-    /// asked for last changed, and that request.
-    tracker: Option<(farm_metrics::Tracker, f64)>,
+    /// Arrival at the last target the controller used, from when the target it was asked for
+    /// last changed.
+    tracker: Option<farm_metrics::Tracker>,
+    /// The requested target of the tracker and the positions `(t, y)` since its start: when
+    /// only the used target moves (the controller clipped the same request differently), the
+    /// arrival is measured again from that start.
+    tracked_since: Option<(f64, Vec<(f64, f64)>)>,
     margins: Vec<(String, f64, f64)>,
     /// The limits of the turbine's controller, in display units.
     limits: Limits,
@@ -301,6 +305,7 @@ impl FarmSummary {
                 n: 0,
                 last: (0.0, 0.0, 0.0),
                 tracker: None,
+                tracked_since: None,
                 margins: margins(limits.as_ref()),
                 limits: limits.unwrap_or(Limits::NONE).display(),
                 torque_max: limits.map_or(f64::NAN, |l| l.torque_max),
@@ -377,25 +382,35 @@ impl Observer for FarmSummary {
                 }
                 tb.cut_out = cut_out;
                 // A new request starts a new measurement, from now; a new clip of the same
-                // request moves the target of the measurement (time to target: the first entry
-                // into the band around the target in force; RMSE against it).
+                // request measures again from the request's start.
                 let target = c.target.map_or(f64::NAN, |s| bus[s]);
                 let requested = c.requested.map_or(target, |s| bus[s]);
-                if target.is_finite() {
-                    match &mut tb.tracker {
-                        Some((tr, r)) if (requested - *r).abs() <= 1e-9 => {
-                            if (target - tr.target()).abs() > 1e-9 {
-                                tr.retarget(target);
-                            }
-                        }
-                        _ => {
-                            let tr = farm_metrics::Tracker::new(target, self.band, t);
-                            tb.tracker = Some((tr, requested));
-                        }
+                if target.is_finite()
+                    && tb
+                        .tracker
+                        .as_ref()
+                        .is_none_or(|tr| (target - tr.target()).abs() > 1e-9)
+                {
+                    let same_request = tb
+                        .tracked_since
+                        .as_ref()
+                        .is_some_and(|(r, _)| (requested - r).abs() <= 1e-9);
+                    if !same_request {
+                        tb.tracked_since = Some((requested, Vec::new()));
                     }
+                    let history = tb.tracked_since.as_ref().map_or(&[][..], |h| &h.1[..]);
+                    let start = history.first().map_or(t, |s| s.0);
+                    let mut tracker = farm_metrics::Tracker::new(target, self.band, start);
+                    for &(ts, ys) in history {
+                        tracker.push(ts, ys);
+                    }
+                    tb.tracker = Some(tracker);
                 }
-                if let Some((tr, _)) = &mut tb.tracker {
+                if let Some(tr) = &mut tb.tracker {
                     tr.push(t, y);
+                }
+                if let Some((_, history)) = &mut tb.tracked_since {
+                    history.push((t, y));
                 }
                 let l = &tb.limits;
                 let cmd = [bus[c.pitch], bus[c.yaw], bus[c.torque]];
@@ -469,7 +484,7 @@ impl Observer for FarmSummary {
             .iter()
             .enumerate()
             .map(|(i, tb)| {
-                let arrival = tb.tracker.as_ref().and_then(|(tr, _)| tr.arrival());
+                let arrival = tb.tracker.as_ref().and_then(|tr| tr.arrival());
                 TurbineSummary {
                     controller: tb.ctl.as_ref().map(|c| c.name.clone()),
                     energy_mwh: tb.energy / 3.6e9,
@@ -487,7 +502,7 @@ impl Observer for FarmSummary {
                     speed_max_rpm: tb.speed_range.map(|r| r.1),
                     speed_min_rpm: tb.speed_range.map(|r| r.0),
                     target_requested: tb.target_requested,
-                    target_y: tb.tracker.as_ref().map(|(tr, _)| tr.target()),
+                    target_y: tb.tracker.as_ref().map(|tr| tr.target()),
                     time_to_target: arrival.map(|a| a.time),
                     turbine: i + 1,
                     cut_out_s: tb

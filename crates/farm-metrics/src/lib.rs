@@ -94,13 +94,6 @@ impl Tracker {
         self.target
     }
 
-    /// Moves the target for the samples from now on, keeping the start, an arrival already
-    /// made and the errors summed so far: a controller that clips the same request differently
-    /// as the wind changes is measured against the target in force at each sample.
-    pub fn retarget(&mut self, target: f64) {
-        self.target = target;
-    }
-
     /// The next sample: time \[s] and position \[m].
     pub fn push(&mut self, t: f64, y: f64) {
         let index = self.seen;
@@ -132,24 +125,6 @@ impl Tracker {
 mod tests {
     use super::*;
     use proptest::prelude::*;
-
-    #[test]
-    fn a_moved_target_counts_from_the_same_start() {
-        // Start at 0 s, target 10 m: not within 1 m at 0 or 1 s; the target moves to 8 m at 2 s,
-        // where the platform is (arrival 2 s after the start); then back to 10 m, 2 m away.
-        let mut tr = Tracker::new(10.0, 1.0, 0.0);
-        tr.push(0.0, 5.0);
-        tr.push(1.0, 7.0);
-        tr.retarget(8.0);
-        tr.push(2.0, 8.0);
-        tr.retarget(10.0);
-        tr.push(3.0, 8.0);
-        let a = tr.arrival().unwrap();
-        assert_eq!((a.index, a.time), (2, 2.0));
-        assert_eq!(a.rmse, (4.0_f64 / 2.0).sqrt());
-        assert_eq!(a.max_error, 2.0);
-        assert_eq!(tr.target(), 10.0);
-    }
 
     #[test]
     fn samples_before_the_start_do_not_count() {

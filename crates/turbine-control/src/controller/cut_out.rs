@@ -38,6 +38,10 @@ impl TurbineController {
                 self.requested = None;
                 self.plan.clear();
                 self.predicted_speed = None;
+                // The storm's winds are no worst case for the restart, and the sway correction
+                // was learnt for a platform that has since drifted.
+                self.recent_winds.clear();
+                self.sway_bias = (0.0, f64::NAN);
                 return None;
             }
         } else if full && mean > p.cut_out_speed {

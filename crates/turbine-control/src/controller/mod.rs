@@ -161,7 +161,8 @@ pub struct Diagnostics {
     pub slack: f64,
     /// Active schedule point (0 = start position).
     pub schedule_index: usize,
-    /// Target sway actually used (after clipping to the reachable range) \[m].
+    /// Target sway used: the request clipped to the range reachable in the design wind (in a
+    /// lull the schedule plans for a closer point meanwhile) \[m].
     pub target_y: f64,
     /// Target sway the controller works toward before clipping: the `target_y` input, or the
     /// start position while it holds it before the start delay \[m].
@@ -467,6 +468,25 @@ impl TurbineController {
             || self.requested.is_none_or(|r| r != effective)
             || (wf - self.schedule_wind).abs() > self.params.reschedule_wind
             || (direction - self.schedule_direction).abs() > RESCHEDULE_DIRECTION_DEG.to_radians();
+        let design = schedule::DesignWind {
+            speed: design.speed.max(3.0),
+            ..design
+        };
+        // A design wind that has moved is judged again; only a new target used rebuilds the
+        // schedule.
+        let need = need
+            || match self.reported_target {
+                Some(r) if r.design_moved(&design) => {
+                    let from = self.schedule[self.active].op.state[self.model.layout().y];
+                    let y_t = (effective.y - self.neutral[1])
+                        .clamp(-self.params.sway_max, self.params.sway_max);
+                    let mut events = Vec::new();
+                    let used = self.judge_target(from, y_t, effective.power, design, &mut events);
+                    self.diag.events.extend(events);
+                    used != r.used
+                }
+                _ => false,
+            };
         if need {
             let from = if self.schedule.is_empty() {
                 y_off
@@ -477,10 +497,6 @@ impl TurbineController {
             };
             self.schedule_direction = direction;
             self.set_wind_direction(direction);
-            let design = schedule::DesignWind {
-                speed: design.speed.max(3.0),
-                ..design
-            };
             self.reschedule(from, &effective, wf.max(3.0), design)?;
             self.requested = Some(effective);
         }

@@ -196,9 +196,6 @@ impl TurbineController {
         // Below rated the demand rises with the speed above the reference, so that the torque,
         // not the pitch, takes up a gust: the rotor stays on its trim pitch instead of
         // chattering between 0 deg and stall to shed the share it was not asked for.
-        // Below rated the demand rises with the speed above the reference, so that the torque,
-        // not the pitch, takes up a gust: the rotor stays on its trim pitch instead of
-        // chattering between 0 deg and stall to shed the share it was not asked for.
         let overspeed = (wg / p.generator_speed_ref - 1.0).max(0.0);
         // Where the schedule had to plan for less than the target (a yawed rotor that must keep
         // its thrust to hold the position), the demand keeps that share of the available power

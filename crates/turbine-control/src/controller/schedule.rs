@@ -48,6 +48,18 @@ pub(super) struct ReportedTarget {
     design: DesignWind,
 }
 
+impl ReportedTarget {
+    /// Whether the design wind has moved from the one of this judgement far enough to judge
+    /// again: the speed by `REACH_WIND_STEP`, the mean direction or its spread by
+    /// `RESCHEDULE_DIRECTION_DEG`.
+    pub(super) fn design_moved(&self, design: &DesignWind) -> bool {
+        let step = super::RESCHEDULE_DIRECTION_DEG.to_radians();
+        (self.design.speed - design.speed).abs() > REACH_WIND_STEP
+            || (self.design.direction - design.direction).abs() > step
+            || (self.design.direction_spread - design.direction_spread).abs() > step
+    }
+}
+
 /// The wind a target's reachability is judged at: the slow mean speed less one standard
 /// deviation, and the slow mean direction give or take one standard deviation.
 #[derive(Debug, Clone, Copy)]
@@ -131,12 +143,14 @@ impl TurbineController {
     /// reachability is judged at.
     pub(super) fn update_design_wind(&mut self, speed: f64, direction: f64) -> DesignWind {
         let ts = self.params.sample_time;
+        let slow = (ts / REACH_WIND_TIME).min(1.0);
         let update = |stat: Option<(f64, f64)>, x: f64, rise_time: f64| match stat {
             Some((mean, var)) => {
                 let d = x - mean;
                 let time = if d > 0.0 { rise_time } else { REACH_WIND_TIME };
                 let gain = (ts / time).min(1.0);
-                (mean + gain * d, (1.0 - gain) * (var + gain * d * d))
+                // The variance always with the slow gain: a rising mean is not turbulence.
+                (mean + gain * d, (1.0 - slow) * (var + slow * d * d))
             }
             None => (x, 0.0),
         };
@@ -227,6 +241,67 @@ impl TurbineController {
         lo
     }
 
+    /// The target used for the request `y_t` [m offset]: clipped to the range reachable in the
+    /// design wind (docs/controller.md §9), judged again only when the request or the design
+    /// wind has moved. Records the judgement in `reported_target`; a new clip is logged.
+    pub(super) fn judge_target(
+        &mut self,
+        y_from: f64,
+        y_t: f64,
+        power_target: f64,
+        design: DesignWind,
+        events: &mut Vec<String>,
+    ) -> f64 {
+        // The target used: reachable at the design wind speed along both design directions.
+        // It is judged again when the request or the design wind (speed by `REACH_WIND_STEP`,
+        // mean direction by `RESCHEDULE_DIRECTION_DEG`) has moved, and then moves toward the
+        // request only by more than `REACH_RELAX` (away from it, as far as needed): the
+        // reported target does not wander with the turbulence.
+        let previous = self.reported_target.filter(|r| r.requested == y_t);
+        let keep = previous.filter(|r| !r.design_moved(&design));
+        match keep {
+            Some(r) => r.used,
+            None => {
+                let now = self.data.wind_direction;
+                let mut used = y_t;
+                for side in [-1.0, 1.0] {
+                    self.set_wind_direction(design.direction + side * design.direction_spread);
+                    used = self.clip_offset(
+                        y_from,
+                        used,
+                        design.speed,
+                        power_target,
+                        self.params.trim_yaw_max,
+                    );
+                }
+                self.set_wind_direction(now);
+                // Toward the request only by more than the relaxation step.
+                if let Some(r) = previous
+                    && (used - y_t).abs() < (r.used - y_t).abs()
+                    && (used - r.used).abs() <= REACH_RELAX
+                {
+                    used = r.used;
+                }
+                if used != y_t && previous.is_none_or(|r| r.used != used) {
+                    events.push(format!(
+                        "target y offset {y_t:.2} m is not reachable in the design wind ({:.2} m/s \
+                         from {:.1} +- {:.1} deg: the {REACH_WIND_TIME:.0}-s statistics of the low-passed \
+                         wind, {REACH_WIND_SIGMAS} standard deviation to the adverse side): clipped to {used:.2} m",
+                        design.speed,
+                        design.direction.to_degrees(),
+                        design.direction_spread.to_degrees()
+                    ));
+                }
+                self.reported_target = Some(ReportedTarget {
+                    requested: y_t,
+                    used,
+                    design,
+                });
+                used
+            }
+        }
+    }
+
     /// Clips the target to the range reachable at the design wind (reported as the target
     /// used) and at the wind now (what the schedule plans for in a lull), and builds the
     /// schedule from `y_from` to it.
@@ -260,59 +335,7 @@ impl TurbineController {
             y_t = c;
         }
         let mut events = Vec::new();
-        // The target used: reachable at the design wind speed along both design directions.
-        // It is judged again when the request or the design wind (speed by `REACH_WIND_STEP`,
-        // mean direction by `RESCHEDULE_DIRECTION_DEG`) has moved, and then moves toward the
-        // request only by more than `REACH_RELAX` (away from it, as far as needed): the
-        // reported target does not wander with the turbulence.
-        let previous = self.reported_target.filter(|r| r.requested == y_t);
-        let keep = previous.filter(|r| {
-            (r.design.speed - design.speed).abs() <= REACH_WIND_STEP
-                && (r.design.direction - design.direction).abs()
-                    <= super::RESCHEDULE_DIRECTION_DEG.to_radians()
-        });
-        let used = match keep {
-            Some(r) => r.used,
-            None => {
-                let now = self.data.wind_direction;
-                let mut used = y_t;
-                for side in [-1.0, 1.0] {
-                    self.set_wind_direction(design.direction + side * design.direction_spread);
-                    used = self.clip_offset(
-                        y_from,
-                        used,
-                        design.speed,
-                        target.power,
-                        self.params.trim_yaw_max,
-                    );
-                }
-                self.set_wind_direction(now);
-                // Toward the request only by more than the relaxation step.
-                if let Some(r) = previous
-                    && (used - y_t).abs() < (r.used - y_t).abs()
-                    && (used - r.used).abs() <= REACH_RELAX
-                    && used != y_t
-                {
-                    used = r.used;
-                }
-                if used != y_t && previous.is_none_or(|r| r.used != used) {
-                    events.push(format!(
-                        "target y offset {y_t:.2} m is not reachable in the design wind ({:.2} m/s \
-                         from {:.1} +- {:.1} deg: the {REACH_WIND_TIME:.0}-s statistics of the low-passed \
-                         wind, {REACH_WIND_SIGMAS} standard deviation to the adverse side): clipped to {used:.2} m",
-                        design.speed,
-                        design.direction.to_degrees(),
-                        design.direction_spread.to_degrees()
-                    ));
-                }
-                self.reported_target = Some(ReportedTarget {
-                    requested: y_t,
-                    used,
-                    design,
-                });
-                used
-            }
-        };
+        let used = self.judge_target(y_from, y_t, target.power, design, &mut events);
         let yaw_lim = self.params.trim_yaw_max;
         let feasible_power = |y: f64| self.feasible_power(y, wind, target.power, yaw_lim);
         let reachable = |y: f64| feasible_power(y).is_some();

@@ -65,8 +65,9 @@ fn the_design_wind_is_the_slow_mean_less_a_standard_deviation() {
         let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
         d = c.update_design_wind(10.0 + sign, 0.05 * sign);
     }
-    // The asymmetric mean sits above 10 m/s (rises count ten times as fast as falls).
-    assert!(d.speed > 8.5 && d.speed < 10.5, "{d:?}");
+    // The asymmetric mean sits above 10 m/s (rises count ten times as fast as falls), the
+    // standard deviation about it is about 1 m/s: the design wind is below the true mean.
+    assert!(d.speed > 8.5 && d.speed < 10.0, "{d:?}");
     assert!((d.direction_spread - 0.05).abs() < 0.005, "{d:?}");
     // A step from 10 to 14 m/s: the mean follows within a minute.
     let mut c = controller(ControllerParams::default());
@@ -130,6 +131,30 @@ fn the_target_used_does_not_wander_with_the_wind() {
     // A lower design wind tightens the clip at once.
     c.reschedule(0.0, &far, 8.0, design(8.0)).unwrap();
     assert!(c.reported_target.unwrap().used < first);
+}
+
+/// The sway reference's correction integrates near the target only, is clamped, holds while
+/// the turbine holds its start, and restarts with a new request.
+#[test]
+fn the_sway_correction_integrates_near_the_target_and_restarts_with_a_new_request() {
+    let mut c = controller(ControllerParams::default());
+    c.target_y = 50.0;
+    // 10 m short: outside the 5-m band, nothing integrates.
+    assert_eq!(c.update_sway_bias(40.0, false), 0.0);
+    // 3 m short: 3 m per integral time, per sample.
+    let b = c.update_sway_bias(47.0, false);
+    assert!((b - 3.0 / SWAY_BIAS_TIME).abs() < 1e-12, "{b}");
+    // Holding the start position: held.
+    assert_eq!(c.update_sway_bias(47.0, true), b);
+    // Clamped at 5 m.
+    for _ in 0..100_000 {
+        c.update_sway_bias(47.0, false);
+    }
+    assert_eq!(c.update_sway_bias(47.0, false), 5.0);
+    // A new request restarts it.
+    c.target_y = -20.0;
+    let b = c.update_sway_bias(-19.0, false);
+    assert!((b + 1.0 / SWAY_BIAS_TIME).abs() < 1e-12, "{b}");
 }
 
 #[test]
