@@ -147,6 +147,33 @@ fn bad_sweeps_are_refused_naming_the_limit() {
     assert!(e.contains("--base"), "{e}");
 }
 
+/// The rows of `DIR/sweep.csv`, each as column name -> value.
+fn sweep_rows(out: &std::path::Path) -> Vec<std::collections::HashMap<String, String>> {
+    let mut reader = csv::Reader::from_path(out.join("sweep.csv")).unwrap();
+    let header: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
+    reader
+        .records()
+        .map(|r| {
+            let r = r.unwrap();
+            header
+                .iter()
+                .cloned()
+                .zip(r.iter().map(String::from))
+                .collect()
+        })
+        .collect()
+}
+
+/// Every limit of the envelope kept in a sweep row, and its target reached.
+fn assert_limits_kept(r: &std::collections::HashMap<String, String>) {
+    let num = |c: &str| -> f64 { r[c].parse().unwrap() };
+    assert!(num("speed_margin_rpm") >= 0.0, "speed: {r:?}");
+    assert!(num("worst_input_margin") >= -1e-9, "inputs: {r:?}");
+    assert!(num("power_max_MW") <= 5.0, "power: {r:?}");
+    assert_eq!(num("fallbacks"), 0.0, "{r:?}");
+    assert_eq!(r["reached"], "1", "{r:?}");
+}
+
 /// The envelope in the suite: 3 winds (below, at and above rated) x 2 wind directions x 2
 /// seeds x both master algorithms, 30 minutes each, TI 0.06 — values the controller was not
 /// developed on (it was on seed 1, 0 and 10 deg, TI 0.036). Every sample of every case keeps
@@ -164,20 +191,15 @@ fn the_envelope_sweep_has_no_violation() {
         .args(["--ti", "0.06", "--algorithm", "gauss_seidel,jacobi"])
         .args(["--stop-time", "1800", "--jobs", "2", "--quiet"])
         .args(["--out", out.to_str().unwrap()]));
-    let mut reader = csv::Reader::from_path(out.join("sweep.csv")).unwrap();
-    let header: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
-    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
-    let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
+    let rows = sweep_rows(&out);
     assert_eq!(rows.len(), 72, "24 cases x 3 turbines");
-    let num = |r: &csv::StringRecord, c: &str| -> f64 { r[col(c)].parse().unwrap() };
     for r in &rows {
-        assert_eq!(&r[col("completed")], "1", "{r:?}");
-        assert!(num(r, "speed_margin_rpm") >= 0.0, "speed: {r:?}");
-        assert!(num(r, "worst_input_margin") >= -1e-9, "inputs: {r:?}");
-        assert!(num(r, "power_max_MW") <= 5.0, "power: {r:?}");
-        assert_eq!(num(r, "fallbacks"), 0.0, "{r:?}");
-        assert_eq!(&r[col("reached")], "1", "{r:?}");
-        assert!(num(r, "time_to_target_s") <= 900.0, "{r:?}");
+        assert_eq!(r["completed"], "1", "{r:?}");
+        assert_limits_kept(r);
+        assert!(
+            r["time_to_target_s"].parse::<f64>().unwrap() <= 900.0,
+            "{r:?}"
+        );
     }
 }
 
@@ -202,20 +224,12 @@ fn the_envelopes_former_failures_keep_every_limit() {
             .args(["--ti", "0.10", "--algorithm", "jacobi"])
             .args(["--stop-time", "3600", "--jobs", "1", "--quiet"])
             .args(["--out", out.to_str().unwrap()]));
-        let mut reader = csv::Reader::from_path(out.join("sweep.csv")).unwrap();
-        let header: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
-        let col = |name: &str| header.iter().position(|h| h == name).unwrap();
-        let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
+        let rows = sweep_rows(&out);
         assert_eq!(rows.len(), 3, "one case x 3 turbines");
-        let num = |r: &csv::StringRecord, c: &str| -> f64 { r[col(c)].parse().unwrap() };
         for r in &rows {
-            assert!(num(r, "speed_margin_rpm") >= 0.0, "speed: {r:?}");
-            assert!(num(r, "worst_input_margin") >= -1e-9, "inputs: {r:?}");
-            assert!(num(r, "power_max_MW") <= 5.0, "power: {r:?}");
-            assert_eq!(num(r, "fallbacks"), 0.0, "{r:?}");
-            assert_eq!(&r[col("reached")], "1", "{r:?}");
+            assert_limits_kept(r);
             // Measured from the request, not from the last time a clip moved the target.
-            let time = num(r, "time_to_target_s");
+            let time: f64 = r["time_to_target_s"].parse().unwrap();
             assert!((300.0..=900.0).contains(&time), "{r:?}");
         }
     }
