@@ -8,6 +8,8 @@
 //!   fixed-step Jacobi / Gauss-Seidel loop;
 //! * [`record`]: the CSV recorder and a progress bar;
 //! * [`summary`]: the farm summary (`summary.json`);
+//! * [`farm`]: `[farm]` scenario sections (any farm file, generated instances and connections);
+//! * [`farm_fmu`]: the plant FMU of any layout, from a packaged plant FMU;
 //! * [`limits`]: the Table 1 limits each controller instance runs with;
 //! * [`plot`]: PNG figures of a run;
 //! * [`optimize`]: the wind farm controller's set-points ([`layout_control`]);
@@ -17,6 +19,8 @@
 
 pub use layout_control;
 
+pub mod farm;
+pub mod farm_fmu;
 pub mod limits;
 pub mod master;
 pub mod optimize;
@@ -87,6 +91,7 @@ pub fn run_scenario(
         file.scenario.run.threads = n;
     }
     let mut plan = master::Plan::resolve(file)?;
+    farm::check_neutral_positions(&plan)?;
     std::fs::create_dir_all(out).map_err(|e| Error::Io {
         path: out.display().to_string(),
         source: e,

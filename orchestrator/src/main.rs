@@ -315,11 +315,19 @@ fn run(cmd: Cmd) -> anyhow::Result<()> {
 fn optimize(file: &Path, out: Option<&Path>) -> anyhow::Result<()> {
     let sp = orchestrator::optimize::optimize_file(file)?;
     println!(
-        "{}: {} ({} episodes, cost {:.4})",
+        "{}: {} by {} ({} evaluations from {} starts{}, cost {:.4}){}",
         file.display(),
         sp.objective,
+        sp.method,
         sp.episodes,
-        sp.cost
+        sp.starts,
+        if sp.rows_tied { ", identical rows tied" } else { "" },
+        sp.cost,
+        if sp.budget_hit {
+            "\nwarning: the search hit its evaluation budget before the mesh reached its tolerance (raise search.max_episodes)"
+        } else {
+            ""
+        }
     );
     println!(
         "{:>7} {:>9} {:>10} {:>10} {:>11} {:>13}",

@@ -3,6 +3,7 @@
 //!
 //! ```toml
 //! preset = "fowfsim"            # "fowfsim" (stock FOWFSim-Dyn) or "paper" (calibrated wake)
+//! method = "episodes"           # or "steady"; default: episodes up to 3 turbines, steady above
 //! objective = "max_wind"        # scenario 1; or "power_tracking" (scenario 2) with `demand`
 //! demand = 13.0e6               # W, farm power demand (power_tracking)
 //! line_length = 920.0           # m, mooring line length
@@ -21,12 +22,13 @@
 //! duration = 2000.0             # s
 //! average = 200.0               # s
 //! step = 2.0                    # s
+//! direction_deg = 0.0           # free-stream direction from the x axis
 //! induction = "constant"        # a = axial_induction, or "regulated"; default: the preset's
 //!
 //! [search]                      # optional
 //! initial_mesh_deg = 4.0
 //! tolerance_deg = 0.05
-//! max_episodes = 200
+//! max_episodes = 200           # per start (steady: 20000 evaluations)
 //! bound_deg = 30.0
 //! threads = 0                   # 0: all cores (the result is the same)
 //! starts_deg = [[0.0, 0.0, 0.0]] # start points; the best result over all starts wins
@@ -34,7 +36,7 @@
 
 use crate::presets::{Preset, PresetError};
 use layout_control::objective::PowerModel;
-use layout_control::{Episode, LayoutError, Objective, PatternSearch};
+use layout_control::{Episode, LayoutError, Method, Objective, PatternSearch};
 use plant_model::Layout;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -124,6 +126,9 @@ struct EpisodeSection {
     average: f64,
     #[serde(default = "d_step")]
     step: f64,
+    /// Free-stream direction from the x axis [deg].
+    #[serde(default)]
+    direction_deg: f64,
     /// "constant" (a = axial_induction) or "regulated"; default: the preset's.
     #[serde(default)]
     induction: Option<String>,
@@ -152,8 +157,9 @@ struct SearchSection {
     initial_mesh_deg: f64,
     #[serde(default = "d_tol")]
     tolerance_deg: f64,
-    #[serde(default = "d_budget")]
-    max_episodes: usize,
+    /// Default: 200 episodes, [`STEADY_BUDGET`] steady evaluations.
+    #[serde(default)]
+    max_episodes: Option<usize>,
     #[serde(default = "d_bound")]
     bound_deg: f64,
     #[serde(default)]
@@ -168,9 +174,6 @@ fn d_mesh() -> f64 {
 }
 fn d_tol() -> f64 {
     0.05
-}
-fn d_budget() -> usize {
-    200
 }
 fn d_bound() -> f64 {
     30.0
@@ -191,6 +194,9 @@ struct OptimizeFile {
     episode: Option<EpisodeSection>,
     #[serde(default)]
     search: Option<SearchSection>,
+    /// "steady" or "episodes" (default: episodes up to 3 turbines, steady above).
+    #[serde(default)]
+    method: Option<String>,
 }
 
 fn d_preset() -> String {
@@ -205,6 +211,8 @@ fn d_line() -> f64 {
 pub struct Setpoints {
     /// Objective used.
     pub objective: String,
+    /// How the objective was evaluated (`episodes`, `steady`).
+    pub method: String,
     /// Yaw per turbine \[deg] (in the a-mode episode).
     pub yaw_deg: Vec<f64>,
     /// Target positions \[m] (the episode's equilibrium).
@@ -216,8 +224,14 @@ pub struct Setpoints {
     pub power_target: Vec<f64>,
     /// Rotor-normal wind at the targets [m/s].
     pub wind_normal: Vec<f64>,
-    /// Episodes run.
+    /// Episodes run (over every start; steady evaluations for the steady method).
     pub episodes: usize,
+    /// Start points searched from.
+    pub starts: usize,
+    /// Identical rows shared their columns' yaws.
+    pub rows_tied: bool,
+    /// A start ran out of its episode budget before the mesh reached the tolerance.
+    pub budget_hit: bool,
     /// Final cost.
     pub cost: f64,
 }
@@ -269,11 +283,16 @@ fn optimize(f: OptimizeFile) -> Result<Setpoints, OptimizeError> {
         episode.duration = e.duration;
         episode.average = e.average;
         episode.step = e.step;
+        episode.direction = e.direction_deg.to_radians();
     }
+    episode.method = match f.method.as_deref() {
+        None => default_method(episode.layout.len()),
+        Some(m) => m.parse().map_err(OptimizeError::Objective)?,
+    };
     let s = f.search.unwrap_or(SearchSection {
         initial_mesh_deg: d_mesh(),
         tolerance_deg: d_tol(),
-        max_episodes: d_budget(),
+        max_episodes: None,
         bound_deg: d_bound(),
         threads: 0,
         starts_deg: Vec::new(),
@@ -281,7 +300,10 @@ fn optimize(f: OptimizeFile) -> Result<Setpoints, OptimizeError> {
     let gps = PatternSearch {
         initial_mesh: s.initial_mesh_deg.to_radians(),
         tolerance: s.tolerance_deg.to_radians(),
-        max_episodes: s.max_episodes,
+        max_episodes: s.max_episodes.unwrap_or(match episode.method {
+            Method::Steady => STEADY_BUDGET,
+            Method::Episodes => PatternSearch::default().max_episodes,
+        }),
         bound: s.bound_deg.to_radians(),
         threads: s.threads,
         ..PatternSearch::default()
@@ -295,7 +317,7 @@ fn optimize(f: OptimizeFile) -> Result<Setpoints, OptimizeError> {
 }
 
 /// Runs the wind farm controller's pattern search for an objective by name (`max_wind`, or
-/// `power_tracking` with a `demand` \[W]) over the given episodes.
+/// `power_tracking` with a `demand` \[W]) over the given episodes, from the default starts.
 ///
 /// # Errors
 /// Unknown objectives, a missing or misplaced demand, impossible demands, bad episodes.
@@ -308,9 +330,39 @@ pub fn search(
     search_from(episode, objective, demand, gps, &[])
 }
 
-/// As [`search`], from each of `starts` (yaws \[rad]; empty: zero yaw) in turn, keeping the best
+/// Magnitude of the alternating start points [deg].
+pub const START_YAW_DEG: f64 = 15.0;
+
+/// The objective of a name and a demand.
+///
+/// # Errors
+/// Unknown objectives, a missing or misplaced demand.
+pub fn objective_of(objective: &str, demand: Option<f64>) -> Result<Objective, OptimizeError> {
+    let power = PowerModel::default();
+    match (objective, demand) {
+        ("max_wind", None) => Ok(Objective::MaxWind),
+        ("max_wind", Some(_)) => Err(OptimizeError::Objective(
+            "'demand' is only for objective = \"power_tracking\"".into(),
+        )),
+        ("power_tracking", Some(d)) => Ok(Objective::PowerTracking { demand: d, power }),
+        ("power_tracking", None) => Err(OptimizeError::Objective(
+            "objective = \"power_tracking\" needs 'demand' [W]".into(),
+        )),
+        (other, _) => Err(OptimizeError::Objective(format!(
+            "unknown objective '{other}' (known: max_wind, power_tracking)"
+        ))),
+    }
+}
+
+/// As [`search`], from each of `starts` (yaws \[rad], one per turbine) in turn, keeping the best
 /// (the first on ties). The objectives have several local optima (which turbine leaves which
-/// wake on which side); more starts find better ones at a proportional cost.
+/// wake on which side), so with no `starts` the search is a multi-start:
+///
+/// * identical rows of a grid (along the wind) are tied, one yaw per column
+///   ([`layout_control::identical_rows`]), and get the same answer;
+/// * [`Method::Steady`]: from zero yaw and both alternating patterns of +-15 deg;
+/// * [`Method::Episodes`]: from zero yaw (the paper's start) and from the steady method's answer
+///   (found first, in a thousandth of the time).
 ///
 /// # Errors
 /// As [`search`], and start points of the wrong length or outside the bounds.
@@ -321,34 +373,61 @@ pub fn search_from(
     gps: &PatternSearch,
     starts: &[Vec<f64>],
 ) -> Result<Setpoints, OptimizeError> {
+    let objective_kind = objective_of(objective, demand)?;
     let power = PowerModel::default();
-    let objective_kind = match (objective, demand) {
-        ("max_wind", None) => Objective::MaxWind,
-        ("max_wind", Some(_)) => {
-            return Err(OptimizeError::Objective(
-                "'demand' is only for objective = \"power_tracking\"".into(),
-            ));
-        }
-        ("power_tracking", Some(d)) => Objective::PowerTracking { demand: d, power },
-        ("power_tracking", None) => {
-            return Err(OptimizeError::Objective(
-                "objective = \"power_tracking\" needs 'demand' [W]".into(),
-            ));
-        }
-        (other, _) => {
-            return Err(OptimizeError::Objective(format!(
-                "unknown objective '{other}' (known: max_wind, power_tracking)"
-            )));
-        }
-    };
     let n = episode.layout.len();
-    let zero = [vec![0.0; n]];
-    let starts = if starts.is_empty() { &zero[..] } else { starts };
-    let mut best: Option<layout_control::SearchResult> = None;
+    let tie = layout_control::identical_rows(&episode.layout, episode.direction);
+    let (tie_map, variables) = tie.clone().unwrap_or_else(|| ((0..n).collect(), n));
+    // Start points in the search's variables.
+    let reduce = |full: &[f64]| -> Vec<f64> {
+        (0..variables)
+            .map(|v| full[tie_map.iter().position(|t| *t == v).expect("every variable has a turbine")])
+            .collect()
+    };
+    let mut variable_starts: Vec<Vec<f64>> = Vec::new();
     let mut episodes = 0;
-    for start in starts {
-        let r = gps.run(episode, &objective_kind, start)?;
+    if starts.is_empty() {
+        match episode.method {
+            Method::Steady => {
+                variable_starts = layout_control::alternating_starts(
+                    variables,
+                    START_YAW_DEG.to_radians().min(gps.bound),
+                );
+            }
+            Method::Episodes => {
+                variable_starts.push(vec![0.0; variables]);
+                let steady = Episode {
+                    method: Method::Steady,
+                    ..episode.clone()
+                };
+                let steady_gps = PatternSearch {
+                    max_episodes: STEADY_BUDGET,
+                    ..gps.clone()
+                };
+                let s = search_from(&steady, objective, demand, &steady_gps, &[])?;
+                let yaw: Vec<f64> = s.yaw_deg.iter().map(|g| g.to_radians()).collect();
+                let v = reduce(&yaw);
+                if v != variable_starts[0] {
+                    variable_starts.push(v);
+                }
+            }
+        }
+    } else {
+        for s in starts {
+            if s.len() != n {
+                return Err(OptimizeError::Search(layout_control::LayoutError::Parameter(
+                    format!("start point {s:?} must have {n} yaws within +-{} rad", gps.bound),
+                )));
+            }
+            variable_starts.push(if tie.is_some() { reduce(s) } else { s.clone() });
+        }
+    }
+    let mut best: Option<layout_control::SearchResult> = None;
+    let mut budget_hit = false;
+    for start in &variable_starts {
+        let r = gps.run_tied(episode, &objective_kind, start, &tie_map)?;
         episodes += r.episodes;
+        budget_hit |= r.budget_hit;
         if best.as_ref().is_none_or(|b| r.cost < b.cost) {
             best = Some(r);
         }
@@ -374,12 +453,42 @@ pub fn search_from(
     };
     Ok(Setpoints {
         objective: objective.to_string(),
+        method: episode.method.name().to_string(),
         yaw_deg: r.best.yaw.iter().map(|g| g.to_degrees()).collect(),
         target_x: r.best.position.iter().map(|p| p[0]).collect(),
         target_y: r.best.position.iter().map(|p| p[1]).collect(),
         power_target,
         wind_normal: r.best.wind_normal.clone(),
         episodes: r.episodes,
+        starts: variable_starts.len(),
+        rows_tied: tie.is_some(),
+        budget_hit,
         cost: r.cost,
     })
+}
+
+/// Evaluation budget of one start of the steady method (it costs about a thousandth of an
+/// episode).
+pub const STEADY_BUDGET: usize = 20_000;
+
+/// The method for a farm of `n` turbines when none is asked for: the paper's episodes up to
+/// three turbines, the steady method above.
+pub fn default_method(n: usize) -> Method {
+    if n > 3 { Method::Steady } else { Method::Episodes }
+}
+
+/// The objective value of the episode at given yaws \[rad] (to compare layouts, e.g. the paper's
+/// own targets against ours).
+///
+/// # Errors
+/// As [`search`].
+pub fn cost_at(
+    episode: &Episode,
+    objective: &str,
+    demand: Option<f64>,
+    yaw: &[f64],
+) -> Result<(f64, layout_control::EpisodeResult), OptimizeError> {
+    let o = objective_of(objective, demand)?;
+    let r = episode.run(yaw)?;
+    Ok((o.cost(&r), r))
 }

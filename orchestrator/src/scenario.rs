@@ -200,6 +200,10 @@ pub struct Scenario {
     /// `[record]`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub record: Option<RecordSection>,
+    /// `[farm]`: generates the plant, the controllers and their connections
+    /// ([`crate::farm`]; replaced by them when the file is read).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub farm: Option<crate::farm::FarmSection>,
 }
 
 /// A parsed scenario with its file name and text (for line numbers).
@@ -240,11 +244,12 @@ impl ScenarioFile {
                 message: e.message().to_string(),
             }
         })?;
-        let f = Self {
+        let mut f = Self {
             path: path.to_path_buf(),
             text,
             scenario,
         };
+        crate::farm::expand(&mut f)?;
         f.check()?;
         Ok(f)
     }

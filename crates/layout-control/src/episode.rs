@@ -1,6 +1,9 @@
 //! One optimiser episode: the farm model in axial-induction mode with fixed yaws under a constant
 //! free stream, run long enough for the platforms to settle; the outputs are averaged over the
-//! last part of the episode.
+//! last part of the episode ([`Method::Episodes`], the paper's). [`Method::Steady`] evaluates the
+//! same objective at the limit the episode tends to: every platform at its mooring equilibrium
+//! under its steady thrust and every wake the analytic steady wake of its rotor, solved turbine
+//! by turbine from upstream ([`FarmModel::solve_steady`]), in about a thousandth of the time.
 //!
 //! The induction is the paper's constant `a = 0.3` by default. With a [`RegulatedInduction`]
 //! table each turbine's induction instead follows its low-passed rotor-normal wind (time constant
@@ -17,6 +20,37 @@ use plant_model::mooring::{CatenaryLine, TensionTable};
 use plant_model::wind::WindField;
 use std::sync::Arc;
 
+/// How the objective of a set of yaws is evaluated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Method {
+    /// The paper's: a 2000-s simulated episode, averaged over its last 200 s.
+    #[default]
+    Episodes,
+    /// The steady state the episode tends to (platforms at rest, analytic steady wakes).
+    Steady,
+}
+
+impl Method {
+    /// The method's name (`episodes`, `steady`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Episodes => "episodes",
+            Method::Steady => "steady",
+        }
+    }
+}
+
+impl std::str::FromStr for Method {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "episodes" => Ok(Method::Episodes),
+            "steady" => Ok(Method::Steady),
+            other => Err(format!("'{other}' is not a method (known: steady, episodes)")),
+        }
+    }
+}
+
 /// Episode settings (defaults: docs/farm-controller.md §2.3).
 #[derive(Debug, Clone)]
 pub struct Episode {
@@ -24,8 +58,12 @@ pub struct Episode {
     pub layout: Layout,
     /// Plant parameters (the actuation mode is forced to axial induction).
     pub params: FarmParams,
-    /// Free stream U [m/s] (constant: a deterministic objective).
+    /// Free-stream speed [m/s] (constant: a deterministic objective).
     pub wind: f64,
+    /// Free-stream direction from the x axis \[rad] (0: along the rows).
+    pub direction: f64,
+    /// How an episode is evaluated.
+    pub method: Method,
     /// Axial induction of every turbine (0.3).
     pub axial_induction: f64,
     /// Episode length \[s] (2000).
@@ -99,6 +137,8 @@ impl Episode {
             layout,
             params,
             wind: 14.0,
+            direction: 0.0,
+            method: Method::Episodes,
             axial_induction: 0.3,
             duration: 2000.0,
             average: 200.0,
@@ -129,6 +169,7 @@ impl Episode {
             }
         };
         chk("wind", self.wind, 3.0, 40.0)?;
+        chk("direction", self.direction, -0.5, 0.5)?;
         chk("axial_induction", self.axial_induction, 0.0, 0.5)?;
         chk("step", self.step, 0.1, 60.0)?;
         chk("duration", self.duration, 10.0 * self.step, 1e5)?;
@@ -154,9 +195,12 @@ impl Episode {
             ..self.params.clone()
         };
         let wind = WindField::Constant {
-            u: self.wind,
-            v: 0.0,
+            u: self.wind * self.direction.cos(),
+            v: self.wind * self.direction.sin(),
         };
+        if self.method == Method::Steady {
+            return self.run_steady(yaw, params, wind);
+        }
         let mut m = FarmModel::with_tension_table(
             &self.layout,
             params,
@@ -218,5 +262,77 @@ impl Episode {
             wind_normal: vn,
             wind_speed: vs,
         })
+    }
+
+    /// [`Method::Steady`]: the farm's steady state with these yaws.
+    fn run_steady(
+        &self,
+        yaw: &[f64],
+        params: FarmParams,
+        wind: WindField,
+    ) -> Result<EpisodeResult, LayoutError> {
+        let mut m = FarmModel::with_tension_table(
+            &self.layout,
+            params,
+            wind,
+            self.table.clone(),
+            Some(self.tension.clone()),
+        )?;
+        m.solve_steady(0.0, 1e-6, |i, v| Controls {
+            axial_induction: match &self.regulated {
+                Some(t) => t.at(v),
+                None => self.axial_induction,
+            },
+            yaw: yaw[i],
+            ..Controls::default()
+        })?;
+        let o = m.all_outputs();
+        Ok(EpisodeResult {
+            yaw: yaw.to_vec(),
+            position: o.iter().map(|o| o.position).collect(),
+            wind_normal: o.iter().map(|o| o.wind_normal).collect(),
+            wind_speed: o.iter().map(|o| o.inflow[0].hypot(o.inflow[1])).collect(),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The steady method is the limit of the paper's episodes: the same yaws give the same
+    /// positions and rotor-normal winds to within what 2000 s of settling leaves.
+    #[test]
+    fn the_steady_state_is_where_the_episode_settles() {
+        let base = Episode::paper(Layout::paper_1x3(), FarmParams::default());
+        for yaw_deg in [[0.0, 0.0, 0.0], [25.0, -20.0, 15.0], [-30.0, 10.0, 0.0]] {
+            let yaw: Vec<f64> = yaw_deg.iter().map(|g: &f64| g.to_radians()).collect();
+            let t0 = std::time::Instant::now();
+            let dynamic = base.run(&yaw).unwrap();
+            let t1 = std::time::Instant::now();
+            let steady = Episode {
+                method: Method::Steady,
+                ..base.clone()
+            }
+            .run(&yaw)
+            .unwrap();
+            let t2 = std::time::Instant::now();
+            println!(
+                "yaw {yaw_deg:?}: episode {:?} {:?} ({:.3} s), steady {:?} {:?} ({:.5} s)",
+                dynamic.position,
+                dynamic.wind_normal,
+                (t1 - t0).as_secs_f64(),
+                steady.position,
+                steady.wind_normal,
+                (t2 - t1).as_secs_f64()
+            );
+            for i in 0..3 {
+                let d = (dynamic.position[i][0] - steady.position[i][0])
+                    .hypot(dynamic.position[i][1] - steady.position[i][1]);
+                assert!(d < 1.0, "turbine {}: positions {d} m apart", i + 1);
+                let dv = (dynamic.wind_normal[i] - steady.wind_normal[i]).abs();
+                assert!(dv < 0.05, "turbine {}: V_perp {dv} m/s apart", i + 1);
+            }
+        }
     }
 }

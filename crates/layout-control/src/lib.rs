@@ -19,9 +19,9 @@ pub mod episode;
 pub mod objective;
 pub mod search;
 
-pub use episode::{Episode, EpisodeResult};
+pub use episode::{Episode, EpisodeResult, Method};
 pub use objective::Objective;
-pub use search::{PatternSearch, SearchResult};
+pub use search::{PatternSearch, SearchResult, alternating_starts, identical_rows};
 
 /// Errors of the farm controller.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -61,6 +61,8 @@ pub struct SearchResult {
     pub mesh: f64,
     /// Cost after each poll.
     pub history: Vec<f64>,
+    /// The episode budget ran out before the mesh reached the tolerance.
+    pub budget_hit: bool,
 }
 
 impl PatternSearch {
@@ -108,6 +110,41 @@ impl PatternSearch {
         self.validate()?;
         episode.validate()?;
         let n = episode.layout.len();
+        if start.len() != n {
+            return Err(LayoutError::Parameter(format!(
+                "start point {start:?} must have {n} yaws within +-{} rad",
+                self.bound
+            )));
+        }
+        let identity: Vec<usize> = (0..n).collect();
+        self.run_tied(episode, objective, start, &identity)
+    }
+
+    /// As [`PatternSearch::run`] over tied yaws: turbine `i` takes the yaw of variable
+    /// `tie[i]`, and `start` holds one yaw per variable (identical rows of a grid share their
+    /// columns' yaws).
+    ///
+    /// # Errors
+    /// As [`PatternSearch::run`], and a tie that does not map every turbine to a variable.
+    pub fn run_tied(
+        &self,
+        episode: &Episode,
+        objective: &Objective,
+        start: &[f64],
+        tie: &[usize],
+    ) -> Result<SearchResult, LayoutError> {
+        self.validate()?;
+        episode.validate()?;
+        let turbines = episode.layout.len();
+        if tie.len() != turbines || tie.iter().any(|v| *v >= start.len()) {
+            return Err(LayoutError::Parameter(format!(
+                "tie of {} entries over {} variables for {turbines} turbines",
+                tie.len(),
+                start.len()
+            )));
+        }
+        let expand = |x: &[f64]| -> Vec<f64> { tie.iter().map(|v| x[*v]).collect() };
+        let n = start.len();
         if let Objective::PowerTracking { demand, power } = objective {
             let most = power.rated * n as f64 / (1.0 + power.headroom);
             if !(demand.is_finite() && *demand > 0.0 && *demand <= most) {
@@ -120,9 +157,9 @@ impl PatternSearch {
                 )));
             }
         }
-        if start.len() != n || start.iter().any(|g| !g.is_finite() || g.abs() > self.bound) {
+        if start.is_empty() || start.iter().any(|g| !g.is_finite() || g.abs() > self.bound) {
             return Err(LayoutError::Parameter(format!(
-                "start point {start:?} must have {n} yaws within +-{} rad",
+                "start point {start:?} must have {turbines} yaws within +-{} rad",
                 self.bound
             )));
         }
@@ -149,7 +186,7 @@ impl PatternSearch {
                     .collect()
             };
             let results: Vec<Result<EpisodeResult, LayoutError>> =
-                pool.install(|| todo.par_iter().map(|p| episode.run(p)).collect());
+                pool.install(|| todo.par_iter().map(|p| episode.run(&expand(p))).collect());
             for (p, r) in todo.iter().zip(results) {
                 let r = r?;
                 cache.insert(key(p), (objective.cost(&r), r));
@@ -209,8 +246,66 @@ impl PatternSearch {
             iterations,
             mesh,
             history,
+            budget_hit: mesh >= self.tolerance,
         })
     }
+}
+
+/// The rows of a farm that are copies of each other, as a tie for
+/// [`PatternSearch::run_tied`]: turbines in rows (equal neutral y) whose neutral x positions are
+/// the same in every row share one yaw per column. `None` when the farm has a single row, when
+/// the rows differ, or when the free stream is not along the rows (`direction != 0`: the rows then
+/// see different wakes). Returns (tie, number of variables).
+pub fn identical_rows(layout: &plant_model::Layout, direction: f64) -> Option<(Vec<usize>, usize)> {
+    const SAME: f64 = 1e-6;
+    if direction != 0.0 || layout.len() < 2 {
+        return None;
+    }
+    let mut rows: Vec<(f64, Vec<usize>)> = Vec::new();
+    for (i, s) in layout.sites.iter().enumerate() {
+        match rows.iter_mut().find(|(y, _)| (y - s.neutral[1]).abs() <= SAME) {
+            Some((_, members)) => members.push(i),
+            None => rows.push((s.neutral[1], vec![i])),
+        }
+    }
+    if rows.len() < 2 {
+        return None;
+    }
+    let xs = |members: &[usize]| -> Vec<f64> {
+        let mut x: Vec<f64> = members.iter().map(|i| layout.sites[*i].neutral[0]).collect();
+        x.sort_by(f64::total_cmp);
+        x
+    };
+    let first = xs(&rows[0].1);
+    for (_, members) in &rows[1..] {
+        let x = xs(members);
+        if x.len() != first.len() || x.iter().zip(&first).any(|(a, b)| (a - b).abs() > SAME) {
+            return None;
+        }
+    }
+    let tie = layout
+        .sites
+        .iter()
+        .map(|s| {
+            first
+                .iter()
+                .position(|x| (x - s.neutral[0]).abs() <= SAME)
+                .expect("every row has the first row's columns")
+        })
+        .collect();
+    Some((tie, first.len()))
+}
+
+/// Start points of a multi-start search over `variables` yaws: zero, and the two alternating
+/// patterns `+-g, -+g, ...` of magnitude `g` \[rad] (neighbours on opposite sides: the shape of the
+/// best layouts of a row).
+pub fn alternating_starts(variables: usize, g: f64) -> Vec<Vec<f64>> {
+    let alt = |s: f64| -> Vec<f64> {
+        (0..variables)
+            .map(|k| if k % 2 == 0 { s * g } else { -s * g })
+            .collect()
+    };
+    vec![vec![0.0; variables], alt(1.0), alt(-1.0)]
 }
 
 #[cfg(test)]

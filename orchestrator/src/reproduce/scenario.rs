@@ -177,6 +177,7 @@ pub fn scenario(
             variables: variables.iter().map(|v| spanned(v.to_string())).collect(),
             for_each: each.clone(),
         }),
+        farm: None,
     }
 }
 

@@ -76,11 +76,31 @@ pub(super) fn evaluate_turbines(
     mut outputs: Option<&mut [TurbineOutputs]>,
 ) -> WindSample {
     let w = wind.at(t);
+    for &i in &ctx.order {
+        evaluate_turbine(ctx, &w, controls, s, ds, sc, outputs.as_deref_mut(), i);
+    }
+    w
+}
+
+/// Turbine `i`'s part of [`evaluate_turbines`] in free stream `w`, with the wakes of `s` (the
+/// upstream turbines' scratch values must be current).
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub(super) fn evaluate_turbine(
+    ctx: &Context,
+    w: &WindSample,
+    controls: &[Controls],
+    s: &[f64],
+    ds: &mut [f64],
+    sc: &mut Scratch,
+    outputs: Option<&mut [TurbineOutputs]>,
+    i: usize,
+) {
     let p = &ctx.params;
     let rr = 0.5 * p.rotor.diameter;
     let half_rho_a = 0.5 * p.rotor.air_density * p.rotor.area();
     let total_mass = p.platform.mass + p.platform.added_mass;
-    for &i in &ctx.order {
+    {
         let b = TURBINE_STATES * i;
         let (x, y, vx, vy, omega) = (s[b], s[b + 1], s[b + 2], s[b + 3], s[b + 4]);
         let v_in = inflow(
@@ -92,7 +112,7 @@ pub(super) fn evaluate_turbines(
             [x, y],
             rr,
             i,
-            &w,
+            w,
         );
         let free = w.u.hypot(w.v);
         sc.source_deficit[i] = if free > 0.0 {
@@ -168,7 +188,7 @@ pub(super) fn evaluate_turbines(
             yaw_rel,
             ct,
         );
-        if let Some(out) = outputs.as_deref_mut() {
+        if let Some(out) = outputs {
             out[i] = TurbineOutputs {
                 position: [x, y],
                 velocity: [vx, vy],
@@ -197,5 +217,4 @@ pub(super) fn evaluate_turbines(
             };
         }
     }
-    w
 }

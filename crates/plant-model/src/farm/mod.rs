@@ -369,6 +369,123 @@ impl FarmModel {
         Ok(())
     }
 
+    /// The steady state of the farm at time `t0`: every platform at rest at its mooring
+    /// equilibrium under its steady thrust, every wake the analytic steady wake
+    /// ([`wake::steady_wake`]) of its rotor. Turbine by turbine from upstream (a rotor's inflow
+    /// depends only on the wakes upstream of it), each platform's position, inflow and thrust
+    /// are iterated to a fixed point, with `controls(i, v_perp)` the controls of turbine `i`
+    /// at rotor-normal wind `v_perp` (an induction that follows the wind, a fixed yaw). The
+    /// positions set before the call are the first guesses. Returns the most fixed-point
+    /// iterations one turbine needed.
+    ///
+    /// # Errors
+    /// A non-finite or non-positive wind, invalid controls, or a platform that does not settle
+    /// within `tolerance` \[m] in 200 iterations.
+    pub fn solve_steady(
+        &mut self,
+        t0: f64,
+        tolerance: f64,
+        mut controls: impl FnMut(usize, f64) -> Controls,
+    ) -> Result<usize, ModelError> {
+        self.time = t0;
+        let w = self.wind.at(t0);
+        if !(w.u.is_finite() && w.v.is_finite()) || w.u <= 0.0 {
+            return Err(ModelError::Input(format!(
+                "wind at t = {t0} s: U = {} m/s must be finite and positive",
+                w.u
+            )));
+        }
+        let n = self.turbines();
+        let d = self.ctx.params.rotor.diameter;
+        for i in 0..n {
+            let b = TURBINE_STATES * i;
+            self.state[b + 2] = 0.0;
+            self.state[b + 3] = 0.0;
+            let off = self.ctx.wake_offset[i];
+            let len = 4 * self.ctx.grids[i].nodes();
+            wake::freestream_wake(
+                &self.ctx.grids[i],
+                d,
+                [w.u, w.v],
+                self.ctx.expansion_rate,
+                &mut self.state[off..off + len],
+            );
+            self.scratch.boundary[i] = [0.0, w.u, w.v, d];
+            self.scratch.source_deficit[i] = 0.0;
+        }
+        // Every wake is a candidate while the positions move; the exact truncation test of the
+        // inflow decides.
+        rebuild_candidates(&self.ctx, &self.state, &mut self.scratch, false);
+        let order = self.ctx.order.clone();
+        let mut most = 0;
+        for &i in &order {
+            let b = TURBINE_STATES * i;
+            let neutral = self.ctx.neutral[i];
+            let mut v_perp = w.u.hypot(w.v);
+            let mut settled = false;
+            for iteration in 1..=200 {
+                let c = controls(i, v_perp);
+                self.set_controls(i, c)?;
+                dynamics::evaluate_turbine(
+                    &self.ctx,
+                    &w,
+                    &self.controls,
+                    &self.state,
+                    &mut self.rk.k1,
+                    &mut self.scratch,
+                    Some(&mut self.outputs),
+                    i,
+                );
+                let o = &self.outputs[i];
+                let offset = self.ctx.mooring.equilibrium(o.thrust);
+                let target = [neutral[0] + offset[0], neutral[1] + offset[1]];
+                let moved = (target[0] - self.state[b]).hypot(target[1] - self.state[b + 1]);
+                let wind_change = (o.wind_normal - v_perp).abs();
+                v_perp = o.wind_normal;
+                // Damped once it has not settled quickly (a platform on a wake's edge).
+                let relax = if iteration <= 20 { 1.0 } else { 0.5 };
+                self.state[b] += relax * (target[0] - self.state[b]);
+                self.state[b + 1] += relax * (target[1] - self.state[b + 1]);
+                if moved < tolerance && wind_change < 1e-9 {
+                    most = most.max(iteration);
+                    settled = true;
+                    break;
+                }
+            }
+            if !settled {
+                return Err(ModelError::Input(format!(
+                    "steady state: platform {} does not settle within {tolerance} m in 200 iterations",
+                    i + 1
+                )));
+            }
+            // The wake from the settled rotor.
+            dynamics::evaluate_turbine(
+                &self.ctx,
+                &w,
+                &self.controls,
+                &self.state,
+                &mut self.rk.k1,
+                &mut self.scratch,
+                Some(&mut self.outputs),
+                i,
+            );
+            let off = self.ctx.wake_offset[i];
+            let len = 4 * self.ctx.grids[i].nodes();
+            let bc = self.scratch.boundary[i];
+            wake::steady_wake(
+                &self.ctx.grids[i],
+                &bc,
+                w.u,
+                w.v,
+                self.ctx.expansion_rate,
+                &mut self.state[off..off + len],
+            );
+        }
+        rebuild_candidates(&self.ctx, &self.state, &mut self.scratch, self.culling);
+        self.refresh_outputs();
+        Ok(most)
+    }
+
     /// Advances from `t` to `t + h` with the current controls and wind held.
     ///
     /// # Errors

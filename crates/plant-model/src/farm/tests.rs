@@ -46,8 +46,8 @@ fn w6_aligned_row_steady_inflow_initial_and_dynamic() {
         let v: Vec<f64> = m.all_outputs().iter().map(|o| o.inflow[0]).collect();
         assert!((v[0] - 14.0).abs() < 1e-12);
         // Discretised wake (W4 is 0.025 m/s below the analytic 7D value): within 0.05 m/s.
-        assert!((v[1] - 11.334).abs() < 0.05, "{init:?}: V2 {}", v[1]);
-        assert!((v[2] - 10.555).abs() < 0.05, "{init:?}: V3 {}", v[2]);
+        assert!((v[1] - 11.329).abs() < 0.05, "{init:?}: V2 {}", v[1]);
+        assert!((v[2] - 10.548).abs() < 0.05, "{init:?}: V3 {}", v[2]);
     }
 }
 
@@ -55,8 +55,16 @@ fn w6_aligned_row_steady_inflow_initial_and_dynamic() {
 fn steady_initialisation_is_the_analytic_w6() {
     let m = model(fixed(), WindField::Constant { u: 14.0, v: 0.0 });
     let v: Vec<f64> = m.all_outputs().iter().map(|o| o.inflow[0]).collect();
-    assert!((v[1] - 11.334).abs() < 5e-3, "{v:?}");
-    assert!((v[2] - 10.555).abs() < 5e-3, "{v:?}");
+    // The centred rotors' averages are exact (D17; FOWFSim-Dyn's 10-point rule: 11.334, 10.555).
+    assert!((v[1] - 11.329).abs() < 5e-3, "{v:?}");
+    assert!((v[2] - 10.548).abs() < 5e-3, "{v:?}");
+    // The same with a 400-point rule.
+    let mut fine = fixed();
+    fine.wake.rotor_points = 400;
+    let f = model(fine, WindField::Constant { u: 14.0, v: 0.0 });
+    for (i, o) in f.all_outputs().iter().enumerate() {
+        assert!((o.inflow[0] - v[i]).abs() < 1e-3, "{i}: {} vs {}", o.inflow[0], v[i]);
+    }
 }
 
 #[test]

@@ -31,8 +31,11 @@ fn w2_w3_steady_wake_at_7d() {
     );
     let v10 = U - ax * rotor_shape_factor(0.0, D / 2.0, b, 10);
     let v400 = U - ax * rotor_shape_factor(0.0, D / 2.0, b, 400);
-    assert!((v10 - 11.3342).abs() < 1e-3, "{v10}");
+    // A centred rotor: the circles inside it are integrated in closed form (D17), so the
+    // 10-point and the 400-point rules agree (FOWFSim-Dyn's 10-point rule gives 11.3342).
+    assert!((v10 - 11.3287).abs() < 1e-3, "{v10}");
     assert!((v400 - 11.3287).abs() < 1e-3, "{v400}");
+    assert!((v10 - v400).abs() < 1e-9, "{v10} vs {v400}");
     // Closed form of the aligned average.
     let rr = D / 2.0;
     let closed = U - ax * (2.0 * b * b / (rr * rr)) * (1.0 - (-rr * rr / (2.0 * b * b)).exp());
@@ -177,9 +180,12 @@ proptest::proptest! {
 
     #[test]
     fn shape_factor_recurrence_matches_direct_exp(d in 0.0f64..400.0, b in 5.0f64..200.0, points in 2usize..100) {
-        // The reference: the same trapezoid rule with one exp per point.
+        // The reference: the closed-form inside part and the same trapezoid rule over the
+        // annulus with one exp per point.
         let rr = 63.0;
-        let lo = (d - rr).max(0.0);
+        let inside = (rr - d).max(0.0);
+        let full = std::f64::consts::TAU * b * b * (1.0 - (-inside * inside / (2.0 * b * b)).exp());
+        let lo = (d - rr).abs();
         let step = (d + rr - lo) / (points - 1) as f64;
         let mut sum = 0.0;
         for k in 0..points {
@@ -187,10 +193,20 @@ proptest::proptest! {
             let w = if k == 0 || k == points - 1 { 0.5 } else { 1.0 };
             sum += w * r * overlap_angle(d, r, rr) * (-r * r / (2.0 * b * b)).exp();
         }
-        let direct = sum * step / (std::f64::consts::PI * rr * rr);
+        let direct = (full + sum * step) / (std::f64::consts::PI * rr * rr);
         let f = rotor_shape_factor(d, rr, b, points);
         // Rounding of the product recurrence accumulates over up to 100 points: 1e-12 relative.
         proptest::prop_assert!((f - direct).abs() <= 1e-12 * direct.abs() + 1e-300, "{f} vs {direct}");
+    }
+
+    #[test]
+    fn the_rotor_average_is_continuous_in_the_offset(d in 0.0f64..200.0, b in 20.0f64..200.0) {
+        // A 1e-9 m move changes the average by no more than its slope allows (FOWFSim-Dyn's
+        // rule jumped by a tenth at d = 0).
+        let rr = 63.0;
+        let a = rotor_shape_factor(d, rr, b, 10);
+        let c = rotor_shape_factor(d + 1e-9, rr, b, 10);
+        proptest::prop_assert!((a - c).abs() < 1e-8, "{a} vs {c} at d = {d}");
     }
 
     #[test]
