@@ -70,6 +70,8 @@ pub mod wind_source {
     pub const INPUTS: i32 = 2;
     /// The stored 1-h reference series `resources/wind_reference.csv`.
     pub const REFERENCE_SERIES: i32 = 3;
+    /// The series in the file named by `wind.file`.
+    pub const FILE: i32 = 4;
 }
 
 /// Initial and neutral position of one platform \[m].
@@ -113,6 +115,7 @@ pub struct Plant {
     wind_source: i32,
     wind: VonKarmanParams,
     wind_in: [f64; 2],
+    wind_file: String,
     controls: Vec<Controls>,
     sites: Vec<SitePositions>,
     snapshot: Snapshot,
@@ -131,6 +134,7 @@ impl Plant {
             wind_source: wind_source::VON_KARMAN,
             wind: VonKarmanParams::default(),
             wind_in: [plant_model::reference::PAPER_MEAN_WIND, 0.0],
+            wind_file: String::new(),
             controls: vec![Controls::default(); layout.len()],
             sites: layout
                 .sites
@@ -181,8 +185,21 @@ impl Plant {
                     self.resources_note
                 ))),
             },
+            wind_source::FILE => {
+                if self.wind_file.is_empty() {
+                    return Err(ModelError::error(
+                        "wind.source = 4 needs wind.file, the CSV wind series (it is empty)",
+                    ));
+                }
+                let text = std::fs::read_to_string(&self.wind_file).map_err(|e| {
+                    ModelError::error(format!("wind.file: cannot read {}: {e}", self.wind_file))
+                })?;
+                let s = WindSeries::from_csv(&text)
+                    .map_err(|e| ModelError::error(format!("wind.file {}: {e}", self.wind_file)))?;
+                Ok(WindField::Series(Arc::new(s)))
+            }
             other => Err(ModelError::error(format!(
-                "wind.source = {other} outside [0, 3]"
+                "wind.source = {other} outside [0, 4]"
             ))),
         }
     }

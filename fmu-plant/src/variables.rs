@@ -56,8 +56,8 @@ fmi2_export::variables! {
             access(|m| i32::from(m.params.actuation == ActuationMode::Rotor),
                    |m, v| { m.params.actuation = if v == 1 { ActuationMode::Rotor } else { ActuationMode::AxialInduction }; Ok(()) });
         WIND_SOURCE = 11, "wind.source", Integer, Parameter, Fixed,
-            [limits(0.0, 3.0),
-             describe("0: constant; 1: Von Karman generator (seeded); 2: inputs wind_in.u/v; 3: stored 1-h reference series")],
+            [limits(0.0, 4.0),
+             describe("0: constant; 1: Von Karman generator (seeded); 2: inputs wind_in.u/v; 3: stored 1-h reference series; 4: the series in wind.file")],
             field(|m| m.wind_source);
         WIND_MEAN_U = 12, "wind.mean_u", Real, Parameter, Fixed,
             [unit("m/s", None), limits(VonKarmanParams::MEAN_U.min, VonKarmanParams::MEAN_U.max),
@@ -88,6 +88,9 @@ fmi2_export::variables! {
              limits(VonKarmanParams::SAMPLE_INTERVAL.min, VonKarmanParams::SAMPLE_INTERVAL.max),
              describe("Sample interval of the synthesised series")],
             field(|m| m.wind.dt);
+        WIND_FILE = 19, "wind.file", String, Parameter, Fixed,
+            [describe("CSV wind series for wind.source = 4: columns t, u, v [, du_dt, dv_dt] in s, m/s, m/s^2, uniform from t = 0 (periodic)")],
+            field(|m| m.wind_file);
         LINE_LENGTH = 20, "mooring.line_length", Real, Parameter, Fixed,
             [unit("m", None),
              limits(line_length_bounds().min, line_length_bounds().max),

@@ -26,8 +26,8 @@
 //! controller whose neutral position is not its plant turbine's.
 
 use crate::scenario::{
-    ConnectionSection, FmuSection, InstanceSection, RecordSection, ScenarioError,
-    ScenarioFile, Value, spanned,
+    ConnectionSection, FmuSection, InstanceSection, RecordSection, ScenarioError, ScenarioFile,
+    Value, spanned,
 };
 use plant_model::Layout;
 use serde::{Deserialize, Serialize};
@@ -250,12 +250,18 @@ pub fn expand(file: &mut ScenarioFile) -> Result<(), ScenarioError> {
     let each: Vec<i64> = (1..=n as i64).collect();
     let mut connections: Vec<ConnectionSection> = MEASUREMENTS
         .iter()
-        .map(|v| (format!("plant.turbine[{{i}}].{v}"), format!("turbine_{{i}}.{v}")))
-        .chain(
-            COMMANDS
-                .iter()
-                .map(|v| (format!("turbine_{{i}}.{v}"), format!("plant.turbine[{{i}}].{v}"))),
-        )
+        .map(|v| {
+            (
+                format!("plant.turbine[{{i}}].{v}"),
+                format!("turbine_{{i}}.{v}"),
+            )
+        })
+        .chain(COMMANDS.iter().map(|v| {
+            (
+                format!("turbine_{{i}}.{v}"),
+                format!("plant.turbine[{{i}}].{v}"),
+            )
+        }))
         .map(|(from, to)| ConnectionSection {
             from: spanned(from),
             to: spanned(to),
@@ -363,9 +369,10 @@ pub fn check_neutral_positions(plan: &crate::master::Plan) -> Result<(), Scenari
             .into_iter()
             .zip(crate::scenario::expand(c.to.get_ref(), &c.for_each))
         {
-            let (Some((pi, pv)), Some((ci, cv))) =
-                (crate::scenario::split_name(&from), crate::scenario::split_name(&to))
-            else {
+            let (Some((pi, pv)), Some((ci, cv))) = (
+                crate::scenario::split_name(&from),
+                crate::scenario::split_name(&to),
+            ) else {
                 continue;
             };
             let Some(k) = pv
@@ -383,8 +390,17 @@ pub fn check_neutral_positions(plan: &crate::master::Plan) -> Result<(), Scenari
                 if let (Some(p), Some(q)) = (plant, ctrl)
                     && (p - q).abs() > 1e-6
                 {
+                    // The line of the controller's value when the file gives it.
+                    let given = file
+                        .scenario
+                        .instance
+                        .iter()
+                        .find(|i| i.name.get_ref() == ci)
+                        .and_then(|i| i.parameters.get(&format!("neutral_{axis}")))
+                        .map(|v| v.span().start)
+                        .filter(|s| *s > 0);
                     return Err(file.error_at(
-                        c.from.span().start,
+                        given.unwrap_or(c.from.span().start),
                         format!(
                             "controller '{ci}' has neutral_{axis} = {q} m, but the plant turbine it measures ({pi}.turbine[{k}]) has neutral_{axis} = {p} m: \
                              the controller would steer its platform from the wrong anchor pattern (set neutral_{axis} = {p}, or use a [farm] section)"
@@ -395,4 +411,75 @@ pub fn check_neutral_positions(plan: &crate::master::Plan) -> Result<(), Scenari
         }
     }
     Ok(())
+}
+
+/// Writes to `out` a scenario for the farm file `farm` with a `[farm]` section (FMUs in
+/// `fmu_dir`): the paper's wind and run settings, every per-turbine setting listed, comments
+/// saying what each does. Returns the number of turbines.
+///
+/// # Errors
+/// An unreadable or invalid farm file, an unwritable `out`.
+pub fn write_new_scenario(farm: &Path, out: &Path, fmu_dir: &Path) -> anyhow::Result<usize> {
+    use anyhow::Context as _;
+    let text = std::fs::read_to_string(farm).with_context(|| farm.display().to_string())?;
+    let layout = Layout::from_toml(&text).with_context(|| farm.display().to_string())?;
+    let abs = |p: &Path| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
+    let q = |p: &Path| toml::Value::String(abs(p).display().to_string()).to_string();
+    let list = |f: &dyn Fn(&plant_model::Site) -> f64| -> String {
+        let v: Vec<String> = layout.sites.iter().map(|s| format!("{:?}", f(s))).collect();
+        format!("[{}]", v.join(", "))
+    };
+    let n = layout.len();
+    let s = format!(
+        r#"# A co-simulation of the {n}-turbine farm of {farm_name}: the plant FMU, one controller FMU
+# per turbine and every connection are generated from the [farm] section (the plant FMU of this
+# layout is made from `plant_fmu`). Edit the targets below, then:
+#   orchestrator run {this} --out out/run
+# Written by `orchestrator scenario new --farm`.
+
+[run]
+start_time = 0.0          # s
+stop_time = 3600.0        # s
+step = 1.0                # s: communication step = controller sample time
+# Controllers first, then the plant (they are generated in this order): each controller samples
+# the plant at t and the plant applies its commands over [t, t + h]; the controllers step in
+# parallel on `threads` workers (the output is the same for any count).
+algorithm = "gauss_seidel"
+threads = 2
+
+[farm]
+layout = {layout}
+plant_fmu = {plant}
+controller_fmu = {controller}
+# Rotor mode and the paper's Von Karman free stream (14 m/s, TI 0.036, L = 170 m, seed 1).
+plant_parameters = {{ "wind.source" = 1, "wind.mean_u" = 14.0, "wind.mean_v" = 0.0, "wind.turbulence_intensity" = 0.036, "wind.length_scale" = 170.0, "wind.seed" = 1, "mooring.line_length" = 920.0 }}
+# On every controller (the parameters shared with the plant must match the plant's).
+controller_parameters = {{ "mooring.line_length" = 920.0, power_target = 5.0e6 }}
+
+# One value per turbine, in the farm file's order. The targets are positions [m]; a target at
+# the start position holds the platform there (the static farm).
+[farm.each]
+target_x = {tx}
+target_y = {ty}
+start_delay = {delay}
+
+# Overrides of single turbines by number, for example:
+# [[farm.turbine]]
+# number = [2]
+# parameters = {{ start_delay = 500.0, power_target = 4.0e6 }}
+"#,
+        farm_name = farm.display(),
+        this = out.display(),
+        layout = q(farm),
+        plant = q(&fmu_dir.join("plant.fmu")),
+        controller = q(&fmu_dir.join("controller.fmu")),
+        tx = list(&|s| s.initial_position()[0]),
+        ty = list(&|s| s.initial_position()[1]),
+        delay = list(&|_| 0.0),
+    );
+    if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).with_context(|| dir.display().to_string())?;
+    }
+    std::fs::write(out, s).with_context(|| out.display().to_string())?;
+    Ok(n)
 }

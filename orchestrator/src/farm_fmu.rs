@@ -60,7 +60,8 @@ pub fn plant_fmu_for(template: &Path, layout: &Layout, out: &Path) -> Result<(),
         path: template.to_path_buf(),
         source,
     })?;
-    let mut zip = zip::ZipArchive::new(file).map_err(|e| bad(format!("not an FMU archive: {e}")))?;
+    let mut zip =
+        zip::ZipArchive::new(file).map_err(|e| bad(format!("not an FMU archive: {e}")))?;
     let mut entries: Vec<(String, Vec<u8>, Option<u32>)> = Vec::with_capacity(zip.len());
     for k in 0..zip.len() {
         let mut e = zip
@@ -74,9 +75,13 @@ pub fn plant_fmu_for(template: &Path, layout: &Layout, out: &Path) -> Result<(),
             .map_err(|err| bad(format!("{}: {err}", e.name())))?;
         entries.push((e.name().to_string(), data, e.unix_mode()));
     }
-    let entry = |name: &str| entries.iter().find(|(n, _, _)| n == name).map(|(_, d, _)| d);
-    let xml = entry("modelDescription.xml")
-        .ok_or_else(|| bad("no modelDescription.xml".into()))?;
+    let entry = |name: &str| {
+        entries
+            .iter()
+            .find(|(n, _, _)| n == name)
+            .map(|(_, d, _)| d)
+    };
+    let xml = entry("modelDescription.xml").ok_or_else(|| bad("no modelDescription.xml".into()))?;
     if entry("binaries/linux64/plant.so").is_none() {
         return Err(bad(
             "no binaries/linux64/plant.so: not a plant FMU of this toolkit".into(),
@@ -109,7 +114,11 @@ pub fn plant_fmu_for(template: &Path, layout: &Layout, out: &Path) -> Result<(),
         }
     }
     if !replaced {
-        entries.push(("resources/farm.toml".into(), canonical.into_bytes(), Some(0o644)));
+        entries.push((
+            "resources/farm.toml".into(),
+            canonical.into_bytes(),
+            Some(0o644),
+        ));
     }
     write_zip(out, &entries)
 }
@@ -162,8 +171,8 @@ mod tests {
         assert!(e.to_string().contains("none.fmu"), "{e}");
         let junk = dir.path().join("junk.fmu");
         std::fs::write(&junk, b"not a zip").unwrap();
-        let e = plant_fmu_for(&junk, &Layout::paper_1x3(), &dir.path().join("out.fmu"))
-            .unwrap_err();
+        let e =
+            plant_fmu_for(&junk, &Layout::paper_1x3(), &dir.path().join("out.fmu")).unwrap_err();
         assert!(e.to_string().contains("not an FMU archive"), "{e}");
         assert!(!dir.path().join("out.fmu").exists());
     }

@@ -14,6 +14,7 @@
 //! * [`plot`]: PNG figures of a run;
 //! * [`optimize`]: the wind farm controller's set-points ([`layout_control`]);
 //! * [`presets`]: the `fowfsim` and `paper` plant parameter sets;
+//! * [`study`]: the case study for any farm (`orchestrator study`);
 //! * [`reproduce`]: the paper's case study end to end.
 #![forbid(unsafe_code)]
 
@@ -29,6 +30,7 @@ pub mod presets;
 pub mod record;
 pub mod reproduce;
 pub mod scenario;
+pub mod study;
 pub mod summary;
 pub mod sweep;
 
@@ -72,6 +74,30 @@ pub enum Error {
     Scenario(#[from] scenario::ScenarioError),
 }
 
+/// Why `run.threads > 1` cannot speed a plan up, if it cannot: under Gauss-Seidel only
+/// neighbours that do not read each other's outputs step together.
+pub fn threads_warning(plan: &master::Plan) -> Option<String> {
+    let run = &plan.file.scenario.run;
+    if run.threads <= 1 {
+        return None;
+    }
+    let widest = match run.algorithm {
+        scenario::Algorithm::Jacobi => plan.instances.len(),
+        scenario::Algorithm::GaussSeidel => master::stages(&plan.instances)
+            .iter()
+            .map(|s| s.len())
+            .max()
+            .unwrap_or(0),
+    };
+    (widest <= 1).then(|| {
+        format!(
+            "{} threads have nothing to do in parallel: under gauss_seidel each instance of {} reads the outputs of the one before it (order independent instances, e.g. every controller, next to each other, or use jacobi)",
+            run.threads,
+            plan.file.path.display()
+        )
+    })
+}
+
 /// Loads, resolves and runs a scenario, writing `timeseries.csv` and `summary.json` into `out`.
 /// `threads` overrides the scenario's `run.threads` when given.
 ///
@@ -92,6 +118,9 @@ pub fn run_scenario(
     }
     let mut plan = master::Plan::resolve(file)?;
     farm::check_neutral_positions(&plan)?;
+    if let Some(w) = threads_warning(&plan) {
+        eprintln!("orchestrator: warning: {w}");
+    }
     std::fs::create_dir_all(out).map_err(|e| Error::Io {
         path: out.display().to_string(),
         source: e,

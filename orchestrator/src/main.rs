@@ -130,10 +130,97 @@ enum Cmd {
         #[arg(long)]
         quiet: bool,
     },
+    /// The case study for any farm: the plant FMU of the layout, the wind farm controller, the
+    /// static and the repositioned farm through the FMUs; writes the runs, study.csv, STUDY.md
+    /// and the figures into DIR.
+    Study {
+        /// The farm file (a grid or a list of turbines; see docs/study.md).
+        #[arg(long)]
+        farm: PathBuf,
+        /// Output folder.
+        #[arg(long, default_value = "out/study")]
+        out: PathBuf,
+        /// Folder with a packaged plant.fmu (any layout) and controller.fmu.
+        #[arg(long, default_value = "target/fmu")]
+        fmu_dir: PathBuf,
+        /// Plant preset: fowfsim (stock FOWFSim-Dyn wake) or paper (wake calibrated to the
+        /// paper's 1x3).
+        #[arg(long, default_value = "fowfsim")]
+        preset: String,
+        /// Mean downwind wind speed [m/s] (Von Karman free stream).
+        #[arg(long, default_value_t = 14.0)]
+        wind_mean: f64,
+        /// Turbulence intensity.
+        #[arg(long, default_value_t = 0.036)]
+        ti: f64,
+        /// Von Karman length scale [m].
+        #[arg(long, default_value_t = 170.0)]
+        length_scale: f64,
+        /// Seed of the Von Karman phases.
+        #[arg(long, default_value_t = 1)]
+        seed: u32,
+        /// Mean wind direction from the x axis [deg] (cross-wind U tan(direction)).
+        #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+        direction_deg: f64,
+        /// A wind series instead (CSV t, u, v [, du_dt, dv_dt]; replaces the Von Karman options).
+        #[arg(long, conflicts_with_all = ["wind_mean", "ti", "length_scale", "seed", "direction_deg"])]
+        wind_file: Option<PathBuf>,
+        /// Objective: max-power (scenario 1 as power, capped at rated), max-wind (scenario 1 as
+        /// the paper states it: the sum of rotor-normal winds), or demand with --demand-mw
+        /// (scenario 2).
+        #[arg(long, default_value = "max-power", value_parser = ["max-power", "max-wind", "demand"])]
+        objective: String,
+        /// Farm power demand [MW] (power tracking, the paper's scenario 2).
+        #[arg(long)]
+        demand_mw: Option<f64>,
+        /// Simulated time of each run [s].
+        #[arg(long, default_value_t = 3600.0)]
+        stop_time: f64,
+        /// The optimiser's objective evaluation: steady or episodes (default: episodes up to 3
+        /// turbines, steady above).
+        #[arg(long, value_parser = clap::builder::ValueParser::new(str::parse::<orchestrator::layout_control::Method>))]
+        method: Option<orchestrator::layout_control::Method>,
+        /// The controllers' prediction model: floating15 (the paper's) or reduced.
+        #[arg(long, default_value = "floating15", value_parser = clap::builder::ValueParser::new(str::parse::<turbine_control::PredictionModelKind>))]
+        model: turbine_control::PredictionModelKind,
+        /// Worker threads of each co-simulation (default: the machine's cores; the output is the
+        /// same for any count).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Only errors from the FMUs' logs.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Write scenarios: `scenario new --farm FILE` writes a scenario with a [farm] section for
+    /// editing.
+    Scenario {
+        #[command(subcommand)]
+        cmd: ScenarioCmd,
+    },
     /// Print an FMU's variables, capabilities and default experiment.
     Inspect {
         /// The .fmu file.
         fmu: PathBuf,
+    },
+}
+
+#[derive(Subcommand)]
+enum ScenarioCmd {
+    /// A scenario for a farm file: the plant, one controller per turbine and every connection
+    /// generated from a [farm] section, with the per-turbine settings listed for editing.
+    New {
+        /// The farm file.
+        #[arg(long)]
+        farm: PathBuf,
+        /// The scenario to write.
+        #[arg(long, default_value = "scenario.toml")]
+        out: PathBuf,
+        /// Folder with plant.fmu and controller.fmu.
+        #[arg(long, default_value = "target/fmu")]
+        fmu_dir: PathBuf,
+        /// Overwrite an existing file.
+        #[arg(long)]
+        force: bool,
     },
 }
 
@@ -243,6 +330,95 @@ fn run(cmd: Cmd) -> anyhow::Result<()> {
             }
         }
         Cmd::Inspect { fmu } => print!("{}", inspect(&fmi2_host::Fmu::open(&fmu)?)),
+        Cmd::Scenario {
+            cmd:
+                ScenarioCmd::New {
+                    farm,
+                    out,
+                    fmu_dir,
+                    force,
+                },
+        } => {
+            if out.exists() && !force {
+                anyhow::bail!("{} exists (use --force to overwrite it)", out.display());
+            }
+            let n = orchestrator::farm::write_new_scenario(&farm, &out, &fmu_dir)?;
+            println!(
+                "wrote {} ({n} turbines); run it with: orchestrator run {} --out out/run",
+                out.display(),
+                out.display()
+            );
+        }
+        Cmd::Study {
+            farm,
+            out,
+            fmu_dir,
+            preset,
+            wind_mean,
+            ti,
+            length_scale,
+            seed,
+            direction_deg,
+            wind_file,
+            objective,
+            demand_mw,
+            stop_time,
+            method,
+            model,
+            threads,
+            quiet,
+        } => {
+            use orchestrator::reproduce::scenario::WindSpec;
+            use orchestrator::study::{StudyObjective, StudyOptions};
+            let objective = match (objective.as_str(), demand_mw) {
+                ("max-power", None) => StudyObjective::MaxPower,
+                ("max-wind", None) => StudyObjective::MaxWind,
+                ("demand", Some(p)) => StudyObjective::Demand(p * 1e6),
+                (other @ ("max-power" | "max-wind"), Some(_)) => {
+                    anyhow::bail!("--demand-mw is for --objective demand, not {other}")
+                }
+                ("demand", None) => anyhow::bail!("--objective demand needs --demand-mw P"),
+                (other, _) => {
+                    anyhow::bail!("--objective {other}: known are max-power, max-wind, demand")
+                }
+            };
+            let wind = match wind_file {
+                Some(f) => WindSpec::File {
+                    path: std::path::absolute(&f).with_context(|| f.display().to_string())?,
+                },
+                None => WindSpec::VonKarman {
+                    mean_u: wind_mean,
+                    direction: direction_deg.to_radians(),
+                    turbulence_intensity: ti,
+                    length_scale,
+                    seed,
+                },
+            };
+            let opts = StudyOptions {
+                farm,
+                out: out.clone(),
+                fmu_dir,
+                preset,
+                wind,
+                objective,
+                stop_time,
+                method,
+                model,
+                threads: threads
+                    .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
+            };
+            let r = orchestrator::study::study(&opts, sink(quiet))?;
+            println!(
+                "{} turbines: {:.3} MWh static, {:.3} MWh repositioned ({:+.2} %), {} limit violations; wrote {}/study.csv, {}/STUDY.md and the runs and figures",
+                r.rows.len() - 1,
+                r.energy[0],
+                r.energy[1],
+                r.gain_pct,
+                r.limit_violations,
+                out.display(),
+                out.display()
+            );
+        }
         Cmd::Sweep {
             base,
             wind,
@@ -321,7 +497,11 @@ fn optimize(file: &Path, out: Option<&Path>) -> anyhow::Result<()> {
         sp.method,
         sp.episodes,
         sp.starts,
-        if sp.rows_tied { ", identical rows tied" } else { "" },
+        if sp.rows_tied {
+            ", identical rows tied"
+        } else {
+            ""
+        },
         sp.cost,
         if sp.budget_hit {
             "\nwarning: the search hit its evaluation budget before the mesh reached its tolerance (raise search.max_episodes)"

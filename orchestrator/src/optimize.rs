@@ -4,7 +4,9 @@
 //! ```toml
 //! preset = "fowfsim"            # "fowfsim" (stock FOWFSim-Dyn) or "paper" (calibrated wake)
 //! method = "episodes"           # or "steady"; default: episodes up to 3 turbines, steady above
-//! objective = "max_wind"        # scenario 1; or "power_tracking" (scenario 2) with `demand`
+//! objective = "max_wind"        # scenario 1 (the paper's sum of rotor-normal winds), or
+//!                               # "max_power" (the power the controllers can deliver, capped at
+//!                               # rated), or "power_tracking" (scenario 2) with `demand`
 //! demand = 13.0e6               # W, farm power demand (power_tracking)
 //! line_length = 920.0           # m, mooring line length
 //!
@@ -341,7 +343,8 @@ pub fn objective_of(objective: &str, demand: Option<f64>) -> Result<Objective, O
     let power = PowerModel::default();
     match (objective, demand) {
         ("max_wind", None) => Ok(Objective::MaxWind),
-        ("max_wind", Some(_)) => Err(OptimizeError::Objective(
+        ("max_power", None) => Ok(Objective::MaxPower { power }),
+        ("max_wind" | "max_power", Some(_)) => Err(OptimizeError::Objective(
             "'demand' is only for objective = \"power_tracking\"".into(),
         )),
         ("power_tracking", Some(d)) => Ok(Objective::PowerTracking { demand: d, power }),
@@ -349,7 +352,7 @@ pub fn objective_of(objective: &str, demand: Option<f64>) -> Result<Objective, O
             "objective = \"power_tracking\" needs 'demand' [W]".into(),
         )),
         (other, _) => Err(OptimizeError::Objective(format!(
-            "unknown objective '{other}' (known: max_wind, power_tracking)"
+            "unknown objective '{other}' (known: max_wind, max_power, power_tracking)"
         ))),
     }
 }
@@ -381,7 +384,12 @@ pub fn search_from(
     // Start points in the search's variables.
     let reduce = |full: &[f64]| -> Vec<f64> {
         (0..variables)
-            .map(|v| full[tie_map.iter().position(|t| *t == v).expect("every variable has a turbine")])
+            .map(|v| {
+                full[tie_map
+                    .iter()
+                    .position(|t| *t == v)
+                    .expect("every variable has a turbine")]
+            })
             .collect()
     };
     let mut variable_starts: Vec<Vec<f64>> = Vec::new();
@@ -415,9 +423,12 @@ pub fn search_from(
     } else {
         for s in starts {
             if s.len() != n {
-                return Err(OptimizeError::Search(layout_control::LayoutError::Parameter(
-                    format!("start point {s:?} must have {n} yaws within +-{} rad", gps.bound),
-                )));
+                return Err(OptimizeError::Search(
+                    layout_control::LayoutError::Parameter(format!(
+                        "start point {s:?} must have {n} yaws within +-{} rad",
+                        gps.bound
+                    )),
+                ));
             }
             variable_starts.push(if tie.is_some() { reduce(s) } else { s.clone() });
         }
@@ -448,7 +459,7 @@ pub fn search_from(
     let power_target = match objective_kind {
         // Scenario 1 asks for rated power: the turbine controller limits the demand to what its
         // rotor can give, online (docs/farm-controller.md §3.3).
-        Objective::MaxWind => vec![power.rated; n],
+        Objective::MaxWind | Objective::MaxPower { .. } => vec![power.rated; n],
         Objective::PowerTracking { .. } => objective_kind.dispatch(&r.best),
     };
     Ok(Setpoints {
@@ -474,7 +485,11 @@ pub const STEADY_BUDGET: usize = 20_000;
 /// The method for a farm of `n` turbines when none is asked for: the paper's episodes up to
 /// three turbines, the steady method above.
 pub fn default_method(n: usize) -> Method {
-    if n > 3 { Method::Steady } else { Method::Episodes }
+    if n > 3 {
+        Method::Steady
+    } else {
+        Method::Episodes
+    }
 }
 
 /// The objective value of the episode at given yaws \[rad] (to compare layouts, e.g. the paper's

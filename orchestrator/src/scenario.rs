@@ -10,7 +10,7 @@
 //! stop_time = 3600.0        # s
 //! step = 1.0                # communication step h [s]
 //! algorithm = "jacobi"      # or "gauss_seidel" (instances in file order)
-//! threads = 1               # >1: instances stepped in parallel (Jacobi only)
+//! threads = 1               # >1: independent instances stepped in parallel (same bytes)
 //!
 //! [[fmu]]
 //! name = "plant"
@@ -68,7 +68,8 @@ pub struct RunSection {
     /// `jacobi` (default) or `gauss_seidel`.
     #[serde(default)]
     pub algorithm: Algorithm,
-    /// Worker threads for parallel instance stepping (Jacobi only; default 1).
+    /// Worker threads for parallel instance stepping (Jacobi: every instance; Gauss-Seidel:
+    /// neighbours that do not read each other; default 1). The output is the same for any count.
     #[serde(default = "one")]
     pub threads: usize,
 }
@@ -273,7 +274,7 @@ impl ScenarioFile {
     }
 
     /// Line of the `[run]` key `key`, for range errors.
-    fn line_of_key(&self, key: &str) -> usize {
+    pub(crate) fn line_of_key(&self, key: &str) -> usize {
         self.text
             .lines()
             .position(|l| l.trim_start().starts_with(key))

@@ -74,6 +74,10 @@ pub struct TurbineSummary {
     /// hour \[deg/h] (`None` without a controller).
     #[serde(rename = "pitch_travel_deg_per_h", default)]
     pub pitch_travel_deg_per_h: Option<f64>,
+    /// Time with the electrical power above its controller's rated power by more than 0.1 %
+    /// \[s] (`None` without a controller that has a rated power). Any time here is flagged.
+    #[serde(rename = "power_above_rated_s", default)]
+    pub power_above_rated_s: Option<f64>,
     /// Largest electrical power of any sample \[MW].
     #[serde(rename = "power_max_MW", with = "nullable")]
     pub power_max_mw: f64,
@@ -87,15 +91,17 @@ pub struct TurbineSummary {
     /// Smallest generator speed \[rpm] (see `speed_max_rpm`).
     #[serde(rename = "speed_min_rpm")]
     pub speed_min_rpm: Option<f64>,
-    /// The sway target the controller was given at the start \[m]: the scenario's `target_y`,
-    /// else the controller FMU's start value (`None` without a controller).
+    /// The sway target last asked of the controller \[m]: its `target_y_requested` output at the
+    /// end when it has one, else the scenario's `target_y` or the controller FMU's start value
+    /// (`None` without a controller).
     #[serde(rename = "target_requested_m")]
     pub target_requested: Option<f64>,
-    /// The last target the controller used, after clipping to the reachable range \[m]
-    /// (`None` without one).
+    /// The last target the controller used, after clipping the request to the reachable range
+    /// \[m] (`None` without one).
     #[serde(rename = "target_y_m")]
     pub target_y: Option<f64>,
-    /// Time from the start of the last target to the first entry into the band \[s].
+    /// Time from the last request to the first entry into the 2 m band of the last target used
+    /// \[s] (`None`: never there).
     #[serde(rename = "time_to_target_s")]
     pub time_to_target: Option<f64>,
     /// 1-based turbine number.
@@ -220,6 +226,10 @@ struct Turbine {
     power_max: f64,
     /// The target the controller was given at the start [m].
     target_requested: Option<f64>,
+    /// Rated power of the turbine's controller [W] (NaN: none).
+    rated: f64,
+    /// Time above rated \[s].
+    above_rated: f64,
     /// Summed absolute pitch change \[rad].
     pitch_travel: f64,
     /// Time spent cut out \[s].
@@ -238,6 +248,9 @@ struct Ctl {
     requested: Option<usize>,
     cut_out: Option<usize>,
 }
+
+/// Share of rated power above which a sample counts as above rated (0.1 %).
+pub const ABOVE_RATED: f64 = 1e-3;
 
 /// The summary observer.
 pub struct FarmSummary {
@@ -280,6 +293,9 @@ impl FarmSummary {
                 .position(|inst| inst.input_slots.contains(&y));
             let limits = ci.map(|ci| Limits::of_instance(plan, ci));
             let target_requested = ci.and_then(|ci| crate::limits::parameter(plan, ci, "target_y"));
+            let rated = ci
+                .and_then(|ci| crate::limits::parameter(plan, ci, "rated_power"))
+                .unwrap_or(f64::NAN);
             let ctl = ci.map(|ci| plan.instances[ci].name.clone());
             let ctl = ctl.and_then(|c| {
                 Some(Ctl {
@@ -313,6 +329,8 @@ impl FarmSummary {
                 speed_range: None,
                 power_max: f64::NEG_INFINITY,
                 target_requested,
+                rated,
+                above_rated: 0.0,
                 pitch_travel: 0.0,
                 cut_out_time: 0.0,
                 cut_out: false,
@@ -369,6 +387,9 @@ impl Observer for FarmSummary {
             let (p, x, y) = (bus[tb.power], bus[tb.x], bus[tb.y]);
             if tick > 0 {
                 tb.energy += 0.5 * (p + self.bus_prev[tb.power]) * dt;
+                if p > tb.rated * (1.0 + ABOVE_RATED) {
+                    tb.above_rated += dt;
+                }
             }
             tb.sum_x += x;
             tb.sum_y += y;
@@ -501,7 +522,13 @@ impl Observer for FarmSummary {
                     rmse_after_arrival: arrival.map(|a| a.rmse),
                     speed_max_rpm: tb.speed_range.map(|r| r.1),
                     speed_min_rpm: tb.speed_range.map(|r| r.0),
-                    target_requested: tb.target_requested,
+                    target_requested: tb
+                        .tracked_since
+                        .as_ref()
+                        .map(|(r, _)| *r)
+                        .filter(|r| r.is_finite())
+                        .or(tb.target_requested),
+                    power_above_rated_s: tb.rated.is_finite().then_some(tb.above_rated),
                     target_y: tb.tracker.as_ref().map(|tr| tr.target()),
                     time_to_target: arrival.map(|a| a.time),
                     turbine: i + 1,

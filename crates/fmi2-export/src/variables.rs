@@ -327,9 +327,12 @@ macro_rules! __var_dispatch {
         /// A value reference of no settable variable of this type, or the setter's error.
         #[allow(unused_variables, unreachable_code)]
         pub fn $set(&mut self, vr: u32, value: $t) -> Result<(), $crate::ModelError> {
+            // Moved into the one entry of the right type and value reference, which returns
+            // (the entries of other types never evaluate it).
+            let mut value = Some(value);
             $(
                 if vr == vr::$gid {
-                    if let Some(r) = $crate::__var_access!(@set $want $gty (&mut *self), (), value, $gkind ( $($gacc)* )) {
+                    if let Some(r) = $crate::__var_access!(@set $want $gty (&mut *self), (), value.take().unwrap_or_default(), $gkind ( $($gacc)* )) {
                         return r;
                     }
                 }
@@ -337,7 +340,7 @@ macro_rules! __var_dispatch {
             $(
                 if vr >= $stride && vr % $stride == vr::$iid {
                     let k = (vr / $stride - 1) as usize;
-                    if let Some(r) = $crate::__var_access!(@set $want $ity (&mut *self), (k), value, $ikind ( $($iacc)* )) {
+                    if let Some(r) = $crate::__var_access!(@set $want $ity (&mut *self), (k), value.take().unwrap_or_default(), $ikind ( $($iacc)* )) {
                         return r;
                     }
                 }

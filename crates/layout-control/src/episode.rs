@@ -46,7 +46,9 @@ impl std::str::FromStr for Method {
         match s {
             "episodes" => Ok(Method::Episodes),
             "steady" => Ok(Method::Steady),
-            other => Err(format!("'{other}' is not a method (known: steady, episodes)")),
+            other => Err(format!(
+                "'{other}' is not a method (known: steady, episodes)"
+            )),
         }
     }
 }
@@ -264,13 +266,37 @@ impl Episode {
         })
     }
 
-    /// [`Method::Steady`]: the farm's steady state with these yaws.
-    fn run_steady(
+    /// The farm model in the steady state of these yaws \[rad] (axial-induction mode, the
+    /// episode's free stream), for maps of its wakes ([`FarmModel::velocity_at`]).
+    ///
+    /// # Errors
+    /// Invalid settings or a model failure.
+    pub fn steady_model(&self, yaw: &[f64]) -> Result<FarmModel, LayoutError> {
+        self.validate()?;
+        if yaw.len() != self.layout.len() {
+            return Err(LayoutError::Parameter(format!(
+                "{} yaw angles for {} turbines",
+                yaw.len(),
+                self.layout.len()
+            )));
+        }
+        let params = FarmParams {
+            actuation: ActuationMode::AxialInduction,
+            ..self.params.clone()
+        };
+        let wind = WindField::Constant {
+            u: self.wind * self.direction.cos(),
+            v: self.wind * self.direction.sin(),
+        };
+        self.solved(yaw, params, wind)
+    }
+
+    fn solved(
         &self,
         yaw: &[f64],
         params: FarmParams,
         wind: WindField,
-    ) -> Result<EpisodeResult, LayoutError> {
+    ) -> Result<FarmModel, LayoutError> {
         let mut m = FarmModel::with_tension_table(
             &self.layout,
             params,
@@ -286,6 +312,17 @@ impl Episode {
             yaw: yaw[i],
             ..Controls::default()
         })?;
+        Ok(m)
+    }
+
+    /// [`Method::Steady`]: the farm's steady state with these yaws.
+    fn run_steady(
+        &self,
+        yaw: &[f64],
+        params: FarmParams,
+        wind: WindField,
+    ) -> Result<EpisodeResult, LayoutError> {
+        let m = self.solved(yaw, params, wind)?;
         let o = m.all_outputs();
         Ok(EpisodeResult {
             yaw: yaw.to_vec(),

@@ -70,8 +70,17 @@ impl PowerModel {
 /// An objective to minimise.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Objective {
-    /// Scenario 1: maximise the sum of rotor-normal winds (cost = -sum V_perp).
+    /// Scenario 1 as the paper states it: maximise the sum of rotor-normal winds
+    /// (cost = -sum V_perp).
     MaxWind,
+    /// Scenario 1 as power: maximise the power the turbine controllers can deliver,
+    /// `sum_i min(P_rated, m eta_g 0.5 rho A V_perp,i^3 Cp*)` (cost in MW, negated). Unlike the
+    /// sum of winds it stops gaining when a turbine is capped at rated, and weighs what a yawed
+    /// turbine loses against what its neighbours gain.
+    MaxPower {
+        /// Rotor constants.
+        power: PowerModel,
+    },
     /// Scenario 2: meet `demand` \[W] with the least yaw.
     PowerTracking {
         /// Farm power demand \[W].
@@ -86,6 +95,13 @@ impl Objective {
     pub fn cost(&self, r: &EpisodeResult) -> f64 {
         match self {
             Objective::MaxWind => -r.wind_normal.iter().sum::<f64>(),
+            Objective::MaxPower { power } => {
+                -r.wind_normal
+                    .iter()
+                    .map(|v| power.available(*v))
+                    .sum::<f64>()
+                    / 1e6
+            }
             Objective::PowerTracking { demand, power } => {
                 let yaw2: f64 = r.yaw.iter().map(|g| g.to_degrees().powi(2)).sum();
                 let supplied: f64 = r.wind_normal.iter().map(|v| power.available(*v)).sum();
@@ -105,6 +121,9 @@ impl Objective {
                 let p = PowerModel::default();
                 r.wind_normal.iter().map(|v| p.available(*v)).collect()
             }
+            Objective::MaxPower { power } => {
+                r.wind_normal.iter().map(|v| power.available(*v)).collect()
+            }
             Objective::PowerTracking { demand, power } => {
                 let cap: Vec<f64> = r.wind_normal.iter().map(|v| power.available(*v)).collect();
                 let total: f64 = cap.iter().sum();
@@ -121,7 +140,7 @@ impl Objective {
     pub fn supplied(&self, r: &EpisodeResult) -> f64 {
         match self {
             Objective::MaxWind => PowerModel::default().rated * r.wind_normal.len() as f64,
-            Objective::PowerTracking { power, .. } => {
+            Objective::PowerTracking { power, .. } | Objective::MaxPower { power } => {
                 r.wind_normal.iter().map(|v| power.available(*v)).sum()
             }
         }

@@ -263,7 +263,10 @@ pub fn identical_rows(layout: &plant_model::Layout, direction: f64) -> Option<(V
     }
     let mut rows: Vec<(f64, Vec<usize>)> = Vec::new();
     for (i, s) in layout.sites.iter().enumerate() {
-        match rows.iter_mut().find(|(y, _)| (y - s.neutral[1]).abs() <= SAME) {
+        match rows
+            .iter_mut()
+            .find(|(y, _)| (y - s.neutral[1]).abs() <= SAME)
+        {
             Some((_, members)) => members.push(i),
             None => rows.push((s.neutral[1], vec![i])),
         }
@@ -272,7 +275,10 @@ pub fn identical_rows(layout: &plant_model::Layout, direction: f64) -> Option<(V
         return None;
     }
     let xs = |members: &[usize]| -> Vec<f64> {
-        let mut x: Vec<f64> = members.iter().map(|i| layout.sites[*i].neutral[0]).collect();
+        let mut x: Vec<f64> = members
+            .iter()
+            .map(|i| layout.sites[*i].neutral[0])
+            .collect();
         x.sort_by(f64::total_cmp);
         x
     };

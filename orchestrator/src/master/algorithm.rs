@@ -4,7 +4,11 @@
 //!   (in parallel on a thread pool when the scenario asks for more than one thread, which
 //!   changes no number since each slave only touches its own buffers), then all outputs are
 //!   written to the bus;
-//! * [`GaussSeidel`]: in file order, each slave reads what its predecessors just wrote.
+//! * [`GaussSeidel`]: in file order, each slave reads what its predecessors just wrote. Runs of
+//!   consecutive slaves none of which reads another's outputs (the controllers of a farm, which
+//!   read only the plant) form a stage, stepped in parallel when the scenario asks for more than
+//!   one thread: every slave of a stage sees the bus as sequential stepping would show it, so the
+//!   output is the same bytes for any thread count.
 
 use super::plan::{InstancePlan, Plan};
 use super::{Live, RunError};
@@ -28,15 +32,30 @@ pub trait Algorithm {
     ) -> Result<(), RunError>;
 }
 
-/// The algorithm a scenario's `[run]` asks for.
+/// The algorithm a plan's `[run]` asks for.
 ///
 /// # Errors
 /// A thread pool that cannot be built.
-pub fn algorithm_for(run: &RunSection) -> Result<Box<dyn Algorithm>, RunError> {
+pub fn algorithm_for(plan: &Plan) -> Result<Box<dyn Algorithm>, RunError> {
+    let run: &RunSection = &plan.file.scenario.run;
     Ok(match run.algorithm {
         scenario::Algorithm::Jacobi => Box::new(Jacobi::new(run.threads)?),
-        scenario::Algorithm::GaussSeidel => Box::new(GaussSeidel),
+        scenario::Algorithm::GaussSeidel => Box::new(GaussSeidel::new(plan, run.threads)?),
     })
+}
+
+/// A thread pool of `threads` workers, or none for one thread.
+fn pool(threads: usize) -> Result<Option<rayon::ThreadPool>, RunError> {
+    if threads > 1 {
+        Ok(Some(
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .map_err(|e| std::io::Error::other(e.to_string()))?,
+        ))
+    } else {
+        Ok(None)
+    }
 }
 
 /// Every slave sees the outputs of the previous communication point.
@@ -50,17 +69,9 @@ impl Jacobi {
     /// # Errors
     /// A thread pool that cannot be built.
     pub fn new(threads: usize) -> Result<Self, RunError> {
-        let pool = if threads > 1 {
-            Some(
-                rayon::ThreadPoolBuilder::new()
-                    .num_threads(threads)
-                    .build()
-                    .map_err(|e| std::io::Error::other(e.to_string()))?,
-            )
-        } else {
-            None
-        };
-        Ok(Self { pool })
+        Ok(Self {
+            pool: pool(threads)?,
+        })
     }
 }
 
@@ -108,8 +119,51 @@ impl Algorithm for Jacobi {
     }
 }
 
-/// Slaves in file order; each sees the outputs its predecessors just produced.
-pub struct GaussSeidel;
+/// Slaves in file order; each sees the outputs its predecessors just produced. Independent
+/// neighbours ([`stages`]) step in parallel on a pool when there is one.
+pub struct GaussSeidel {
+    pool: Option<rayon::ThreadPool>,
+    stages: Vec<std::ops::Range<usize>>,
+}
+
+impl GaussSeidel {
+    /// For `plan`, with `threads` workers (1: in turn on the calling thread).
+    ///
+    /// # Errors
+    /// A thread pool that cannot be built.
+    pub fn new(plan: &Plan, threads: usize) -> Result<Self, RunError> {
+        Ok(Self {
+            pool: pool(threads)?,
+            stages: stages(&plan.instances),
+        })
+    }
+}
+
+/// The instances in runs of consecutive ones none of which reads a bus slot another of the run
+/// writes (stepping them together changes nothing any of them sees).
+pub fn stages(instances: &[InstancePlan]) -> Vec<std::ops::Range<usize>> {
+    let mut out = Vec::new();
+    let mut start = 0;
+    let mut written: std::collections::HashSet<usize> = std::collections::HashSet::new();
+    let mut read: std::collections::HashSet<usize> = std::collections::HashSet::new();
+    for (k, ip) in instances.iter().enumerate() {
+        let writes = ip.output_slots.iter().chain(&ip.int_slots);
+        let depends = ip.input_slots.iter().any(|s| written.contains(s))
+            || writes.clone().any(|s| read.contains(s));
+        if depends && k > start {
+            out.push(start..k);
+            start = k;
+            written.clear();
+            read.clear();
+        }
+        written.extend(writes);
+        read.extend(ip.input_slots.iter().copied());
+    }
+    if start < instances.len() {
+        out.push(start..instances.len());
+    }
+    out
+}
 
 impl Algorithm for GaussSeidel {
     fn step(
@@ -120,14 +174,46 @@ impl Algorithm for GaussSeidel {
         k: u64,
         t: f64,
     ) -> Result<(), RunError> {
-        for (l, ip) in live.iter_mut().zip(&plan.instances) {
-            if !ip.due(k) {
-                continue;
+        let fail = |stop| RunError::Fmu { t, stop };
+        for stage in &self.stages {
+            let (live, ips) = (&mut live[stage.clone()], &plan.instances[stage.clone()]);
+            match &self.pool {
+                Some(p) if stage.len() > 1 => {
+                    use rayon::prelude::*;
+                    for (l, ip) in live.iter_mut().zip(ips) {
+                        if ip.due(k) {
+                            l.gather(ip, bus);
+                        }
+                    }
+                    p.install(|| {
+                        live.par_iter_mut()
+                            .zip(ips.par_iter())
+                            .try_for_each(|(l, ip)| {
+                                if ip.due(k) {
+                                    l.exchange_step(ip, t, plan.step_size(ip, t))?;
+                                }
+                                Ok(())
+                            })
+                    })
+                    .map_err(fail)?;
+                    for (l, ip) in live.iter().zip(ips) {
+                        if ip.due(k) {
+                            l.scatter(ip, bus);
+                        }
+                    }
+                }
+                _ => {
+                    for (l, ip) in live.iter_mut().zip(ips) {
+                        if !ip.due(k) {
+                            continue;
+                        }
+                        l.gather(ip, bus);
+                        l.exchange_step(ip, t, plan.step_size(ip, t))
+                            .map_err(fail)?;
+                        l.scatter(ip, bus);
+                    }
+                }
             }
-            l.gather(ip, bus);
-            l.exchange_step(ip, t, plan.step_size(ip, t))
-                .map_err(|stop| RunError::Fmu { t, stop })?;
-            l.scatter(ip, bus);
         }
         Ok(())
     }

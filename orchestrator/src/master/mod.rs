@@ -16,7 +16,7 @@ mod events;
 mod plan;
 mod slave;
 
-pub use algorithm::{Algorithm, GaussSeidel, Jacobi, algorithm_for};
+pub use algorithm::{Algorithm, GaussSeidel, Jacobi, algorithm_for, stages};
 pub use events::{Manipulator, ScenarioEvents};
 pub use plan::{Events, InstancePlan, Kind, Loader, Models, Plan, PlanError, VarRef};
 pub use slave::{Model, Slave, set_value};
@@ -179,7 +179,7 @@ fn simulate(
     let mut bus = vec![0.0; plan.signals];
     initialize(plan, live, &mut bus)?;
     observe(observers, 0, plan.t0, &bus)?;
-    let mut algorithm = algorithm_for(&plan.file.scenario.run)?;
+    let mut algorithm = algorithm_for(plan)?;
     let mut events = ScenarioEvents::new(&plan.events);
     let manipulators: &mut [&mut dyn Manipulator] = &mut [&mut events];
     let started = std::time::Instant::now();

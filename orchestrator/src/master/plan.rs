@@ -171,7 +171,7 @@ impl Plan {
         r.connections()?;
         let run = &file.scenario.run;
         let (t0, h) = (run.start_time, run.step);
-        let ticks = ((run.stop_time - t0) / h - 1e-9).ceil() as u64;
+        let ticks = r.ticks()?;
         let events = r.events(ticks)?;
         let (record, record_every) = r.recording()?;
         let Resolver {
@@ -198,9 +198,14 @@ impl Plan {
         })
     }
 
-    /// Time of tick `k` \[s] (`t0 + k h`, never summed).
+    /// Time of tick `k` \[s] (`t0 + k h`, never summed; the last tick is the stop time, after a
+    /// shorter last step when the stop time is not a whole number of steps).
     pub fn time(&self, k: u64) -> f64 {
-        self.t0 + k as f64 * self.h
+        if k >= self.ticks {
+            self.stop_time()
+        } else {
+            self.t0 + k as f64 * self.h
+        }
     }
 
     /// The scenario's stop time \[s].
@@ -245,6 +250,11 @@ impl Plan {
             &mut self.signals,
         ))
     }
+}
+
+/// A time for a message, without the rounding noise of a product (`0.9`, not `0.8999999999999999`).
+fn tidy(t: f64) -> f64 {
+    (t * 1e9).round() / 1e9
 }
 
 /// Loads the model of every `[[fmu]]` (names unique).
@@ -327,6 +337,57 @@ impl<'f> Resolver<'f> {
 
     fn error(&self, offset: usize, message: String) -> PlanError {
         self.file.error_at(offset, message).into()
+    }
+
+    /// The number of ticks: the run's span in steps, the last one shorter when the stop time is
+    /// not a whole number of steps (only for FMUs that can take a variable step; a decimated
+    /// instance whose last macro step would be cut short needs the same).
+    fn ticks(&self) -> Result<u64, PlanError> {
+        let run = &self.file.scenario.run;
+        let line = self.file.line_of_key("stop_time");
+        let bad = |message: String| -> PlanError {
+            crate::scenario::ScenarioError {
+                file: self.file.path.display().to_string(),
+                line,
+                message,
+            }
+            .into()
+        };
+        let span = run.stop_time - run.start_time;
+        let steps = span / run.step;
+        if steps < 1.0 - 1e-9 {
+            return Err(bad(format!(
+                "run.stop_time - run.start_time = {span} s is shorter than one step (run.step = {} s)",
+                run.step
+            )));
+        }
+        let whole = (steps - steps.round()).abs() <= 1e-9 * steps.max(1.0);
+        let ticks = if whole {
+            steps.round() as u64
+        } else {
+            steps.ceil() as u64
+        };
+        for ip in &self.instances {
+            let md = self.fmus[ip.fmu].1.model_description();
+            let variable = md
+                .co_simulation
+                .as_ref()
+                .is_some_and(|cs| cs.can_handle_variable_communication_step_size);
+            let cut = !whole || !ticks.is_multiple_of(ip.decimation);
+            if cut && !variable {
+                let macro_step = run.step * ip.decimation as f64;
+                let n = (span / macro_step).floor();
+                return Err(bad(format!(
+                    "run.stop_time = {} s ends instance '{}' with a step shorter than its {macro_step} s, but FMU '{}' cannot take a variable communication step (canHandleVariableCommunicationStepSize is false): use stop_time = {} or {} s",
+                    run.stop_time,
+                    ip.name,
+                    self.fmus[ip.fmu].0,
+                    tidy(run.start_time + n * macro_step),
+                    tidy(run.start_time + (n + 1.0) * macro_step)
+                )));
+            }
+        }
+        Ok(ticks)
     }
 
     /// The `[[instance]]` entries: unique names of letters, digits, '_' and '-', known FMUs.

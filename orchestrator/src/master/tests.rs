@@ -9,7 +9,7 @@ use std::sync::{Arc, Mutex};
 
 const MOCK_XML: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="2.0" modelName="mock" guid="mock">
-  <CoSimulation modelIdentifier="mock"/>
+  <CoSimulation modelIdentifier="mock" canHandleVariableCommunicationStepSize="true"/>
   <ModelVariables>
     <ScalarVariable name="u" valueReference="0" causality="input" variability="continuous"><Real start="0"/></ScalarVariable>
     <ScalarVariable name="offset" valueReference="1" causality="parameter" variability="tunable" initial="exact"><Real start="0"/></ScalarVariable>
@@ -192,9 +192,14 @@ impl Outcome {
 }
 
 fn simulate(text: &str) -> Outcome {
+    simulate_with(text, MOCK_XML).unwrap()
+}
+
+/// As [`simulate`], with the models described by `xml`; errors of the plan are returned.
+fn simulate_with(text: &str, xml: &str) -> Result<Outcome, PlanError> {
     let file = ScenarioFile::parse(Path::new("mock.toml"), text.to_string()).unwrap();
     let log: StepLog = Arc::default();
-    let md = ModelDescription::from_xml(MOCK_XML).unwrap();
+    let md = ModelDescription::from_xml(xml).unwrap();
     let model_log = log.clone();
     let plan = Plan::resolve_with(file, move |name, path| {
         assert_eq!((name, path), ("mock", Path::new("mock.fmu")));
@@ -202,16 +207,66 @@ fn simulate(text: &str) -> Outcome {
             md: md.clone(),
             log: model_log.clone(),
         }) as Box<dyn Model>)
-    })
-    .unwrap();
+    })?;
     let mut rows = Rows::default();
     let result = run(&plan, fmi2_host::null_sink(), &mut [&mut rows]);
-    Outcome {
+    Ok(Outcome {
         plan,
         rows,
         result,
         log,
-    }
+    })
+}
+
+#[test]
+fn a_stop_time_between_ticks_ends_with_a_shorter_last_step() {
+    let o = simulate(&scenario("stop_time = 1.0\nstep = 0.3", ""));
+    assert!(o.result.is_ok());
+    let times: Vec<f64> = o.rows.rows.iter().map(|r| r.1).collect();
+    assert_eq!(times.len(), 5);
+    assert_eq!(*times.last().unwrap(), 1.0, "{times:?}");
+    assert_eq!(o.rows.finished, Some((1.0, true)));
+    let log = o.log.lock().unwrap();
+    let (t, h) = log
+        .iter()
+        .filter(|(n, _, _)| n == "a")
+        .map(|(_, t, h)| (*t, *h))
+        .next_back()
+        .unwrap();
+    assert!(
+        (t - 0.9).abs() < 1e-12 && (h - 0.1).abs() < 1e-12,
+        "last step {t} + {h}"
+    );
+}
+
+#[test]
+fn a_fixed_step_fmu_refuses_a_stop_time_between_ticks_and_any_run_is_one_step_or_more() {
+    let fixed = MOCK_XML.replace(" canHandleVariableCommunicationStepSize=\"true\"", "");
+    let e = simulate_with(&scenario("stop_time = 1.0\nstep = 0.3", ""), &fixed)
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        e.contains("cannot take a variable communication step")
+            && e.contains("instance 'a'")
+            && e.contains("use stop_time = 0.9 or 1.2 s"),
+        "{e}"
+    );
+    // A whole number of steps is fine for it, and a decimated instance ending on its grid too.
+    assert!(simulate_with(&scenario("stop_time = 1.2\nstep = 0.3", ""), &fixed).is_ok());
+    let e = simulate_with(
+        &scenario("stop_time = 10.0\nstep = 1.0", "decimation = 3"),
+        &fixed,
+    )
+    .err()
+    .unwrap()
+    .to_string();
+    assert!(e.contains("instance 'b'") && e.contains("its 3 s"), "{e}");
+    let e = simulate_with(&scenario("stop_time = 0.5\nstep = 1.0", ""), MOCK_XML)
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(e.contains("shorter than one step"), "{e}");
 }
 
 #[test]

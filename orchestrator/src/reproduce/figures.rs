@@ -1,5 +1,6 @@
 //! The paper's figures 8-15 of one preset, from its four runs: sway positions, rotor-normal
-//! winds, velocity contours at the snapshot time, farm power and control inputs.
+//! winds, velocity contours at the snapshot time, farm power and control inputs; and the
+//! charts they are made of, for farms of any size (the study's figures, [`crate::study`]).
 
 use super::run_data::RunData;
 use super::study::Run;
@@ -21,12 +22,12 @@ pub const FIGURES: [(&str, &str); 8] = [
     ("fig15_s2_power.png", "Fig. 15: scenario 2 farm power"),
 ];
 
-/// One line of a chart.
-struct Line {
-    label: String,
-    points: Vec<(f64, f64)>,
-    color: RGBColor,
-    width: u32,
+/// One line of a chart (an empty label: no legend entry).
+pub(crate) struct Line {
+    pub(crate) label: String,
+    pub(crate) points: Vec<(f64, f64)>,
+    pub(crate) color: RGBColor,
+    pub(crate) width: u32,
 }
 
 const COLORS: [RGBColor; 3] = [
@@ -40,8 +41,36 @@ const LIGHT: [RGBColor; 3] = [
     RGBColor(160, 220, 160),
 ];
 
+/// Most turbines whose lines get legend entries (beyond, the chart has none).
+pub(crate) const LEGEND_TURBINES: usize = 8;
+
+/// The colour of turbine `i` (0-based): the paper's three, then a ten-colour cycle.
+pub(crate) fn color(i: usize) -> RGBColor {
+    const MORE: [RGBColor; 7] = [
+        RGBColor(255, 127, 14),
+        RGBColor(148, 103, 189),
+        RGBColor(140, 86, 75),
+        RGBColor(227, 119, 194),
+        RGBColor(127, 127, 127),
+        RGBColor(188, 189, 34),
+        RGBColor(23, 190, 207),
+    ];
+    let k = i % 10;
+    if k < 3 { COLORS[k] } else { MORE[k - 3] }
+}
+
+/// The light colour of turbine `i` (its targets and comparison lines).
+pub(crate) fn light(i: usize) -> RGBColor {
+    if i < 3 {
+        return LIGHT[i];
+    }
+    let c = color(i);
+    let mix = |x: u8| (f64::from(x) + 0.55 * (255.0 - f64::from(x))).round() as u8;
+    RGBColor(mix(c.0), mix(c.1), mix(c.2))
+}
+
 /// Draws line charts stacked vertically, one per panel (title, y label, lines).
-fn line_panels(
+pub(crate) fn line_panels(
     path: &Path,
     title: &str,
     panels: &[(&str, &str, Vec<Line>)],
@@ -88,11 +117,17 @@ fn line_panels(
             .map_err(|x| e(&x))?;
         for l in lines {
             let style = l.color.stroke_width(l.width);
-            chart
+            let series = chart
                 .draw_series(LineSeries::new(l.points.iter().copied(), style))
-                .map_err(|x| e(&x))?
-                .label(l.label.clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+                .map_err(|x| e(&x))?;
+            if !l.label.is_empty() {
+                series
+                    .label(l.label.clone())
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+            }
+        }
+        if lines.iter().all(|l| l.label.is_empty()) {
+            continue;
         }
         chart
             .configure_series_labels()
@@ -105,7 +140,7 @@ fn line_panels(
     root.present().map_err(|x| e(&x))
 }
 
-fn series(d: &RunData, name: &str, scale: f64) -> Result<Vec<(f64, f64)>, PlotError> {
+pub(crate) fn series(d: &RunData, name: &str, scale: f64) -> Result<Vec<(f64, f64)>, PlotError> {
     Ok(d.t
         .iter()
         .zip(d.col(name)?)
@@ -113,30 +148,46 @@ fn series(d: &RunData, name: &str, scale: f64) -> Result<Vec<(f64, f64)>, PlotEr
         .collect())
 }
 
-fn constant(d: &RunData, v: f64) -> Vec<(f64, f64)> {
+pub(crate) fn constant(d: &RunData, v: f64) -> Vec<(f64, f64)> {
     vec![(d.t[0], v), (d.t[d.t.len() - 1], v)]
 }
 
-fn sway(path: &Path, title: &str, d: &RunData, targets: &[f64]) -> Result<(), PlotError> {
+/// The sway positions of every turbine of a run, with their targets.
+pub(crate) fn sway(
+    path: &Path,
+    title: &str,
+    d: &RunData,
+    targets: &[f64],
+) -> Result<(), PlotError> {
     let mut lines = Vec::new();
-    for i in 0..3 {
+    let named = targets.len() <= LEGEND_TURBINES;
+    for (i, target) in targets.iter().enumerate() {
         lines.push(Line {
-            label: format!("target {}", i + 1),
-            points: constant(d, targets[i]),
-            color: LIGHT[i],
+            label: if named {
+                format!("target {}", i + 1)
+            } else {
+                String::new()
+            },
+            points: constant(d, *target),
+            color: light(i),
             width: 2,
         });
         lines.push(Line {
-            label: format!("turbine {}", i + 1),
+            label: if named {
+                format!("turbine {}", i + 1)
+            } else {
+                String::new()
+            },
             points: series(d, &format!("plant.turbine[{}].y", i + 1), 1.0)?,
-            color: COLORS[i],
+            color: color(i),
             width: 2,
         });
     }
     line_panels(path, title, &[("lateral position y", "y [m]", lines)])
 }
 
-fn farm_power(
+/// The farm power with and without repositioning (and the demand).
+pub(crate) fn farm_power(
     path: &Path,
     title: &str,
     with: &RunData,
@@ -169,7 +220,7 @@ fn farm_power(
 }
 
 /// A velocity snapshot of the plant: grid points and speed |V|.
-struct Field {
+pub(crate) struct Field {
     xs: Vec<f64>,
     ys: Vec<f64>,
     speed: Vec<f64>,
@@ -221,7 +272,7 @@ fn read_field(path: &Path) -> Result<Field, ReproduceError> {
     Ok(f)
 }
 
-fn color_map(v: f64, lo: f64, hi: f64) -> RGBColor {
+pub(crate) fn color_map(v: f64, lo: f64, hi: f64) -> RGBColor {
     // Blue (slow) to yellow (free stream), a perceptually ordered ramp.
     let s = ((v - lo) / (hi - lo)).clamp(0.0, 1.0);
     let stops = [
@@ -241,10 +292,13 @@ fn color_map(v: f64, lo: f64, hi: f64) -> RGBColor {
     RGBColor(mix(a.1.0, b.1.0), mix(a.1.1, b.1.1), mix(a.1.2, b.1.2))
 }
 
-fn contours(
+/// Velocity contours of the plant's snapshots at `snap` s, one panel per run, with every
+/// turbine's rotor (colour range up to `free_stream` + 1 m/s).
+pub(crate) fn contours(
     path: &Path,
     title: &str,
     snap: f64,
+    free_stream: f64,
     panels: &[(&str, &Path, &RunData)],
 ) -> Result<(), ReproduceError> {
     let e = PlotError::draw(path);
@@ -262,7 +316,10 @@ fn contours(
         .iter()
         .flat_map(|f| f.speed.iter())
         .fold(f64::INFINITY, |m, v| m.min(*v));
-    let (lo, hi) = (slowest.clamp(0.0, MEAN_WIND - 1.0).floor(), MEAN_WIND + 1.0);
+    let (lo, hi) = (
+        slowest.clamp(0.0, free_stream - 1.0).floor(),
+        free_stream + 1.0,
+    );
     for f in &fields {
         for (x, y) in f.xs.iter().zip(&f.ys) {
             x0 = x0.min(*x);
@@ -271,7 +328,11 @@ fn contours(
             y1 = y1.max(*y);
         }
     }
-    let root = BitMapBackend::new(path, (1400, 420 * panels.len() as u32 + 60)).into_drawing_area();
+    // Panels keep the farm's aspect (within limits), so a square farm is not squashed.
+    let aspect = ((y1 - y0) / (x1 - x0).max(1.0)).clamp(0.25, 1.2);
+    let panel_height = (1220.0 * aspect + 80.0).round() as u32;
+    let root = BitMapBackend::new(path, (1400, panel_height * panels.len() as u32 + 60))
+        .into_drawing_area();
     root.fill(&WHITE).map_err(|x| e(&x))?;
     let title = format!("{title} at t = {snap:.0} s");
     let root = root.titled(&title, ("sans-serif", 30)).map_err(|x| e(&x))?;
@@ -310,7 +371,7 @@ fn contours(
             .iter()
             .position(|t| *t >= snap)
             .unwrap_or(run.t.len() - 1);
-        for i in 1..=3 {
+        for i in (1..).take_while(|i| run.col(&format!("plant.turbine[{i}].x")).is_ok()) {
             let x = run.col(&format!("plant.turbine[{i}].x"))?[k];
             let y = run.col(&format!("plant.turbine[{i}].y"))?[k];
             let g = run.col(&format!("turbine_{i}.yaw"))?[k];
@@ -407,6 +468,7 @@ pub fn figures(
         &p,
         t,
         snap,
+        MEAN_WIND,
         &[
             ("without repositioning", &sa, &a),
             ("with repositioning", &sb, &b),
@@ -457,6 +519,7 @@ pub fn figures(
         &p,
         t,
         snap,
+        MEAN_WIND,
         &[
             ("without repositioning", &sc, &c),
             ("with repositioning", &sd, &d),

@@ -1,15 +1,13 @@
-//! The scenario of one run of the study, written as its `scenario.toml` through `Serialize`
-//! and `toml` (so every run can be repeated with `orchestrator run`).
+//! The scenario of one run of a study (the paper's or a user's farm), written as its
+//! `scenario.toml` through `Serialize` and `toml` (so every run can be repeated with
+//! `orchestrator run`).
 
-use super::{
-    LENGTH_SCALE, MEAN_WIND, Options, SNAPSHOT_SPACING, TURBULENCE_INTENSITY, snapshot_time,
-};
+use super::{LENGTH_SCALE, MEAN_WIND, Options, TURBULENCE_INTENSITY};
 use crate::presets::Preset;
 use crate::scenario::{
     Algorithm, ConnectionSection, FmuSection, InstanceSection, RecordSection, RunSection, Scenario,
     Value, spanned,
 };
-use plant_model::reference::INITIAL_SURGE_OFFSET;
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -18,12 +16,65 @@ use std::path::Path;
 pub struct TurbineSetup {
     /// Neutral position (centre of the anchor pattern) \[m].
     pub neutral: [f64; 2],
+    /// Where the platform starts \[m].
+    pub start: [f64; 2],
     /// Target position \[m].
     pub target: [f64; 2],
     /// Power target \[W].
     pub power: f64,
     /// Start delay \[s].
     pub delay: f64,
+}
+
+/// The free stream of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub enum WindSpec {
+    /// The plant's seeded Von Karman generator (`wind.source = 1`).
+    VonKarman {
+        /// Mean downwind speed U [m/s].
+        mean_u: f64,
+        /// Mean direction from the x axis \[rad] (cross-wind `U tan(direction)`).
+        direction: f64,
+        /// Turbulence intensity.
+        turbulence_intensity: f64,
+        /// Length scale \[m].
+        length_scale: f64,
+        /// Seed of the phases.
+        seed: u32,
+    },
+    /// A CSV series read by the plant (`wind.source = 4`, `wind.file`).
+    File {
+        /// The series (absolute).
+        path: std::path::PathBuf,
+    },
+}
+
+impl WindSpec {
+    /// The paper's free stream: 14 m/s along the row, TI 0.036, L = 170 m.
+    pub fn paper(seed: u32) -> Self {
+        WindSpec::VonKarman {
+            mean_u: MEAN_WIND,
+            direction: 0.0,
+            turbulence_intensity: TURBULENCE_INTENSITY,
+            length_scale: LENGTH_SCALE,
+            seed,
+        }
+    }
+}
+
+/// What a run needs besides its turbines.
+#[derive(Debug, Clone)]
+pub struct RunSpec<'a> {
+    /// Simulated time \[s].
+    pub stop_time: f64,
+    /// The free stream.
+    pub wind: &'a WindSpec,
+    /// The controllers' prediction model.
+    pub model: turbine_control::PredictionModelKind,
+    /// The plant's velocity snapshot: file, time \[s] and grid spacing \[m].
+    pub snapshot: (&'a Path, f64, f64),
+    /// Worker threads of the run.
+    pub threads: usize,
 }
 
 /// The scenario of one run (written next to its results by [`scenario_text`], so every run
@@ -33,10 +84,9 @@ pub fn scenario(
     plant: &Path,
     controller: &Path,
     turbines: &[TurbineSetup],
-    opts: &Options,
-    snapshot: &Path,
-    model: turbine_control::PredictionModelKind,
+    spec: &RunSpec<'_>,
 ) -> Scenario {
+    let model = spec.model;
     let each: Vec<i64> = (1..=turbines.len() as i64).collect();
     let real = |v: f64| spanned(Value::Real(v));
     let mut instance: Vec<InstanceSection> = turbines
@@ -69,42 +119,52 @@ pub fn scenario(
             }
         })
         .collect();
-    let mut plant_params: BTreeMap<String, toml::Spanned<Value>> = BTreeMap::from([
-        ("actuation_mode".to_string(), spanned(Value::Int(1))),
-        ("wind.source".to_string(), spanned(Value::Int(1))),
-        ("wind.mean_u".to_string(), real(MEAN_WIND)),
-        ("wind.mean_v".to_string(), real(0.0)),
-        (
-            "wind.turbulence_intensity".to_string(),
-            real(TURBULENCE_INTENSITY),
-        ),
-        ("wind.length_scale".to_string(), real(LENGTH_SCALE)),
-        (
-            "wind.seed".to_string(),
-            spanned(Value::Int(i64::from(opts.seed))),
-        ),
-        (
-            "wind.duration".to_string(),
-            real(opts.stop_time.max(3600.0)),
-        ),
-        (
-            "snapshot.time".to_string(),
-            real(snapshot_time(opts.stop_time)),
-        ),
-        (
-            "snapshot.file".to_string(),
-            spanned(Value::Str(snapshot.display().to_string())),
-        ),
-        ("snapshot.spacing".to_string(), real(SNAPSHOT_SPACING)),
-    ]);
+    let mut plant_params: BTreeMap<String, toml::Spanned<Value>> = match spec.wind {
+        WindSpec::VonKarman {
+            mean_u,
+            direction,
+            turbulence_intensity,
+            length_scale,
+            seed,
+        } => BTreeMap::from([
+            ("wind.source".to_string(), spanned(Value::Int(1))),
+            ("wind.mean_u".to_string(), real(*mean_u)),
+            ("wind.mean_v".to_string(), real(mean_u * direction.tan())),
+            (
+                "wind.turbulence_intensity".to_string(),
+                real(*turbulence_intensity),
+            ),
+            ("wind.length_scale".to_string(), real(*length_scale)),
+            (
+                "wind.seed".to_string(),
+                spanned(Value::Int(i64::from(*seed))),
+            ),
+            (
+                "wind.duration".to_string(),
+                real(spec.stop_time.max(3600.0)),
+            ),
+        ]),
+        WindSpec::File { path } => BTreeMap::from([
+            ("wind.source".to_string(), spanned(Value::Int(4))),
+            (
+                "wind.file".to_string(),
+                spanned(Value::Str(path.display().to_string())),
+            ),
+        ]),
+    };
+    plant_params.insert("actuation_mode".to_string(), spanned(Value::Int(1)));
+    plant_params.insert("snapshot.time".to_string(), real(spec.snapshot.1));
+    plant_params.insert(
+        "snapshot.file".to_string(),
+        spanned(Value::Str(spec.snapshot.0.display().to_string())),
+    );
+    plant_params.insert("snapshot.spacing".to_string(), real(spec.snapshot.2));
     for (k, v) in preset.plant_parameters() {
         plant_params.insert(k.to_string(), real(v));
     }
     for (i, t) in turbines.iter().enumerate() {
-        plant_params.insert(
-            format!("turbine[{}].initial_x", i + 1),
-            real(t.neutral[0] + INITIAL_SURGE_OFFSET),
-        );
+        plant_params.insert(format!("turbine[{}].initial_x", i + 1), real(t.start[0]));
+        plant_params.insert(format!("turbine[{}].initial_y", i + 1), real(t.start[1]));
     }
     instance.push(InstanceSection {
         name: spanned("plant".to_string()),
@@ -155,6 +215,7 @@ pub fn scenario(
         "turbine_{i}.generator_torque",
         "turbine_{i}.fallback_count",
         "turbine_{i}.target_y_used",
+        "turbine_{i}.target_y_requested",
     ];
     let fmu = |name: &str, path: &Path| FmuSection {
         name: spanned(name.to_string()),
@@ -163,10 +224,10 @@ pub fn scenario(
     Scenario {
         run: RunSection {
             start_time: 0.0,
-            stop_time: opts.stop_time,
+            stop_time: spec.stop_time,
             step: 1.0,
             algorithm: Algorithm::GaussSeidel,
-            threads: 1,
+            threads: spec.threads,
         },
         fmu: vec![fmu("plant", plant), fmu("controller", controller)],
         instance,
@@ -181,27 +242,36 @@ pub fn scenario(
     }
 }
 
-/// The text of a run's `scenario.toml`: a comment saying where it comes from, then the
-/// scenario.
-pub fn scenario_text(
-    scenario: &Scenario,
-    preset: &Preset,
-    opts: &Options,
-) -> Result<String, toml::ser::Error> {
-    Ok(format!(
-        "# Written by `orchestrator reproduce` (preset '{}'): the paper's 1x3 farm, rotor mode,\n\
-         # Von Karman wind ({MEAN_WIND} m/s, TI {TURBULENCE_INTENSITY}, L = {LENGTH_SCALE} m, seed {}), one\n\
-         # controller FMU per turbine.\n\n{}",
-        preset.name,
-        opts.seed,
-        toml::to_string(scenario)?
-    ))
+/// The text of a run's `scenario.toml`: `header` (comment lines saying where it comes from),
+/// then the scenario.
+pub fn scenario_text(scenario: &Scenario, header: &str) -> Result<String, toml::ser::Error> {
+    let mut text = String::new();
+    for line in header.lines() {
+        text.push_str("# ");
+        text.push_str(line);
+        text.push('\n');
+    }
+    text.push('\n');
+    text.push_str(&toml::to_string(scenario)?);
+    Ok(text)
+}
+
+/// The header of a reproduction run's `scenario.toml`.
+pub fn reproduce_header(preset: &Preset, opts: &Options) -> String {
+    format!(
+        "Written by `orchestrator reproduce` (preset '{}'): the paper's 1x3 farm, rotor mode,\n\
+         Von Karman wind ({MEAN_WIND} m/s, TI {TURBULENCE_INTENSITY}, L = {LENGTH_SCALE} m, seed {}), one\n\
+         controller FMU per turbine.",
+        preset.name, opts.seed
+    )
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::reproduce::DELAY_T3;
+    use crate::reproduce::SNAPSHOT_SPACING;
+    use plant_model::reference::INITIAL_SURGE_OFFSET;
     use std::path::PathBuf;
 
     #[test]
@@ -237,6 +307,7 @@ mod tests {
         let turbines: Vec<TurbineSetup> = (0..3)
             .map(|i| TurbineSetup {
                 neutral: [882.0 * i as f64, 0.0],
+                start: [882.0 * i as f64 + INITIAL_SURGE_OFFSET, 0.0],
                 target: [
                     882.0 * i as f64 + INITIAL_SURGE_OFFSET,
                     0.1 + 72.123_456_789_012_34 * i as f64,
@@ -245,16 +316,22 @@ mod tests {
                 delay: if i == 2 { DELAY_T3 } else { 0.0 },
             })
             .collect();
+        let wind = WindSpec::paper(opts.seed);
+        let spec = RunSpec {
+            stop_time: opts.stop_time,
+            wind: &wind,
+            model: turbine_control::PredictionModelKind::Floating15,
+            snapshot: (Path::new("/out/field.csv"), 3500.0, SNAPSHOT_SPACING),
+            threads: 1,
+        };
         let sc = scenario(
             &preset,
             Path::new("/fmu/plant.fmu"),
             Path::new("/fmu/controller \"x\".fmu"),
             &turbines,
-            &opts,
-            Path::new("/out/field.csv"),
-            turbine_control::PredictionModelKind::Floating15,
+            &spec,
         );
-        let text = scenario_text(&sc, &preset, &opts).unwrap();
+        let text = scenario_text(&sc, &reproduce_header(&preset, &opts)).unwrap();
         assert!(text.starts_with("# Written by `orchestrator reproduce` (preset 'fowfsim')"));
         let back = crate::scenario::ScenarioFile::parse(Path::new("s.toml"), text).unwrap();
         assert_eq!(back.scenario, sc);

@@ -5,7 +5,7 @@
 use super::figures::figures;
 use super::metrics::{Metrics, metrics, steady_values, write_comparison};
 use super::report::{ReportInputs, write_report};
-use super::scenario::{TurbineSetup, scenario, scenario_text};
+use super::scenario::{RunSpec, TurbineSetup, WindSpec, reproduce_header, scenario, scenario_text};
 use super::{DELAY_T3, DEMAND, Options, RATED, ReproduceError, io, snapshot_time};
 use crate::optimize::{Setpoints, search};
 use crate::presets::{PRESETS, Preset, PresetError};
@@ -124,6 +124,8 @@ pub fn reproduce(
         let s2 = search(&episode, "power_tracking", Some(DEMAND), &gps)
             .map_err(optimize_error("scenario 2"))?;
         write_json(&dir.join("s2_setpoints.json"), &s2)?;
+        let wind = WindSpec::paper(opts.seed);
+        let header = reproduce_header(&preset, opts);
         for (k, &model) in opts.models.iter().enumerate() {
             let (dir, result_name) = if k == 0 {
                 (dir.clone(), name.clone())
@@ -137,21 +139,24 @@ pub fn reproduce(
                 std::fs::create_dir_all(&run_dir).map_err(io(&run_dir))?;
                 let setups = setups(&layout, run, &s1, &s2);
                 let path = run_dir.join("scenario.toml");
-                let scenario = scenario(
-                    &preset,
-                    &plant_fmu,
-                    &controller_fmu,
-                    &setups,
-                    opts,
-                    &run_dir.join("field.csv"),
+                let field = run_dir.join("field.csv");
+                let spec = RunSpec {
+                    stop_time: opts.stop_time,
+                    wind: &wind,
                     model,
-                );
-                let text = scenario_text(&scenario, &preset, opts).map_err(|source| {
-                    ReproduceError::Toml {
+                    snapshot: (
+                        &field,
+                        snapshot_time(opts.stop_time),
+                        super::SNAPSHOT_SPACING,
+                    ),
+                    threads: 1,
+                };
+                let scenario = scenario(&preset, &plant_fmu, &controller_fmu, &setups, &spec);
+                let text =
+                    scenario_text(&scenario, &header).map_err(|source| ReproduceError::Toml {
                         path: path.clone(),
                         source,
-                    }
-                })?;
+                    })?;
                 std::fs::write(&path, text).map_err(io(&path))?;
                 eprintln!(
                     "[{result_name}] {}: co-simulating {} s",
@@ -227,6 +232,7 @@ fn setups(layout: &Layout, run: Run, s1: &Setpoints, s2: &Setpoints) -> Vec<Turb
             };
             TurbineSetup {
                 neutral: site.neutral,
+                start,
                 target,
                 power,
                 delay,

@@ -63,7 +63,12 @@ fn steady_initialisation_is_the_analytic_w6() {
     fine.wake.rotor_points = 400;
     let f = model(fine, WindField::Constant { u: 14.0, v: 0.0 });
     for (i, o) in f.all_outputs().iter().enumerate() {
-        assert!((o.inflow[0] - v[i]).abs() < 1e-3, "{i}: {} vs {}", o.inflow[0], v[i]);
+        assert!(
+            (o.inflow[0] - v[i]).abs() < 1e-3,
+            "{i}: {} vs {}",
+            o.inflow[0],
+            v[i]
+        );
     }
 }
 
