@@ -160,6 +160,7 @@ impl CpCtTable {
 }
 
 /// Cell index, fraction in the cell and clamp flag.
+#[inline]
 fn locate(grid: &[f64], x: f64) -> (usize, f64, bool) {
     let n = grid.len();
     let (lo, hi) = (grid[0], grid[n - 1]);
@@ -170,10 +171,21 @@ fn locate(grid: &[f64], x: f64) -> (usize, f64, bool) {
     } else {
         (x, false)
     };
-    let i = match grid.binary_search_by(|g| g.total_cmp(&xc)) {
-        Ok(i) => i.min(n - 2),
-        Err(i) => (i.max(1) - 1).min(n - 2),
+    // The last node at or below xc (the cell a binary search finds), from the cell a uniform
+    // grid would put it in: O(1) on the (uniform) shipped tables, correct on any ascending grid.
+    let guess = ((xc - lo) / (hi - lo) * (n - 1) as f64).floor();
+    let mut i = if guess.is_finite() {
+        (guess.max(0.0) as usize).min(n - 1)
+    } else {
+        0
     };
+    while i + 1 < n && grid[i + 1] <= xc {
+        i += 1;
+    }
+    while i > 0 && grid[i] > xc {
+        i -= 1;
+    }
+    let i = i.min(n - 2);
     let f = ((xc - grid[i]) / (grid[i + 1] - grid[i])).clamp(0.0, 1.0);
     (i, f, clamped)
 }
@@ -213,6 +225,45 @@ impl ActuatorDisc {
 
 #[cfg(test)]
 mod tests {
+
+    /// The binary search `locate` replaced, as the reference.
+    fn locate_by_search(grid: &[f64], x: f64) -> (usize, f64, bool) {
+        let n = grid.len();
+        let (lo, hi) = (grid[0], grid[n - 1]);
+        let (xc, clamped) = if x.is_nan() || x < lo {
+            (lo, true)
+        } else if x > hi {
+            (hi, true)
+        } else {
+            (x, false)
+        };
+        let i = match grid.binary_search_by(|g| g.partial_cmp(&xc).expect("finite")) {
+            Ok(i) => i.min(n - 2),
+            Err(i) => (i.max(1) - 1).min(n - 2),
+        };
+        let f = ((xc - grid[i]) / (grid[i + 1] - grid[i])).clamp(0.0, 1.0);
+        (i, f, clamped)
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn locate_finds_the_cell_a_binary_search_finds(
+            steps in proptest::collection::vec(0.01f64..3.0, 1..40),
+            start in -5.0f64..5.0,
+            at in -0.2f64..1.2,
+            node in 0usize..40,
+        ) {
+            let mut grid = vec![start];
+            for s in &steps {
+                grid.push(grid.last().unwrap() + s);
+            }
+            let (lo, hi) = (grid[0], *grid.last().unwrap());
+            for x in [lo + at * (hi - lo), grid[node.min(grid.len() - 1)], f64::NAN] {
+                proptest::prop_assert_eq!(locate(&grid, x), locate_by_search(&grid, x), "x = {}", x);
+            }
+        }
+    }
+
     use super::*;
 
     #[test]
