@@ -12,7 +12,7 @@ Generic checks (any FMI 2.0 CS FMU):
   * an illegal call sequence (fmi2DoStep before initialisation) and a NaN input are refused with
     fmi2Error and a log message naming the problem, and the instance keeps working afterwards.
 Plant profile (the FOWFSim-Dyn farm, paper 1x3 layout):
-  * W6: aligned steady inflows 14.000 / 11.334 / 10.555 m/s (axial-induction mode, constant
+  * W6: aligned steady inflows 14.000 / 11.329 / 10.548 m/s (axial-induction mode, constant
     14 m/s, platforms fixed) within 0.05 m/s, through `fmpy simulate --start-values`;
   * V7: free-floating turbine 1 settles at a surge offset of 90.92 m (thrust 1.2574 MN) within 0.1 m;
   * a parameter out of range (negative mooring line length) fails at exitInitializationMode with a
@@ -192,9 +192,9 @@ def plant_checks(fmu, md):
             header, data = read_result(out)
             if n == 3:
                 v = [data[-1][header.index(f"turbine[{i}].wind_speed")] for i in (1, 2, 3)]
-                ref = (14.000, 11.334, 10.555)
+                ref = (14.000, 11.329, 10.548)
                 ok = all(abs(a - b) <= 0.05 for a, b in zip(v, ref))
-                check("W6 aligned steady inflows", ok, "got " + ", ".join(f"{x:.3f}" for x in v) + " m/s; reference 14.000, 11.334, 10.555 +- 0.05")
+                check("W6 aligned steady inflows", ok, "got " + ", ".join(f"{x:.3f}" for x in v) + " m/s; reference 14.000, 11.329, 10.548 +- 0.05")
         out = os.path.join(tmp, "v7.csv")
         p = run_cli(fmu, ["--start-values", "wind.source", "0"], out)
         if check("fmpy simulate --start-values (constant wind, floating)", p.returncode == 0, p.stderr.strip()[-300:]):

@@ -403,7 +403,7 @@ pub fn check_neutral_positions(plan: &crate::master::Plan) -> Result<(), Scenari
                         given.unwrap_or(c.from.span().start),
                         format!(
                             "controller '{ci}' has neutral_{axis} = {q} m, but the plant turbine it measures ({pi}.turbine[{k}]) has neutral_{axis} = {p} m: \
-                             the controller would steer its platform from the wrong anchor pattern (set neutral_{axis} = {p}, or use a [farm] section)"
+                             the controller would steer its platform from the wrong anchor pattern (set neutral_{axis} = {p}; a [farm] section takes it from the farm file)"
                         ),
                     ));
                 }

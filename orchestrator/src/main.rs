@@ -40,6 +40,10 @@ enum Cmd {
         /// Write the set-points as JSON here.
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Instead of searching, evaluate the objective at the yaws that put the platforms at
+        /// these sway positions [m] (one per turbine; e.g. the paper's own targets).
+        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+        at_targets: Option<Vec<f64>>,
     },
     /// Reproduce the paper's 1x3 case study: both scenarios, with and without repositioning,
     /// for each preset; writes the runs, figures, paper_comparison.csv and REPORT.md into DIR.
@@ -322,7 +326,22 @@ fn run(cmd: Cmd) -> anyhow::Result<()> {
                 r.rows
             );
         }
-        Cmd::Optimize { file, out } => optimize(&file, out.as_deref())?,
+        Cmd::Optimize {
+            file,
+            out,
+            at_targets: Some(y),
+        } => {
+            let e = orchestrator::optimize::evaluate_file_at(&file, &y)?;
+            println!("{}: {e}", file.display());
+            if out.is_some() {
+                anyhow::bail!("--out is for a search, not --at-targets");
+            }
+        }
+        Cmd::Optimize {
+            file,
+            out,
+            at_targets: None,
+        } => optimize(&file, out.as_deref())?,
         Cmd::Calibrate { preset, out } => calibrate(&preset, out.as_deref())?,
         Cmd::Plot { dir } => {
             for f in orchestrator::plot::plot_dir(&dir)? {

@@ -257,8 +257,61 @@ pub fn optimize_file(path: &Path) -> Result<Setpoints, OptimizeError> {
     optimize(f).map_err(|e| e.in_file(path))
 }
 
+/// The objective of an optimisation file evaluated at the yaws that reach `target_y`, in
+/// words: the yaws, the positions reached, the cost and (power tracking) the power supplied
+/// against the demand with its headroom.
+///
+/// # Errors
+/// As [`optimize_file`], and a target list of the wrong length.
+pub fn evaluate_file_at(path: &Path, target_y: &[f64]) -> Result<String, OptimizeError> {
+    let text = std::fs::read_to_string(path).map_err(|source| OptimizeError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let f: OptimizeFile = toml::from_str(&text).map_err(|e| OptimizeError::Syntax {
+        path: path.to_path_buf(),
+        line: e
+            .span()
+            .map_or(0, |s| crate::scenario::line_of(&text, s.start)),
+        message: e.message().to_string(),
+    })?;
+    let (objective, demand) = (f.objective.clone(), f.demand);
+    let (episode, gps, _) = setup(f).map_err(|e| e.in_file(path))?;
+    let yaw = yaws_for_targets(&episode, target_y, gps.bound)?;
+    let o = objective_of(&objective, demand)?;
+    let (cost, r) = cost_at(&episode, &objective, demand, &yaw)?;
+    let mut s = format!(
+        "{objective} by {} at sway targets {target_y:?} m: yaw {:?} deg, positions y {:?} m, cost {cost:.4}",
+        episode.method.name(),
+        yaw.iter()
+            .map(|g| (g.to_degrees() * 100.0).round() / 100.0)
+            .collect::<Vec<_>>(),
+        r.position
+            .iter()
+            .map(|p| (p[1] * 10.0).round() / 10.0)
+            .collect::<Vec<_>>(),
+    );
+    if let Objective::PowerTracking { demand, power } = o {
+        s.push_str(&format!(
+            ", sum of squared yaws {:.1} deg^2, supplied {:.3} MW for {:.3} MW demanded with {:.0} % headroom",
+            r.yaw.iter().map(|g| g.to_degrees().powi(2)).sum::<f64>(),
+            o.supplied(&r) / 1e6,
+            demand * (1.0 + power.headroom) / 1e6,
+            100.0 * power.headroom
+        ));
+    }
+    Ok(s)
+}
+
 /// The search of a parsed optimisation file.
 fn optimize(f: OptimizeFile) -> Result<Setpoints, OptimizeError> {
+    let (objective, demand) = (f.objective.clone(), f.demand);
+    let (episode, gps, starts) = setup(f)?;
+    search_from(&episode, &objective, demand, &gps, &starts)
+}
+
+/// The episode, the search settings and the start points of a parsed optimisation file.
+fn setup(f: OptimizeFile) -> Result<(Episode, PatternSearch, Vec<Vec<f64>>), OptimizeError> {
     // The layout table is re-read by the layout parser (which checks it).
     let layout_text = toml::to_string(&f.layout).map_err(|e| {
         OptimizeError::Layout(plant_model::ModelError::Data(format!("layout: {e}")))
@@ -315,7 +368,7 @@ fn optimize(f: OptimizeFile) -> Result<Setpoints, OptimizeError> {
         .iter()
         .map(|v| v.iter().map(|g| g.to_radians()).collect())
         .collect();
-    search_from(&episode, &f.objective, f.demand, &gps, &starts)
+    Ok((episode, gps, starts))
 }
 
 /// Runs the wind farm controller's pattern search for an objective by name (`max_wind`, or
@@ -433,6 +486,12 @@ pub fn search_from(
             variable_starts.push(if tie.is_some() { reduce(s) } else { s.clone() });
         }
     }
+    // Complete polls (the paper's) for a few variables; opportunistic sweeps for many, where a
+    // complete poll would move one yaw per 2N evaluations.
+    let gps = &PatternSearch {
+        complete_poll: variables <= 3,
+        ..gps.clone()
+    };
     let mut best: Option<layout_control::SearchResult> = None;
     let mut budget_hit = false;
     for start in &variable_starts {
@@ -506,4 +565,61 @@ pub fn cost_at(
     let o = objective_of(objective, demand)?;
     let r = episode.run(yaw)?;
     Ok((o.cost(&r), r))
+}
+
+/// The yaws \[rad] whose steady equilibrium puts each platform at sway `target_y` \[m] (within
+/// 1 cm where the yaw bound allows), found turbine by turbine from upstream by bisection on the
+/// steady model (a turbine's position depends only on its own yaw and the wakes upstream).
+///
+/// # Errors
+/// A target list of the wrong length, a model failure.
+pub fn yaws_for_targets(
+    episode: &Episode,
+    target_y: &[f64],
+    bound: f64,
+) -> Result<Vec<f64>, OptimizeError> {
+    let n = episode.layout.len();
+    if target_y.len() != n {
+        return Err(OptimizeError::Objective(format!(
+            "{} sway targets for {n} turbines",
+            target_y.len()
+        )));
+    }
+    let steady = Episode {
+        method: Method::Steady,
+        ..episode.clone()
+    };
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|a, b| {
+        episode.layout.sites[*a].neutral[0].total_cmp(&episode.layout.sites[*b].neutral[0])
+    });
+    let mut yaw = vec![0.0; n];
+    for &i in &order {
+        let y_at = |g: f64, yaw: &mut Vec<f64>| -> Result<f64, OptimizeError> {
+            yaw[i] = g;
+            Ok(steady.run(yaw)?.position[i][1] - target_y[i])
+        };
+        // Sway grows with yaw (thrust along the rotor axis): bisect on the bracket.
+        let (mut lo, mut hi) = (-bound, bound);
+        let (mut f_lo, f_hi) = (y_at(lo, &mut yaw)?, y_at(hi, &mut yaw)?);
+        if f_lo.signum() == f_hi.signum() {
+            // Out of reach: the nearer bound.
+            yaw[i] = if f_lo.abs() < f_hi.abs() { lo } else { hi };
+            continue;
+        }
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            let f = y_at(mid, &mut yaw)?;
+            if f.abs() < 0.01 {
+                break;
+            }
+            if f.signum() == f_lo.signum() {
+                lo = mid;
+                f_lo = f;
+            } else {
+                hi = mid;
+            }
+        }
+    }
+    Ok(yaw)
 }

@@ -97,13 +97,25 @@ fn grid_file(dir: &Path, name: &str, rows: usize, columns: usize, extra: &str) -
 #[test]
 fn identical_rows_of_a_grid_get_the_same_answer() {
     let tmp = tempfile::tempdir().unwrap();
-    let sp = orchestrator::optimize::optimize_file(&grid_file(tmp.path(), "g.toml", 2, 3, ""))
-        .unwrap();
-    assert_eq!(sp.method, "steady", "above three turbines the steady method is the default");
+    let sp =
+        orchestrator::optimize::optimize_file(&grid_file(tmp.path(), "g.toml", 2, 3, "")).unwrap();
+    assert_eq!(
+        sp.method, "steady",
+        "above three turbines the steady method is the default"
+    );
     assert!(sp.rows_tied && sp.starts == 3 && !sp.budget_hit, "{sp:?}");
     for c in 0..3 {
-        assert_eq!(sp.yaw_deg[c], sp.yaw_deg[3 + c], "column {c}: {:?}", sp.yaw_deg);
-        assert!((sp.target_y[3 + c] - sp.target_y[c] - 882.0).abs() < 1e-6, "{:?}", sp.target_y);
+        assert_eq!(
+            sp.yaw_deg[c],
+            sp.yaw_deg[3 + c],
+            "column {c}: {:?}",
+            sp.yaw_deg
+        );
+        assert!(
+            (sp.target_y[3 + c] - sp.target_y[c] - 882.0).abs() < 1e-6,
+            "{:?}",
+            sp.target_y
+        );
     }
     // Wakes interact along the rows: the search moves them.
     assert!(sp.yaw_deg.iter().any(|g| g.abs() > 3.0), "{:?}", sp.yaw_deg);
@@ -123,17 +135,30 @@ fn a_search_that_runs_out_of_budget_says_so() {
     let f = grid_file(tmp.path(), "b.toml", 1, 4, "[search]\nmax_episodes = 5");
     let sp = orchestrator::optimize::optimize_file(&f).unwrap();
     assert!(sp.budget_hit, "{sp:?}");
-    let full = orchestrator::optimize::optimize_file(&grid_file(tmp.path(), "f.toml", 1, 4, ""))
-        .unwrap();
-    assert!(!full.budget_hit && full.cost < sp.cost, "{} vs {}", full.cost, sp.cost);
+    let full =
+        orchestrator::optimize::optimize_file(&grid_file(tmp.path(), "f.toml", 1, 4, "")).unwrap();
+    assert!(
+        !full.budget_hit && full.cost < sp.cost,
+        "{} vs {}",
+        full.cost,
+        sp.cost
+    );
 }
 
 #[test]
 fn the_steady_method_and_the_episodes_agree_on_the_paper_row() {
     let base = std::fs::read_to_string(root().join("scenarios/optimize_s1.toml")).unwrap();
     let tmp = tempfile::tempdir().unwrap();
-    let steady = write(tmp.path(), "s.toml", &format!("method = \"steady\"\n{base}"));
-    let episodes = write(tmp.path(), "e.toml", &format!("method = \"episodes\"\n{base}"));
+    let steady = write(
+        tmp.path(),
+        "s.toml",
+        &format!("method = \"steady\"\n{base}"),
+    );
+    let episodes = write(
+        tmp.path(),
+        "e.toml",
+        &format!("method = \"episodes\"\n{base}"),
+    );
     let (s, e) = (
         orchestrator::optimize::optimize_file(&steady).unwrap(),
         orchestrator::optimize::optimize_file(&episodes).unwrap(),

@@ -30,6 +30,11 @@ pub struct PatternSearch {
     pub bound: f64,
     /// Worker threads (0: rayon's default).
     pub threads: usize,
+    /// Complete polls (MATLAB's default: all 2N points, then the best) or opportunistic sweeps
+    /// (each coordinate in turn, upstream first, taking an improvement at once): a sweep costs
+    /// the same 2N evaluations as a poll but can move every yaw, so large farms converge in
+    /// tens of sweeps instead of hundreds of polls.
+    pub complete_poll: bool,
 }
 
 impl Default for PatternSearch {
@@ -42,6 +47,7 @@ impl Default for PatternSearch {
             max_episodes: 200,
             bound: 30f64.to_radians(),
             threads: 0,
+            complete_poll: true,
         }
     }
 }
@@ -198,7 +204,62 @@ impl PatternSearch {
         let mut mesh = self.initial_mesh;
         let mut history = vec![cur.0];
         let mut iterations = 0;
-        while mesh >= self.tolerance && cache.len() < self.max_episodes {
+        // Sweeps visit the variables upstream first (their most upstream turbine).
+        let mut order: Vec<usize> = (0..n).collect();
+        let upstream = |v: usize| -> f64 {
+            tie.iter()
+                .enumerate()
+                .filter(|(_, t)| **t == v)
+                .map(|(i, _)| episode.layout.sites[i].neutral[0])
+                .fold(f64::INFINITY, f64::min)
+        };
+        order.sort_by(|a, b| upstream(*a).total_cmp(&upstream(*b)).then(a.cmp(b)));
+        while !self.complete_poll && mesh >= self.tolerance && cache.len() < self.max_episodes {
+            iterations += 1;
+            let mut improved = false;
+            for &i in &order {
+                let left = self.max_episodes.saturating_sub(cache.len());
+                if left == 0 {
+                    break;
+                }
+                let pair: Vec<Vec<f64>> = [1.0, -1.0]
+                    .iter()
+                    .map(|s| {
+                        let mut p = x.clone();
+                        p[i] = (p[i] + s * mesh).clamp(-self.bound, self.bound);
+                        p
+                    })
+                    .filter(|p| *p != x)
+                    .collect();
+                let fresh = pair.iter().filter(|p| !cache.contains_key(&key(p))).count();
+                let pair: Vec<Vec<f64>> = if fresh > left {
+                    pair.into_iter().take(left).collect()
+                } else {
+                    pair
+                };
+                let results = evaluate(pair.clone(), &mut cache)?;
+                let mut best: Option<usize> = None;
+                for (k, r) in results.iter().enumerate() {
+                    if r.0 < cur.0 - 1e-12 * cur.0.abs().max(1.0)
+                        && best.is_none_or(|b| r.0 < results[b].0)
+                    {
+                        best = Some(k);
+                    }
+                }
+                if let Some(b) = best {
+                    x = pair[b].clone();
+                    cur = results[b].clone();
+                    improved = true;
+                }
+            }
+            mesh *= if improved {
+                self.expansion
+            } else {
+                self.contraction
+            };
+            history.push(cur.0);
+        }
+        while self.complete_poll && mesh >= self.tolerance && cache.len() < self.max_episodes {
             iterations += 1;
             let mut polls = Vec::with_capacity(2 * n);
             for i in 0..n {

@@ -393,3 +393,43 @@ fn names_are_resolved_against_the_models_before_anything_runs() {
         "{e}"
     );
 }
+
+/// Three instances, `c` independent of `a` and `b` (it reads nothing): under Gauss-Seidel `b`
+/// (which reads `a`) starts a new stage, and `c` joins it.
+fn three(run: &str) -> String {
+    format!(
+        "{}\n[[instance]]\nname = \"c\"\nfmu = \"mock\"\nparameters = {{ k = 3.0 }}\n",
+        scenario(run, "")
+    )
+    .replace(
+        "[record]\nvariables = [\"a.y\", \"b.y\", \"b.steps\"]",
+        "[record]\nvariables = [\"a.y\", \"b.y\", \"b.steps\", \"c.y\"]",
+    )
+}
+
+#[test]
+fn gauss_seidel_steps_independent_neighbours_together_with_the_same_rows() {
+    let one = simulate(&three(
+        "stop_time = 6.0\nstep = 1.0\nalgorithm = \"gauss_seidel\"\nthreads = 1",
+    ));
+    let two = simulate(&three(
+        "stop_time = 6.0\nstep = 1.0\nalgorithm = \"gauss_seidel\"\nthreads = 2",
+    ));
+    assert_eq!(stages(&one.plan.instances), vec![0..1, 1..3]);
+    assert!(one.result.is_ok() && two.result.is_ok());
+    assert_eq!(one.rows.rows, two.rows.rows);
+    // b still sees the a.y of the same tick (Gauss-Seidel), c counts its own steps.
+    assert_eq!(two.column("b.y"), [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
+    assert_eq!(two.column("c.y"), [0.0, 3.0, 6.0, 9.0, 12.0, 15.0, 18.0]);
+    assert!(crate::threads_warning(&two.plan).is_none());
+    // Two instances that read each other in turn cannot step together: the warning says so.
+    let chain = simulate(&scenario(
+        "stop_time = 2.0\nstep = 1.0\nalgorithm = \"gauss_seidel\"\nthreads = 2",
+        "",
+    ));
+    let w = crate::threads_warning(&chain.plan).unwrap();
+    assert!(
+        w.contains("2 threads have nothing to do in parallel"),
+        "{w}"
+    );
+}

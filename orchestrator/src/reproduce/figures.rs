@@ -399,6 +399,7 @@ pub(crate) fn contours(
     cb.configure_mesh()
         .disable_mesh()
         .disable_x_axis()
+        .y_label_style(("sans-serif", 16))
         .draw()
         .map_err(|x| e(&x))?;
     let steps = 100;

@@ -59,7 +59,7 @@ pub(super) fn layout_map(
         .titled(
             &format!(
                 "{n} turbines: steady wakes at {free:.1} m/s, {:.1} deg (the optimiser's model)",
-                episode.direction.to_degrees()
+                episode.direction.to_degrees() + 0.0
             ),
             ("sans-serif", 28),
         )
@@ -167,6 +167,7 @@ pub(super) fn layout_map(
     cb.configure_mesh()
         .disable_mesh()
         .disable_x_axis()
+        .y_label_style(("sans-serif", 16))
         .draw()
         .map_err(|x| e(&x))?;
     cb.draw_series((0..100).map(|k| {

@@ -166,7 +166,7 @@ pub const FIGURES: [(&str, &str); 6] = [
     ),
     ("power.png", "farm power with and without repositioning"),
     ("inputs.png", "control inputs of the repositioned farm"),
-    ("contours.png", "wind speed at the snapshot time"),
+    ("contours.png", "wind speed"),
     (
         "layout.png",
         "layout and steady wakes before and after (the optimiser's model)",
@@ -205,7 +205,8 @@ pub fn mean_wind(wind: &WindSpec) -> Result<(f64, f64), StudyError> {
                 .map_err(|e| StudyError::Option(format!("--wind-file {}: {e}", path.display())))?;
             let n = s.u.len().max(1) as f64;
             let (u, v) = (s.u.iter().sum::<f64>() / n, s.v.iter().sum::<f64>() / n);
-            Ok((u.hypot(v), v.atan2(u)))
+            // + 0.0: a wind along x reads 0 deg, not -0 deg.
+            Ok((u.hypot(v), v.atan2(u) + 0.0))
         }
     }
 }

@@ -59,6 +59,15 @@ struct Context {
 
 const TURBINE_STATES: usize = 5;
 
+/// [`FarmModel::solve_steady`]: the lateral and axial margin of a wake's reach while a platform
+/// moves toward its equilibrium \[m].
+const STEADY_MARGIN: f64 = 300.0;
+/// [`FarmModel::solve_steady`]: fixed-point iterations per platform.
+const STEADY_ITERATIONS: usize = 200;
+/// [`FarmModel::solve_steady`]: the largest imbalance accepted for a platform at a wake's edge,
+/// where the deficit steps \[m].
+const STEADY_EDGE_RESIDUAL: f64 = 1.0;
+
 /// Scratch of one evaluation.
 #[derive(Debug, Clone)]
 struct Scratch {
@@ -413,17 +422,37 @@ impl FarmModel {
             self.scratch.boundary[i] = [0.0, w.u, w.v, d];
             self.scratch.source_deficit[i] = 0.0;
         }
-        // Every wake is a candidate while the positions move; the exact truncation test of the
-        // inflow decides.
-        rebuild_candidates(&self.ctx, &self.state, &mut self.scratch, false);
         let order = self.ctx.order.clone();
+        let rr = 0.5 * d;
         let mut most = 0;
+        let mut done: Vec<usize> = Vec::with_capacity(n);
         for &i in &order {
             let b = TURBINE_STATES * i;
             let neutral = self.ctx.neutral[i];
+            // The settled wakes that can reach the rotor wherever the iteration takes it (the
+            // wakes not yet set carry no deficit); the exact truncation test of the inflow
+            // decides among them.
+            let (xi, yi) = (self.state[b], self.state[b + 1]);
+            let candidates: Vec<usize> = done
+                .iter()
+                .copied()
+                .filter(|&q| {
+                    let (xq, yq) = (
+                        self.state[TURBINE_STATES * q],
+                        self.state[TURBINE_STATES * q + 1],
+                    );
+                    let dx = xi - xq;
+                    let (ymax, dmax) = self.scratch.extents[q];
+                    dx >= -STEADY_MARGIN
+                        && dx <= self.ctx.grids[q].length() + STEADY_MARGIN
+                        && (yi - yq).abs() < rr + ymax + 0.5 * dmax + STEADY_MARGIN
+                })
+                .collect();
+            self.scratch.candidates[i] = candidates;
             let mut v_perp = w.u.hypot(w.v);
             let mut settled = false;
-            for iteration in 1..=200 {
+            let mut best: Option<(f64, [f64; 2])> = None;
+            for iteration in 1..=STEADY_ITERATIONS {
                 let c = controls(i, v_perp);
                 self.set_controls(i, c)?;
                 dynamics::evaluate_turbine(
@@ -442,21 +471,42 @@ impl FarmModel {
                 let moved = (target[0] - self.state[b]).hypot(target[1] - self.state[b + 1]);
                 let wind_change = (o.wind_normal - v_perp).abs();
                 v_perp = o.wind_normal;
-                // Damped once it has not settled quickly (a platform on a wake's edge).
-                let relax = if iteration <= 20 { 1.0 } else { 0.5 };
-                self.state[b] += relax * (target[0] - self.state[b]);
-                self.state[b + 1] += relax * (target[1] - self.state[b + 1]);
                 if moved < tolerance && wind_change < 1e-9 {
                     most = most.max(iteration);
                     settled = true;
                     break;
                 }
+                if best.is_none_or(|(r, _)| moved < r) {
+                    best = Some((moved, [self.state[b], self.state[b + 1]]));
+                }
+                // Damped more and more when it does not settle (a platform on a wake's edge).
+                let relax = match iteration {
+                    0..=20 => 1.0,
+                    21..=60 => 0.5,
+                    61..=120 => 0.25,
+                    _ => 0.1,
+                };
+                self.state[b] += relax * (target[0] - self.state[b]);
+                self.state[b + 1] += relax * (target[1] - self.state[b + 1]);
             }
             if !settled {
-                return Err(ModelError::Input(format!(
-                    "steady state: platform {} does not settle within {tolerance} m in 200 iterations",
-                    i + 1
-                )));
+                // The truncated Gaussian deficit steps at a wake's top-hat edge: a platform there
+                // has no fixed point and hovers at the edge (as it does in the dynamic model).
+                // The iterate closest to balance stands for it when it is that close.
+                match best {
+                    Some((residual, p)) if residual <= STEADY_EDGE_RESIDUAL => {
+                        self.state[b] = p[0];
+                        self.state[b + 1] = p[1];
+                        most = most.max(STEADY_ITERATIONS);
+                    }
+                    _ => {
+                        return Err(ModelError::Input(format!(
+                            "steady state: platform {} does not settle within {tolerance} m in {STEADY_ITERATIONS} iterations (closest {:.3} m)",
+                            i + 1,
+                            best.map_or(f64::NAN, |b| b.0)
+                        )));
+                    }
+                }
             }
             // The wake from the settled rotor.
             dynamics::evaluate_turbine(
@@ -480,6 +530,13 @@ impl FarmModel {
                 self.ctx.expansion_rate,
                 &mut self.state[off..off + len],
             );
+            self.scratch.extents[i] = WakeView {
+                grid: &self.ctx.grids[i],
+                state: &self.state[off..off + len],
+                boundary: bc,
+            }
+            .lateral_extent();
+            done.push(i);
         }
         rebuild_candidates(&self.ctx, &self.state, &mut self.scratch, self.culling);
         self.refresh_outputs();

@@ -330,3 +330,85 @@ fn superposition_rules_order_the_third_turbine_inflow() {
     );
     assert!(lin.1 < rss.1 - 0.05 && rss.1 < max.1 - 0.05, "{speeds:?}");
 }
+
+/// The steady state of a lone free-floating turbine is the axial-induction equilibrium of
+/// `trim.rs` (thrust against mooring), for several yaws.
+#[test]
+fn the_steady_state_of_one_turbine_is_its_mooring_equilibrium() {
+    let layout = Layout {
+        sites: vec![crate::Site {
+            neutral: [0.0, 0.0],
+            initial: Some([84.0, 0.0]),
+        }],
+    };
+    for yaw_deg in [0.0f64, 10.0, 20.0, -30.0] {
+        let yaw = yaw_deg.to_radians();
+        let p = FarmParams {
+            actuation: ActuationMode::AxialInduction,
+            ..FarmParams::default()
+        };
+        let mut m = FarmModel::new(
+            &layout,
+            p.clone(),
+            WindField::Constant { u: 14.0, v: 0.0 },
+            Arc::new(CpCtTable::fowfsim()),
+        )
+        .unwrap();
+        m.solve_steady(0.0, 1e-6, |_, _| Controls {
+            axial_induction: 0.3,
+            yaw,
+            ..Controls::default()
+        })
+        .unwrap();
+        let (_, _, offset) = crate::trim::amode_equilibrium(&p, 14.0, 0.3, yaw).unwrap();
+        let got = m.outputs(0).position;
+        assert!(
+            (got[0] - offset[0]).hypot(got[1] - offset[1]) < 1e-4,
+            "yaw {yaw_deg}: {got:?} vs {offset:?}"
+        );
+    }
+}
+
+/// Downstream of a settled row, the steady state is where a long dynamic run settles (the
+/// wakes are transported to their steady state; the platforms come to rest).
+#[test]
+fn the_steady_state_is_where_the_dynamic_farm_settles() {
+    let p = FarmParams {
+        actuation: ActuationMode::AxialInduction,
+        ..FarmParams::default()
+    };
+    let controls = |i: usize| Controls {
+        axial_induction: 0.3,
+        yaw: [0.2, -0.15, 0.1][i],
+        ..Controls::default()
+    };
+    let mut steady = model(p.clone(), WindField::Constant { u: 14.0, v: 0.0 });
+    steady.solve_steady(0.0, 1e-6, |i, _| controls(i)).unwrap();
+    let mut dynamic = model(p, WindField::Constant { u: 14.0, v: 0.0 });
+    for i in 0..3 {
+        dynamic.set_controls(i, controls(i)).unwrap();
+    }
+    dynamic.initialize(0.0).unwrap();
+    for k in 0..3000 {
+        dynamic.step(k as f64, 1.0).unwrap();
+    }
+    for i in 0..3 {
+        let (a, b) = (steady.outputs(i), dynamic.outputs(i));
+        let d = (a.position[0] - b.position[0]).hypot(a.position[1] - b.position[1]);
+        assert!(
+            d < 0.5,
+            "turbine {}: {:?} vs {:?}",
+            i + 1,
+            a.position,
+            b.position
+        );
+        // The method of lines sits 0.025 m/s below the analytic wake at 7 D (W4).
+        assert!(
+            (a.wind_normal - b.wind_normal).abs() < 0.06,
+            "turbine {}: {} vs {}",
+            i + 1,
+            a.wind_normal,
+            b.wind_normal
+        );
+    }
+}
