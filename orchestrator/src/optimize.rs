@@ -385,7 +385,7 @@ pub fn search(
     search_from(episode, objective, demand, gps, &[])
 }
 
-/// Magnitude of the alternating start points [deg].
+/// Magnitude of the alternating start points \[deg].
 pub const START_YAW_DEG: f64 = 15.0;
 
 /// The objective of a name and a demand.
