@@ -196,9 +196,20 @@ fn study(
     args: &[&str],
     turbines: usize,
 ) -> Vec<HashMap<String, String>> {
+    study_in(dir, farm_text, args, turbines, &mut orchestrator())
+}
+
+/// As [`study`], with the command given (its folder, environment).
+fn study_in(
+    dir: &Path,
+    farm_text: &str,
+    args: &[&str],
+    turbines: usize,
+    cmd: &mut Command,
+) -> Vec<HashMap<String, String>> {
     let farm = write(dir, "farm.toml", farm_text);
     let out = dir.join("study");
-    let said = ok(orchestrator()
+    let said = ok(cmd
         .args([
             "study",
             "--quiet",
@@ -262,7 +273,17 @@ fn study(
 fn a_study_of_a_2x2_grid_gains_and_reruns_from_its_files() {
     require_fmus();
     let tmp = tempfile::tempdir().unwrap();
-    let rows = study(tmp.path(), GRID_2X2, &["--threads", "2"], 4);
+    // As installed: away from the source tree, with only the two packaged FMUs.
+    let fmus = tmp.path().join("fmus");
+    std::fs::create_dir_all(&fmus).unwrap();
+    for f in ["plant.fmu", "controller.fmu"] {
+        std::fs::copy(root().join("target/fmu").join(f), fmus.join(f)).unwrap();
+    }
+    let mut cmd = orchestrator();
+    cmd.current_dir(tmp.path())
+        .env("FOWF_FMU_DIR", &fmus)
+        .env("FOWF_CACHE", tmp.path().join("cache"));
+    let rows = study_in(tmp.path(), GRID_2X2, &["--threads", "2"], 4, &mut cmd);
     // Identical rows got the same answer (one row is the other shifted by 882 m).
     for c in 0..2 {
         let a: f64 = rows[c]["target_y_requested_m"].parse().unwrap();

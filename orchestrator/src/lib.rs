@@ -145,6 +145,6 @@ pub fn run_scenario(
         rows: csv.rows(),
         wall_time: started.elapsed().as_secs_f64(),
         loop_time,
-        simulated: ticks as f64 * plan.h,
+        simulated: plan.time(ticks) - plan.t0,
     })
 }

@@ -52,7 +52,7 @@ enum Cmd {
         #[arg(long, default_value = "out/reproduce")]
         out: PathBuf,
         /// Folder with plant.fmu and controller.fmu (cargo xtask package all).
-        #[arg(long, default_value = "target/fmu")]
+        #[arg(long, env = "FOWF_FMU_DIR", default_value = "target/fmu")]
         fmu_dir: PathBuf,
         /// Presets to run (fowfsim: stock FOWFSim-Dyn wake; paper: wake calibrated to the
         /// paper's (5, 3, 3) MW).
@@ -145,7 +145,7 @@ enum Cmd {
         #[arg(long, default_value = "out/study")]
         out: PathBuf,
         /// Folder with a packaged plant.fmu (any layout) and controller.fmu.
-        #[arg(long, default_value = "target/fmu")]
+        #[arg(long, env = "FOWF_FMU_DIR", default_value = "target/fmu")]
         fmu_dir: PathBuf,
         /// Plant preset: fowfsim (stock FOWFSim-Dyn wake) or paper (wake calibrated to the
         /// paper's 1x3).
@@ -220,7 +220,7 @@ enum ScenarioCmd {
         #[arg(long, default_value = "scenario.toml")]
         out: PathBuf,
         /// Folder with plant.fmu and controller.fmu.
-        #[arg(long, default_value = "target/fmu")]
+        #[arg(long, env = "FOWF_FMU_DIR", default_value = "target/fmu")]
         fmu_dir: PathBuf,
         /// Overwrite an existing file.
         #[arg(long)]

@@ -21,6 +21,8 @@ pub struct CsvRecorder {
     line: Vec<u8>,
     columns: Vec<usize>,
     every: u64,
+    /// The last tick (its row is written whatever the interval: the file ends at the stop time).
+    last: u64,
     number: String,
     rows: u64,
 }
@@ -36,6 +38,7 @@ impl CsvRecorder {
             line: Vec::with_capacity(4096),
             columns: plan.record.iter().map(|r| r.1).collect(),
             every: plan.record_every,
+            last: plan.ticks,
             number: String::with_capacity(32),
             rows: 0,
         };
@@ -71,7 +74,7 @@ fn row_writer(line: &mut Vec<u8>) -> csv::Writer<&mut Vec<u8>> {
 
 impl Observer for CsvRecorder {
     fn observe(&mut self, tick: u64, t: f64, bus: &[f64]) -> std::io::Result<()> {
-        if !tick.is_multiple_of(self.every) {
+        if !tick.is_multiple_of(self.every) && tick != self.last {
             return Ok(());
         }
         let mut row = row_writer(&mut self.line);

@@ -348,6 +348,53 @@ pub fn steady_values(
     Ok(v)
 }
 
+/// The paper's own scenario-2 layout, sway targets \[m].
+pub const PAPER_S2_TARGETS: [f64; 3] = [45.0, -82.0, 45.0];
+
+/// Scenario 2's objective at the paper's own layout ([`PAPER_S2_TARGETS`], reached by the yaws
+/// `optimize::yaws_for_targets` finds) next to ours: the squared yaws \[deg^2] and the capacity
+/// supplied \[MW] at both, and what the objective asks (the demand with its headroom) \[MW].
+///
+/// # Errors
+/// A failed evaluation.
+pub fn paper_layout_values(
+    episode: &layout_control::Episode,
+    ours: &Setpoints,
+) -> Result<Vec<(String, f64)>, ReproduceError> {
+    let fail = |source| ReproduceError::Optimize {
+        preset: String::new(),
+        what: "the paper's scenario-2 layout",
+        source,
+    };
+    let power = layout_control::objective::PowerModel::default();
+    let objective = layout_control::Objective::PowerTracking {
+        demand: DEMAND,
+        power,
+    };
+    let bound = layout_control::PatternSearch::default().bound;
+    let yaw = crate::optimize::yaws_for_targets(episode, &PAPER_S2_TARGETS, bound).map_err(fail)?;
+    let at_paper = episode
+        .run(&yaw)
+        .map_err(|e| fail(crate::optimize::OptimizeError::Search(e)))?;
+    let ours_yaw: Vec<f64> = ours.yaw_deg.iter().map(|g| g.to_radians()).collect();
+    let at_ours = episode
+        .run(&ours_yaw)
+        .map_err(|e| fail(crate::optimize::OptimizeError::Search(e)))?;
+    let squared = |r: &layout_control::EpisodeResult| {
+        r.yaw.iter().map(|g| g.to_degrees().powi(2)).sum::<f64>()
+    };
+    Ok(vec![
+        ("s2_paper_layout_yaw2".into(), squared(&at_paper)),
+        (
+            "s2_paper_layout_supplied".into(),
+            objective.supplied(&at_paper) / 1e6,
+        ),
+        ("s2_our_yaw2".into(), squared(&at_ours)),
+        ("s2_our_supplied".into(), objective.supplied(&at_ours) / 1e6),
+        ("s2_needed".into(), DEMAND * (1.0 + power.headroom) / 1e6),
+    ])
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -305,6 +305,11 @@ mod tests {
             "steady_ct_2",
             "steady_ct_3",
             "episode_induction",
+            "s2_paper_layout_yaw2",
+            "s2_paper_layout_supplied",
+            "s2_our_yaw2",
+            "s2_our_supplied",
+            "s2_needed",
         ];
         values.extend(steady.iter().map(|q| (*q, 0.5)));
         let both = [

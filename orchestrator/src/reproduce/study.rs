@@ -124,6 +124,7 @@ pub fn reproduce(
         let s2 = search(&episode, "power_tracking", Some(DEMAND), &gps)
             .map_err(optimize_error("scenario 2"))?;
         write_json(&dir.join("s2_setpoints.json"), &s2)?;
+        let paper_layout = super::metrics::paper_layout_values(&episode, &s2)?;
         let wind = WindSpec::paper(opts.seed);
         let header = reproduce_header(&preset, opts);
         for (k, &model) in opts.models.iter().enumerate() {
@@ -179,6 +180,7 @@ pub fn reproduce(
             }
             let mut m = metrics(&dir, &s1, &s2, opts.stop_time)?;
             m.values.extend(steady.iter().cloned());
+            m.values.extend(paper_layout.iter().cloned());
             figures(&dir, &s1, &s2, snapshot_time(opts.stop_time))?;
             results.push((result_name, m));
         }
