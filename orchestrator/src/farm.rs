@@ -423,6 +423,9 @@ pub fn write_new_scenario(farm: &Path, out: &Path, fmu_dir: &Path) -> anyhow::Re
     use anyhow::Context as _;
     let text = std::fs::read_to_string(farm).with_context(|| farm.display().to_string())?;
     let layout = Layout::from_toml(&text).with_context(|| farm.display().to_string())?;
+    layout
+        .validate(crate::farm_fmu::MIN_SPACING)
+        .with_context(|| farm.display().to_string())?;
     let abs = |p: &Path| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
     let q = |p: &Path| toml::Value::String(abs(p).display().to_string()).to_string();
     let list = |f: &dyn Fn(&plant_model::Site) -> f64| -> String {

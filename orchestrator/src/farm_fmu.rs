@@ -38,7 +38,7 @@ pub enum FarmFmuError {
 }
 
 /// Rotor diameter of the plant's turbines \[m]: the closest two neutral positions may be.
-const MIN_SPACING: f64 = 126.0;
+pub const MIN_SPACING: f64 = 126.0;
 
 /// Writes to `out` the plant FMU of `layout`, made from the packaged plant FMU `template`.
 ///

@@ -428,8 +428,9 @@ fn run(cmd: Cmd) -> anyhow::Result<()> {
             };
             let r = orchestrator::study::study(&opts, sink(quiet))?;
             println!(
-                "{} turbines: {:.3} MWh static, {:.3} MWh repositioned ({:+.2} %), {} limit violations; wrote {}/study.csv, {}/STUDY.md and the runs and figures",
+                "{} turbine{}: {:.3} MWh static, {:.3} MWh repositioned ({:+.2} %), {} limit violations; wrote {}/study.csv, {}/STUDY.md and the runs and figures",
                 r.rows.len() - 1,
+                if r.rows.len() == 2 { "" } else { "s" },
                 r.energy[0],
                 r.energy[1],
                 r.gain_pct,

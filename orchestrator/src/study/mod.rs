@@ -274,10 +274,12 @@ fn validate(opts: &StudyOptions) -> Result<(), StudyError> {
 pub fn study(opts: &StudyOptions, log: fmi2_host::LogSink) -> Result<StudyResult, StudyError> {
     validate(opts)?;
     let text = std::fs::read_to_string(&opts.farm).map_err(io(&opts.farm))?;
-    let layout = Layout::from_toml(&text).map_err(|e| StudyError::Farm {
-        path: opts.farm.clone(),
-        message: e.to_string(),
-    })?;
+    let layout = Layout::from_toml(&text)
+        .and_then(|l| l.validate(crate::farm_fmu::MIN_SPACING).map(|()| l))
+        .map_err(|e| StudyError::Farm {
+            path: opts.farm.clone(),
+            message: e.to_string(),
+        })?;
     let fmu = |n: &str| -> Result<PathBuf, StudyError> {
         let p = opts.fmu_dir.join(n);
         if p.is_file() {
