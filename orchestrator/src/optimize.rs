@@ -465,8 +465,23 @@ pub fn search_from(
                     max_episodes: STEADY_BUDGET,
                     ..gps.clone()
                 };
-                let s = search_from(&steady, objective, demand, &steady_gps, &[])?;
-                let yaw: Vec<f64> = s.yaw_deg.iter().map(|g| g.to_radians()).collect();
+                // The steady answer is only a start: if the steady state cannot be solved, the
+                // episodes start from zero alone.
+                let s = match search_from(&steady, objective, demand, &steady_gps, &[]) {
+                    Ok(s) => s,
+                    Err(e) => {
+                        eprintln!(
+                            "orchestrator: warning: the steady method failed ({e}); the episodes start from zero yaw only"
+                        );
+                        return search_from(episode, objective, demand, gps, &[vec![0.0; n]]);
+                    }
+                };
+                // Through degrees and back a yaw on the bound can land one ulp outside it.
+                let yaw: Vec<f64> = s
+                    .yaw_deg
+                    .iter()
+                    .map(|g| g.to_radians().clamp(-gps.bound, gps.bound))
+                    .collect();
                 let v = reduce(&yaw);
                 if v != variable_starts[0] {
                     variable_starts.push(v);

@@ -171,3 +171,40 @@ fn the_steady_method_and_the_episodes_agree_on_the_paper_row() {
     }
     assert!((s.cost - e.cost).abs() < 0.1, "{} vs {}", s.cost, e.cost);
 }
+
+#[test]
+fn a_demand_is_judged_against_every_turbine_of_tied_rows() {
+    let tmp = tempfile::tempdir().unwrap();
+    // Six turbines in two identical rows (three tied variables): 20 MW is within the farm's
+    // 27.3 MW limit with headroom, though above three turbines' 13.6 MW.
+    let f = write(
+        tmp.path(),
+        "d.toml",
+        "preset = \"fowfsim\"\nobjective = \"power_tracking\"\ndemand = 20.0e6\n[layout.grid]\nrows = 2\ncolumns = 3\nspacing_x = 882.0\nspacing_y = 882.0\ninitial_offset_x = 84.0\n",
+    );
+    let sp = orchestrator::optimize::optimize_file(&f).unwrap();
+    assert!(sp.rows_tied);
+    assert!(
+        (sp.power_target.iter().sum::<f64>() - 20.0e6).abs() < 1.0,
+        "{sp:?}"
+    );
+}
+
+#[test]
+fn a_steady_start_on_the_yaw_bound_is_a_valid_episode_start() {
+    let tmp = tempfile::tempdir().unwrap();
+    // With a 3 deg bound the steady answer sits on the bound; through degrees and back it
+    // must stay inside it.
+    let f = write(
+        tmp.path(),
+        "b.toml",
+        "preset = \"fowfsim\"\nobjective = \"max_wind\"\nmethod = \"episodes\"\n[layout.grid]\nrows = 1\ncolumns = 3\nspacing_x = 882.0\nspacing_y = 882.0\ninitial_offset_x = 84.0\n[episode]\nduration = 600.0\naverage = 100.0\nstep = 4.0\n[search]\nbound_deg = 3.0\nmax_episodes = 20\n",
+    );
+    let sp = orchestrator::optimize::optimize_file(&f).unwrap();
+    assert!(
+        sp.yaw_deg.iter().all(|g| g.abs() <= 3.0 + 1e-9),
+        "{:?}",
+        sp.yaw_deg
+    );
+    assert_eq!(sp.starts, 2);
+}

@@ -152,6 +152,8 @@ impl PatternSearch {
         let expand = |x: &[f64]| -> Vec<f64> { tie.iter().map(|v| x[*v]).collect() };
         let n = start.len();
         if let Objective::PowerTracking { demand, power } = objective {
+            // The farm's turbines, not the (tied) variables.
+            let n = turbines;
             let most = power.rated * n as f64 / (1.0 + power.headroom);
             if !(demand.is_finite() && *demand > 0.0 && *demand <= most) {
                 return Err(LayoutError::Parameter(format!(
@@ -344,6 +346,9 @@ pub fn identical_rows(layout: &plant_model::Layout, direction: f64) -> Option<(V
         x
     };
     let first = xs(&rows[0].1);
+    if first.windows(2).any(|w| w[1] - w[0] <= SAME) {
+        return None;
+    }
     for (_, members) in &rows[1..] {
         let x = xs(members);
         if x.len() != first.len() || x.iter().zip(&first).any(|(a, b)| (a - b).abs() > SAME) {

@@ -237,7 +237,7 @@ mod tests {
         } else {
             (x, false)
         };
-        let i = match grid.binary_search_by(|g| g.partial_cmp(&xc).expect("finite")) {
+        let i = match grid.binary_search_by(|g| g.total_cmp(&xc)) {
             Ok(i) => i.min(n - 2),
             Err(i) => (i.max(1) - 1).min(n - 2),
         };

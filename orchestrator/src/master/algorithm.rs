@@ -97,12 +97,16 @@ impl Algorithm for Jacobi {
         match &self.pool {
             Some(p) => {
                 use rayon::prelude::*;
-                p.install(|| {
+                let results: Vec<Result<(), Stop>> = p.install(|| {
                     live.par_iter_mut()
                         .zip(plan.instances.par_iter())
-                        .try_for_each(|(l, ip)| step(l, ip))
-                })
-                .map_err(fail)?;
+                        .map(|(l, ip)| step(l, ip))
+                        .collect()
+                });
+                // The first failure in file order, whatever the thread count.
+                if let Some(e) = results.into_iter().find_map(Result::err) {
+                    return Err(fail(e));
+                }
             }
             None => {
                 for (l, ip) in live.iter_mut().zip(&plan.instances) {
@@ -185,18 +189,22 @@ impl Algorithm for GaussSeidel {
                             l.gather(ip, bus);
                         }
                     }
-                    p.install(|| {
+                    let results: Vec<Result<(), Stop>> = p.install(|| {
                         live.par_iter_mut()
                             .zip(ips.par_iter())
-                            .try_for_each(|(l, ip)| {
+                            .map(|(l, ip)| {
                                 if ip.due(k) {
-                                    l.exchange_step(ip, t, plan.step_size(ip, t))?;
+                                    l.exchange_step(ip, t, plan.step_size(ip, t))
+                                } else {
+                                    Ok(())
                                 }
-                                Ok(())
                             })
-                    })
-                    .map_err(fail)?;
-                    for (l, ip) in live.iter().zip(ips) {
+                            .collect()
+                    });
+                    // As in turn: the outputs of the slaves before the first failure reach the
+                    // bus, and that failure is the one reported, whatever the thread count.
+                    for ((l, ip), r) in live.iter().zip(ips).zip(results) {
+                        r.map_err(fail)?;
                         if ip.due(k) {
                             l.scatter(ip, bus);
                         }

@@ -361,7 +361,9 @@ impl<'f> Resolver<'f> {
                 run.step
             )));
         }
-        let whole = (steps - steps.round()).abs() <= 1e-9 * steps.max(1.0);
+        // A millionth of a step absorbs the rounding of the division for any run length
+        // (1e8 steps at most) without passing a real remainder.
+        let whole = (steps - steps.round()).abs() <= 1e-6;
         let ticks = if whole {
             steps.round() as u64
         } else {

@@ -394,7 +394,11 @@ pub fn study(opts: &StudyOptions, log: fmi2_host::LogSink) -> Result<StudyResult
         .count();
     eprintln!("[study] figures");
     report::figures(&out, &layout, &setpoints, speed, snapshot_time)?;
-    layout_map::layout_map(&out.join(FIGURES[5].0), &layout, &episode, &setpoints)?;
+    // The map is the optimiser's view, drawn after the runs: a steady state that cannot be
+    // solved leaves it out (with a warning) rather than the report.
+    if let Err(e) = layout_map::layout_map(&out.join(FIGURES[5].0), &layout, &episode, &setpoints) {
+        eprintln!("[study] warning: no {}: {e}", FIGURES[5].0);
+    }
     let result = StudyResult {
         setpoints,
         rows,

@@ -433,7 +433,11 @@ pub(super) fn write_markdown(
     }
     let _ = writeln!(s, "\n## Figures\n");
     for (file, caption) in FIGURES {
-        let _ = writeln!(s, "![{caption}]({file})\n");
+        if path.with_file_name(file).is_file() {
+            let _ = writeln!(s, "![{caption}]({file})\n");
+        } else {
+            let _ = writeln!(s, "({file}, {caption}: not drawn, see the log)\n");
+        }
     }
     let _ = writeln!(
         s,

@@ -387,15 +387,28 @@ impl FarmModel {
     /// positions set before the call are the first guesses. Returns the most fixed-point
     /// iterations one turbine needed.
     ///
+    /// Axial-induction mode only (in rotor mode the rotor speed would have to settle too). Fixed
+    /// platforms (`platform.fixed`) keep their positions. Turbines are taken in the order of
+    /// their neutral x: a turbine whose settled position ends upstream of one taken before it
+    /// (neighbours at the same neutral x, sway pulling them within a wake's width) does not see
+    /// its wake; the dynamic model would.
+    ///
     /// # Errors
-    /// A non-finite or non-positive wind, invalid controls, or a platform that does not settle
-    /// within `tolerance` \[m] in 200 iterations.
+    /// Rotor mode, a non-finite or non-positive wind, invalid controls, or a platform that does
+    /// not settle within `tolerance` \[m] in 200 iterations.
     pub fn solve_steady(
         &mut self,
         t0: f64,
         tolerance: f64,
         mut controls: impl FnMut(usize, f64) -> Controls,
     ) -> Result<usize, ModelError> {
+        if self.ctx.params.actuation != ActuationMode::AxialInduction {
+            return Err(ModelError::Input(
+                "the steady state is solved in axial-induction mode only (actuation_mode = 0)"
+                    .into(),
+            ));
+        }
+        let fixed = self.ctx.params.platform.fixed;
         self.time = t0;
         let w = self.wind.at(t0);
         if !(w.u.is_finite() && w.v.is_finite()) || w.u <= 0.0 {
@@ -466,8 +479,12 @@ impl FarmModel {
                     i,
                 );
                 let o = &self.outputs[i];
-                let offset = self.ctx.mooring.equilibrium(o.thrust);
-                let target = [neutral[0] + offset[0], neutral[1] + offset[1]];
+                let target = if fixed {
+                    [self.state[b], self.state[b + 1]]
+                } else {
+                    let offset = self.ctx.mooring.equilibrium(o.thrust);
+                    [neutral[0] + offset[0], neutral[1] + offset[1]]
+                };
                 let moved = (target[0] - self.state[b]).hypot(target[1] - self.state[b + 1]);
                 let wind_change = (o.wind_normal - v_perp).abs();
                 v_perp = o.wind_normal;
@@ -497,6 +514,19 @@ impl FarmModel {
                     Some((residual, p)) if residual <= STEADY_EDGE_RESIDUAL => {
                         self.state[b] = p[0];
                         self.state[b + 1] = p[1];
+                        // The controls of the restored position's wind.
+                        dynamics::evaluate_turbine(
+                            &self.ctx,
+                            &w,
+                            &self.controls,
+                            &self.state,
+                            &mut self.rk.k1,
+                            &mut self.scratch,
+                            Some(&mut self.outputs),
+                            i,
+                        );
+                        let c = controls(i, self.outputs[i].wind_normal);
+                        self.set_controls(i, c)?;
                         most = most.max(STEADY_ITERATIONS);
                     }
                     _ => {

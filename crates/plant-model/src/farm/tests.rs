@@ -412,3 +412,49 @@ fn the_steady_state_is_where_the_dynamic_farm_settles() {
         );
     }
 }
+
+#[test]
+fn the_steady_state_keeps_fixed_platforms_and_refuses_rotor_mode() {
+    let mut p = fixed();
+    p.actuation = ActuationMode::AxialInduction;
+    let mut m = model(p, WindField::Constant { u: 14.0, v: 0.0 });
+    let before: Vec<[f64; 2]> = m.all_outputs().iter().map(|o| o.position).collect();
+    m.solve_steady(0.0, 1e-6, |_, _| Controls {
+        axial_induction: 0.3,
+        yaw: 0.3,
+        ..Controls::default()
+    })
+    .unwrap();
+    for (o, b) in m.all_outputs().iter().zip(&before) {
+        assert_eq!(o.position, *b);
+    }
+    // W6: fixed aligned platforms, the steady inflows.
+    let mut a = model(
+        FarmParams {
+            actuation: ActuationMode::AxialInduction,
+            ..fixed()
+        },
+        WindField::Constant { u: 14.0, v: 0.0 },
+    );
+    a.solve_steady(0.0, 1e-6, |_, _| Controls {
+        axial_induction: 0.3,
+        ..Controls::default()
+    })
+    .unwrap();
+    let v: Vec<f64> = a.all_outputs().iter().map(|o| o.inflow[0]).collect();
+    assert!(
+        (v[1] - 11.329).abs() < 5e-3 && (v[2] - 10.548).abs() < 5e-3,
+        "{v:?}"
+    );
+    let mut r = model(
+        FarmParams {
+            actuation: ActuationMode::Rotor,
+            ..FarmParams::default()
+        },
+        WindField::Constant { u: 14.0, v: 0.0 },
+    );
+    let e = r
+        .solve_steady(0.0, 1e-6, |_, _| Controls::default())
+        .unwrap_err();
+    assert!(e.to_string().contains("axial-induction mode only"), "{e}");
+}
