@@ -313,12 +313,7 @@ fn a_study_of_a_2x2_grid_gains_and_reruns_from_its_files() {
 fn a_study_of_a_5x1_row_tracks_a_demand_better_when_repositioned() {
     require_fmus();
     let tmp = tempfile::tempdir().unwrap();
-    let rows = study(
-        tmp.path(),
-        ROW_5,
-        &["--objective", "demand", "--demand-mw", "19"],
-        5,
-    );
+    let rows = study(tmp.path(), ROW_5, &["--demand-mw", "19"], 5);
     let farm = rows.last().unwrap();
     let (a, b): (f64, f64) = (
         farm["tracking_error_static_pct"].parse().unwrap(),

@@ -44,6 +44,9 @@ enum Cmd {
         /// these sway positions [m] (one per turbine; e.g. the paper's own targets).
         #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
         at_targets: Option<Vec<f64>>,
+        /// The objective's evaluation, overriding the file's `method`: steady or episodes.
+        #[arg(long, value_parser = ["steady", "episodes"])]
+        method: Option<String>,
     },
     /// Reproduce the paper's 1x3 case study: both scenarios, with and without repositioning,
     /// for each preset; writes the runs, figures, paper_comparison.csv and REPORT.md into DIR.
@@ -172,8 +175,9 @@ enum Cmd {
         /// Objective: max-power (scenario 1 as power, capped at rated), max-wind (scenario 1 as
         /// the paper states it: the sum of rotor-normal winds), or demand with --demand-mw
         /// (scenario 2).
-        #[arg(long, default_value = "max-power", value_parser = ["max-power", "max-wind", "demand"])]
-        objective: String,
+        /// (default: demand when --demand-mw is given, else max-power)
+        #[arg(long, value_parser = ["max-power", "max-wind", "demand"])]
+        objective: Option<String>,
         /// Farm power demand [MW] (power tracking, the paper's scenario 2).
         #[arg(long)]
         demand_mw: Option<f64>,
@@ -330,8 +334,9 @@ fn run(cmd: Cmd) -> anyhow::Result<()> {
             file,
             out,
             at_targets: Some(y),
+            method,
         } => {
-            let e = orchestrator::optimize::evaluate_file_at(&file, &y)?;
+            let e = orchestrator::optimize::evaluate_file_at(&file, &y, method.as_deref())?;
             println!("{}: {e}", file.display());
             if out.is_some() {
                 anyhow::bail!("--out is for a search, not --at-targets");
@@ -341,7 +346,8 @@ fn run(cmd: Cmd) -> anyhow::Result<()> {
             file,
             out,
             at_targets: None,
-        } => optimize(&file, out.as_deref())?,
+            method,
+        } => optimize(&file, out.as_deref(), method.as_deref())?,
         Cmd::Calibrate { preset, out } => calibrate(&preset, out.as_deref())?,
         Cmd::Plot { dir } => {
             for f in orchestrator::plot::plot_dir(&dir)? {
@@ -389,7 +395,14 @@ fn run(cmd: Cmd) -> anyhow::Result<()> {
         } => {
             use orchestrator::reproduce::scenario::WindSpec;
             use orchestrator::study::{StudyObjective, StudyOptions};
-            let objective = match (objective.as_str(), demand_mw) {
+            let objective = match (
+                objective.as_deref().unwrap_or(if demand_mw.is_some() {
+                    "demand"
+                } else {
+                    "max-power"
+                }),
+                demand_mw,
+            ) {
                 ("max-power", None) => StudyObjective::MaxPower,
                 ("max-wind", None) => StudyObjective::MaxWind,
                 ("demand", Some(p)) => StudyObjective::Demand(p * 1e6),
@@ -508,8 +521,8 @@ fn run(cmd: Cmd) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn optimize(file: &Path, out: Option<&Path>) -> anyhow::Result<()> {
-    let sp = orchestrator::optimize::optimize_file(file)?;
+fn optimize(file: &Path, out: Option<&Path>, method: Option<&str>) -> anyhow::Result<()> {
+    let sp = orchestrator::optimize::optimize_file_with(file, method)?;
     println!(
         "{}: {} by {} ({} evaluations from {} starts{}, cost {:.4}){}",
         file.display(),

@@ -243,6 +243,14 @@ pub struct Setpoints {
 /// # Errors
 /// Unknown keys, presets or objectives, impossible demands, a layout with no turbine.
 pub fn optimize_file(path: &Path) -> Result<Setpoints, OptimizeError> {
+    optimize_file_with(path, None)
+}
+
+/// As [`optimize_file`], with the file's `method` replaced by `method` when given.
+///
+/// # Errors
+/// As [`optimize_file`].
+pub fn optimize_file_with(path: &Path, method: Option<&str>) -> Result<Setpoints, OptimizeError> {
     let text = std::fs::read_to_string(path).map_err(|source| OptimizeError::Io {
         path: path.to_path_buf(),
         source,
@@ -254,6 +262,10 @@ pub fn optimize_file(path: &Path) -> Result<Setpoints, OptimizeError> {
             .map_or(0, |s| crate::scenario::line_of(&text, s.start)),
         message: e.message().to_string(),
     })?;
+    let mut f = f;
+    if let Some(m) = method {
+        f.method = Some(m.to_string());
+    }
     optimize(f).map_err(|e| e.in_file(path))
 }
 
@@ -263,7 +275,11 @@ pub fn optimize_file(path: &Path) -> Result<Setpoints, OptimizeError> {
 ///
 /// # Errors
 /// As [`optimize_file`], and a target list of the wrong length.
-pub fn evaluate_file_at(path: &Path, target_y: &[f64]) -> Result<String, OptimizeError> {
+pub fn evaluate_file_at(
+    path: &Path,
+    target_y: &[f64],
+    method: Option<&str>,
+) -> Result<String, OptimizeError> {
     let text = std::fs::read_to_string(path).map_err(|source| OptimizeError::Io {
         path: path.to_path_buf(),
         source,
@@ -275,6 +291,10 @@ pub fn evaluate_file_at(path: &Path, target_y: &[f64]) -> Result<String, Optimiz
             .map_or(0, |s| crate::scenario::line_of(&text, s.start)),
         message: e.message().to_string(),
     })?;
+    let mut f = f;
+    if let Some(m) = method {
+        f.method = Some(m.to_string());
+    }
     let (objective, demand) = (f.objective.clone(), f.demand);
     let (episode, gps, _) = setup(f).map_err(|e| e.in_file(path))?;
     let yaw = yaws_for_targets(&episode, target_y, gps.bound)?;
