@@ -397,3 +397,36 @@ fn bad_studies_are_refused() {
     let e = String::from_utf8_lossy(&o.stderr);
     assert!(e.contains("bad.toml") && e.contains("no turbine"), "{e}");
 }
+
+/// `orchestrator inspect big.fmu | head` ends quietly when the reader closes the pipe (no
+/// panic message): the 10x10 plant's table is far longer than a pipe's buffer.
+#[test]
+fn a_closed_output_pipe_ends_the_program_quietly() {
+    require_fmus();
+    let tmp = tempfile::tempdir().unwrap();
+    let layout = plant_model::Layout::from_toml(
+        "[grid]\nrows = 10\ncolumns = 10\nspacing_x = 882.0\nspacing_y = 882.0\n",
+    )
+    .unwrap();
+    let fmu = tmp.path().join("plant100.fmu");
+    orchestrator::farm_fmu::plant_fmu_for(&common::fmu_path("plant"), &layout, &fmu).unwrap();
+    let mut child = orchestrator()
+        .arg("inspect")
+        .arg(&fmu)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = [0u8; 64];
+    use std::io::Read as _;
+    child.stdout.take().unwrap().read_exact(&mut first).unwrap();
+    // The reading end is dropped here: the next writes fail with a broken pipe.
+    let o = child.wait_with_output().unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        o.status.success() && !e.contains("panicked"),
+        "{:?}: {e}",
+        o.status
+    );
+    assert!(String::from_utf8_lossy(&first).contains("plant100.fmu"));
+}

@@ -6,6 +6,27 @@ use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+/// A line on standard output; a closed pipe (`orchestrator optimize F | head -1`) ends the
+/// program quietly instead of panicking in `println!`.
+macro_rules! say {
+    ($($t:tt)*) => {
+        say_text(&(format!($($t)*) + "\n"))
+    };
+}
+
+/// Writes `text` to standard output (see [`say!`]).
+fn say_text(text: &str) {
+    use std::io::Write as _;
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        eprintln!("orchestrator: standard output: {e}");
+        std::process::exit(2);
+    }
+}
+
 #[derive(Parser)]
 #[command(
     name = "orchestrator",
@@ -306,7 +327,7 @@ fn run(cmd: Cmd) -> anyhow::Result<()> {
                 models,
             };
             orchestrator::reproduce::reproduce(&opts, sink(quiet))?;
-            println!(
+            say!(
                 "wrote {}/paper_comparison.csv, {}/REPORT.md and the runs and figures of each preset",
                 out.display(),
                 out.display()
@@ -319,7 +340,7 @@ fn run(cmd: Cmd) -> anyhow::Result<()> {
             quiet,
         } => {
             let r = orchestrator::run_scenario(&scenario, &out, threads, sink(quiet))?;
-            println!(
+            say!(
                 "{}: {} steps, {} s simulated in {:.3} s (real-time factor {:.0}); wrote {}/timeseries.csv ({} rows) and summary.json",
                 scenario.display(),
                 r.ticks,
@@ -337,7 +358,7 @@ fn run(cmd: Cmd) -> anyhow::Result<()> {
             method,
         } => {
             let e = orchestrator::optimize::evaluate_file_at(&file, &y, method.as_deref())?;
-            println!("{}: {e}", file.display());
+            say!("{}: {e}", file.display());
             if out.is_some() {
                 anyhow::bail!("--out is for a search, not --at-targets");
             }
@@ -351,10 +372,10 @@ fn run(cmd: Cmd) -> anyhow::Result<()> {
         Cmd::Calibrate { preset, out } => calibrate(&preset, out.as_deref())?,
         Cmd::Plot { dir } => {
             for f in orchestrator::plot::plot_dir(&dir)? {
-                println!("wrote {}", f.display());
+                say!("wrote {}", f.display());
             }
         }
-        Cmd::Inspect { fmu } => print!("{}", inspect(&fmi2_host::Fmu::open(&fmu)?)),
+        Cmd::Inspect { fmu } => say_text(&inspect(&fmi2_host::Fmu::open(&fmu)?)),
         Cmd::Scenario {
             cmd:
                 ScenarioCmd::New {
@@ -368,7 +389,7 @@ fn run(cmd: Cmd) -> anyhow::Result<()> {
                 anyhow::bail!("{} exists (use --force to overwrite it)", out.display());
             }
             let n = orchestrator::farm::write_new_scenario(&farm, &out, &fmu_dir)?;
-            println!(
+            say!(
                 "wrote {} ({n} turbines); run it with: orchestrator run {} --out out/run",
                 out.display(),
                 out.display()
@@ -440,7 +461,7 @@ fn run(cmd: Cmd) -> anyhow::Result<()> {
                     .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
             };
             let r = orchestrator::study::study(&opts, sink(quiet))?;
-            println!(
+            say!(
                 "{} turbine{}: {:.3} MWh static, {:.3} MWh repositioned ({:+.2} %), {} limit violations; wrote {}/study.csv, {}/STUDY.md and the runs and figures",
                 r.rows.len() - 1,
                 if r.rows.len() == 2 { "" } else { "s" },
@@ -481,7 +502,7 @@ fn run(cmd: Cmd) -> anyhow::Result<()> {
             };
             if let Some(dir) = plan {
                 let p = sweep::plan(&need_base()?, &axes, stop_time, &dir)?;
-                println!(
+                say!(
                     "wrote {} and {} case scenarios under {}",
                     dir.join("plan.json").display(),
                     p.cases.len(),
@@ -495,7 +516,7 @@ fn run(cmd: Cmd) -> anyhow::Result<()> {
                 sweep::run_case(&dir, k, sink(quiet))?;
             } else if let Some(dir) = collect {
                 let rows = sweep::collect(&dir)?;
-                println!(
+                say!(
                     "wrote {} ({} rows) and {}",
                     dir.join("sweep.csv").display(),
                     rows.len(),
@@ -509,7 +530,7 @@ fn run(cmd: Cmd) -> anyhow::Result<()> {
                 let t0 = std::time::Instant::now();
                 let rows = sweep::sweep(&need_base()?, &axes, stop_time, jobs, &dir, sink(quiet))?;
                 let cases = rows.iter().map(|r| r.case).max().map_or(0, |c| c + 1);
-                println!(
+                say!(
                     "{cases} cases on {jobs} jobs in {:.1} s: wrote {} and {}",
                     t0.elapsed().as_secs_f64(),
                     dir.join("sweep.csv").display(),
@@ -523,7 +544,7 @@ fn run(cmd: Cmd) -> anyhow::Result<()> {
 
 fn optimize(file: &Path, out: Option<&Path>, method: Option<&str>) -> anyhow::Result<()> {
     let sp = orchestrator::optimize::optimize_file_with(file, method)?;
-    println!(
+    say!(
         "{}: {} by {} ({} evaluations from {} starts{}, cost {:.4}){}",
         file.display(),
         sp.objective,
@@ -542,12 +563,17 @@ fn optimize(file: &Path, out: Option<&Path>, method: Option<&str>) -> anyhow::Re
             ""
         }
     );
-    println!(
+    say!(
         "{:>7} {:>9} {:>10} {:>10} {:>11} {:>13}",
-        "turbine", "yaw [deg]", "x [m]", "y [m]", "P_tar [MW]", "V_perp [m/s]"
+        "turbine",
+        "yaw [deg]",
+        "x [m]",
+        "y [m]",
+        "P_tar [MW]",
+        "V_perp [m/s]"
     );
     for i in 0..sp.yaw_deg.len() {
-        println!(
+        say!(
             "{:>7} {:>9.2} {:>10.2} {:>10.2} {:>11.3} {:>13.3}",
             i + 1,
             sp.yaw_deg[i],
@@ -560,14 +586,14 @@ fn optimize(file: &Path, out: Option<&Path>, method: Option<&str>) -> anyhow::Re
     if let Some(out) = out {
         let json = serde_json::to_string_pretty(&sp)?;
         std::fs::write(out, json + "\n").with_context(|| out.display().to_string())?;
-        println!("wrote {}", out.display());
+        say!("wrote {}", out.display());
     }
     Ok(())
 }
 
 fn calibrate(preset: &str, out: Option<&Path>) -> anyhow::Result<()> {
     let p = orchestrator::presets::Preset::resolve(preset, plant_model::reference::LINE_LENGTH)?;
-    println!("preset '{}':", p.name);
+    say!("preset '{}':", p.name);
     if let Some(c) = &p.calibration {
         let list = |v: &[f64], scale: f64| {
             v.iter()
@@ -575,24 +601,25 @@ fn calibrate(preset: &str, out: Option<&Path>) -> anyhow::Result<()> {
                 .collect::<Vec<_>>()
                 .join(", ")
         };
-        println!(
+        say!(
             "  steady aligned static farm, stock wake:  P = ({}) MW, |V| = ({}) m/s",
             list(&c.stock.power, 1e-6),
             list(&c.stock.wind_speed, 1.0)
         );
-        println!(
+        say!(
             "  steady aligned static farm, calibrated: P = ({}) MW, |V| = ({}) m/s",
             list(&c.farm.power, 1e-6),
             list(&c.farm.wind_speed, 1.0)
         );
-        println!(
+        say!(
             "  rms power error {:.3} W after {} static-farm evaluations",
-            c.rms_error, c.evaluations
+            c.rms_error,
+            c.evaluations
         );
     }
     let mut table = String::new();
     for (k, v) in p.plant_parameters() {
-        println!("  {k} = {v:?}");
+        say!("  {k} = {v:?}");
         table.push_str(&format!("\"{k}\" = {v:?}\n"));
     }
     // The shared parameters go to every controller too, from the same values.
@@ -601,14 +628,14 @@ fn calibrate(preset: &str, out: Option<&Path>) -> anyhow::Result<()> {
         .iter()
         .map(|(k, v)| format!("\"{k}\" = {v:?}"))
         .collect();
-    println!("  on every controller: {}", controllers.join(", "));
+    say!("  on every controller: {}", controllers.join(", "));
     table.push_str(&format!(
         "# Shared with the controllers: set on every controller instance too:\n# {}\n",
         controllers.join(", ")
     ));
     if let Some(out) = out {
         std::fs::write(out, table).with_context(|| out.display().to_string())?;
-        println!("wrote {}", out.display());
+        say!("wrote {}", out.display());
     }
     Ok(())
 }
