@@ -111,6 +111,33 @@ pub const RECORDED: [&str; 15] = [
     "turbine_{i}.target_y_requested",
 ];
 
+/// The connections of a farm of `n` turbines: each plant measurement to its controller
+/// (`plant.turbine[i].v -> turbine_i.v`) and each command back, one entry per variable over
+/// `for_each = 1..n`.
+pub fn connections(n: usize) -> Vec<ConnectionSection> {
+    let each: Vec<i64> = (1..=n as i64).collect();
+    MEASUREMENTS
+        .iter()
+        .map(|v| {
+            (
+                format!("plant.turbine[{{i}}].{v}"),
+                format!("turbine_{{i}}.{v}"),
+            )
+        })
+        .chain(COMMANDS.iter().map(|v| {
+            (
+                format!("turbine_{{i}}.{v}"),
+                format!("plant.turbine[{{i}}].{v}"),
+            )
+        }))
+        .map(|(from, to)| ConnectionSection {
+            from: spanned(from),
+            to: spanned(to),
+            for_each: each.clone(),
+        })
+        .collect()
+}
+
 /// Name of turbine `i`'s controller (1-based).
 pub fn controller_name(i: usize) -> String {
     format!("turbine_{i}")
@@ -248,26 +275,7 @@ pub fn expand(file: &mut ScenarioFile) -> Result<(), ScenarioError> {
     instances.append(&mut s.instance);
     s.instance = instances;
     let each: Vec<i64> = (1..=n as i64).collect();
-    let mut connections: Vec<ConnectionSection> = MEASUREMENTS
-        .iter()
-        .map(|v| {
-            (
-                format!("plant.turbine[{{i}}].{v}"),
-                format!("turbine_{{i}}.{v}"),
-            )
-        })
-        .chain(COMMANDS.iter().map(|v| {
-            (
-                format!("turbine_{{i}}.{v}"),
-                format!("plant.turbine[{{i}}].{v}"),
-            )
-        }))
-        .map(|(from, to)| ConnectionSection {
-            from: spanned(from),
-            to: spanned(to),
-            for_each: each.clone(),
-        })
-        .collect();
+    let mut connections = connections(n);
     connections.append(&mut s.connection);
     s.connection = connections;
     if s.record.is_none() {

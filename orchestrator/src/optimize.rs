@@ -251,22 +251,27 @@ pub fn optimize_file(path: &Path) -> Result<Setpoints, OptimizeError> {
 /// # Errors
 /// As [`optimize_file`].
 pub fn optimize_file_with(path: &Path, method: Option<&str>) -> Result<Setpoints, OptimizeError> {
+    let f = read_file(path, method)?;
+    optimize(f).map_err(|e| e.in_file(path))
+}
+
+/// Reads and parses an optimisation file, its `method` replaced by `method` when given.
+fn read_file(path: &Path, method: Option<&str>) -> Result<OptimizeFile, OptimizeError> {
     let text = std::fs::read_to_string(path).map_err(|source| OptimizeError::Io {
         path: path.to_path_buf(),
         source,
     })?;
-    let f: OptimizeFile = toml::from_str(&text).map_err(|e| OptimizeError::Syntax {
+    let mut f: OptimizeFile = toml::from_str(&text).map_err(|e| OptimizeError::Syntax {
         path: path.to_path_buf(),
         line: e
             .span()
             .map_or(0, |s| crate::scenario::line_of(&text, s.start)),
         message: e.message().to_string(),
     })?;
-    let mut f = f;
     if let Some(m) = method {
         f.method = Some(m.to_string());
     }
-    optimize(f).map_err(|e| e.in_file(path))
+    Ok(f)
 }
 
 /// The objective of an optimisation file evaluated at the yaws that reach `target_y`, in
@@ -280,21 +285,7 @@ pub fn evaluate_file_at(
     target_y: &[f64],
     method: Option<&str>,
 ) -> Result<String, OptimizeError> {
-    let text = std::fs::read_to_string(path).map_err(|source| OptimizeError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let f: OptimizeFile = toml::from_str(&text).map_err(|e| OptimizeError::Syntax {
-        path: path.to_path_buf(),
-        line: e
-            .span()
-            .map_or(0, |s| crate::scenario::line_of(&text, s.start)),
-        message: e.message().to_string(),
-    })?;
-    let mut f = f;
-    if let Some(m) = method {
-        f.method = Some(m.to_string());
-    }
+    let f = read_file(path, method)?;
     let (objective, demand) = (f.objective.clone(), f.demand);
     let (episode, gps, _) = setup(f).map_err(|e| e.in_file(path))?;
     let yaw = yaws_for_targets(&episode, target_y, gps.bound)?;

@@ -184,25 +184,12 @@ impl Episode {
     /// # Errors
     /// Invalid settings or a model failure.
     pub fn run(&self, yaw: &[f64]) -> Result<EpisodeResult, LayoutError> {
-        self.validate()?;
+        self.check(yaw)?;
         let n = self.layout.len();
-        if yaw.len() != n {
-            return Err(LayoutError::Parameter(format!(
-                "{} yaw angles for {n} turbines",
-                yaw.len()
-            )));
-        }
-        let params = FarmParams {
-            actuation: ActuationMode::AxialInduction,
-            ..self.params.clone()
-        };
-        let wind = WindField::Constant {
-            u: self.wind * self.direction.cos(),
-            v: self.wind * self.direction.sin(),
-        };
         if self.method == Method::Steady {
-            return self.run_steady(yaw, params, wind);
+            return self.run_steady(yaw);
         }
+        let (params, wind) = self.farm();
         let mut m = FarmModel::with_tension_table(
             &self.layout,
             params,
@@ -266,20 +253,21 @@ impl Episode {
         })
     }
 
-    /// The farm model in the steady state of these yaws \[rad] (axial-induction mode, the
-    /// episode's free stream), for maps of its wakes ([`FarmModel::velocity_at`]).
-    ///
-    /// # Errors
-    /// Invalid settings or a model failure.
-    pub fn steady_model(&self, yaw: &[f64]) -> Result<FarmModel, LayoutError> {
+    /// The settings checked, and one yaw per turbine.
+    fn check(&self, yaw: &[f64]) -> Result<(), LayoutError> {
         self.validate()?;
-        if yaw.len() != self.layout.len() {
+        let n = self.layout.len();
+        if yaw.len() != n {
             return Err(LayoutError::Parameter(format!(
-                "{} yaw angles for {} turbines",
-                yaw.len(),
-                self.layout.len()
+                "{} yaw angles for {n} turbines",
+                yaw.len()
             )));
         }
+        Ok(())
+    }
+
+    /// The plant parameters (axial-induction mode) and the constant free stream of an episode.
+    fn farm(&self) -> (FarmParams, WindField) {
         let params = FarmParams {
             actuation: ActuationMode::AxialInduction,
             ..self.params.clone()
@@ -288,15 +276,22 @@ impl Episode {
             u: self.wind * self.direction.cos(),
             v: self.wind * self.direction.sin(),
         };
-        self.solved(yaw, params, wind)
+        (params, wind)
     }
 
-    fn solved(
-        &self,
-        yaw: &[f64],
-        params: FarmParams,
-        wind: WindField,
-    ) -> Result<FarmModel, LayoutError> {
+    /// The farm model in the steady state of these yaws \[rad] (axial-induction mode, the
+    /// episode's free stream), for maps of its wakes ([`FarmModel::velocity_at`]).
+    ///
+    /// # Errors
+    /// Invalid settings or a model failure.
+    pub fn steady_model(&self, yaw: &[f64]) -> Result<FarmModel, LayoutError> {
+        self.check(yaw)?;
+        self.solved(yaw)
+    }
+
+    /// The steady model of checked yaws.
+    fn solved(&self, yaw: &[f64]) -> Result<FarmModel, LayoutError> {
+        let (params, wind) = self.farm();
         let mut m = FarmModel::with_tension_table(
             &self.layout,
             params,
@@ -315,14 +310,9 @@ impl Episode {
         Ok(m)
     }
 
-    /// [`Method::Steady`]: the farm's steady state with these yaws.
-    fn run_steady(
-        &self,
-        yaw: &[f64],
-        params: FarmParams,
-        wind: WindField,
-    ) -> Result<EpisodeResult, LayoutError> {
-        let m = self.solved(yaw, params, wind)?;
+    /// [`Method::Steady`]: the farm's steady state with these (checked) yaws.
+    fn run_steady(&self, yaw: &[f64]) -> Result<EpisodeResult, LayoutError> {
+        let m = self.solved(yaw)?;
         let o = m.all_outputs();
         Ok(EpisodeResult {
             yaw: yaw.to_vec(),

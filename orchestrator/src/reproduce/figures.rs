@@ -186,6 +186,48 @@ pub(crate) fn sway(
     line_panels(path, title, &[("lateral position y", "y [m]", lines)])
 }
 
+/// The control inputs (pitch, generator torque, yaw) of the `n` turbines of a run, one panel
+/// each.
+pub(crate) fn inputs(path: &Path, title: &str, d: &RunData, n: usize) -> Result<(), PlotError> {
+    let mut panels = Vec::new();
+    for (var, label, unit, scale) in [
+        (
+            "pitch",
+            "collective pitch",
+            "beta [deg]",
+            180.0 / std::f64::consts::PI,
+        ),
+        (
+            "generator_torque",
+            "generator torque (HSS)",
+            "tau_g [kN m]",
+            1e-3,
+        ),
+        (
+            "yaw",
+            "nacelle yaw",
+            "gamma [deg]",
+            180.0 / std::f64::consts::PI,
+        ),
+    ] {
+        let mut lines = Vec::new();
+        for i in 0..n {
+            lines.push(Line {
+                label: if n <= LEGEND_TURBINES {
+                    format!("turbine {}", i + 1)
+                } else {
+                    String::new()
+                },
+                points: series(d, &format!("turbine_{}.{var}", i + 1), scale)?,
+                color: color(i),
+                width: 2,
+            });
+        }
+        panels.push((label, unit, lines));
+    }
+    line_panels(path, title, &panels)
+}
+
 /// The farm power with and without repositioning (and the demand).
 pub(crate) fn farm_power(
     path: &Path,
@@ -387,8 +429,21 @@ pub(crate) fn contours(
                 .map_err(|x| e(&x))?;
         }
     }
-    // Colour bar.
-    let mut cb = ChartBuilder::on(&bar)
+    speed_bar(path, &bar, lo, hi)?;
+    root.present().map_err(|x| e(&x))?;
+    Ok(())
+}
+
+/// The colour bar of the speed maps (`lo`..`hi` m/s, the ramp of [`color_map`]) in `bar`, for
+/// the figure at `path`.
+pub(crate) fn speed_bar(
+    path: &Path,
+    bar: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
+    lo: f64,
+    hi: f64,
+) -> Result<(), PlotError> {
+    let e = PlotError::draw(path);
+    let mut cb = ChartBuilder::on(bar)
         .margin_top(60)
         .margin_bottom(60)
         .margin_right(10)
@@ -412,7 +467,6 @@ pub(crate) fn contours(
         )
     }))
     .map_err(|x| e(&x))?;
-    root.present().map_err(|x| e(&x))?;
     Ok(())
 }
 
@@ -478,39 +532,7 @@ pub fn figures(
     let (p, t) = f(3);
     farm_power(&p, t, &b, &a, None)?;
     let (p, t) = f(4);
-    let mut panels = Vec::new();
-    for (var, label, unit, scale) in [
-        (
-            "pitch",
-            "collective pitch",
-            "beta [deg]",
-            180.0 / std::f64::consts::PI,
-        ),
-        (
-            "generator_torque",
-            "generator torque (HSS)",
-            "tau_g [kN m]",
-            1e-3,
-        ),
-        (
-            "yaw",
-            "nacelle yaw",
-            "gamma [deg]",
-            180.0 / std::f64::consts::PI,
-        ),
-    ] {
-        let mut lines = Vec::new();
-        for (i, color) in COLORS.iter().enumerate() {
-            lines.push(Line {
-                label: format!("turbine {}", i + 1),
-                points: series(&b, &format!("turbine_{}.{var}", i + 1), scale)?,
-                color: *color,
-                width: 2,
-            });
-        }
-        panels.push((label, unit, lines));
-    }
-    line_panels(&p, t, &panels)?;
+    inputs(&p, t, &b, 3)?;
     let (p, t) = f(5);
     sway(&p, t, &d, &s2.target_y)?;
     let (p, t) = f(6);

@@ -5,8 +5,7 @@
 use super::{LENGTH_SCALE, MEAN_WIND, Options, TURBULENCE_INTENSITY};
 use crate::presets::Preset;
 use crate::scenario::{
-    Algorithm, ConnectionSection, FmuSection, InstanceSection, RecordSection, RunSection, Scenario,
-    Value, spanned,
+    Algorithm, FmuSection, InstanceSection, RecordSection, RunSection, Scenario, Value, spanned,
 };
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -172,35 +171,7 @@ pub fn scenario(
         decimation: 1,
         parameters: plant_params,
     });
-    let connect = |from: String, to: String| ConnectionSection {
-        from: spanned(from),
-        to: spanned(to),
-        for_each: each.clone(),
-    };
-    let mut connection: Vec<ConnectionSection> = [
-        "x",
-        "y",
-        "vx",
-        "vy",
-        "rotor_speed",
-        "generator_speed",
-        "wind_speed",
-        "wind_direction",
-    ]
-    .iter()
-    .map(|v| {
-        connect(
-            format!("plant.turbine[{{i}}].{v}"),
-            format!("turbine_{{i}}.{v}"),
-        )
-    })
-    .collect();
-    for v in ["pitch", "generator_torque", "yaw"] {
-        connection.push(connect(
-            format!("turbine_{{i}}.{v}"),
-            format!("plant.turbine[{{i}}].{v}"),
-        ));
-    }
+    let connection = crate::farm::connections(turbines.len());
     let variables = [
         "plant.farm.power",
         "plant.wind.u",

@@ -156,29 +156,7 @@ pub(super) fn layout_map(
             }
         }
     }
-    let mut cb = ChartBuilder::on(&bar)
-        .margin_top(60)
-        .margin_bottom(60)
-        .margin_right(10)
-        .y_label_area_size(50)
-        .caption("|V| [m/s]", ("sans-serif", 18))
-        .build_cartesian_2d(0.0..1.0, lo..hi)
-        .map_err(|x| e(&x))?;
-    cb.configure_mesh()
-        .disable_mesh()
-        .disable_x_axis()
-        .y_label_style(("sans-serif", 16))
-        .draw()
-        .map_err(|x| e(&x))?;
-    cb.draw_series((0..100).map(|k| {
-        let a = lo + (hi - lo) * k as f64 / 100.0;
-        let b = lo + (hi - lo) * (k + 1) as f64 / 100.0;
-        Rectangle::new(
-            [(0.0, a), (1.0, b)],
-            crate::reproduce::figures::color_map(0.5 * (a + b), lo, hi).filled(),
-        )
-    }))
-    .map_err(|x| e(&x))?;
+    crate::reproduce::figures::speed_bar(path, &bar, lo, hi)?;
     root.present().map_err(|x| e(&x))?;
     Ok(())
 }

@@ -3,7 +3,7 @@
 use super::{FIGURES, StudyError, StudyObjective, StudyOptions, StudyResult, StudyRun, io};
 use crate::optimize::Setpoints;
 use crate::reproduce::figures::{
-    Line, color, contours, farm_power, light, line_panels, series, sway,
+    Line, color, contours, farm_power, inputs, light, line_panels, series, sway,
 };
 use crate::reproduce::run_data::RunData;
 use crate::summary::Summary;
@@ -251,39 +251,7 @@ pub(super) fn figures(
     )?;
     let demand = (sp.objective == "power_tracking").then(|| sp.power_target.iter().sum::<f64>());
     farm_power(&out.join(FIGURES[2].0), &title(2), &b, &a, demand)?;
-    let mut panels = Vec::new();
-    for (var, name, unit, scale) in [
-        (
-            "pitch",
-            "collective pitch",
-            "beta [deg]",
-            180.0 / std::f64::consts::PI,
-        ),
-        (
-            "generator_torque",
-            "generator torque (HSS)",
-            "tau_g [kN m]",
-            1e-3,
-        ),
-        (
-            "yaw",
-            "nacelle yaw",
-            "gamma [deg]",
-            180.0 / std::f64::consts::PI,
-        ),
-    ] {
-        let mut lines = Vec::new();
-        for i in 0..n {
-            lines.push(Line {
-                label: label(format!("turbine {}", i + 1)),
-                points: series(&b, &format!("turbine_{}.{var}", i + 1), scale)?,
-                color: color(i),
-                width: 2,
-            });
-        }
-        panels.push((name, unit, lines));
-    }
-    line_panels(&out.join(FIGURES[3].0), &title(3), &panels)?;
+    inputs(&out.join(FIGURES[3].0), &title(3), &b, n)?;
     let sa = out.join(StudyRun::Static.name()).join("field.csv");
     let sb = out.join(StudyRun::Repositioned.name()).join("field.csv");
     contours(

@@ -313,12 +313,13 @@ impl FarmModel {
         self.wind.at(self.time)
     }
 
-    /// Initialises the wakes at time `t0` from the current positions, controls and wind (see
-    /// [`WakeInit`]) and computes the outputs.
+    /// Time `t0`, every platform at rest and every wake the free stream's at `t0` (the common
+    /// start of [`FarmModel::initialize`] and [`FarmModel::solve_steady`]); returns the free
+    /// stream.
     ///
     /// # Errors
-    /// A non-finite wind.
-    pub fn initialize(&mut self, t0: f64) -> Result<(), ModelError> {
+    /// A non-finite or non-positive wind.
+    fn start_at_rest(&mut self, t0: f64) -> Result<WindSample, ModelError> {
         self.time = t0;
         let w = self.wind.at(t0);
         if !(w.u.is_finite() && w.v.is_finite()) || w.u <= 0.0 {
@@ -327,9 +328,8 @@ impl FarmModel {
                 w.u
             )));
         }
-        let n = self.turbines();
         let d = self.ctx.params.rotor.diameter;
-        for i in 0..n {
+        for i in 0..self.turbines() {
             let b = TURBINE_STATES * i;
             self.state[b + 2] = 0.0;
             self.state[b + 3] = 0.0;
@@ -344,6 +344,31 @@ impl FarmModel {
             );
             self.scratch.boundary[i] = [0.0, w.u, w.v, d];
         }
+        Ok(w)
+    }
+
+    /// Turbine `i`'s inflow, rotor, platform forces and wake boundary in free stream `w` with
+    /// the current state (its outputs and scratch values updated).
+    fn evaluate_one(&mut self, w: &WindSample, i: usize) {
+        dynamics::evaluate_turbine(
+            &self.ctx,
+            w,
+            &self.controls,
+            &self.state,
+            &mut self.rk.k1,
+            &mut self.scratch,
+            Some(&mut self.outputs),
+            i,
+        );
+    }
+
+    /// Initialises the wakes at time `t0` from the current positions, controls and wind (see
+    /// [`WakeInit`]) and computes the outputs.
+    ///
+    /// # Errors
+    /// A non-finite wind.
+    pub fn initialize(&mut self, t0: f64) -> Result<(), ModelError> {
+        let w = self.start_at_rest(t0)?;
         rebuild_candidates(&self.ctx, &self.state, &mut self.scratch, self.culling);
         if self.ctx.params.wake.initial == WakeInit::Steady {
             let order = self.ctx.order.clone();
@@ -409,36 +434,13 @@ impl FarmModel {
             ));
         }
         let fixed = self.ctx.params.platform.fixed;
-        self.time = t0;
-        let w = self.wind.at(t0);
-        if !(w.u.is_finite() && w.v.is_finite()) || w.u <= 0.0 {
-            return Err(ModelError::Input(format!(
-                "wind at t = {t0} s: U = {} m/s must be finite and positive",
-                w.u
-            )));
-        }
-        let n = self.turbines();
+        let w = self.start_at_rest(t0)?;
+        self.scratch.source_deficit.fill(0.0);
         let d = self.ctx.params.rotor.diameter;
-        for i in 0..n {
-            let b = TURBINE_STATES * i;
-            self.state[b + 2] = 0.0;
-            self.state[b + 3] = 0.0;
-            let off = self.ctx.wake_offset[i];
-            let len = 4 * self.ctx.grids[i].nodes();
-            wake::freestream_wake(
-                &self.ctx.grids[i],
-                d,
-                [w.u, w.v],
-                self.ctx.expansion_rate,
-                &mut self.state[off..off + len],
-            );
-            self.scratch.boundary[i] = [0.0, w.u, w.v, d];
-            self.scratch.source_deficit[i] = 0.0;
-        }
         let order = self.ctx.order.clone();
         let rr = 0.5 * d;
         let mut most = 0;
-        let mut done: Vec<usize> = Vec::with_capacity(n);
+        let mut done: Vec<usize> = Vec::with_capacity(self.turbines());
         for &i in &order {
             let b = TURBINE_STATES * i;
             let neutral = self.ctx.neutral[i];
@@ -468,16 +470,7 @@ impl FarmModel {
             for iteration in 1..=STEADY_ITERATIONS {
                 let c = controls(i, v_perp);
                 self.set_controls(i, c)?;
-                dynamics::evaluate_turbine(
-                    &self.ctx,
-                    &w,
-                    &self.controls,
-                    &self.state,
-                    &mut self.rk.k1,
-                    &mut self.scratch,
-                    Some(&mut self.outputs),
-                    i,
-                );
+                self.evaluate_one(&w, i);
                 let o = &self.outputs[i];
                 let target = if fixed {
                     [self.state[b], self.state[b + 1]]
@@ -515,16 +508,7 @@ impl FarmModel {
                         self.state[b] = p[0];
                         self.state[b + 1] = p[1];
                         // The controls of the restored position's wind.
-                        dynamics::evaluate_turbine(
-                            &self.ctx,
-                            &w,
-                            &self.controls,
-                            &self.state,
-                            &mut self.rk.k1,
-                            &mut self.scratch,
-                            Some(&mut self.outputs),
-                            i,
-                        );
+                        self.evaluate_one(&w, i);
                         let c = controls(i, self.outputs[i].wind_normal);
                         self.set_controls(i, c)?;
                         most = most.max(STEADY_ITERATIONS);
@@ -539,16 +523,7 @@ impl FarmModel {
                 }
             }
             // The wake from the settled rotor.
-            dynamics::evaluate_turbine(
-                &self.ctx,
-                &w,
-                &self.controls,
-                &self.state,
-                &mut self.rk.k1,
-                &mut self.scratch,
-                Some(&mut self.outputs),
-                i,
-            );
+            self.evaluate_one(&w, i);
             let off = self.ctx.wake_offset[i];
             let len = 4 * self.ctx.grids[i].nodes();
             let bc = self.scratch.boundary[i];
