@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="controller" guid="{3d742060-385e-5d74-8786-c7af5e7e103b}" description="Floating wind turbine controller: constant-power regulator (eq 12) and gain-scheduled MPC on Clarabel moving the platform with pitch and yaw (eq 17, Table 1)" version="0.1.0" generationTool="fowf-fmu fmi2 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="controller" guid="{9fdea114-a541-538d-ab6e-6144b4a294af}" description="Floating wind turbine controller: constant-power regulator (eq 12) and gain-scheduled MPC on Clarabel moving the platform with pitch and yaw (eq 17, Table 1)" version="0.1.0" generationTool="fowf-fmu fmi2 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="controller" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="false" canSerializeFMUstate="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -108,7 +108,7 @@
       <Integer/>
     </ScalarVariable>
     <!-- index 16 -->
-    <ScalarVariable name="solve_iterations" valueReference="31" description="Interior-point iterations of the last QP" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="solve_iterations" valueReference="31" description="Interior-point iterations of the last QP (0: solved by the qp_shortcut, no Clarabel call)" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
     <!-- index 17 -->
@@ -302,6 +302,10 @@
     <!-- index 64 -->
     <ScalarVariable name="max_invalid_samples" valueReference="132" description="Consecutive non-finite measurements tolerated before fmi2Error" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="1000" start="3"/>
+    </ScalarVariable>
+    <!-- index 65 -->
+    <ScalarVariable name="qp_shortcut" valueReference="140" description="Try the unconstrained optimum first: when it satisfies every QP row it is the exact QP solution and Clarabel is not called (solve_iterations 0); false: Clarabel every sample" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -92,7 +92,7 @@ fmi2_export::variables! {
              describe("0 solved, 1 almost solved, 2 fallback, 3 holding, 4 invalid measurement")],
             get(|m| m.diagnostics().map_or(turbine_control::controller::Status::Hold, |d| d.solver_status).code());
         ITERATIONS = 31, "solve_iterations", Integer, Output, Discrete,
-            [depends_on(inputs()), describe("Interior-point iterations of the last QP")],
+            [depends_on(inputs()), describe("Interior-point iterations of the last QP (0: solved by the qp_shortcut, no Clarabel call)")],
             get(|m| m.diagnostics().map_or(0, |d| i32::try_from(d.iterations).unwrap_or(i32::MAX)));
         // Wall time is not reproducible, so it is a local (readable) variable, not an output:
         // outputs must be deterministic for masters that compare runs.
@@ -277,6 +277,9 @@ fmi2_export::variables! {
             [limits(P::MAX_INVALID_SAMPLES.min, P::MAX_INVALID_SAMPLES.max),
              describe("Consecutive non-finite measurements tolerated before fmi2Error")],
             field(|m| m.params.max_invalid_samples);
+        QP_SHORTCUT = 140, "qp_shortcut", Boolean, Parameter, Fixed,
+            [describe("Try the unconstrained optimum first: when it satisfies every QP row it is the exact QP solution and Clarabel is not called (solve_iterations 0); false: Clarabel every sample")],
+            field(|m| m.params.qp_shortcut);
     }
 }
 

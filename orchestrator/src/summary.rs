@@ -436,7 +436,7 @@ impl Observer for FarmSummary {
                 let l = &tb.limits;
                 let cmd = [bus[c.pitch], bus[c.yaw], bus[c.torque]];
                 let pitch = cmd[0] / DEG;
-                worst(&mut tb.margins[0], -(pitch - l.pitch_max), t);
+                worst(&mut tb.margins[0], l.pitch_max - pitch, t);
                 worst(&mut tb.margins[1], pitch - l.pitch_min, t);
                 worst(&mut tb.margins[3], l.yaw_max - cmd[1].abs() / DEG, t);
                 worst(

@@ -144,18 +144,60 @@ impl CpCtTable {
     pub fn lookup(&self, tsr: f64, pitch: f64) -> AeroCoefficients {
         let (il, fl, cl) = locate(&self.tsr, tsr);
         let (ip, fp, cpc) = locate(&self.pitch, pitch);
-        let nl = self.tsr.len();
-        let at = |v: &[f64], i: usize, j: usize| v[i * nl + j];
-        let bil = |v: &[f64]| {
-            let a = at(v, ip, il) * (1.0 - fl) + at(v, ip, il + 1) * fl;
-            let b = at(v, ip + 1, il) * (1.0 - fl) + at(v, ip + 1, il + 1) * fl;
-            a * (1.0 - fp) + b * fp
-        };
         AeroCoefficients {
-            cp: bil(&self.cp),
-            ct: bil(&self.ct),
+            cp: self.bilinear(&self.cp, (il, fl), (ip, fp)),
+            ct: self.bilinear(&self.ct, (il, fl), (ip, fp)),
             clamped: cl || cpc,
         }
+    }
+
+    /// `Cp` alone, as [`Self::lookup`] gives it.
+    pub fn cp(&self, tsr: f64, pitch: f64) -> f64 {
+        self.cp_at(tsr, self.pitch_cell(pitch))
+    }
+
+    /// The pitch's cell of the grid, for repeated [`Self::cp_at`] at one pitch.
+    pub fn pitch_cell(&self, pitch: f64) -> PitchCell {
+        let (ip, fp, _) = locate(&self.pitch, pitch);
+        PitchCell(ip, fp)
+    }
+
+    /// `Cp` at `tsr` and the pitch of `cell`, as [`Self::cp`] gives it.
+    pub fn cp_at(&self, tsr: f64, cell: PitchCell) -> f64 {
+        let (il, fl, _) = locate(&self.tsr, tsr);
+        self.bilinear(&self.cp, (il, fl), (cell.0, cell.1))
+    }
+
+    #[inline]
+    fn bilinear(&self, v: &[f64], (il, fl): (usize, f64), (ip, fp): (usize, f64)) -> f64 {
+        let nl = self.tsr.len();
+        let at = |i: usize, j: usize| v[i * nl + j];
+        let a = at(ip, il) * (1.0 - fl) + at(ip, il + 1) * fl;
+        let b = at(ip + 1, il) * (1.0 - fl) + at(ip + 1, il + 1) * fl;
+        a * (1.0 - fp) + b * fp
+    }
+}
+
+/// A pitch's cell in a [`CpCtTable`] and its fraction in the cell.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PitchCell(usize, f64);
+
+impl CpCtTable {
+    /// Largest `Cp` over the pitch interval `[pitch_lo, pitch_hi]` \[rad] at tip-speed ratio
+    /// `tsr`. For a fixed `tsr` the bilinear `Cp` is piecewise linear in pitch with its kinks at
+    /// the pitch nodes, so the maximum over the interval is at an end or at a node inside it:
+    /// exact, from a handful of lookups.
+    pub fn max_cp(&self, tsr: f64, pitch_lo: f64, pitch_hi: f64) -> f64 {
+        let inside = self
+            .pitch
+            .iter()
+            .copied()
+            .filter(|&b| b > pitch_lo && b < pitch_hi);
+        [pitch_lo, pitch_hi]
+            .into_iter()
+            .chain(inside)
+            .map(|b| self.cp(tsr, b))
+            .fold(f64::NEG_INFINITY, f64::max)
     }
 }
 
@@ -173,7 +215,8 @@ fn locate(grid: &[f64], x: f64) -> (usize, f64, bool) {
     };
     // The last node at or below xc (the cell a binary search finds), from the cell a uniform
     // grid would put it in: O(1) on the (uniform) shipped tables, correct on any ascending grid.
-    let guess = ((xc - lo) / (hi - lo) * (n - 1) as f64).floor();
+    // (A non-negative guess truncates to its floor; NaN or infinite ones start at 0.)
+    let guess = (xc - lo) / (hi - lo) * (n - 1) as f64;
     let mut i = if guess.is_finite() {
         (guess.max(0.0) as usize).min(n - 1)
     } else {
@@ -261,6 +304,26 @@ mod tests {
             for x in [lo + at * (hi - lo), grid[node.min(grid.len() - 1)], f64::NAN] {
                 proptest::prop_assert_eq!(locate(&grid, x), locate_by_search(&grid, x), "x = {}", x);
             }
+        }
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn max_cp_is_the_maximum_of_a_fine_pitch_scan(
+            tsr in 2.0f64..14.0,
+            lo_deg in -35.0f64..-1.0,
+            width_deg in 0.5f64..30.0,
+        ) {
+            let t = CpCtTable::fowfsim();
+            let (lo, hi) = (lo_deg.to_radians(), (lo_deg + width_deg).min(2.0).to_radians());
+            let best = t.max_cp(tsr, lo, hi);
+            // A 0.001 deg scan never beats it and comes within the scan's resolution of it.
+            let n = ((hi - lo).to_degrees() * 1000.0).ceil() as usize;
+            let scan = (0..=n)
+                .map(|k| t.lookup(tsr, lo + (hi - lo) * k as f64 / n as f64).cp)
+                .fold(f64::NEG_INFINITY, f64::max);
+            proptest::prop_assert!(scan <= best + 1e-12, "scan {} above {}", scan, best);
+            proptest::prop_assert!(best - scan < 1e-4, "scan {} far below {}", scan, best);
         }
     }
 

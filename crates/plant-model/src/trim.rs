@@ -132,7 +132,8 @@ pub fn amode_equilibrium(
 }
 
 /// Largest electrical power \[W] the stall branch (-30 deg < beta <= 0) can deliver at rotor-normal
-/// wind `wind` [m/s] and rotor speed `rotor_speed` [rad/s]: the best Cp on a 0.1 deg pitch grid.
+/// wind `wind` [m/s] and rotor speed `rotor_speed` [rad/s]: the best Cp over the pitch range
+/// (exact for the bilinear table, [`CpCtTable::max_cp`]; never below 0).
 pub fn available_power(
     rotor: &crate::farm::RotorParams,
     table: &CpCtTable,
@@ -140,11 +141,7 @@ pub fn available_power(
     rotor_speed: f64,
 ) -> f64 {
     let tsr = rotor_speed * 0.5 * rotor.diameter / wind.max(0.1);
-    let mut best: f64 = 0.0;
-    for k in 0..=300 {
-        let beta = (-30.0 + 0.1 * k as f64).min(0.0).to_radians();
-        best = best.max(table.lookup(tsr, beta).cp);
-    }
+    let best = table.max_cp(tsr, (-30f64).to_radians(), 0.0).max(0.0);
     rotor.generator_efficiency * 0.5 * rotor.air_density * rotor.area() * wind.powi(3) * best
 }
 

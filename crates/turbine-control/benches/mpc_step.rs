@@ -1,6 +1,7 @@
 //! MPC step time over a closed-loop hour (reduced model, paper turbulence, y 0 -> 72 m), with
-//! the same QP sequence solved by OSQP (sparse ADMM, eps 1e-3, warm start) as a baseline in the
-//! same process, and the first-move accuracy against a tight-tolerance (1e-10) Clarabel solve.
+//! the shortcut (the default) and with Clarabel on every sample, in the same process; the
+//! Clarabel sequence also solved by OSQP (sparse ADMM, eps 1e-3, warm start) as a baseline, and
+//! the first-move accuracy of both against a tight-tolerance (1e-10) Clarabel solve.
 //!
 //! `bash scripts/bench.sh` (OSQP's C build needs cmake, which the venv provides).
 
@@ -17,46 +18,109 @@ fn pct(v: &mut [f64], p: f64) -> f64 {
     v[((v.len() - 1) as f64 * p).round() as usize]
 }
 
-fn main() {
-    let params = ControllerParams::default();
-    let nm = params.control_horizon;
-    let ts = params.sample_time;
+/// One closed-loop hour: per QP sample the controller step and QP times, the iterations (0: the
+/// shortcut solved it), the QP data and its solution; the unsolved count and the final sway.
+struct Hour {
+    times: Vec<f64>,
+    qp_times: Vec<f64>,
+    iters: Vec<f64>,
+    qps: Vec<QpData>,
+    solutions: Vec<Vec<f64>>,
+    /// Per entry of `qps`: solved by the shortcut.
+    shortcut: Vec<bool>,
+    unsolved: usize,
+    final_y: f64,
+}
+
+type QpData = (DMatrix<f64>, Vec<f64>, DMatrix<f64>, Vec<f64>);
+
+fn hour(qp_shortcut: bool) -> Hour {
+    let params = ControllerParams {
+        qp_shortcut,
+        ..ControllerParams::default()
+    };
     let mut tb = SingleTurbine::new(params, true).unwrap();
     let targets = Targets {
         x: 84.0,
         y: 72.0,
         power: 5.0e6,
     };
-    let mut times = Vec::new();
-    let mut qp_times = Vec::new();
-    let mut iters = Vec::new();
-    let mut unsolved = 0;
-    let mut qps = Vec::new();
+    let mut h = Hour {
+        times: Vec::new(),
+        qp_times: Vec::new(),
+        iters: Vec::new(),
+        qps: Vec::new(),
+        solutions: Vec::new(),
+        shortcut: Vec::new(),
+        unsolved: 0,
+        final_y: 0.0,
+    };
     for _ in 0..3600 {
         tb.step(&targets).unwrap();
         let d = tb.controller.diagnostics();
         // Samples that (re)built the schedule include trims and linearisations: not a QP step.
         if d.events.iter().all(|e| !e.starts_with("schedule")) {
-            times.push(d.solve_time);
-            qp_times.push(d.qp_time);
-            iters.push(f64::from(d.iterations));
+            h.times.push(d.solve_time);
+            h.qp_times.push(d.qp_time);
+            h.iters.push(f64::from(d.iterations));
         }
         if d.solver_status.code() >= 2 {
-            unsolved += 1;
+            h.unsolved += 1;
         }
         if let Some(mpc) = tb.controller.active_mpc() {
-            qps.push(mpc.qp_data());
+            h.qps.push(mpc.qp_data());
+            h.solutions.push(mpc.solution().to_vec());
+            h.shortcut.push(d.iterations == 0);
         }
     }
+    h.final_y = tb.outputs().position[1];
+    h
+}
+
+fn main() {
+    let params = ControllerParams::default();
+    let nm = params.control_horizon;
+    let ts = params.sample_time;
+    // The same hour with the shortcut (the default) and with Clarabel on every sample.
+    let fast = hour(true);
+    let Hour {
+        times,
+        qp_times,
+        iters,
+        qps,
+        unsolved,
+        final_y,
+        ..
+    } = hour(false);
     println!(
-        "closed-loop hour: {} samples, final y = {:.2} m, unsolved QPs: {unsolved}",
+        "closed-loop hour: {} samples, final y = {final_y:.2} m (with the shortcut {:.2} m), unsolved QPs: {unsolved} ({})",
         times.len(),
-        tb.outputs().position[1]
+        fast.final_y,
+        fast.unsolved
     );
-    let med = pct(&mut times.clone(), 0.5);
+    let shortcut_share =
+        fast.iters.iter().filter(|i| **i == 0.0).count() as f64 / fast.iters.len() as f64;
+    let (med_fast, med_full) = (
+        pct(&mut fast.times.clone(), 0.5),
+        pct(&mut times.clone(), 0.5),
+    );
+    let (mean_fast, mean_full) = (
+        fast.times.iter().sum::<f64>() / fast.times.len() as f64,
+        times.iter().sum::<f64>() / times.len() as f64,
+    );
+    println!(
+        "shortcut: {:.1} % of the samples solved without Clarabel; controller step median {:.1} us, mean {:.1} us (Clarabel every sample: median {:.1} us, mean {:.1} us); ratio of means {:.2}",
+        100.0 * shortcut_share,
+        med_fast * 1e6,
+        mean_fast * 1e6,
+        med_full * 1e6,
+        mean_full * 1e6,
+        mean_full / mean_fast
+    );
+    let med = med_full;
     let p99 = pct(&mut times.clone(), 0.99);
     println!(
-        "  of which the QP (free response, update, Clarabel): median {:.1} us; iterations median {}",
+        "  of which the QP (update, Clarabel): median {:.1} us; iterations median {}",
         pct(&mut qp_times.clone(), 0.5) * 1e6,
         pct(&mut iters.clone(), 0.5)
     );
@@ -64,6 +128,40 @@ fn main() {
         "Clarabel (estimator + QP, tol 1e-5, no refinement): median {:.1} us, p99 {:.1} us",
         med * 1e6,
         p99 * 1e6
+    );
+    // The shortcut's solutions against a 1e-10 Clarabel solve of the same QPs.
+    let (mut sc_pitch, mut sc_yaw): (f64, f64) = (0.0, 0.0);
+    let mut compared = 0;
+    for (((p, q, a, b), z), by_shortcut) in fast.qps.iter().zip(&fast.solutions).zip(&fast.shortcut)
+    {
+        if !by_shortcut {
+            continue;
+        }
+        compared += 1;
+        let settings = DefaultSettingsBuilder::default()
+            .verbose(false)
+            .tol_gap_abs(1e-10)
+            .tol_gap_rel(1e-10)
+            .tol_feas(1e-10)
+            .max_iter(200)
+            .build()
+            .unwrap();
+        let mut s = DefaultSolver::new(
+            &upper_csc(p),
+            q,
+            &dense_csc(a),
+            b,
+            &[NonnegativeConeT(b.len())],
+            settings,
+        )
+        .unwrap();
+        s.solve();
+        let r = &s.solution.x;
+        sc_pitch = sc_pitch.max((z[0] - r[0]).abs().to_degrees());
+        sc_yaw = sc_yaw.max(((z[nm] - r[nm]) * ts).abs().to_degrees());
+    }
+    println!(
+        "shortcut's first move vs 1e-10 Clarabel solve ({compared} samples): pitch {sc_pitch:.2e} deg, yaw {sc_yaw:.2e} deg"
     );
 
     // Tight-tolerance reference and the Clarabel-only solve time on the recorded sequence.

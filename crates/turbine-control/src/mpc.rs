@@ -18,6 +18,17 @@
 //! are built once per operating point; each sample only updates `q` and `b` in place (Clarabel's
 //! `update_q`/`update_b`, presolve off, structural zeros kept), with no allocation in the solve
 //! path beyond Clarabel's own.
+//!
+//! Shortcut (`qp_shortcut`, on by default): from one sample to the next the set of limits that
+//! bind rarely changes (none, or the pitch at its bound and the slack at zero). Before Clarabel
+//! is called, the equality-constrained QP on the last solution's binding rows `W` is solved
+//! (`z = -P^-1 (q + A_W' l)`, `(A_W P^-1 A_W') l = -(b_W + A_W P^-1 q)`, from a Cholesky factor
+//! of `P` built with the QP), then with `W` the slack's bound alone. When a candidate has every
+//! multiplier `l >= 0` and satisfies every other row, the KKT conditions hold, so `z` is the
+//! QP's unique minimiser (`P` is positive definite) and Clarabel is not called. Otherwise
+//! Clarabel solves the QP as above, and its binding rows (dual above primal slack) are the
+//! next sample's `W`. Both give the same minimiser, the shortcut without the interior point's
+//! residual (tolerance 1e-5). No allocation: the buffers are sized for `W` of `nz` rows.
 // Index loops mirror the horizon algebra (k = sample, j = block) more clearly than iterators.
 #![allow(non_snake_case, clippy::needless_range_loop)]
 
@@ -29,7 +40,7 @@ use clarabel::solver::{
     DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT,
     SolverStatus,
 };
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{Cholesky, DMatrix, DVector, Dyn};
 
 /// What changes every sample (deviation coordinates of the operating point).
 #[derive(Debug, Clone)]
@@ -73,20 +84,45 @@ pub struct MpcSolution {
     pub yaw: f64,
     /// Slack used.
     pub slack: f64,
-    /// Clarabel status.
+    /// Clarabel status (`Solved` for the shortcut).
     pub status: SolverStatus,
-    /// Interior-point iterations.
+    /// Interior-point iterations (0: solved by the shortcut, no Clarabel call).
     pub iterations: u32,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum CostKind {
-    Y,
-    Speed,
-    PitchRate,
-    YawRate,
-    Pitch,
-    Yaw,
+/// Positions in the parameter vector `theta` of a sample: `[x0 (nx), d (3), wind, yaw_prev,
+/// pitch_prev, y_ref, speed_ref, pitch_ref, yaw_ref]`; the free response `h_k = Phi_k theta`
+/// depends on the first `nx + 5` only.
+struct Theta {
+    nx: usize,
+    nd: usize,
+}
+
+impl Theta {
+    fn wind(&self) -> usize {
+        self.nx + self.nd
+    }
+    fn yaw_prev(&self) -> usize {
+        self.nx + self.nd + 1
+    }
+    fn pitch_prev(&self) -> usize {
+        self.nx + self.nd + 2
+    }
+    fn y_ref(&self) -> usize {
+        self.nx + self.nd + 3
+    }
+    fn speed_ref(&self) -> usize {
+        self.nx + self.nd + 4
+    }
+    fn pitch_ref(&self) -> usize {
+        self.nx + self.nd + 5
+    }
+    fn yaw_ref(&self) -> usize {
+        self.nx + self.nd + 6
+    }
+    fn len(&self) -> usize {
+        self.nx + self.nd + 7
+    }
 }
 
 /// One operating point's condensed QP and its Clarabel solver.
@@ -95,27 +131,38 @@ pub struct Mpc {
     nm: usize,
     nz: usize,
     ts: f64,
-    ak: DMatrix<f64>,
     k_pitch: DVector<f64>,
-    b_yaw: DVector<f64>,
-    e: DVector<f64>,
-    bd: DMatrix<f64>,
-    c_y: DVector<f64>,
-    c_speed: DVector<f64>,
-    c_surge: DVector<f64>,
+    /// Sampled steps of the pitch, speed and surge rows.
+    sampled: Vec<usize>,
     block_of: Vec<usize>,
     block_end: Vec<usize>,
-    sampled: Vec<usize>,
-    /// Cost rows: kind, step, weight; their `a` vectors are the rows of `cost_a`.
-    cost: Vec<(CostKind, usize, f64)>,
-    cost_a: DMatrix<f64>,
+    /// The sample's parameters `theta` (see [`Theta`]), and the maps from it to `q` and to the
+    /// part of `b` that is not a limit: `q = Q theta (+ the slack's linear cost)`,
+    /// `b = limits + B theta`.
+    theta: DVector<f64>,
+    q_of_theta: DMatrix<f64>,
+    b_of_theta: DMatrix<f64>,
+    /// `K x_k` of the free response over the horizon (k = 0..Np) as rows over `theta`.
+    free_pitch: DMatrix<f64>,
     q: Vec<f64>,
     b: Vec<f64>,
-    hx: Vec<DVector<f64>>,
     solver: DefaultSolver<f64>,
+    /// Cholesky factor of the Hessian (`None`: shortcut off).
+    factor: Option<Cholesky<f64, Dyn>>,
+    /// The last solution `z` (from the shortcut or Clarabel) and its binding rows.
+    z: Vec<f64>,
+    binding: Vec<usize>,
+    /// The shortcut's buffers: a candidate set, `P^-1 q`, `P^-1 A_W'` (nz x nz), `A_W P^-1 A_W'`
+    /// and its right-hand side (nz x nz, nz), the candidate `z` and `A z`.
+    candidate: Vec<usize>,
+    p_inv_q: DVector<f64>,
+    p_inv_aw: DMatrix<f64>,
+    schur: Vec<f64>,
+    multipliers: Vec<f64>,
+    z_try: DVector<f64>,
+    az: DVector<f64>,
     hess: DMatrix<f64>,
     amat: DMatrix<f64>,
-    drive: DVector<f64>,
     slack_linear: f64,
     /// Pitch-input rows a_b,k of the constraint/cost algebra (k = 0..Np-1) and yaw rows.
     pitch_rows: DMatrix<f64>,
@@ -226,9 +273,40 @@ impl Mpc {
             g = next;
             state_rows.push(g.clone());
         }
-        // Cost rows.
-        let mut cost = Vec::new();
-        let mut rows: Vec<DVector<f64>> = Vec::new();
+        // The free response h_k = Phi_k theta: h_0 = x0, h_(k+1) = A_K h_k + B_d d + E dv +
+        // B_g g_prev.
+        let nd = bd.ncols();
+        let th = Theta { nx, nd };
+        let nt = th.len();
+        let unit = |i: usize| {
+            let mut r = DVector::<f64>::zeros(nt);
+            r[i] = 1.0;
+            r
+        };
+        let mut drive = DMatrix::<f64>::zeros(nx, nt);
+        drive.view_mut((0, nx), (nx, nd)).copy_from(bd);
+        drive.column_mut(th.wind()).copy_from(&m.e);
+        drive.column_mut(th.yaw_prev()).copy_from(&b_yaw);
+        let mut phi = Vec::with_capacity(np + 1);
+        let mut h = DMatrix::<f64>::zeros(nx, nt);
+        h.view_mut((0, 0), (nx, nx)).fill_with_identity();
+        phi.push(h.clone());
+        for _ in 0..np {
+            h = &ak * &h + &drive;
+            phi.push(h.clone());
+        }
+        // An output's free response at step k as a row over theta.
+        let free = |c: &DVector<f64>, k: usize| phi[k].transpose() * c;
+        let free_pitch_at = |k: usize| free(k_pitch, k);
+        let previous_pitch = |k: usize| {
+            if k == 0 {
+                unit(th.pitch_prev())
+            } else {
+                free_pitch_at(k - 1)
+            }
+        };
+        // Cost rows: residual = a' z + r' theta, weight w.
+        let mut rows: Vec<(DVector<f64>, DVector<f64>, f64)> = Vec::new();
         let wy = p.weight_y * p.weight_y;
         let ws = p.weight_generator_speed * p.weight_generator_speed;
         let wpr = (p.weight_pitch_rate / ts).powi(2);
@@ -236,10 +314,16 @@ impl Mpc {
         let wp = p.weight_pitch * p.weight_pitch;
         let wg = p.weight_yaw * p.weight_yaw;
         for k in 1..=np {
-            rows.push(state_rows[k].transpose() * &c_y);
-            cost.push((CostKind::Y, k, wy));
-            rows.push(state_rows[k].transpose() * &c_speed);
-            cost.push((CostKind::Speed, k, ws));
+            rows.push((
+                state_rows[k].transpose() * &c_y,
+                free(&c_y, k) - unit(th.y_ref()),
+                wy,
+            ));
+            rows.push((
+                state_rows[k].transpose() * &c_speed,
+                free(&c_speed, k) - unit(th.speed_ref()),
+                ws,
+            ));
         }
         for k in 0..np {
             let cur = pitch_rows.row(k).transpose();
@@ -248,33 +332,26 @@ impl Mpc {
             } else {
                 pitch_rows.row(k - 1).transpose()
             };
-            rows.push(&cur - prev);
-            cost.push((CostKind::PitchRate, k, wpr));
+            rows.push((&cur - prev, free_pitch_at(k) - previous_pitch(k), wpr));
             let cy = yaw_rows.row(k).transpose();
             let py = if k == 0 {
                 DVector::zeros(nz)
             } else {
                 yaw_rows.row(k - 1).transpose()
             };
-            rows.push(&cy - py);
-            cost.push((CostKind::YawRate, k, wyr));
-            rows.push(cur);
-            cost.push((CostKind::Pitch, k, wp));
-            rows.push(cy);
-            cost.push((CostKind::Yaw, k, wg));
+            rows.push((&cy - py, DVector::zeros(nt), wyr));
+            rows.push((cur, free_pitch_at(k) - unit(th.pitch_ref()), wp));
+            rows.push((cy, unit(th.yaw_prev()) - unit(th.yaw_ref()), wg));
         }
-        let mut cost_a = DMatrix::zeros(rows.len(), nz);
-        for (i, r) in rows.iter().enumerate() {
-            cost_a.row_mut(i).copy_from(&r.transpose());
-        }
-        let mut hess = DMatrix::<f64>::zeros(nz, nz);
-        for (i, (_, _, w)) in cost.iter().enumerate() {
-            let a = cost_a.row(i);
-            hess += 2.0 * *w * a.transpose() * a;
-        }
-        hess[(nz - 1, nz - 1)] += 2.0 * p.slack_weight;
         // Normalise the cost so its scale does not depend on the horizon.
         let scale = 1.0 / np as f64;
+        let mut hess = DMatrix::<f64>::zeros(nz, nz);
+        let mut q_of_theta = DMatrix::<f64>::zeros(nz, nt);
+        for (a, r, w) in &rows {
+            hess += 2.0 * *w * a * a.transpose();
+            q_of_theta += (2.0 * *w * scale) * a * r.transpose();
+        }
+        hess[(nz - 1, nz - 1)] += 2.0 * p.slack_weight;
         hess *= scale;
         // Constraint rows.
         // Pitch, speed and surge limits are imposed at the first samples (where the applied move
@@ -288,7 +365,8 @@ impl Mpc {
         }
         sampled.sort_unstable();
         sampled.dedup();
-        let mut a_rows: Vec<DVector<f64>> = Vec::new();
+        // Each row: a' z <= limit + r' theta (the limit is filled in each sample).
+        let mut a_rows: Vec<(DVector<f64>, DVector<f64>)> = Vec::new();
         for &k in &sampled {
             let cur = pitch_rows.row(k).transpose();
             let prev = if k == 0 {
@@ -300,44 +378,49 @@ impl Mpc {
             // pre-stabilising feedback: soften those rows, or a disturbed prediction can make the
             // QP infeasible. The first move is always feasible (its block offset is free).
             let soft = if k == 0 { 0.0 } else { -1.0 };
-            let mut r = cur.clone();
-            r[nz - 1] = soft;
-            a_rows.push(r);
-            let mut r = -cur.clone();
-            r[nz - 1] = soft;
-            a_rows.push(r);
-            let mut r = &cur - &prev;
-            r[nz - 1] = soft;
-            a_rows.push(r);
-            let mut r = -(&cur - &prev);
-            r[nz - 1] = soft;
-            a_rows.push(r);
+            let with_slack = |mut r: DVector<f64>, s: f64| {
+                r[nz - 1] = s;
+                r
+            };
+            let pitch_free = free_pitch_at(k);
+            let rate_free = &pitch_free - previous_pitch(k);
+            a_rows.push((with_slack(cur.clone(), soft), -&pitch_free));
+            a_rows.push((with_slack(-cur.clone(), soft), pitch_free.clone()));
+            a_rows.push((with_slack(&cur - &prev, soft), -&rate_free));
+            a_rows.push((with_slack(-(&cur - &prev), soft), rate_free.clone()));
             let sk = (k + 1).min(np);
-            let mut r = state_rows[sk].transpose() * &c_speed;
-            r[nz - 1] = -1.0;
-            a_rows.push(r);
-            let mut r = -(state_rows[sk].transpose() * &c_speed);
-            r[nz - 1] = -1.0;
-            a_rows.push(r);
-            let mut r = state_rows[sk].transpose() * &c_surge;
-            r[nz - 1] = -1.0;
-            a_rows.push(r);
-            let mut r = -(state_rows[sk].transpose() * &c_surge);
-            r[nz - 1] = -1.0;
-            a_rows.push(r);
+            let speed = state_rows[sk].transpose() * &c_speed;
+            let speed_free = free(&c_speed, sk);
+            a_rows.push((with_slack(speed.clone(), -1.0), -&speed_free));
+            a_rows.push((with_slack(-speed, -1.0), speed_free));
+            let surge = state_rows[sk].transpose() * &c_surge;
+            let surge_free = free(&c_surge, sk);
+            a_rows.push((with_slack(surge.clone(), -1.0), -&surge_free));
+            a_rows.push((with_slack(-surge, -1.0), surge_free));
         }
         for (j, e) in block_end.iter().enumerate() {
             let yr = yaw_rows.row(*e).transpose();
-            a_rows.push(yr.clone());
-            a_rows.push(-yr);
+            a_rows.push((yr.clone(), -unit(th.yaw_prev())));
+            a_rows.push((-yr, unit(th.yaw_prev())));
             let mut r = DVector::zeros(nz);
             r[nm + j] = 1.0;
-            a_rows.push(r.clone());
-            a_rows.push(-r);
+            a_rows.push((r.clone(), DVector::zeros(nt)));
+            a_rows.push((-r, DVector::zeros(nt)));
         }
         let mut r = DVector::zeros(nz);
         r[nz - 1] = -1.0;
-        a_rows.push(r);
+        a_rows.push((r, DVector::zeros(nt)));
+        let mut b_of_theta = DMatrix::zeros(a_rows.len(), nt);
+        for (i, (_, r)) in a_rows.iter().enumerate() {
+            b_of_theta.row_mut(i).copy_from(&r.transpose());
+        }
+        let mut free_pitch = DMatrix::zeros(np + 1, nt);
+        for k in 0..=np {
+            free_pitch
+                .row_mut(k)
+                .copy_from(&free_pitch_at(k).transpose());
+        }
+        let a_rows: Vec<DVector<f64>> = a_rows.into_iter().map(|(a, _)| a).collect();
         let mut amat = DMatrix::zeros(a_rows.len(), nz);
         for (i, r) in a_rows.iter().enumerate() {
             amat.row_mut(i).copy_from(&r.transpose());
@@ -354,31 +437,41 @@ impl Mpc {
             settings(p)?,
         )
         .map_err(|e| ControlError::Numerical(format!("Clarabel setup: {e:?}")))?;
+        // Not positive definite (it is for any positive weights): Clarabel every sample.
+        let factor = if p.qp_shortcut {
+            hess.clone().cholesky()
+        } else {
+            None
+        };
+        let rows = a_rows.len();
         Ok(Self {
             np,
             nm,
             nz,
             ts,
-            ak,
             k_pitch: k_pitch.clone(),
-            b_yaw,
-            e: m.e.clone(),
-            bd: bd.clone(),
-            c_y,
-            c_speed,
-            c_surge,
+            sampled,
             block_of,
             block_end,
-            sampled,
-            cost,
-            cost_a: cost_a * scale,
+            theta: DVector::zeros(nt),
+            q_of_theta,
+            b_of_theta,
+            free_pitch,
             q,
             b,
-            hx: vec![DVector::zeros(nx); np + 1],
             solver,
+            factor,
+            z: vec![0.0; nz],
+            binding: Vec::with_capacity(nz),
+            candidate: Vec::with_capacity(nz),
+            p_inv_q: DVector::zeros(nz),
+            p_inv_aw: DMatrix::zeros(nz, nz),
+            schur: vec![0.0; nz * nz],
+            multipliers: vec![0.0; nz],
+            z_try: DVector::zeros(nz),
+            az: DVector::zeros(rows),
             hess,
             amat,
-            drive: DVector::zeros(nx),
             slack_linear: p.slack_weight * 0.1,
             pitch_rows,
             yaw_rows,
@@ -394,6 +487,11 @@ impl Mpc {
             self.amat.clone(),
             self.b.clone(),
         )
+    }
+
+    /// The decision vector `z` of the last solve (shortcut or Clarabel).
+    pub fn solution(&self) -> &[f64] {
+        &self.z
     }
 
     /// Length of the sample step \[s] and the number of blocks (the first yaw rate is `z[nm]`).
@@ -414,77 +512,69 @@ impl Mpc {
     /// Solves for the current inputs; the status says whether the move can be trusted.
     pub fn solve(&mut self, inp: &MpcInputs) -> MpcSolution {
         let nz = self.nz;
-        // Free response h_k.
-        self.hx[0].copy_from(&inp.x0);
-        // drive = B_g g0 + E dv + B_d d, then h_(k+1) = A_K h_k + drive, in preallocated buffers.
-        self.drive.copy_from(&self.e);
-        self.drive *= inp.wind;
-        self.drive.axpy(inp.yaw_prev, &self.b_yaw, 1.0);
-        self.drive.gemv(1.0, &self.bd, &inp.disturbance, 1.0);
-        for k in 0..self.np {
-            let (done, rest) = self.hx.split_at_mut(k + 1);
-            rest[0].copy_from(&self.drive);
-            rest[0].gemv(1.0, &self.ak, &done[k], 1.0);
-        }
-        let pitch_c = |k: usize, hx: &[DVector<f64>], kp: &DVector<f64>| -> f64 { kp.dot(&hx[k]) };
+        let th = Theta {
+            nx: inp.x0.len(),
+            nd: inp.disturbance.len(),
+        };
+        debug_assert_eq!(th.len(), self.theta.len());
+        self.theta.rows_mut(0, th.nx).copy_from(&inp.x0);
+        self.theta
+            .rows_mut(th.nx, th.nd)
+            .copy_from(&inp.disturbance);
+        self.theta[th.wind()] = inp.wind;
+        self.theta[th.yaw_prev()] = inp.yaw_prev;
+        self.theta[th.pitch_prev()] = inp.pitch_prev;
+        self.theta[th.y_ref()] = inp.y_ref;
+        self.theta[th.speed_ref()] = inp.speed_ref;
+        self.theta[th.pitch_ref()] = inp.input_ref[0];
+        self.theta[th.yaw_ref()] = inp.input_ref[1];
         // Linear cost term.
-        self.q.iter_mut().for_each(|v| *v = 0.0);
+        for (j, q) in self.q.iter_mut().enumerate() {
+            *q = self.q_of_theta.row(j).dot(&self.theta.transpose());
+        }
         // Exact-penalty part of the slack cost: a constraint is only softened when it must be.
         self.q[nz - 1] = self.slack_linear;
-        for (i, (kind, k, w)) in self.cost.iter().enumerate() {
-            let c = match kind {
-                CostKind::Y => self.c_y.dot(&self.hx[*k]) - inp.y_ref,
-                CostKind::Speed => self.c_speed.dot(&self.hx[*k]) - inp.speed_ref,
-                CostKind::PitchRate => {
-                    let prev = if *k == 0 {
-                        inp.pitch_prev
-                    } else {
-                        pitch_c(*k - 1, &self.hx, &self.k_pitch)
-                    };
-                    pitch_c(*k, &self.hx, &self.k_pitch) - prev
-                }
-                CostKind::YawRate => 0.0,
-                CostKind::Pitch => pitch_c(*k, &self.hx, &self.k_pitch) - inp.input_ref[0],
-                CostKind::Yaw => inp.yaw_prev - inp.input_ref[1],
-            };
-            if c != 0.0 {
-                let f = 2.0 * w * c;
-                for j in 0..nz {
-                    self.q[j] += f * self.cost_a[(i, j)];
-                }
-            }
-        }
-        // Constraint right-hand sides, in the order the rows were built.
+        // Constraint right-hand sides: the limits, in the order the rows were built, and the
+        // free response.
+        let rate = inp.pitch_rate_limit(self.ts);
         let mut r = 0;
-        let rate = self.ts;
-        for &k in &self.sampled {
-            let ck = pitch_c(k, &self.hx, &self.k_pitch);
-            let cprev = if k == 0 {
-                inp.pitch_prev
-            } else {
-                pitch_c(k - 1, &self.hx, &self.k_pitch)
-            };
-            let sk = (k + 1).min(self.np);
-            self.b[r] = inp.pitch_limits[1] - ck;
-            self.b[r + 1] = -(inp.pitch_limits[0] - ck);
-            self.b[r + 2] = inp.pitch_rate_limit(rate) - (ck - cprev);
-            self.b[r + 3] = inp.pitch_rate_limit(rate) + (ck - cprev);
-            let cs = self.c_speed.dot(&self.hx[sk]);
-            self.b[r + 4] = inp.speed_limits[1] - cs;
-            self.b[r + 5] = -(inp.speed_limits[0] - cs);
-            let cx = self.c_surge.dot(&self.hx[sk]);
-            self.b[r + 6] = inp.surge_limits[1] - cx;
-            self.b[r + 7] = -(inp.surge_limits[0] - cx);
+        for _ in &self.sampled {
+            let limits = [
+                inp.pitch_limits[1],
+                -inp.pitch_limits[0],
+                rate,
+                rate,
+                inp.speed_limits[1],
+                -inp.speed_limits[0],
+                inp.surge_limits[1],
+                -inp.surge_limits[0],
+            ];
+            self.b[r..r + 8].copy_from_slice(&limits);
             r += 8;
         }
         for _ in 0..self.nm {
-            self.b[r] = inp.yaw_limits[1] - inp.yaw_prev;
-            self.b[r + 1] = -(inp.yaw_limits[0] - inp.yaw_prev);
-            self.b[r + 2] = inp.yaw_rate;
-            self.b[r + 3] = inp.yaw_rate;
+            let limits = [
+                inp.yaw_limits[1],
+                -inp.yaw_limits[0],
+                inp.yaw_rate,
+                inp.yaw_rate,
+            ];
+            self.b[r..r + 4].copy_from_slice(&limits);
             r += 4;
         }
         self.b[r] = 0.0;
+        for (i, b) in self.b.iter_mut().enumerate() {
+            *b += self.b_of_theta.row(i).dot(&self.theta.transpose());
+        }
+        if self.shortcut() {
+            return MpcSolution {
+                pitch: self.k_pitch.dot(&inp.x0) + self.z[0],
+                yaw: inp.yaw_prev + self.ts * self.z[self.nm],
+                slack: self.z[nz - 1],
+                status: SolverStatus::Solved,
+                iterations: 0,
+            };
+        }
         let ok_q = self.solver.update_q(&self.q).is_ok();
         let ok_b = self.solver.update_b(&self.b).is_ok();
         if !(ok_q && ok_b) {
@@ -497,7 +587,12 @@ impl Mpc {
             };
         }
         self.solver.solve();
-        let z = &self.solver.solution.x;
+        self.z.copy_from_slice(&self.solver.solution.x);
+        let sol = &self.solver.solution;
+        self.binding.clear();
+        self.binding
+            .extend((0..self.b.len()).filter(|&i| sol.z[i] > sol.s[i]));
+        let z = &self.z;
         let status = self.solver.solution.status;
         let iterations = self.solver.info.iterations;
         let pitch = self.k_pitch.dot(&inp.x0) + z[0];
@@ -515,12 +610,12 @@ impl Mpc {
     /// `out` (used by the fallback to keep following a plan when a later solve fails); `out`
     /// keeps its allocation from sample to sample.
     pub fn plan_into(&self, inp: &MpcInputs, out: &mut Vec<[f64; 2]>) {
-        let z = &self.solver.solution.x;
+        let z = &self.z;
         out.clear();
         for k in 0..self.np {
             let pr = self.pitch_rows.row(k);
             let yr = self.yaw_rows.row(k);
-            let mut p = self.k_pitch.dot(&self.hx[k]);
+            let mut p = self.free_pitch.row(k).dot(&self.theta.transpose());
             let mut g = inp.yaw_prev;
             for j in 0..self.nz {
                 p += pr[j] * z[j];
@@ -528,6 +623,89 @@ impl Mpc {
             }
             out.push([p, g]);
         }
+    }
+
+    /// The shortcut (module docs): the last binding rows, then the slack's bound alone, as
+    /// candidates; true with the minimiser in `self.z` when one satisfies the KKT conditions.
+    fn shortcut(&mut self) -> bool {
+        if self.factor.is_none() {
+            return false;
+        }
+        let slack_bound = self.b.len() - 1;
+        if !self.binding.is_empty() && self.binding != [slack_bound] {
+            self.candidate.clear();
+            self.candidate.extend_from_slice(&self.binding);
+            if self.try_candidate() {
+                return true;
+            }
+        }
+        self.candidate.clear();
+        self.candidate.push(slack_bound);
+        self.try_candidate()
+    }
+
+    /// The equality-constrained QP on the rows `self.candidate`; true (and `self.z`,
+    /// `self.binding` set) when its solution is the QP's: every multiplier non-negative, every
+    /// other row satisfied. Dependent rows (a singular `A_W P^-1 A_W'`) and NaN data fail.
+    fn try_candidate(&mut self) -> bool {
+        let (nz, m) = (self.nz, self.candidate.len());
+        let Some(factor) = self.factor.as_ref() else {
+            return false;
+        };
+        if m > nz {
+            return false;
+        }
+        self.p_inv_q.copy_from_slice(&self.q);
+        factor.solve_mut(&mut self.p_inv_q);
+        for (c, &i) in self.candidate.iter().enumerate() {
+            for j in 0..nz {
+                self.p_inv_aw[(j, c)] = self.amat[(i, j)];
+            }
+        }
+        factor.solve_mut(&mut self.p_inv_aw.columns_mut(0, m));
+        // S = A_W P^-1 A_W' and its right-hand side -(b_W + A_W P^-1 q).
+        for (r, &i) in self.candidate.iter().enumerate() {
+            let row = self.amat.row(i);
+            for c in 0..m {
+                self.schur[r * m + c] = row.dot(&self.p_inv_aw.column(c).transpose());
+            }
+            self.multipliers[r] = -(self.b[i] + row.dot(&self.p_inv_q.transpose()));
+        }
+        if !cholesky_solve(&mut self.schur[..m * m], m, &mut self.multipliers[..m]) {
+            return false;
+        }
+        if !self.multipliers[..m]
+            .iter()
+            .all(|l| l.is_finite() && *l >= 0.0)
+        {
+            return false;
+        }
+        // z = -P^-1 q - P^-1 A_W' l.
+        self.z_try.copy_from(&self.p_inv_q);
+        self.z_try.neg_mut();
+        for c in 0..m {
+            self.z_try
+                .axpy(-self.multipliers[c], &self.p_inv_aw.column(c), 1.0);
+        }
+        self.az.gemv(1.0, &self.amat, &self.z_try, 0.0);
+        for (i, (a, b)) in self.az.iter().zip(&self.b).enumerate() {
+            let feasible = if self.candidate.contains(&i) {
+                (a - b).abs() <= 1e-9 * (1.0 + b.abs())
+            } else {
+                *a <= *b
+            };
+            if !feasible {
+                return false;
+            }
+        }
+        self.z.copy_from_slice(self.z_try.as_slice());
+        self.binding.clear();
+        for (c, &i) in self.candidate.iter().enumerate() {
+            if self.multipliers[c] > 0.0 {
+                self.binding.push(i);
+            }
+        }
+        true
     }
 
     /// Index of the block of step `k`.
@@ -544,5 +722,178 @@ impl Mpc {
 impl MpcInputs {
     fn pitch_rate_limit(&self, ts: f64) -> f64 {
         self.pitch_rate_max * ts
+    }
+}
+
+/// Solves `S x = rhs` in place (`S`: `m x m` symmetric, row-major, overwritten by its Cholesky
+/// factor; `rhs` by `x`); false when `S` is not numerically positive definite.
+fn cholesky_solve(s: &mut [f64], m: usize, rhs: &mut [f64]) -> bool {
+    for j in 0..m {
+        let scale = s[j * m + j].abs().max(f64::MIN_POSITIVE);
+        let mut d = s[j * m + j];
+        for k in 0..j {
+            d -= s[j * m + k] * s[j * m + k];
+        }
+        if d.is_nan() || d <= 1e-12 * scale {
+            return false;
+        }
+        let d = d.sqrt();
+        s[j * m + j] = d;
+        for i in j + 1..m {
+            let mut v = s[i * m + j];
+            for k in 0..j {
+                v -= s[i * m + k] * s[j * m + k];
+            }
+            s[i * m + j] = v / d;
+        }
+    }
+    for i in 0..m {
+        let mut v = rhs[i];
+        for k in 0..i {
+            v -= s[i * m + k] * rhs[k];
+        }
+        rhs[i] = v / s[i * m + i];
+    }
+    for i in (0..m).rev() {
+        let mut v = rhs[i];
+        for k in i + 1..m {
+            v -= s[k * m + i] * rhs[k];
+        }
+        rhs[i] = v / s[i * m + i];
+    }
+    true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testbed::SingleTurbine;
+    use crate::{ControllerParams, Targets};
+
+    /// The QP `(P, q, A, b)` solved by Clarabel to 1e-10.
+    fn reference(p: &DMatrix<f64>, q: &[f64], a: &DMatrix<f64>, b: &[f64]) -> Vec<f64> {
+        let settings = DefaultSettingsBuilder::default()
+            .verbose(false)
+            .tol_gap_abs(1e-10)
+            .tol_gap_rel(1e-10)
+            .tol_feas(1e-10)
+            .max_iter(200)
+            .build()
+            .unwrap();
+        let mut s = DefaultSolver::new(
+            &upper_csc(p),
+            q,
+            &dense_csc(a),
+            b,
+            &[NonnegativeConeT(b.len())],
+            settings,
+        )
+        .unwrap();
+        s.solve();
+        assert_eq!(s.solution.status, SolverStatus::Solved);
+        s.solution.x.clone()
+    }
+
+    /// Over a turbulent move 0 -> 60 m and back to 0 m, every sample the shortcut solved agrees
+    /// with a tight Clarabel solve of the same QP, and both paths are taken.
+    #[test]
+    fn the_shortcut_gives_the_qp_minimiser() {
+        let mut tb = SingleTurbine::new(ControllerParams::default(), true).unwrap();
+        let (mut shortcut, mut clarabel) = (0, 0);
+        for k in 0..900 {
+            let y = if k < 500 { 60.0 } else { 0.0 };
+            let targets = Targets {
+                x: 84.0,
+                y,
+                power: 5.0e6,
+            };
+            tb.step(&targets).unwrap();
+            let Some(mpc) = tb.controller.active_mpc() else {
+                continue;
+            };
+            if tb.controller.diagnostics().iterations > 0 {
+                clarabel += 1;
+                continue;
+            }
+            shortcut += 1;
+            let (p, q, a, b) = mpc.qp_data();
+            let exact = reference(&p, &q, &a, &b);
+            let z = mpc.solution();
+            let scale = exact.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+            for (i, (zi, ei)) in z.iter().zip(&exact).enumerate() {
+                assert!(
+                    (zi - ei).abs() <= 1e-6 * scale,
+                    "sample {k}, z[{i}]: shortcut {zi} vs Clarabel {ei}"
+                );
+            }
+            // Every row holds (the binding ones to rounding): the shortcut's check, from outside.
+            let az = &a * DVector::from_column_slice(z);
+            assert!(
+                az.iter()
+                    .zip(&b)
+                    .all(|(l, r)| *l <= *r + 1e-9 * (1.0 + r.abs())),
+                "sample {k}"
+            );
+        }
+        assert!(shortcut > 100 && clarabel > 20, "{shortcut} {clarabel}");
+    }
+
+    #[test]
+    fn the_small_cholesky_solves_and_refuses_singular_matrices() {
+        // [4 2; 2 3] x = [2; 1] -> x = [0.5, 0].
+        let mut s = [4.0, 2.0, 2.0, 3.0];
+        let mut rhs = [2.0, 1.0];
+        assert!(cholesky_solve(&mut s, 2, &mut rhs));
+        assert!(
+            (rhs[0] - 0.5).abs() < 1e-15 && rhs[1].abs() < 1e-15,
+            "{rhs:?}"
+        );
+        // Two equal rows of A_W give a singular Schur complement.
+        let mut s = [1.0, 1.0, 1.0, 1.0];
+        assert!(!cholesky_solve(&mut s, 2, &mut [1.0, 1.0]));
+        let mut s = [f64::NAN];
+        assert!(!cholesky_solve(&mut s, 1, &mut [1.0]));
+    }
+
+    /// With and without the shortcut the closed loop is the same to the solver's tolerance.
+    #[test]
+    fn the_closed_loop_does_not_depend_on_the_shortcut() {
+        let run = |qp_shortcut: bool| {
+            let mut tb = SingleTurbine::new(
+                ControllerParams {
+                    qp_shortcut,
+                    ..ControllerParams::default()
+                },
+                true,
+            )
+            .unwrap();
+            let targets = Targets {
+                x: 84.0,
+                y: 60.0,
+                power: 5.0e6,
+            };
+            let mut calls = 0;
+            let trace: Vec<[f64; 3]> = (0..600)
+                .map(|_| {
+                    let c = tb.step(&targets).unwrap();
+                    calls += usize::from(tb.controller.diagnostics().iterations > 0);
+                    [c.pitch, c.yaw, tb.outputs().position[1]]
+                })
+                .collect();
+            (trace, calls)
+        };
+        let ((on, calls_on), (off, calls_off)) = (run(true), run(false));
+        assert!(calls_on < calls_off / 2, "{calls_on} vs {calls_off}");
+        for (k, (a, b)) in on.iter().zip(&off).enumerate() {
+            assert!(
+                (a[0] - b[0]).abs() < 1e-4,
+                "sample {k}: pitch {a:?} vs {b:?}"
+            );
+            assert!((a[1] - b[1]).abs() < 1e-4, "sample {k}: yaw {a:?} vs {b:?}");
+            assert!(
+                (a[2] - b[2]).abs() < 1e-3,
+                "sample {k}: sway {a:?} vs {b:?}"
+            );
+        }
     }
 }

@@ -144,6 +144,10 @@ pub struct ControllerParams {
     pub max_iterations: u32,
     /// Clarabel gap/feasibility tolerance.
     pub tolerance: f64,
+    /// Try the unconstrained optimum first (slack at 0): when it satisfies every QP row it is
+    /// the QP's exact solution (the KKT conditions hold with one active row, the slack's bound),
+    /// and Clarabel is not called. Off: Clarabel solves every sample.
+    pub qp_shortcut: bool,
 }
 
 impl Default for ControllerParams {
@@ -191,6 +195,7 @@ impl Default for ControllerParams {
             fallback_hold: 10,
             max_iterations: 60,
             tolerance: 1e-5,
+            qp_shortcut: true,
         }
     }
 }

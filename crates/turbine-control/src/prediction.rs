@@ -10,7 +10,7 @@
 //! thrust `0.5 rho A Ct(lambda, beta) |V_rel|^2 (cos g, sin g)`, quadratic drag, the linear damper,
 //! the catenary mooring, and the rigid drivetrain `J dw/dt = 0.5 rho A V_perp^3 Cp / w - N tau_g`.
 
-use plant_model::aero::CpCtTable;
+use plant_model::aero::{CpCtTable, PitchCell};
 use plant_model::farm::FarmParams;
 use plant_model::mooring::MooringSystem;
 use std::sync::Arc;
@@ -112,8 +112,7 @@ impl TurbineData {
         let r = &self.params.rotor;
         let half_rho_a = 0.5 * r.air_density * r.area();
         let speed2 = v_rel[0] * v_rel[0] + v_rel[1] * v_rel[1];
-        let theta = v_rel[1].atan2(v_rel[0]);
-        let v_perp = (speed2.sqrt() * (yaw - theta).cos()).max(0.1);
+        let v_perp = Self::normal_wind(v_rel, yaw);
         let wr = w.max(1e-3);
         let c = self.table.lookup(wr * 0.5 * r.diameter / v_perp, pitch);
         let thrust = half_rho_a * c.ct * speed2;
@@ -121,6 +120,24 @@ impl TurbineData {
             [thrust * yaw.cos(), thrust * yaw.sin()],
             half_rho_a * v_perp.powi(3) * c.cp / wr,
         )
+    }
+
+    /// Rotor-normal wind [m/s] (at least 0.1) of the relative wind `v_rel` at yaw `yaw`.
+    pub fn normal_wind(v_rel: [f64; 2], yaw: f64) -> f64 {
+        let speed2 = v_rel[0] * v_rel[0] + v_rel[1] * v_rel[1];
+        let theta = v_rel[1].atan2(v_rel[0]);
+        (speed2.sqrt() * (yaw - theta).cos()).max(0.1)
+    }
+
+    /// The aerodynamic torque of [`Self::rotor`] [N m] from the rotor-normal wind `v_perp`
+    /// ([`Self::normal_wind`]) and the pitch's table cell ([`CpCtTable::pitch_cell`]): the same
+    /// value, without the thrust (for loops over the rotor speed at a fixed wind, pitch and yaw).
+    pub fn aero_torque(&self, v_perp: f64, w: f64, pitch: PitchCell) -> f64 {
+        let r = &self.params.rotor;
+        let half_rho_a = 0.5 * r.air_density * r.area();
+        let wr = w.max(1e-3);
+        let cp = self.table.cp_at(wr * 0.5 * r.diameter / v_perp, pitch);
+        half_rho_a * v_perp.powi(3) * cp / wr
     }
 }
 

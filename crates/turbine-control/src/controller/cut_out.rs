@@ -53,8 +53,10 @@ impl TurbineController {
         } else {
             return None;
         }
-        let toward =
-            |from: f64, to: f64, rate: f64| from + (to - from).clamp(-rate * ts, rate * ts);
+        let toward = |from: f64, to: f64, rate: f64| {
+            let step = rate * ts * super::regulator::RATE_INSIDE;
+            from + (to - from).clamp(-step, step)
+        };
         let direction = self.direction_filtered.unwrap_or(0.0);
         let c = Commands {
             pitch: toward(self.last.pitch, p.pitch_min, p.pitch_rate_max),

@@ -18,6 +18,7 @@
 //!   linearisation cannot do this near 0 deg, where `dCp/dbeta` is a tenth of its value at the
 //!   trim pitch.
 
+use crate::prediction::TurbineData;
 use crate::trim::available_power;
 
 use super::{Commands, Measurements, TurbineController};
@@ -52,6 +53,8 @@ const POWER_WIND_SIGMAS: f64 = 2.0;
 pub const POWER_HEADROOM: f64 = 0.004;
 /// Relative margin inside the speed range the guard's worst case keeps (0.5 %: 6 rpm).
 const GUARD_HARD_MARGIN: f64 = 0.005;
+/// Share of a rate limit's step the applied inputs may move per sample.
+pub(super) const RATE_INSIDE: f64 = 1.0 - 1e-9;
 /// Gain of the RMS filter of the one-sample wind change (a one-minute window).
 const WIND_STEP_GAIN: f64 = 1.0 / 60.0;
 /// Fixed-point iterations of the torque that gives the demand at the predicted end speed.
@@ -115,8 +118,10 @@ impl TurbineController {
         let mut w = rotor.generator_speed / n;
         let (mut at_first, mut lowest) = (f64::NAN, f64::INFINITY);
         for (k, &[pitch, yaw, torque]) in segments.iter().enumerate() {
+            let v_perp = TurbineData::normal_wind(rotor.relative_wind, yaw);
+            let cell = self.data.table.pitch_cell(pitch);
             for _ in 0..GUARD_SUBSTEPS {
-                let (_, q) = self.data.rotor(rotor.relative_wind, w, pitch, yaw);
+                let q = self.data.aero_torque(v_perp, w, cell);
                 w = (w + dt * ((q - n * torque) / r.drivetrain_inertia + bias)).max(1e-3);
             }
             if k + 1 == first.max(1) {
@@ -166,13 +171,17 @@ impl TurbineController {
     ) -> Commands {
         let p = &self.params;
         let ts = p.sample_time;
-        let pitch_lo = (self.last.pitch - p.pitch_rate_max * ts).max(p.pitch_min);
-        let pitch_hi = (self.last.pitch + p.pitch_rate_max * ts).min(p.pitch_max);
+        // Steps are clipped a billionth inside the rate limits: a plan on a limit (the QP's
+        // exact minimiser often is) then never shows a rate above it when a master divides the
+        // difference of two rounded samples by the step.
+        let step = |rate_max: f64| rate_max * ts * RATE_INSIDE;
+        let pitch_lo = (self.last.pitch - step(p.pitch_rate_max)).max(p.pitch_min);
+        let pitch_hi = (self.last.pitch + step(p.pitch_rate_max)).min(p.pitch_max);
         let mut pitch = cmd[0].clamp(pitch_lo, pitch_hi);
         let yaw = cmd[1]
             .clamp(
-                self.last.yaw - p.yaw_rate_max * ts,
-                self.last.yaw + p.yaw_rate_max * ts,
+                self.last.yaw - step(p.yaw_rate_max),
+                self.last.yaw + step(p.yaw_rate_max),
             )
             .clamp(-p.yaw_max, p.yaw_max);
         let eta = self.data.params.rotor.generator_efficiency;
@@ -220,8 +229,8 @@ impl TurbineController {
             * speed_factor;
         self.power_demand = demand;
         let (torque_lo, torque_hi) = (
-            (self.last.generator_torque - p.torque_rate_max * ts).max(0.0),
-            (self.last.generator_torque + p.torque_rate_max * ts).min(p.torque_max),
+            (self.last.generator_torque - step(p.torque_rate_max)).max(0.0),
+            (self.last.generator_torque + step(p.torque_rate_max)).min(p.torque_max),
         );
         let torque_at = |speed: f64| {
             if demand.is_finite() {
