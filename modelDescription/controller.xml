@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="controller" guid="{9fdea114-a541-538d-ab6e-6144b4a294af}" description="Floating wind turbine controller: constant-power regulator (eq 12) and gain-scheduled MPC on Clarabel moving the platform with pitch and yaw (eq 17, Table 1)" version="0.1.0" generationTool="fowf-fmu fmi2 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="controller" guid="{1cdbc289-f8bc-5879-9929-ca8ad855fcd8}" description="Floating wind turbine controller: constant-power regulator (eq 12) and gain-scheduled MPC on Clarabel moving the platform with pitch and yaw (eq 17, Table 1)" version="0.1.0" generationTool="fowf-fmu fmi2 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="controller" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="false" canSerializeFMUstate="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -304,7 +304,7 @@
       <Integer min="0" max="1000" start="3"/>
     </ScalarVariable>
     <!-- index 65 -->
-    <ScalarVariable name="qp_shortcut" valueReference="140" description="Try the unconstrained optimum first: when it satisfies every QP row it is the exact QP solution and Clarabel is not called (solve_iterations 0); false: Clarabel every sample" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="qp_shortcut" valueReference="140" description="Before Clarabel, solve the QP with the last solution&apos;s binding rows as equalities (then with the slack&apos;s bound alone); a candidate meeting the KKT conditions is the exact QP minimiser and Clarabel is not called (solve_iterations 0); false: Clarabel every sample" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
   </ModelVariables>

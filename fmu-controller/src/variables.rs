@@ -278,7 +278,7 @@ fmi2_export::variables! {
              describe("Consecutive non-finite measurements tolerated before fmi2Error")],
             field(|m| m.params.max_invalid_samples);
         QP_SHORTCUT = 140, "qp_shortcut", Boolean, Parameter, Fixed,
-            [describe("Try the unconstrained optimum first: when it satisfies every QP row it is the exact QP solution and Clarabel is not called (solve_iterations 0); false: Clarabel every sample")],
+            [describe("Before Clarabel, solve the QP with the last solution's binding rows as equalities (then with the slack's bound alone); a candidate meeting the KKT conditions is the exact QP minimiser and Clarabel is not called (solve_iterations 0); false: Clarabel every sample")],
             field(|m| m.params.qp_shortcut);
     }
 }

@@ -28,7 +28,8 @@
 //! QP's unique minimiser (`P` is positive definite) and Clarabel is not called. Otherwise
 //! Clarabel solves the QP as above, and its binding rows (dual above primal slack) are the
 //! next sample's `W`. Both give the same minimiser, the shortcut without the interior point's
-//! residual (tolerance 1e-5). No allocation: the buffers are sized for `W` of `nz` rows.
+//! residual (tolerance 1e-5). The candidate's stationarity is checked too. No allocation: the
+//! buffers are sized for `W` of up to 16 rows (larger sets go to Clarabel).
 // Index loops mirror the horizon algebra (k = sample, j = block) more clearly than iterators.
 #![allow(non_snake_case, clippy::needless_range_loop)]
 
@@ -130,6 +131,9 @@ pub struct Mpc {
     np: usize,
     nm: usize,
     nz: usize,
+    /// State and disturbance counts of the inputs (`theta`'s layout).
+    nx: usize,
+    nd: usize,
     ts: f64,
     k_pitch: DVector<f64>,
     /// Sampled steps of the pitch, speed and surge rows.
@@ -159,6 +163,8 @@ pub struct Mpc {
     p_inv_aw: DMatrix<f64>,
     schur: Vec<f64>,
     multipliers: Vec<f64>,
+    /// `P z + q` of a candidate (its stationarity check).
+    p_q: DVector<f64>,
     z_try: DVector<f64>,
     az: DVector<f64>,
     hess: DMatrix<f64>,
@@ -448,6 +454,8 @@ impl Mpc {
             np,
             nm,
             nz,
+            nx,
+            nd,
             ts,
             k_pitch: k_pitch.clone(),
             sampled,
@@ -465,9 +473,10 @@ impl Mpc {
             binding: Vec::with_capacity(nz),
             candidate: Vec::with_capacity(nz),
             p_inv_q: DVector::zeros(nz),
-            p_inv_aw: DMatrix::zeros(nz, nz),
-            schur: vec![0.0; nz * nz],
-            multipliers: vec![0.0; nz],
+            p_inv_aw: DMatrix::zeros(nz, MAX_BINDING.min(nz)),
+            schur: vec![0.0; MAX_BINDING.min(nz).pow(2)],
+            multipliers: vec![0.0; MAX_BINDING.min(nz)],
+            p_q: DVector::zeros(nz),
             z_try: DVector::zeros(nz),
             az: DVector::zeros(rows),
             hess,
@@ -494,6 +503,11 @@ impl Mpc {
         &self.z
     }
 
+    /// The rows binding at the last solution (the shortcut's next candidate).
+    pub fn binding_rows(&self) -> &[usize] {
+        &self.binding
+    }
+
     /// Length of the sample step \[s] and the number of blocks (the first yaw rate is `z[nm]`).
     pub fn first_move_indices(&self) -> (usize, usize) {
         (0, self.nm)
@@ -512,11 +526,15 @@ impl Mpc {
     /// Solves for the current inputs; the status says whether the move can be trusted.
     pub fn solve(&mut self, inp: &MpcInputs) -> MpcSolution {
         let nz = self.nz;
+        assert_eq!(
+            (inp.x0.len(), inp.disturbance.len()),
+            (self.nx, self.nd),
+            "MPC inputs of the wrong size"
+        );
         let th = Theta {
-            nx: inp.x0.len(),
-            nd: inp.disturbance.len(),
+            nx: self.nx,
+            nd: self.nd,
         };
-        debug_assert_eq!(th.len(), self.theta.len());
         self.theta.rows_mut(0, th.nx).copy_from(&inp.x0);
         self.theta
             .rows_mut(th.nx, th.nd)
@@ -652,7 +670,7 @@ impl Mpc {
         let Some(factor) = self.factor.as_ref() else {
             return false;
         };
-        if m > nz {
+        if m > nz.min(MAX_BINDING) {
             return false;
         }
         self.p_inv_q.copy_from_slice(&self.q);
@@ -686,6 +704,21 @@ impl Mpc {
         for c in 0..m {
             self.z_try
                 .axpy(-self.multipliers[c], &self.p_inv_aw.column(c), 1.0);
+        }
+        // Stationarity, checked rather than trusted (a nearly singular P, from zero weights, or
+        // nearly dependent rows would make the factors inaccurate): P z + q + A_W' l = 0.
+        self.p_q.copy_from_slice(&self.q);
+        self.p_q.gemv(1.0, &self.hess, &self.z_try, 1.0);
+        let mut scale = self.q.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+        for (c, &i) in self.candidate.iter().enumerate() {
+            let l = self.multipliers[c];
+            scale = scale.max(l.abs());
+            for j in 0..nz {
+                self.p_q[j] += l * self.amat[(i, j)];
+            }
+        }
+        if !self.p_q.iter().all(|r| r.abs() <= 1e-9 * scale) {
+            return false;
         }
         self.az.gemv(1.0, &self.amat, &self.z_try, 0.0);
         for (i, (a, b)) in self.az.iter().zip(&self.b).enumerate() {
@@ -724,6 +757,9 @@ impl MpcInputs {
         self.pitch_rate_max * ts
     }
 }
+
+/// Most binding rows the shortcut tries as one candidate (more go to Clarabel).
+const MAX_BINDING: usize = 16;
 
 /// Solves `S x = rhs` in place (`S`: `m x m` symmetric, row-major, overwritten by its Cholesky
 /// factor; `rhs` by `x`); false when `S` is not numerically positive definite.
@@ -790,7 +826,14 @@ mod tests {
         )
         .unwrap();
         s.solve();
-        assert_eq!(s.solution.status, SolverStatus::Solved);
+        assert!(
+            matches!(
+                s.solution.status,
+                SolverStatus::Solved | SolverStatus::AlmostSolved
+            ),
+            "{:?}",
+            s.solution.status
+        );
         s.solution.x.clone()
     }
 
@@ -799,7 +842,7 @@ mod tests {
     #[test]
     fn the_shortcut_gives_the_qp_minimiser() {
         let mut tb = SingleTurbine::new(ControllerParams::default(), true).unwrap();
-        let (mut shortcut, mut clarabel) = (0, 0);
+        let (mut shortcut, mut clarabel, mut several_rows) = (0, 0, 0);
         for k in 0..900 {
             let y = if k < 500 { 60.0 } else { 0.0 };
             let targets = Targets {
@@ -816,6 +859,8 @@ mod tests {
                 continue;
             }
             shortcut += 1;
+            // Binding rows besides the slack's bound: the first candidate was accepted.
+            several_rows += usize::from(mpc.binding_rows().len() > 1);
             let (p, q, a, b) = mpc.qp_data();
             let exact = reference(&p, &q, &a, &b);
             let z = mpc.solution();
@@ -826,7 +871,16 @@ mod tests {
                     "sample {k}, z[{i}]: shortcut {zi} vs Clarabel {ei}"
                 );
             }
-            // Every row holds (the binding ones to rounding): the shortcut's check, from outside.
+            // No feasible point does better (the reference is one), and z is feasible.
+            let cost = |x: &[f64]| {
+                let x = DVector::from_column_slice(x);
+                0.5 * (x.transpose() * &p * &x)[0] + x.dot(&DVector::from_column_slice(&q))
+            };
+            let (mine, theirs) = (cost(z), cost(&exact));
+            assert!(
+                mine <= theirs + 1e-9 * (1.0 + theirs.abs()),
+                "sample {k}: cost {mine} above Clarabel's {theirs}"
+            );
             let az = &a * DVector::from_column_slice(z);
             assert!(
                 az.iter()
@@ -835,7 +889,10 @@ mod tests {
                 "sample {k}"
             );
         }
-        assert!(shortcut > 100 && clarabel > 20, "{shortcut} {clarabel}");
+        assert!(
+            shortcut > 100 && clarabel > 20 && several_rows > 20,
+            "{shortcut} {clarabel} {several_rows}"
+        );
     }
 
     #[test]

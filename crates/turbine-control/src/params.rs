@@ -144,9 +144,9 @@ pub struct ControllerParams {
     pub max_iterations: u32,
     /// Clarabel gap/feasibility tolerance.
     pub tolerance: f64,
-    /// Try the unconstrained optimum first (slack at 0): when it satisfies every QP row it is
-    /// the QP's exact solution (the KKT conditions hold with one active row, the slack's bound),
-    /// and Clarabel is not called. Off: Clarabel solves every sample.
+    /// Before Clarabel, solve the QP with the last solution's binding rows as equalities (then
+    /// with the slack's bound alone); a candidate that meets the KKT conditions is the QP's exact
+    /// minimiser and Clarabel is not called (controller.md §6.4). Off: Clarabel every sample.
     pub qp_shortcut: bool,
 }
 

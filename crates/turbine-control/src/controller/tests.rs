@@ -184,6 +184,8 @@ fn impossible_power_is_limited_to_the_available_power() {
 fn an_unsolved_qp_falls_back_and_is_counted() {
     let mut c = controller(ControllerParams {
         max_iterations: 5,
+        // Clarabel on every sample: the shortcut could solve what 5 iterations cannot.
+        qp_shortcut: false,
         ..ControllerParams::default()
     });
     let t = Targets {
