@@ -10,7 +10,7 @@ use clarabel::solver::{
 };
 use nalgebra::DMatrix;
 use std::time::Instant;
-use turbine_control::mpc::{dense_csc, upper_csc};
+use turbine_control::mpc::{dense_csc, reference_solution, upper_csc};
 use turbine_control::testbed::SingleTurbine;
 use turbine_control::{ControllerParams, Targets};
 fn pct(v: &mut [f64], p: f64) -> f64 {
@@ -138,25 +138,7 @@ fn main() {
             continue;
         }
         compared += 1;
-        let settings = DefaultSettingsBuilder::default()
-            .verbose(false)
-            .tol_gap_abs(1e-10)
-            .tol_gap_rel(1e-10)
-            .tol_feas(1e-10)
-            .max_iter(200)
-            .build()
-            .unwrap();
-        let mut s = DefaultSolver::new(
-            &upper_csc(p),
-            q,
-            &dense_csc(a),
-            b,
-            &[NonnegativeConeT(b.len())],
-            settings,
-        )
-        .unwrap();
-        s.solve();
-        let r = &s.solution.x;
+        let r = reference_solution(p, q, a, b, 1e-10).expect("reference solved");
         sc_pitch = sc_pitch.max((z[0] - r[0]).abs().to_degrees());
         sc_yaw = sc_yaw.max(((z[nm] - r[nm]) * ts).abs().to_degrees());
     }
@@ -170,25 +152,8 @@ fn main() {
     let mut cl_times = Vec::new();
     let mut refs = Vec::with_capacity(qps.len());
     for (p, q, a, b) in &qps {
-        let settings = DefaultSettingsBuilder::default()
-            .verbose(false)
-            .tol_gap_abs(1e-10)
-            .tol_gap_rel(1e-10)
-            .tol_feas(1e-10)
-            .max_iter(200)
-            .build()
-            .unwrap();
-        let mut s = DefaultSolver::new(
-            &upper_csc(p),
-            q,
-            &dense_csc(a),
-            b,
-            &[NonnegativeConeT(b.len())],
-            settings,
-        )
-        .unwrap();
-        s.solve();
-        refs.push(s.solution.x.clone());
+        let r = reference_solution(p, q, a, b, 1e-10).expect("reference solved");
+        refs.push(r);
         let settings = DefaultSettingsBuilder::default()
             .verbose(false)
             .presolve_enable(false)

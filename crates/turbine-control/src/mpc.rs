@@ -758,6 +758,34 @@ impl MpcInputs {
     }
 }
 
+/// A QP of [`Mpc::qp_data`] solved by Clarabel to `tolerance` (gap and feasibility, 200
+/// iterations at most): a reference for tests and benchmarks. `None` when Clarabel refuses the
+/// data or ends neither Solved nor AlmostSolved.
+pub fn reference_solution(
+    p: &DMatrix<f64>,
+    q: &[f64],
+    a: &DMatrix<f64>,
+    b: &[f64],
+    tolerance: f64,
+) -> Option<Vec<f64>> {
+    let settings = DefaultSettingsBuilder::default()
+        .verbose(false)
+        .tol_gap_abs(tolerance)
+        .tol_gap_rel(tolerance)
+        .tol_feas(tolerance)
+        .max_iter(200)
+        .build()
+        .ok()?;
+    let cones = [NonnegativeConeT(b.len())];
+    let mut s = DefaultSolver::new(&upper_csc(p), q, &dense_csc(a), b, &cones, settings).ok()?;
+    s.solve();
+    matches!(
+        s.solution.status,
+        SolverStatus::Solved | SolverStatus::AlmostSolved
+    )
+    .then(|| s.solution.x.clone())
+}
+
 /// Most binding rows the shortcut tries as one candidate (more go to Clarabel).
 const MAX_BINDING: usize = 16;
 
@@ -808,33 +836,7 @@ mod tests {
 
     /// The QP `(P, q, A, b)` solved by Clarabel to 1e-10.
     fn reference(p: &DMatrix<f64>, q: &[f64], a: &DMatrix<f64>, b: &[f64]) -> Vec<f64> {
-        let settings = DefaultSettingsBuilder::default()
-            .verbose(false)
-            .tol_gap_abs(1e-10)
-            .tol_gap_rel(1e-10)
-            .tol_feas(1e-10)
-            .max_iter(200)
-            .build()
-            .unwrap();
-        let mut s = DefaultSolver::new(
-            &upper_csc(p),
-            q,
-            &dense_csc(a),
-            b,
-            &[NonnegativeConeT(b.len())],
-            settings,
-        )
-        .unwrap();
-        s.solve();
-        assert!(
-            matches!(
-                s.solution.status,
-                SolverStatus::Solved | SolverStatus::AlmostSolved
-            ),
-            "{:?}",
-            s.solution.status
-        );
-        s.solution.x.clone()
+        reference_solution(p, q, a, b, 1e-10).expect("Clarabel solves the reference")
     }
 
     /// Over a turbulent move 0 -> 60 m and back to 0 m, every sample the shortcut solved agrees
