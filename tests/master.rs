@@ -167,9 +167,10 @@ fn a_misspelt_variable_fails_before_the_first_step() {
 }
 
 #[test]
-fn an_fmu_error_mid_run_leaves_a_complete_csv() {
+fn a_non_finite_event_value_is_refused_before_the_run() {
     require_fmus();
-    // At t = 20 s the plant gets an infinite wind input: it refuses, and the run stops.
+    // An infinite wind input at t = 20 s: refused when the scenario resolves, with its line
+    // (the FMU would refuse it mid-run; a mid-run FMU error is tested in shapes.rs).
     let edits = [
         ("stop_time = 3600.0", "stop_time = 60.0"),
         ("\"wind.source\" = 3", "\"wind.source\" = 2"),
@@ -184,18 +185,11 @@ fn an_fmu_error_mid_run_leaves_a_complete_csv() {
     let e = orchestrator::run_scenario(&sc, &out, None, quiet())
         .unwrap_err()
         .to_string();
-    assert!(e.contains("plant") && e.contains("wind_in.u"), "{e}");
-    // Every row complete: the reader refuses a row with fewer fields than the header.
-    let series = Series::read(&out.join("timeseries.csv")).unwrap();
     assert!(
-        series.columns[0].len() >= 19,
-        "{} rows",
-        series.columns[0].len()
+        e.contains("'plant.wind_in.u' = inf: a Real must be finite") && e.contains(".toml:"),
+        "{e}"
     );
-    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
-    assert!(csv.ends_with('\n'));
-    let s = summary(&out);
-    assert!(!s.completed);
+    assert!(!out.join("timeseries.csv").exists(), "nothing ran");
 }
 
 #[test]

@@ -134,6 +134,7 @@ pub fn connections(n: usize) -> Vec<ConnectionSection> {
             from: spanned(from),
             to: spanned(to),
             for_each: each.clone(),
+            convert: None,
         })
         .collect()
 }

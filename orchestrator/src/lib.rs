@@ -22,6 +22,7 @@ pub use layout_control;
 
 pub mod farm;
 pub mod farm_fmu;
+pub mod inspect;
 pub mod limits;
 pub mod master;
 pub mod optimize;
@@ -49,6 +50,9 @@ pub struct RunReport {
     pub loop_time: f64,
     /// Simulated time \[s].
     pub simulated: f64,
+    /// The instance that ended the run before its stop time, and its message (a Discard with
+    /// `fmi2Terminated`).
+    pub terminated_by: Option<(String, String)>,
 }
 
 /// Errors of a whole run.
@@ -133,7 +137,7 @@ pub fn run_scenario(
     })?;
     let mut progress = record::Progress::new(plan.ticks);
     let started = std::time::Instant::now();
-    let (ticks, loop_time) = {
+    let finished = {
         let mut observers: Vec<&mut dyn master::Observer> = vec![&mut csv, &mut progress];
         if let Some(s) = summary.as_mut() {
             observers.push(s);
@@ -141,10 +145,11 @@ pub fn run_scenario(
         master::run(&plan, log, &mut observers)?
     };
     Ok(RunReport {
-        ticks,
+        ticks: finished.ticks,
         rows: csv.rows(),
         wall_time: started.elapsed().as_secs_f64(),
-        loop_time,
-        simulated: plan.time(ticks) - plan.t0,
+        loop_time: finished.loop_time,
+        simulated: finished.end_time - plan.t0,
+        terminated_by: finished.terminated_by,
     })
 }

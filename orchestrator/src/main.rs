@@ -226,10 +226,14 @@ enum Cmd {
         #[command(subcommand)]
         cmd: ScenarioCmd,
     },
-    /// Print an FMU's variables, capabilities and default experiment.
+    /// Print an FMU's variables (every attribute, declared types resolved), capabilities and
+    /// default experiment.
     Inspect {
         /// The .fmu file.
         fmu: PathBuf,
+        /// JSON instead of the table.
+        #[arg(long)]
+        json: bool,
     },
 }
 
@@ -350,6 +354,12 @@ fn run(cmd: Cmd) -> anyhow::Result<()> {
                 out.display(),
                 r.rows
             );
+            if let Some((instance, message)) = &r.terminated_by {
+                say!(
+                    "  ended at t = {} s by instance '{instance}', which asked to terminate (fmi2Discard, fmi2Terminated): {message}",
+                    r.simulated
+                );
+            }
         }
         Cmd::Optimize {
             file,
@@ -375,7 +385,16 @@ fn run(cmd: Cmd) -> anyhow::Result<()> {
                 say!("wrote {}", f.display());
             }
         }
-        Cmd::Inspect { fmu } => say_text(&inspect(&fmi2_host::Fmu::open(&fmu)?)),
+        Cmd::Inspect { fmu, json } => {
+            let f = fmi2_host::Fmu::open(&fmu)?;
+            let i = orchestrator::inspect::Inspection::of(f.path(), f.model_description());
+            if json {
+                let text = serde_json::to_string_pretty(&i).expect("plain data serialises");
+                say_text(&format!("{text}\n"))
+            } else {
+                say_text(&i.table())
+            }
+        }
         Cmd::Scenario {
             cmd:
                 ScenarioCmd::New {
@@ -638,57 +657,4 @@ fn calibrate(preset: &str, out: Option<&Path>) -> anyhow::Result<()> {
         say!("wrote {}", out.display());
     }
     Ok(())
-}
-
-fn inspect(f: &fmi2_host::Fmu) -> String {
-    use std::fmt::Write;
-    let md = f.model_description();
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "{}: {} (FMI {}), GUID {}",
-        f.path().display(),
-        md.model_name,
-        md.fmi_version,
-        md.guid
-    );
-    if let Some(d) = &md.description {
-        let _ = writeln!(s, "  {d}");
-    }
-    if let Some(cs) = &md.co_simulation {
-        let _ = writeln!(
-            s,
-            "  Co-Simulation: modelIdentifier {}, variable step {}, FMU state {}, once per process {}",
-            cs.model_identifier,
-            cs.can_handle_variable_communication_step_size,
-            cs.can_get_and_set_fmu_state,
-            cs.can_be_instantiated_only_once_per_process
-        );
-    }
-    if let Some(de) = &md.default_experiment {
-        let _ = writeln!(
-            s,
-            "  default experiment: start {:?} s, stop {:?} s, step {:?} s",
-            de.start_time, de.stop_time, de.step_size
-        );
-    }
-    let _ = writeln!(
-        s,
-        "  {:<40} {:<12} {:<11} {:<10} {:>14} description",
-        "variable", "causality", "variability", "unit", "start"
-    );
-    for v in &md.model_variables {
-        let start = v.start_real().map(|x| format!("{x}")).unwrap_or_default();
-        let _ = writeln!(
-            s,
-            "  {:<40} {:<12} {:<11} {:<10} {:>14} {}",
-            v.name,
-            format!("{:?}", v.causality).to_lowercase(),
-            format!("{:?}", v.variability).to_lowercase(),
-            v.unit().unwrap_or(""),
-            start,
-            v.description.as_deref().unwrap_or("")
-        );
-    }
-    s
 }

@@ -77,6 +77,21 @@ impl Observer for CsvRecorder {
         if !tick.is_multiple_of(self.every) && tick != self.last {
             return Ok(());
         }
+        self.write_row(t, bus)
+    }
+
+    fn observe_last(&mut self, _tick: u64, t: f64, bus: &[f64]) -> std::io::Result<()> {
+        self.write_row(t, bus)
+    }
+
+    fn finish(&mut self, _t: f64, _completed: bool) -> std::io::Result<()> {
+        self.out.flush()
+    }
+}
+
+impl CsvRecorder {
+    /// One row: the time and every column.
+    fn write_row(&mut self, t: f64, bus: &[f64]) -> std::io::Result<()> {
         let mut row = row_writer(&mut self.line);
         for v in std::iter::once(t).chain(self.columns.iter().map(|c| bus[*c])) {
             use std::fmt::Write as _;
@@ -90,10 +105,6 @@ impl Observer for CsvRecorder {
         self.emit_row()?;
         self.rows += 1;
         Ok(())
-    }
-
-    fn finish(&mut self, _t: f64, _completed: bool) -> std::io::Result<()> {
-        self.out.flush()
     }
 }
 

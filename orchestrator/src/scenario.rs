@@ -27,6 +27,11 @@
 //! to = "turbine_{i}.y"
 //! for_each = [1, 2, 3]
 //!
+//! [[connection]]                     # Real, Integer (and Enumeration) and Boolean variables
+//! from = "a.count"                   # connect to their own type; an Integer, Enumeration or
+//! to = "b.level"                     # Boolean output feeds a Real input only with
+//! convert = "to_real"                # convert = "to_real" (true is 1)
+//!
 //! [[event]]
 //! time = 500.0              # s, applied before the step that starts at this time
 //! set = { "turbine_3.target_y" = 70.0 }
@@ -36,6 +41,17 @@
 //! variables = ["plant.farm.power", "plant.turbine[{i}].y"]   # default: every output
 //! for_each = [1, 2, 3]
 //! ```
+
+//!
+//! Every value is checked against its variable when the scenario is resolved, with the file and
+//! line ([`crate::master::values`]): a Real takes a finite number, an Integer a whole number
+//! within the FMI Integer range, an Enumeration an item's name or number, a Boolean true or
+//! false (or 1, 0), a String a quoted string; each within the variable's (or its declared
+//! type's) min and max. Parameters and start values go to inputs and to non-constant variables
+//! with `initial` exact or approx (the FMI 2.0 default applies when the attribute is absent);
+//! events set only inputs and tunable parameters. A slave that returns `fmi2Discard` from
+//! `fmi2DoStep` and says `fmi2Terminated` ends the run cleanly, with a last row at its last
+//! successful time; a Discard without it is an error.
 
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -152,6 +168,10 @@ pub struct ConnectionSection {
     /// Values substituted for `{i}` (the connection is repeated for each).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub for_each: Vec<i64>,
+    /// `"to_real"`: an Integer, Enumeration or Boolean output feeds a Real input (its value as a
+    /// number; true is 1). Without it the two variables must have the same type.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub convert: Option<Spanned<String>>,
 }
 
 /// `[[event]]`.

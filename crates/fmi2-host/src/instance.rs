@@ -382,6 +382,27 @@ impl Instance {
         })
     }
 
+    /// `fmi2GetBooleanStatus(fmi2Terminated)`: whether the slave asks the master to end the
+    /// simulation (FMI 2.0 §4.2.3, asked after `fmi2DoStep` returned `fmi2Discard`).
+    pub fn terminated(&mut self) -> Result<bool, Stop> {
+        let mut value = fmi2False;
+        self.call("fmi2GetBooleanStatus", |f, c| {
+            // SAFETY: `c` is this instance's live component; `value` outlives the call.
+            unsafe { (f.get_boolean_status)(c, fmi2::abi::fmi2Terminated, &mut value) }
+        })?;
+        Ok(value != fmi2False)
+    }
+
+    /// `fmi2GetRealStatus(fmi2LastSuccessfulTime)`: the end of the last completed step.
+    pub fn last_successful_time(&mut self) -> Result<f64, Stop> {
+        let mut value = f64::NAN;
+        self.call("fmi2GetRealStatus", |f, c| {
+            // SAFETY: `c` is this instance's live component; `value` outlives the call.
+            unsafe { (f.get_real_status)(c, fmi2::abi::fmi2LastSuccessfulTime, &mut value) }
+        })?;
+        Ok(value)
+    }
+
     /// `fmi2Terminate`.
     pub fn terminate(&mut self) -> Result<Outcome, Stop> {
         self.call("fmi2Terminate", |f, c| {

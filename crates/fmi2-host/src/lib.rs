@@ -48,8 +48,9 @@ mod log;
 pub use error::HostError;
 pub use instance::Instance;
 pub use md::{
-    Causality, CoSimulation, DefaultExperiment, Initial, ModelDescription, ModelStructure,
-    ScalarVariable, Unit, Unknown, Variability, VariableType,
+    Causality, CoSimulation, DefaultExperiment, EnumerationItem, Initial, ModelDescription,
+    ModelStructure, ScalarVariable, SimpleType, TypeDefinition, Unit, Unknown, Variability,
+    VariableType,
 };
 
 use archive::UnpackedDir;

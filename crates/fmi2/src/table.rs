@@ -115,6 +115,24 @@ impl Initial {
     }
 }
 
+impl Initial {
+    /// The `initial` a variable has when the attribute is absent (FMI 2.0 §2.2.7, the table of
+    /// causality and variability): `None` where no `initial` applies (inputs, the independent
+    /// variable) or the combination is not allowed.
+    pub fn default_for(causality: Causality, variability: Variability) -> Option<Initial> {
+        use Causality as C;
+        use Variability as V;
+        match (causality, variability) {
+            (C::Parameter, V::Fixed | V::Tunable) => Some(Initial::Exact),
+            (C::CalculatedParameter, V::Fixed | V::Tunable) => Some(Initial::Calculated),
+            (C::Output | C::Local, V::Constant) => Some(Initial::Exact),
+            (C::Local, V::Fixed | V::Tunable) => Some(Initial::Calculated),
+            (C::Output | C::Local, V::Discrete | V::Continuous) => Some(Initial::Calculated),
+            _ => None,
+        }
+    }
+}
+
 /// A start value (its type must match the variable's [`ScalarType`]).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Start {

@@ -151,8 +151,8 @@ pub fn stages(instances: &[InstancePlan]) -> Vec<std::ops::Range<usize>> {
     let mut written: std::collections::HashSet<usize> = std::collections::HashSet::new();
     let mut read: std::collections::HashSet<usize> = std::collections::HashSet::new();
     for (k, ip) in instances.iter().enumerate() {
-        let writes = ip.output_slots.iter().chain(&ip.int_slots);
-        let depends = ip.input_slots.iter().any(|s| written.contains(s))
+        let writes = ip.written_slots();
+        let depends = ip.read_slots().any(|s| written.contains(s))
             || writes.clone().any(|s| read.contains(s));
         if depends && k > start {
             out.push(start..k);
@@ -161,7 +161,7 @@ pub fn stages(instances: &[InstancePlan]) -> Vec<std::ops::Range<usize>> {
             read.clear();
         }
         written.extend(writes);
-        read.extend(ip.input_slots.iter().copied());
+        read.extend(ip.read_slots().copied());
     }
     if start < instances.len() {
         out.push(start..instances.len());

@@ -4,7 +4,7 @@
 //! (the scenario events due at `k`, [`ScenarioEvents`]); then the [`Algorithm`] steps every
 //! slave due (`k % decimation == 0`): one batched `fmi2SetReal` of its connected inputs from
 //! the flat signal bus, `fmi2DoStep(t, decimation h)`, one batched `fmi2GetReal` (and
-//! `fmi2GetInteger` for integer outputs) into the bus, by index ([`Jacobi`] or
+//! `fmi2GetInteger`/`fmi2GetBoolean` for Integer, Enumeration and Boolean outputs) into the bus, by index ([`Jacobi`] or
 //! [`GaussSeidel`]); then the observers. Nothing is allocated per step.
 //!
 //! The seams: a [`Slave`] is what is stepped ([`fmi2_host::Instance`], or a mock), made by a
@@ -15,6 +15,7 @@ mod algorithm;
 mod events;
 mod plan;
 mod slave;
+pub mod values;
 
 pub use algorithm::{Algorithm, GaussSeidel, Jacobi, algorithm_for, stages};
 pub use events::{Manipulator, ScenarioEvents};
@@ -30,6 +31,14 @@ pub trait Observer {
     /// # Errors
     /// An I/O error of a recorder (the run stops).
     fn observe(&mut self, tick: u64, t: f64, bus: &[f64]) -> std::io::Result<()>;
+    /// The last row of a run that a slave ended early (at `t`, its last successful time, which
+    /// may lie between ticks): recorders write it whatever their interval.
+    ///
+    /// # Errors
+    /// I/O.
+    fn observe_last(&mut self, tick: u64, t: f64, bus: &[f64]) -> std::io::Result<()> {
+        self.observe(tick, t, bus)
+    }
     /// Called once at the end, also after a failure (flush files).
     ///
     /// # Errors
@@ -48,6 +57,16 @@ pub enum RunError {
         /// The status.
         stop: Stop,
     },
+    /// A slave returned Discard from `fmi2DoStep` without asking to terminate.
+    #[error(
+        "at t = {t} s: {stop}; the FMU did not ask to terminate (fmi2GetBooleanStatus(fmi2Terminated) is false), and this master does not retry a step"
+    )]
+    Discarded {
+        /// Start of the discarded step.
+        t: f64,
+        /// The status.
+        stop: Stop,
+    },
     /// Instantiation failed.
     #[error("{0}")]
     Host(#[from] fmi2_host::HostError),
@@ -61,8 +80,13 @@ pub struct Live {
     /// The slave.
     pub slave: Box<dyn Slave>,
     in_buf: Vec<f64>,
+    int_in_buf: Vec<i32>,
+    bool_in_buf: Vec<bool>,
     out_buf: Vec<f64>,
     int_buf: Vec<i32>,
+    bool_buf: Vec<bool>,
+    /// The message of the Discard with which this slave ended the run.
+    discarded: Option<String>,
 }
 
 impl Live {
@@ -71,15 +95,26 @@ impl Live {
         Self {
             slave,
             in_buf: vec![0.0; ip.input_vrs.len()],
+            int_in_buf: vec![0; ip.int_input_vrs.len()],
+            bool_in_buf: vec![false; ip.bool_input_vrs.len()],
             out_buf: vec![0.0; ip.output_vrs.len()],
             int_buf: vec![0; ip.int_vrs.len()],
+            bool_buf: vec![false; ip.bool_vrs.len()],
+            discarded: None,
         }
     }
 
-    /// Copies the connected inputs from the bus into the input buffer.
+    /// Copies the connected inputs from the bus into the input buffers (Integer and Boolean
+    /// values are exact on the f64 bus).
     fn gather(&mut self, ip: &InstancePlan, bus: &[f64]) {
         for (b, s) in self.in_buf.iter_mut().zip(&ip.input_slots) {
             *b = bus[*s];
+        }
+        for (b, s) in self.int_in_buf.iter_mut().zip(&ip.int_input_slots) {
+            *b = bus[*s] as i32;
+        }
+        for (b, s) in self.bool_in_buf.iter_mut().zip(&ip.bool_input_slots) {
+            *b = bus[*s] != 0.0;
         }
     }
 
@@ -88,17 +123,28 @@ impl Live {
         if !ip.input_vrs.is_empty() {
             self.slave.set_real(&ip.input_vrs, &self.in_buf)?;
         }
+        if !ip.int_input_vrs.is_empty() {
+            self.slave
+                .set_integer(&ip.int_input_vrs, &self.int_in_buf)?;
+        }
+        if !ip.bool_input_vrs.is_empty() {
+            self.slave
+                .set_boolean(&ip.bool_input_vrs, &self.bool_in_buf)?;
+        }
         self.slave.do_step(t, h)?;
         self.get_outputs(ip)
     }
 
-    /// Reads the outputs into the buffers.
+    /// Reads the outputs into the buffers, each type with its own getter.
     fn get_outputs(&mut self, ip: &InstancePlan) -> Result<(), Stop> {
         if !ip.output_vrs.is_empty() {
             self.slave.get_real(&ip.output_vrs, &mut self.out_buf)?;
         }
         if !ip.int_vrs.is_empty() {
             self.slave.get_integer(&ip.int_vrs, &mut self.int_buf)?;
+        }
+        if !ip.bool_vrs.is_empty() {
+            self.slave.get_boolean(&ip.bool_vrs, &mut self.bool_buf)?;
         }
         Ok(())
     }
@@ -110,6 +156,9 @@ impl Live {
         }
         for (v, s) in self.int_buf.iter().zip(&ip.int_slots) {
             bus[*s] = f64::from(*v);
+        }
+        for (v, s) in self.bool_buf.iter().zip(&ip.bool_slots) {
+            bus[*s] = f64::from(u8::from(*v));
         }
     }
 }
@@ -125,9 +174,22 @@ pub fn instantiate(plan: &Plan, log: LogSink) -> Result<Vec<Box<dyn Slave>>, Run
         .collect()
 }
 
-/// Runs a plan to its stop time and returns the ticks done and the wall time of the stepping
-/// loop alone (after initialisation) \[s]. Observers see every tick; on failure they are finished
-/// (files flushed, last row complete) before the error returns.
+/// How a run that did not fail ended.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Finished {
+    /// Ticks completed.
+    pub ticks: u64,
+    /// Wall time of the stepping loop alone (after initialisation) \[s].
+    pub loop_time: f64,
+    /// Simulated time at the end \[s]: the stop time, or where a slave ended the run.
+    pub end_time: f64,
+    /// The instance that ended the run early (FMI 2.0 §4.2.3: `fmi2Discard` from `fmi2DoStep`
+    /// and `fmi2Terminated` true), with its message.
+    pub terminated_by: Option<(String, String)>,
+}
+
+/// Runs a plan to its stop time, or until a slave asks to terminate. Observers see every tick;
+/// on failure they are finished (files flushed, last row complete) before the error returns.
 ///
 /// # Errors
 /// The first FMU failure, named with the instance, the function and its message.
@@ -135,7 +197,7 @@ pub fn run(
     plan: &Plan,
     log: LogSink,
     observers: &mut [&mut dyn Observer],
-) -> Result<(u64, f64), RunError> {
+) -> Result<Finished, RunError> {
     let slaves = instantiate(plan, log)?;
     run_with(plan, slaves, observers)
 }
@@ -151,7 +213,7 @@ pub fn run_with(
     plan: &Plan,
     slaves: Vec<Box<dyn Slave>>,
     observers: &mut [&mut dyn Observer],
-) -> Result<(u64, f64), RunError> {
+) -> Result<Finished, RunError> {
     assert_eq!(slaves.len(), plan.instances.len(), "one slave per instance");
     let mut live: Vec<Live> = slaves
         .into_iter()
@@ -160,8 +222,8 @@ pub fn run_with(
         .collect();
     let result = simulate(plan, &mut live, observers);
     let t_end = match &result {
-        Ok(_) => plan.stop_time(),
-        Err(RunError::Fmu { t, .. }) => *t,
+        Ok(f) => f.end_time,
+        Err(RunError::Fmu { t, .. } | RunError::Discarded { t, .. }) => *t,
         Err(_) => plan.t0,
     };
     for o in observers.iter_mut() {
@@ -175,7 +237,7 @@ fn simulate(
     plan: &Plan,
     live: &mut [Live],
     observers: &mut [&mut dyn Observer],
-) -> Result<(u64, f64), RunError> {
+) -> Result<Finished, RunError> {
     let mut bus = vec![0.0; plan.signals];
     initialize(plan, live, &mut bus)?;
     observe(observers, 0, plan.t0, &bus)?;
@@ -188,14 +250,83 @@ fn simulate(
         for m in manipulators.iter_mut() {
             m.before_step(k, t, live)?;
         }
-        algorithm.step(plan, live, &mut bus, k, t)?;
-        observe(observers, k + 1, plan.time(k + 1), &bus)?;
+        match algorithm.step(plan, live, &mut bus, k, t) {
+            Ok(()) => observe(observers, k + 1, plan.time(k + 1), &bus)?,
+            Err(RunError::Fmu { t, stop }) if stop.status == fmi2_host::Status::Discard => {
+                let end = ended_by(plan, live, &mut bus, t, stop)?;
+                for o in observers.iter_mut() {
+                    o.observe_last(k + 1, end, &bus)?;
+                }
+                let loop_time = started.elapsed().as_secs_f64();
+                for l in live.iter_mut() {
+                    let _ = l.slave.terminate();
+                }
+                let by = plan
+                    .instances
+                    .iter()
+                    .zip(live.iter())
+                    .find(|(_, l)| l.discarded.is_some())
+                    .and_then(|(ip, l)| Some((ip.name.clone(), l.discarded.clone()?)));
+                return Ok(Finished {
+                    ticks: k,
+                    loop_time,
+                    end_time: end,
+                    terminated_by: by,
+                });
+            }
+            Err(e) => return Err(e),
+        }
     }
     let loop_time = started.elapsed().as_secs_f64();
     for l in live.iter_mut() {
         let _ = l.slave.terminate();
     }
-    Ok((plan.ticks, loop_time))
+    Ok(Finished {
+        ticks: plan.ticks,
+        loop_time,
+        end_time: plan.stop_time(),
+        terminated_by: None,
+    })
+}
+
+/// A Discard from `fmi2DoStep` of the step from `t` (FMI 2.0 §4.2.3): when the slave asks to
+/// terminate, its outputs after its last successful step go onto the bus and the run ends at
+/// that time (within the step; the step's start when the slave cannot say); otherwise the
+/// run fails.
+fn ended_by(
+    plan: &Plan,
+    live: &mut [Live],
+    bus: &mut [f64],
+    t: f64,
+    stop: Stop,
+) -> Result<f64, RunError> {
+    let Some(i) = plan
+        .instances
+        .iter()
+        .position(|ip| ip.name == stop.instance)
+    else {
+        return Err(RunError::Discarded { t, stop });
+    };
+    let Some(last) = live[i].slave.terminated() else {
+        return Err(RunError::Discarded { t, stop });
+    };
+    let ip = &plan.instances[i];
+    let h = plan.step_size(ip, t);
+    let end = if last.is_finite() {
+        last.clamp(t, t + h)
+    } else {
+        t
+    };
+    // fmi2GetXXX is allowed after a discarded step; a slave that refuses leaves its last values.
+    if live[i].get_outputs(ip).is_ok() {
+        live[i].scatter(ip, bus);
+    }
+    live[i].discarded = Some(
+        stop.last_message
+            .clone()
+            .unwrap_or_else(|| "fmi2DoStep returned fmi2Discard".to_string()),
+    );
+    Ok(end)
 }
 
 /// Sets up every slave, sets its parameters, initialises it and reads its outputs.

@@ -2,6 +2,7 @@
 //! turned into a value reference and a bus slot, before anything runs.
 
 use super::slave::Model;
+use super::values::{self, Moment};
 use crate::scenario::{
     ConnectionSection, EventSection, ScenarioError, ScenarioFile, Value, expand, split_name,
 };
@@ -50,24 +51,74 @@ pub struct InstancePlan {
     pub decimation: u64,
     /// Parameters and start values.
     pub parameters: Vec<(VarRef, Value)>,
-    /// Connected inputs: value references and bus slots (same order).
+    /// Connected Real inputs: value references and bus slots (same order).
     pub input_vrs: Vec<u32>,
-    /// Bus slots of the connected inputs.
+    /// Bus slots of the connected Real inputs.
     pub input_slots: Vec<usize>,
+    /// Connected Integer and Enumeration inputs (set with `fmi2SetInteger`).
+    pub int_input_vrs: Vec<u32>,
+    /// Their bus slots.
+    pub int_input_slots: Vec<usize>,
+    /// Connected Boolean inputs (set with `fmi2SetBoolean`).
+    pub bool_input_vrs: Vec<u32>,
+    /// Their bus slots.
+    pub bool_input_slots: Vec<usize>,
     /// Real outputs read after each step.
     pub output_vrs: Vec<u32>,
     /// Bus slots of the Real outputs.
     pub output_slots: Vec<usize>,
-    /// Integer outputs read after each step.
+    /// Integer and Enumeration outputs read after each step (`fmi2GetInteger`).
     pub int_vrs: Vec<u32>,
     /// Bus slots of the Integer outputs.
     pub int_slots: Vec<usize>,
+    /// Boolean outputs read after each step (`fmi2GetBoolean`; 0 or 1 on the bus).
+    pub bool_vrs: Vec<u32>,
+    /// Bus slots of the Boolean outputs.
+    pub bool_slots: Vec<usize>,
 }
 
 impl InstancePlan {
+    /// An instance of FMU `fmu` with nothing connected or read yet.
+    pub fn new(name: String, fmu: usize, decimation: u64) -> Self {
+        Self {
+            name,
+            fmu,
+            decimation,
+            parameters: Vec::new(),
+            input_vrs: Vec::new(),
+            input_slots: Vec::new(),
+            int_input_vrs: Vec::new(),
+            int_input_slots: Vec::new(),
+            bool_input_vrs: Vec::new(),
+            bool_input_slots: Vec::new(),
+            output_vrs: Vec::new(),
+            output_slots: Vec::new(),
+            int_vrs: Vec::new(),
+            int_slots: Vec::new(),
+            bool_vrs: Vec::new(),
+            bool_slots: Vec::new(),
+        }
+    }
+
     /// Whether the instance steps at tick `k`.
     pub fn due(&self, k: u64) -> bool {
         k.is_multiple_of(self.decimation)
+    }
+
+    /// The bus slots its connected inputs read, of every type.
+    pub fn read_slots(&self) -> impl Iterator<Item = &usize> + Clone {
+        self.input_slots
+            .iter()
+            .chain(&self.int_input_slots)
+            .chain(&self.bool_input_slots)
+    }
+
+    /// The bus slots its outputs write, of every type.
+    pub fn written_slots(&self) -> impl Iterator<Item = &usize> + Clone {
+        self.output_slots
+            .iter()
+            .chain(&self.int_slots)
+            .chain(&self.bool_slots)
     }
 }
 
@@ -231,7 +282,8 @@ impl Plan {
         }
         let (iname, vname) = split_name(full)?;
         let ii = self.instances.iter().position(|i| i.name == iname)?;
-        let v = self.model_description(ii).variable(vname)?;
+        let md = self.model_description(ii);
+        let v = md.variable(vname)?;
         if v.causality != Causality::Output || kind_of(&v.ty) == Kind::String {
             return None;
         }
@@ -240,7 +292,7 @@ impl Plan {
             vr: v.value_reference,
             kind: kind_of(&v.ty),
             name: full.to_string(),
-            unit: v.unit().map(str::to_string),
+            unit: md.unit_of(v).map(str::to_string),
             causality: v.causality,
         };
         Some(register_read(
@@ -299,10 +351,15 @@ fn register_read(
             ip.output_vrs.push(v.vr);
             ip.output_slots.push(s);
         }
-        _ => {
+        Kind::Integer => {
             ip.int_vrs.push(v.vr);
             ip.int_slots.push(s);
         }
+        Kind::Boolean => {
+            ip.bool_vrs.push(v.vr);
+            ip.bool_slots.push(s);
+        }
+        Kind::String => unreachable!("String outputs are refused before they get a bus slot"),
     }
     s
 }
@@ -421,18 +478,8 @@ impl<'f> Resolver<'f> {
                 ));
             };
             self.index.insert(name.clone(), self.instances.len());
-            self.instances.push(InstancePlan {
-                name,
-                fmu: fi,
-                decimation: inst.decimation as u64,
-                parameters: Vec::new(),
-                input_vrs: Vec::new(),
-                input_slots: Vec::new(),
-                output_vrs: Vec::new(),
-                output_slots: Vec::new(),
-                int_vrs: Vec::new(),
-                int_slots: Vec::new(),
-            });
+            self.instances
+                .push(InstancePlan::new(name, fi, inst.decimation as u64));
         }
         Ok(())
     }
@@ -462,32 +509,38 @@ impl<'f> Resolver<'f> {
             vr: v.value_reference,
             kind: kind_of(&v.ty),
             name: full.to_string(),
-            unit: v.unit().map(str::to_string),
+            // The variable's unit, else its declared type's.
+            unit: md.unit_of(v).map(str::to_string),
             causality: v.causality,
         })
     }
 
-    /// Parameters and start values of every instance.
+    /// `value` checked for the resolved variable `v` at `moment` ([`values::check`]) and
+    /// converted to its type; an error at `offset` otherwise.
+    fn checked(
+        &self,
+        v: &VarRef,
+        value: &Value,
+        moment: Moment,
+        offset: usize,
+    ) -> Result<Value, PlanError> {
+        let md = self.fmus[self.instances[v.instance].fmu]
+            .1
+            .model_description();
+        let scalar = split_name(&v.name)
+            .and_then(|(_, vname)| md.variable(vname))
+            .expect("a resolved variable is in its model description");
+        values::check(md, scalar, &v.name, value, moment).map_err(|m| self.error(offset, m))
+    }
+
+    /// Parameters and start values of every instance, checked and in their variables' types.
     fn parameters(&mut self) -> Result<(), PlanError> {
         for (k, inst) in self.file.scenario.instance.iter().enumerate() {
             for (vname, val) in &inst.parameters {
                 let full = format!("{}.{vname}", inst.name.get_ref());
                 let v = self.lookup(&full, val.span().start)?;
-                if matches!(
-                    v.causality,
-                    Causality::Output | Causality::CalculatedParameter | Causality::Independent
-                ) {
-                    return Err(self.error(
-                        val.span().start,
-                        format!(
-                            "'{full}' is {:?}: only parameters and inputs can be set",
-                            v.causality
-                        ),
-                    ));
-                }
-                self.instances[k]
-                    .parameters
-                    .push((v, val.get_ref().clone()));
+                let typed = self.checked(&v, val.get_ref(), Moment::Start, val.span().start)?;
+                self.instances[k].parameters.push((v, typed));
             }
         }
         Ok(())
@@ -511,8 +564,9 @@ impl<'f> Resolver<'f> {
         Ok(())
     }
 
-    /// One connection `f` -> `t`: an output to an input of another instance, both Real, the
-    /// input connected once.
+    /// One connection `f` -> `t`: an output to an input of another instance, of the same type
+    /// (Integer and Enumeration alike), or an Integer, Enumeration or Boolean output to a Real
+    /// input with `convert = "to_real"`; the input connected once.
     fn connect(&mut self, c: &ConnectionSection, f: &str, t: &str) -> Result<(), PlanError> {
         let (at_from, at_to) = (c.from.span().start, c.to.span().start);
         let src = self.lookup(f, at_from)?;
@@ -535,11 +589,40 @@ impl<'f> Resolver<'f> {
                 ),
             ));
         }
-        if src.kind != Kind::Real || dst.kind != Kind::Real {
-            return Err(self.error(
-                at_from,
-                format!("connection '{f}' -> '{t}': only Real variables can be connected"),
-            ));
+        let to_real = c
+            .convert
+            .as_ref()
+            .map(|v| (v.get_ref().as_str(), v.span().start));
+        match (src.kind, dst.kind, to_real) {
+            (Kind::String, _, _) | (_, Kind::String, _) => {
+                return Err(self.error(
+                    at_from,
+                    format!(
+                        "connection '{f}' -> '{t}': String variables cannot be connected (only recorded)"
+                    ),
+                ));
+            }
+            (a, b, None) if a == b => {}
+            (Kind::Integer | Kind::Boolean, Kind::Real, Some(("to_real", _))) => {}
+            (a, b, Some((word, at))) if word != "to_real" || a == b || b != Kind::Real => {
+                return Err(self.error(
+                    at,
+                    format!(
+                        "connection '{f}' -> '{t}': convert = \"{word}\" does not apply to {a:?} -> {b:?} (the only conversion is \"to_real\", from an Integer, Enumeration or Boolean output to a Real input)"
+                    ),
+                ));
+            }
+            (a, b, _) => {
+                let hint = if matches!(a, Kind::Integer | Kind::Boolean) && b == Kind::Real {
+                    " (add convert = \"to_real\" to feed it to a Real input)"
+                } else {
+                    ""
+                };
+                return Err(self.error(
+                    at_from,
+                    format!("connection '{f}' -> '{t}': {a:?} output to {b:?} input{hint}"),
+                ));
+            }
         }
         if src.instance == dst.instance {
             return Err(self.error(
@@ -554,8 +637,22 @@ impl<'f> Resolver<'f> {
             ));
         }
         let s = self.read(&src);
-        self.instances[dst.instance].input_vrs.push(dst.vr);
-        self.instances[dst.instance].input_slots.push(s);
+        let ip = &mut self.instances[dst.instance];
+        match dst.kind {
+            Kind::Real => {
+                ip.input_vrs.push(dst.vr);
+                ip.input_slots.push(s);
+            }
+            Kind::Integer => {
+                ip.int_input_vrs.push(dst.vr);
+                ip.int_input_slots.push(s);
+            }
+            Kind::Boolean => {
+                ip.bool_input_vrs.push(dst.vr);
+                ip.bool_input_slots.push(s);
+            }
+            Kind::String => unreachable!("refused above"),
+        }
         self.vars.insert(src.name.clone(), src);
         self.vars.insert(dst.name.clone(), dst);
         Ok(())
@@ -596,15 +693,7 @@ impl<'f> Resolver<'f> {
         for (name, val) in &e.set {
             let at = val.span().start;
             let v = self.lookup(name, at)?;
-            if v.causality != Causality::Input && v.causality != Causality::Parameter {
-                return Err(self.error(
-                    at,
-                    format!(
-                        "event sets '{name}', which is {:?} (need an input or a tunable parameter)",
-                        v.causality
-                    ),
-                ));
-            }
+            let typed = self.checked(&v, val.get_ref(), Moment::Event, at)?;
             if self.connected.contains_key(name) {
                 return Err(self.error(
                     at,
@@ -613,7 +702,7 @@ impl<'f> Resolver<'f> {
                     ),
                 ));
             }
-            sets.push((v, val.get_ref().clone()));
+            sets.push((v, typed));
         }
         Ok((k as u64, sets))
     }

@@ -54,6 +54,11 @@ pub trait Slave: Send {
     /// # Errors
     /// The slave refused.
     fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), Stop>;
+    /// `fmi2GetBoolean`.
+    ///
+    /// # Errors
+    /// The slave refused.
+    fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<(), Stop>;
     /// `fmi2DoStep` from `t` over `h`.
     ///
     /// # Errors
@@ -64,6 +69,11 @@ pub trait Slave: Send {
     /// # Errors
     /// The slave refused.
     fn terminate(&mut self) -> Result<(), Stop>;
+    /// After `do_step` returned Discard: `Some(the last successful time)` when the slave asks
+    /// to end the simulation, `None` when it does not or cannot say (FMI 2.0 §4.2.3).
+    fn terminated(&mut self) -> Option<f64> {
+        None
+    }
 }
 
 /// What a scenario's `[[fmu]]` stands for: a model description to resolve names against, and
@@ -118,26 +128,43 @@ impl Slave for fmi2_host::Instance {
     fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), Stop> {
         fmi2_host::Instance::get_integer(self, vrs, out).map(drop)
     }
+    fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<(), Stop> {
+        fmi2_host::Instance::get_boolean(self, vrs, out).map(drop)
+    }
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), Stop> {
         fmi2_host::Instance::do_step(self, t, h).map(drop)
     }
     fn terminate(&mut self) -> Result<(), Stop> {
         fmi2_host::Instance::terminate(self).map(drop)
     }
+    fn terminated(&mut self) -> Option<f64> {
+        if !fmi2_host::Instance::terminated(self).ok()? {
+            return None;
+        }
+        // A slave that cannot say when its last step ended: NaN, and the master uses the start
+        // of the failed step.
+        Some(self.last_successful_time().unwrap_or(f64::NAN))
+    }
 }
 
-/// Sets one parameter, start value or event value, converted to the variable's type.
+/// Sets one parameter, start value or event value, already checked and converted to the
+/// variable's type when the plan was resolved ([`super::values::check`]).
 ///
 /// # Errors
 /// The slave refused.
+///
+/// # Panics
+/// When the value's type is not the variable's (a plan resolved elsewhere than
+/// [`super::Plan::resolve_with`]).
 pub fn set_value(slave: &mut dyn Slave, v: &VarRef, val: &Value) -> Result<(), Stop> {
-    match v.kind {
-        Kind::Real => slave.set_real(&[v.vr], &[val.as_f64()]),
-        Kind::Integer => slave.set_integer(&[v.vr], &[val.as_f64() as i32]),
-        Kind::Boolean => slave.set_boolean(&[v.vr], &[val.as_f64() != 0.0]),
-        Kind::String => match val {
-            Value::Str(s) => slave.set_string(&[v.vr], &[s.as_str()]),
-            other => slave.set_string(&[v.vr], &[format!("{}", other.as_f64()).as_str()]),
-        },
+    match (v.kind, val) {
+        (Kind::Real, Value::Real(x)) => slave.set_real(&[v.vr], &[*x]),
+        (Kind::Integer, Value::Int(i)) => slave.set_integer(
+            &[v.vr],
+            &[i32::try_from(*i).expect("checked when the plan was resolved")],
+        ),
+        (Kind::Boolean, Value::Bool(b)) => slave.set_boolean(&[v.vr], &[*b]),
+        (Kind::String, Value::Str(s)) => slave.set_string(&[v.vr], &[s.as_str()]),
+        (kind, other) => panic!("'{}': a {other:?} for a {kind:?} variable", v.name),
     }
 }

@@ -17,6 +17,12 @@ const MOCK_XML: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
     <ScalarVariable name="fail_at" valueReference="3" causality="parameter" variability="fixed" initial="exact"><Real start="1e300"/></ScalarVariable>
     <ScalarVariable name="y" valueReference="4" causality="output" variability="continuous"><Real unit="m"/></ScalarVariable>
     <ScalarVariable name="steps" valueReference="5" causality="output" variability="discrete"><Integer/></ScalarVariable>
+    <ScalarVariable name="odd" valueReference="6" causality="output" variability="discrete"><Boolean/></ScalarVariable>
+    <ScalarVariable name="n_in" valueReference="7" causality="input" variability="discrete"><Integer start="0"/></ScalarVariable>
+    <ScalarVariable name="b_in" valueReference="8" causality="input" variability="discrete"><Boolean start="false"/></ScalarVariable>
+    <ScalarVariable name="label" valueReference="9" causality="output" variability="discrete"><String/></ScalarVariable>
+    <ScalarVariable name="discard_at" valueReference="10" causality="parameter" variability="fixed" initial="exact"><Real start="1e300"/></ScalarVariable>
+    <ScalarVariable name="discard_terminates" valueReference="11" causality="parameter" variability="fixed" initial="exact"><Real start="1"/></ScalarVariable>
   </ModelVariables>
   <ModelStructure/>
 </fmiModelDescription>
@@ -25,14 +31,20 @@ const MOCK_XML: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
 /// Calls seen by the mocks: (instance, t, h) of every `do_step`.
 type StepLog = Arc<Mutex<Vec<(String, f64, f64)>>>;
 
-/// `y = k * steps + u + offset`, evaluated at each step with the input last set; refuses
-/// `fmi2DoStep` from `t >= fail_at`.
+/// `y = k * steps + u + offset + 100 n_in + 1000 b_in`, evaluated at each step with the inputs
+/// last set; `odd` is whether `steps` is odd; refuses `fmi2DoStep` from `t >= fail_at`.
 struct MockSlave {
     name: String,
+    n_in: i32,
+    b_in: bool,
     u: f64,
     offset: f64,
     k: f64,
     fail_at: f64,
+    discard_at: f64,
+    discard_terminates: f64,
+    /// Start of the step that returned Discard.
+    discarded_from: f64,
     steps: i32,
     y: f64,
     log: StepLog,
@@ -40,7 +52,11 @@ struct MockSlave {
 
 impl MockSlave {
     fn evaluate(&mut self) {
-        self.y = self.k * f64::from(self.steps) + self.u + self.offset;
+        self.y = self.k * f64::from(self.steps)
+            + self.u
+            + self.offset
+            + 100.0 * f64::from(self.n_in)
+            + 1000.0 * f64::from(u8::from(self.b_in));
     }
 }
 
@@ -62,16 +78,22 @@ impl Slave for MockSlave {
                 1 => self.offset = *v,
                 2 => self.k = *v,
                 3 => self.fail_at = *v,
+                10 => self.discard_at = *v,
+                11 => self.discard_terminates = *v,
                 _ => panic!("set_real of vr {vr}"),
             }
         }
         Ok(())
     }
-    fn set_integer(&mut self, _: &[u32], _: &[i32]) -> Result<(), Stop> {
-        unreachable!()
+    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), Stop> {
+        assert_eq!(vrs, [7], "only n_in is an Integer input");
+        self.n_in = values[0];
+        Ok(())
     }
-    fn set_boolean(&mut self, _: &[u32], _: &[bool]) -> Result<(), Stop> {
-        unreachable!()
+    fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<(), Stop> {
+        assert_eq!(vrs, [8], "only b_in is a Boolean input");
+        self.b_in = values[0];
+        Ok(())
     }
     fn set_string(&mut self, _: &[u32], _: &[&str]) -> Result<(), Stop> {
         unreachable!()
@@ -82,12 +104,26 @@ impl Slave for MockSlave {
         Ok(())
     }
     fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), Stop> {
-        assert_eq!(vrs, [5]);
+        assert_eq!(vrs, [5], "only steps is an Integer output");
         out[0] = self.steps;
+        Ok(())
+    }
+    fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<(), Stop> {
+        assert_eq!(vrs, [6], "only odd is a Boolean output");
+        out[0] = self.steps % 2 == 1;
         Ok(())
     }
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), Stop> {
         self.log.lock().unwrap().push((self.name.clone(), t, h));
+        if t >= self.discard_at {
+            self.discarded_from = t;
+            return Err(Stop {
+                status: Status::Discard,
+                function: "fmi2DoStep",
+                instance: self.name.clone(),
+                last_message: Some(format!("mock asks to stop at t = {t}")),
+            });
+        }
         if t >= self.fail_at {
             return Err(Stop {
                 status: Status::Error,
@@ -103,6 +139,10 @@ impl Slave for MockSlave {
     fn terminate(&mut self) -> Result<(), Stop> {
         Ok(())
     }
+    fn terminated(&mut self) -> Option<f64> {
+        // A quarter into the discarded step.
+        (self.discard_terminates != 0.0).then_some(self.discarded_from + 0.25)
+    }
 }
 
 struct MockModel {
@@ -117,10 +157,15 @@ impl Model for MockModel {
     fn instantiate(&self, name: &str, _log: LogSink) -> Result<Box<dyn Slave>, HostError> {
         Ok(Box::new(MockSlave {
             name: name.to_string(),
+            n_in: 0,
+            b_in: false,
             u: 0.0,
             offset: 0.0,
             k: 0.0,
             fail_at: 1e300,
+            discard_at: 1e300,
+            discard_terminates: 1.0,
+            discarded_from: f64::NAN,
             steps: 0,
             y: 0.0,
             log: self.log.clone(),
@@ -179,7 +224,7 @@ variables = ["a.y", "b.y", "b.steps"]
 struct Outcome {
     plan: Plan,
     rows: Rows,
-    result: Result<(u64, f64), RunError>,
+    result: Result<Finished, RunError>,
     log: StepLog,
 }
 
@@ -341,7 +386,7 @@ fn observers_see_every_row_at_its_time() {
         "start_time = 0.5\nstop_time = 3.0\nstep = 0.25",
         "",
     ));
-    assert_eq!(o.result.as_ref().unwrap().0, 10);
+    assert_eq!(o.result.as_ref().unwrap().ticks, 10);
     let seen: Vec<(u64, f64)> = o.rows.rows.iter().map(|r| (r.0, r.1)).collect();
     let want: Vec<(u64, f64)> = (0..=10).map(|k| (k, 0.5 + k as f64 * 0.25)).collect();
     assert_eq!(seen, want);
@@ -432,4 +477,139 @@ fn gauss_seidel_steps_independent_neighbours_together_with_the_same_rows() {
         w.contains("2 threads have nothing to do in parallel"),
         "{w}"
     );
+}
+
+/// Boolean outputs are read with `fmi2GetBoolean` (the mock's `fmi2GetInteger` refuses them);
+/// Integer and Boolean outputs feed inputs of their own type through `fmi2SetInteger` and
+/// `fmi2SetBoolean`, and a Real input with `convert = "to_real"`.
+#[test]
+fn every_type_is_read_and_set_with_its_own_function() {
+    let text = r#"[run]
+stop_time = 3.0
+step = 1.0
+
+[[fmu]]
+name = "mock"
+path = "mock.fmu"
+
+[[instance]]
+name = "a"
+fmu = "mock"
+
+[[instance]]
+name = "b"
+fmu = "mock"
+
+[[connection]]
+from = "a.steps"
+to = "b.n_in"
+
+[[connection]]
+from = "a.odd"
+to = "b.b_in"
+
+[[connection]]
+from = "a.odd"
+to = "b.u"
+convert = "to_real"
+
+[record]
+variables = ["a.steps", "a.odd", "b.y"]
+"#;
+    let o = simulate(text);
+    o.result.as_ref().unwrap();
+    assert_eq!(o.column("a.odd"), [0.0, 1.0, 0.0, 1.0]);
+    // b.y = 100 n_in + 1000 b_in + u, with Jacobi's one-step lag: a's outputs of the tick before.
+    assert_eq!(o.column("b.y"), [0.0, 0.0, 1101.0, 200.0]);
+}
+
+#[test]
+fn connections_of_different_types_need_a_conversion_and_strings_none() {
+    let base = |from: &str, to: &str, extra: &str| {
+        format!(
+            "[run]\nstop_time = 1.0\nstep = 1.0\n\n[[fmu]]\nname = \"mock\"\npath = \"mock.fmu\"\n\n[[instance]]\nname = \"a\"\nfmu = \"mock\"\n\n[[instance]]\nname = \"b\"\nfmu = \"mock\"\n\n[[connection]]\nfrom = \"{from}\"\nto = \"{to}\"\n{extra}"
+        )
+    };
+    for (from, to, extra, expected) in [
+        ("a.steps", "b.u", "", "add convert = \"to_real\""),
+        ("a.y", "b.n_in", "", "Real output to Integer input"),
+        (
+            "a.y",
+            "b.u",
+            "convert = \"to_real\"\n",
+            "does not apply to Real -> Real",
+        ),
+        (
+            "a.steps",
+            "b.u",
+            "convert = \"to_int\"\n",
+            "the only conversion is \"to_real\"",
+        ),
+        ("a.label", "b.u", "", "String variables cannot be connected"),
+    ] {
+        let e = simulate_with(&base(from, to, extra), MOCK_XML)
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(e.contains(expected), "{from} -> {to}: {e}");
+        assert!(e.starts_with("mock.toml:"), "{e}");
+    }
+}
+
+#[test]
+fn scenario_values_are_checked_when_the_plan_is_resolved() {
+    for (params, expected) in [
+        ("k = \"abc\"", "is a Real, give a number"),
+        ("y = 1.0", "output with initial = \"calculated\""),
+        ("n_in = 2.5", "give a whole number"),
+        ("b_in = 2", "is a Boolean"),
+    ] {
+        let text = scenario(
+            "stop_time = 1.0\nstep = 1.0",
+            &format!("parameters = {{ {params} }}"),
+        );
+        let e = simulate_with(&text, MOCK_XML).err().unwrap().to_string();
+        assert!(e.contains(expected), "{params}: {e}");
+        assert!(e.contains("mock.toml:"), "{e}");
+    }
+    // An event may set a tunable parameter, not a fixed one.
+    let text = scenario("stop_time = 2.0\nstep = 1.0", "")
+        + "\n[[event]]\ntime = 1.0\nset = { \"b.k\" = 2.0 }\n";
+    let e = simulate_with(&text, MOCK_XML).err().unwrap().to_string();
+    assert!(
+        e.contains("a fixed parameter is set before initialisation"),
+        "{e}"
+    );
+    let text = scenario("stop_time = 2.0\nstep = 1.0", "")
+        + "\n[[event]]\ntime = 1.0\nset = { \"b.offset\" = 2.0 }\n";
+    simulate_with(&text, MOCK_XML).unwrap().result.unwrap();
+}
+
+/// A Discard with fmi2Terminated ends the run cleanly, with a last row at the slave's last
+/// successful time; without it the run fails, saying why.
+#[test]
+fn a_discard_ends_the_run_when_the_slave_asks_to_terminate() {
+    let text = scenario(
+        "stop_time = 5.0\nstep = 1.0",
+        "parameters = { discard_at = 2.0 }",
+    );
+    let o = simulate(&text);
+    let f = o.result.as_ref().unwrap();
+    assert_eq!((f.ticks, f.end_time), (2, 2.25));
+    let (by, message) = f.terminated_by.clone().unwrap();
+    assert_eq!(by, "b");
+    assert!(message.contains("mock asks to stop at t = 2"), "{message}");
+    let times: Vec<f64> = o.rows.rows.iter().map(|r| r.1).collect();
+    assert_eq!(times, [0.0, 1.0, 2.0, 2.25]);
+    assert_eq!(o.rows.finished, Some((2.25, true)));
+
+    let text = scenario(
+        "stop_time = 5.0\nstep = 1.0",
+        "parameters = { discard_at = 2.0, discard_terminates = 0.0 }",
+    );
+    let o = simulate(&text);
+    let e = o.result.err().unwrap().to_string();
+    assert!(e.contains("did not ask to terminate"), "{e}");
+    assert!(e.contains("at t = 2 s"), "{e}");
+    assert_eq!(o.rows.finished, Some((2.0, false)));
 }

@@ -199,3 +199,83 @@ pub struct Unknown {
     )]
     pub dependencies_kind: Option<Vec<String>>,
 }
+
+/// `<SimpleType>` of `<TypeDefinitions>`: a named type whose attributes a variable with
+/// `declaredType` inherits unless it gives them itself (FMI 2.0 §2.2.3).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+pub struct SimpleType {
+    /// `name` (what `declaredType` refers to).
+    #[serde(rename = "@name")]
+    pub name: String,
+    /// `description`.
+    #[serde(rename = "@description", default)]
+    pub description: Option<String>,
+    /// The type element and its attributes.
+    #[serde(rename = "$value")]
+    pub ty: TypeDefinition,
+}
+
+/// The type element of a `<SimpleType>`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+pub enum TypeDefinition {
+    /// `<Real>`.
+    Real {
+        /// `quantity`.
+        #[serde(rename = "@quantity", default)]
+        quantity: Option<String>,
+        /// `unit`.
+        #[serde(rename = "@unit", default)]
+        unit: Option<String>,
+        /// `displayUnit`.
+        #[serde(rename = "@displayUnit", default)]
+        display_unit: Option<String>,
+        /// `min`.
+        #[serde(rename = "@min", default)]
+        min: Option<f64>,
+        /// `max`.
+        #[serde(rename = "@max", default)]
+        max: Option<f64>,
+        /// `nominal`.
+        #[serde(rename = "@nominal", default)]
+        nominal: Option<f64>,
+    },
+    /// `<Integer>`.
+    Integer {
+        /// `quantity`.
+        #[serde(rename = "@quantity", default)]
+        quantity: Option<String>,
+        /// `min`.
+        #[serde(rename = "@min", default)]
+        min: Option<i32>,
+        /// `max`.
+        #[serde(rename = "@max", default)]
+        max: Option<i32>,
+    },
+    /// `<Boolean>`.
+    Boolean {},
+    /// `<String>`.
+    String {},
+    /// `<Enumeration>` with its items.
+    Enumeration {
+        /// `quantity`.
+        #[serde(rename = "@quantity", default)]
+        quantity: Option<String>,
+        /// `<Item>`s.
+        #[serde(rename = "Item", default)]
+        items: Vec<EnumerationItem>,
+    },
+}
+
+/// `<Item>` of an enumeration type.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+pub struct EnumerationItem {
+    /// `name`.
+    #[serde(rename = "@name")]
+    pub name: String,
+    /// `value`.
+    #[serde(rename = "@value")]
+    pub value: i32,
+    /// `description`.
+    #[serde(rename = "@description", default)]
+    pub description: Option<String>,
+}

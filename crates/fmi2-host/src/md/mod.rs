@@ -1,8 +1,10 @@
 //! `modelDescription.xml` of an FMI 2.0 FMU, parsed with quick-xml's serde support.
 //!
 //! Only what a Co-Simulation master needs is modelled; unknown elements and attributes
-//! (`ModelExchange`, `TypeDefinitions`, `VendorAnnotations`, tool-specific extensions) are
-//! ignored. Attribute defaults follow the FMI 2.0 schema: `causality="local"`,
+//! (`ModelExchange`, `VendorAnnotations`, tool-specific extensions) are ignored.
+//! `TypeDefinitions` are read, and a variable's effective unit, range and enumeration items
+//! resolve its `declaredType` ([`ModelDescription::unit_of`], [`ModelDescription::range_of`],
+//! [`ModelDescription::items_of`]). Attribute defaults follow the FMI 2.0 schema: `causality="local"`,
 //! `variability="continuous"`, every `CoSimulation` capability flag `false`. XSD booleans may be
 //! written `true`/`false` or `1`/`0`.
 //!
@@ -195,6 +197,13 @@ pub struct ModelDescription {
         deserialize_with = "de_unit_definitions"
     )]
     pub unit_definitions: Vec<Unit>,
+    /// `<TypeDefinitions>`.
+    #[serde(
+        rename = "TypeDefinitions",
+        default,
+        deserialize_with = "de_type_definitions"
+    )]
+    pub type_definitions: Vec<SimpleType>,
     /// `<LogCategories>`.
     #[serde(
         rename = "LogCategories",
@@ -268,6 +277,66 @@ impl ModelDescription {
     pub fn unit_definition(&self, name: &str) -> Option<&Unit> {
         self.unit_definitions.iter().find(|u| u.name == name)
     }
+
+    /// The type definition called `name`.
+    pub fn simple_type(&self, name: &str) -> Option<&SimpleType> {
+        self.type_definitions.iter().find(|t| t.name == name)
+    }
+
+    /// The `declaredType` of `v`, resolved (`None`: none, or not defined).
+    pub fn declared_type_of(&self, v: &ScalarVariable) -> Option<&TypeDefinition> {
+        let name = match &v.ty {
+            VariableType::Real { declared_type, .. }
+            | VariableType::Integer { declared_type, .. }
+            | VariableType::Boolean { declared_type, .. }
+            | VariableType::String { declared_type, .. }
+            | VariableType::Enumeration { declared_type, .. } => declared_type.as_deref()?,
+        };
+        self.simple_type(name).map(|t| &t.ty)
+    }
+
+    /// The unit of a Real variable: its own, else its declared type's.
+    pub fn unit_of<'a>(&'a self, v: &'a ScalarVariable) -> Option<&'a str> {
+        v.unit().or_else(|| match self.declared_type_of(v)? {
+            TypeDefinition::Real { unit, .. } => unit.as_deref(),
+            _ => None,
+        })
+    }
+
+    /// The `[min, max]` of a Real, Integer or Enumeration variable: its own attributes, else its
+    /// declared type's, else for an enumeration the range of its items (`None` where unbounded).
+    pub fn range_of(&self, v: &ScalarVariable) -> (Option<f64>, Option<f64>) {
+        let declared = self.declared_type_of(v);
+        let (tmin, tmax) = match declared {
+            Some(TypeDefinition::Real { min, max, .. }) => (*min, *max),
+            Some(TypeDefinition::Integer { min, max, .. }) => {
+                (min.map(f64::from), max.map(f64::from))
+            }
+            Some(TypeDefinition::Enumeration { items, .. }) => (
+                items.iter().map(|i| f64::from(i.value)).reduce(f64::min),
+                items.iter().map(|i| f64::from(i.value)).reduce(f64::max),
+            ),
+            _ => (None, None),
+        };
+        let (own_min, own_max) = match &v.ty {
+            VariableType::Real { min, max, .. } => (*min, *max),
+            VariableType::Integer { min, max, .. } | VariableType::Enumeration { min, max, .. } => {
+                (min.map(f64::from), max.map(f64::from))
+            }
+            _ => (None, None),
+        };
+        (own_min.or(tmin), own_max.or(tmax))
+    }
+
+    /// The items of an Enumeration variable's declared type (empty for other variables).
+    pub fn items_of(&self, v: &ScalarVariable) -> &[EnumerationItem] {
+        match (&v.ty, self.declared_type_of(v)) {
+            (VariableType::Enumeration { .. }, Some(TypeDefinition::Enumeration { items, .. })) => {
+                items
+            }
+            _ => &[],
+        }
+    }
 }
 
 // Wrappers of repeated children.
@@ -276,6 +345,12 @@ impl ModelDescription {
 struct UnitList {
     #[serde(rename = "Unit", default)]
     items: Vec<Unit>,
+}
+
+#[derive(Deserialize)]
+struct TypeList {
+    #[serde(rename = "SimpleType", default)]
+    items: Vec<SimpleType>,
 }
 
 #[derive(Deserialize)]
@@ -298,6 +373,10 @@ struct UnknownList {
 
 fn de_unit_definitions<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<Unit>, D::Error> {
     UnitList::deserialize(d).map(|l| l.items)
+}
+
+fn de_type_definitions<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<SimpleType>, D::Error> {
+    TypeList::deserialize(d).map(|l| l.items)
 }
 
 fn de_log_categories<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<LogCategory>, D::Error> {

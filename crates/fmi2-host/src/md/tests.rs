@@ -10,7 +10,13 @@ const XML: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
     <Unit name="s"><BaseUnit s="1"/></Unit>
     <Unit name="W"><BaseUnit kg="1" m="2" s="-3"/><DisplayUnit name="MW" factor="1e-6"/></Unit>
   </UnitDefinitions>
-  <TypeDefinitions><SimpleType name="Power"><Real unit="W"/></SimpleType></TypeDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="Power"><Real unit="W" min="0" max="1e7"/></SimpleType>
+    <SimpleType name="Mode" description="operating mode"><Enumeration><Item name="off" value="1"/><Item name="idle" value="2"/><Item name="run" value="4" description="producing"/></Enumeration></SimpleType>
+    <SimpleType name="Count"><Integer min="0"/></SimpleType>
+    <SimpleType name="Flag"><Boolean/></SimpleType>
+    <SimpleType name="Text"><String/></SimpleType>
+  </TypeDefinitions>
   <LogCategories><Category name="logAll" description="everything"/><Category name="logStatusError"/></LogCategories>
   <DefaultExperiment startTime="0" stopTime="5" stepSize="0.01"/>
   <VendorAnnotations><Tool name="x"><Anything a="b"><Deeper/></Anything></Tool></VendorAnnotations>
@@ -33,6 +39,7 @@ const XML: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
     <ScalarVariable name="mode" valueReference="6" causality="parameter" variability="fixed"><Enumeration declaredType="Mode" start="2"/></ScalarVariable>
     <ScalarVariable name="internal" valueReference="7"><Annotations/><Real/><VendorExtension x="1"><Deep/></VendorExtension></ScalarVariable>
     <ScalarVariable name="flag" valueReference="8" causality="output" variability="discrete"><Boolean/></ScalarVariable>
+    <ScalarVariable name="p" valueReference="9"><Real declaredType="Power" max="5e6"/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs><Unknown index="2" dependencies=""/><Unknown index="9" dependencies="1 3" dependenciesKind="dependent fixed"/></Outputs>
@@ -71,7 +78,7 @@ fn parses_a_full_document() {
     assert_eq!(de.stop_time, Some(5.0));
     assert_eq!(de.step_size, Some(0.01));
     assert_eq!(de.tolerance, None);
-    assert_eq!(md.model_variables.len(), 9);
+    assert_eq!(md.model_variables.len(), 10);
 }
 
 #[test]
@@ -114,7 +121,36 @@ fn variables_types_defaults_and_annotations() {
     assert!(md.variable("nope").is_none());
     assert_eq!(md.variable_by_index(2).unwrap().name, "y");
     assert!(md.variable_by_index(0).is_none());
-    assert!(md.variable_by_index(10).is_none());
+    assert!(md.variable_by_index(11).is_none());
+}
+
+#[test]
+fn declared_types_give_units_ranges_and_items() {
+    let md = parse(XML).unwrap();
+    assert_eq!(md.type_definitions.len(), 5);
+    let p = md.variable("p").unwrap();
+    // The unit comes from the type; the variable's own max overrides the type's.
+    assert_eq!(p.unit(), None);
+    assert_eq!(md.unit_of(p), Some("W"));
+    assert_eq!(md.range_of(p), (Some(0.0), Some(5e6)));
+    let mode = md.variable("mode").unwrap();
+    let items: Vec<(&str, i32)> = md
+        .items_of(mode)
+        .iter()
+        .map(|i| (i.name.as_str(), i.value))
+        .collect();
+    assert_eq!(items, [("off", 1), ("idle", 2), ("run", 4)]);
+    assert_eq!(md.range_of(mode), (Some(1.0), Some(4.0)));
+    assert_eq!(
+        md.simple_type("Mode").unwrap().description.as_deref(),
+        Some("operating mode")
+    );
+    let k = md.variable("k").unwrap();
+    assert_eq!(md.range_of(k), (Some(-10.0), Some(10.0)));
+    assert!(md.items_of(k).is_empty());
+    // Own unit wins; a Real without either has none.
+    assert_eq!(md.unit_of(md.variable("y").unwrap()), Some("W"));
+    assert_eq!(md.unit_of(md.variable("internal").unwrap()), None);
 }
 
 #[test]

@@ -225,6 +225,30 @@ impl ScalarVariable {
         }
     }
 
+    /// `initial`, or the default the FMI 2.0 table gives for the causality and variability.
+    pub fn effective_initial(&self) -> Option<Initial> {
+        self.initial
+            .or_else(|| Initial::default_for(self.causality, self.variability))
+    }
+
+    /// Whether a master may set the variable before `fmi2ExitInitializationMode` (FMI 2.0
+    /// §4.2.4: an input, or a non-constant variable with `initial` exact or approx).
+    pub fn settable_at_start(&self) -> bool {
+        self.causality == Causality::Input
+            || (self.variability != Variability::Constant
+                && matches!(
+                    self.effective_initial(),
+                    Some(Initial::Exact | Initial::Approx)
+                ))
+    }
+
+    /// Whether a master may set the variable between steps (FMI 2.0 §4.2.4, slave state
+    /// stepComplete: an input, or a tunable parameter).
+    pub fn settable_between_steps(&self) -> bool {
+        self.causality == Causality::Input
+            || (self.causality == Causality::Parameter && self.variability == Variability::Tunable)
+    }
+
     /// True for a Real variable.
     pub fn is_real(&self) -> bool {
         matches!(self.ty, VariableType::Real { .. })

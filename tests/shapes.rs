@@ -1,0 +1,290 @@
+//! The master against FMUs of another exporter: `tests/shapes/shapes.c`, a hand-written C FMU
+//! with Real, Integer, Boolean, String and Enumeration variables, a declared-type unit, and a
+//! slave that ends the run with fmi2Discard and fmi2Terminated; and `sink`, the same binary
+//! described with no outputs. The test compiles it with the system C compiler (`cc`, or `$CC`)
+//! and packages both FMUs in a temporary folder.
+
+mod common;
+
+use common::{orchestrator, root};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Compiles `shapes.c` and writes `shapes.fmu` and `sink.fmu` into `dir`.
+fn build_fmus(dir: &Path) -> (PathBuf, PathBuf) {
+    let so = dir.join("shapes.so");
+    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".to_string());
+    let out = std::process::Command::new(&cc)
+        .args([
+            "-std=c99", "-Wall", "-Wextra", "-Werror", "-O2", "-shared", "-fPIC",
+        ])
+        .arg("-fvisibility=hidden")
+        .arg("-o")
+        .arg(&so)
+        .arg(root().join("tests/shapes/shapes.c"))
+        .output()
+        .unwrap_or_else(|e| panic!("{cc} (the C compiler, or set CC): {e}"));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let binary = std::fs::read(&so).unwrap();
+    let package = |name: &str| {
+        let xml = std::fs::read(root().join(format!("tests/shapes/{name}.xml"))).unwrap();
+        let path = dir.join(format!("{name}.fmu"));
+        let mut zip = zip::ZipWriter::new(std::fs::File::create(&path).unwrap());
+        let options = zip::write::SimpleFileOptions::default();
+        zip.start_file("modelDescription.xml", options).unwrap();
+        zip.write_all(&xml).unwrap();
+        zip.start_file(
+            "binaries/linux64/shapes.so",
+            options.unix_permissions(0o755),
+        )
+        .unwrap();
+        zip.write_all(&binary).unwrap();
+        zip.finish().unwrap();
+        path
+    };
+    (package("shapes"), package("sink"))
+}
+
+/// A scenario of two `shapes` instances (`a` feeds `b`: Integer, Boolean and Real connections)
+/// and a `sink` fed through `convert = "to_real"`; `a_params` and `b_params` are TOML inline
+/// table bodies.
+fn scenario(dir: &Path, a_params: &str, b_params: &str, extra: &str) -> PathBuf {
+    let text = format!(
+        r#"[run]
+stop_time = 5.0
+step = 1.0
+algorithm = "gauss_seidel"
+
+[[fmu]]
+name = "shapes"
+path = "{dir}/shapes.fmu"
+
+[[fmu]]
+name = "sink"
+path = "{dir}/sink.fmu"
+
+[[instance]]
+name = "a"
+fmu = "shapes"
+parameters = {{ {a_params} }}
+
+[[instance]]
+name = "b"
+fmu = "shapes"
+parameters = {{ {b_params} }}
+
+[[instance]]
+name = "c"
+fmu = "sink"
+
+[[connection]]
+from = "a.count"
+to = "b.n"
+
+[[connection]]
+from = "a.odd"
+to = "b.enable"
+
+[[connection]]
+from = "a.y"
+to = "b.u"
+
+[[connection]]
+from = "a.count"
+to = "c.u"
+convert = "to_real"
+
+[record]
+variables = ["a.y", "a.count", "a.odd", "a.mode_out", "b.y", "b.count"]
+{extra}"#,
+        dir = dir.display()
+    );
+    let path = dir.join("s.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn run(scenario: &Path, out: &Path) -> std::process::Output {
+    orchestrator()
+        .args(["run", "--quiet", "--out"])
+        .arg(out)
+        .arg(scenario)
+        .output()
+        .unwrap()
+}
+
+fn rows(out: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let mut r = csv::Reader::from_path(out.join("timeseries.csv")).unwrap();
+    let header = r.headers().unwrap().iter().map(str::to_string).collect();
+    let rows = r
+        .records()
+        .map(|x| x.unwrap().iter().map(str::to_string).collect())
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn every_type_moves_through_its_own_functions() {
+    let tmp = tempfile::tempdir().unwrap();
+    build_fmus(tmp.path());
+    let s = scenario(
+        tmp.path(),
+        r#"mode = "fast", tag = "x", gain = 2.0, u = 1.5"#,
+        "",
+        "",
+    );
+    let out = tmp.path().join("out");
+    let o = run(&s, &out);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (header, rows) = rows(&out);
+    // The unit of a.y comes from its declared type; a.odd is read with fmi2GetBoolean (the C
+    // FMU's fmi2GetInteger refuses it), a.mode_out shows the enumeration set by name.
+    assert_eq!(
+        header,
+        [
+            "time [s]",
+            "a.y [m/s]",
+            "a.count",
+            "a.odd",
+            "a.mode_out",
+            "b.y [m/s]",
+            "b.count"
+        ]
+    );
+    let col = |k: usize| rows.iter().map(|r| r[k].clone()).collect::<Vec<_>>();
+    assert_eq!(col(1), ["3", "3", "3", "3", "3", "3"]);
+    assert_eq!(col(2), ["0", "1", "2", "3", "4", "5"]);
+    assert_eq!(col(3), ["0", "1", "0", "1", "0", "1"]);
+    assert_eq!(col(4), ["2", "2", "2", "2", "2", "2"]);
+    // Gauss-Seidel: b sees a's outputs of the same tick, b.y = u + 100 n + 1000 enable.
+    assert_eq!(col(5)[1..], ["1103", "203", "1303", "403", "1503"]);
+}
+
+#[test]
+fn a_slave_that_asks_to_terminate_ends_the_run_cleanly() {
+    let tmp = tempfile::tempdir().unwrap();
+    build_fmus(tmp.path());
+    let s = scenario(tmp.path(), "", "stop_at = 2.5", "");
+    let out = tmp.path().join("out");
+    let o = orchestrator()
+        .args(["run", "--out"])
+        .arg(&out)
+        .arg(&s)
+        .output()
+        .unwrap();
+    let said = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        said.contains("ended at t = 2.5 s by instance 'b'") && said.contains("stop_at = 2.5"),
+        "{said}"
+    );
+    let (_, rows) = rows(&out);
+    let times: Vec<&str> = rows.iter().map(|r| r[0].as_str()).collect();
+    assert_eq!(times, ["0", "1", "2", "2.5"]);
+}
+
+#[test]
+fn values_are_checked_against_the_foreign_fmus_description() {
+    let tmp = tempfile::tempdir().unwrap();
+    build_fmus(tmp.path());
+    for (a, extra, expected) in [
+        (
+            r#"mode = "medium""#,
+            "",
+            "not an item of its enumeration (slow = 1, fast = 2)",
+        ),
+        ("mode = 3", "", "not an item"),
+        ("count = 1", "", "only inputs and variables with initial"),
+        ("gain = 20.0", "", "above its max 10"),
+        ("u = 200.0", "", "above its max 100"),
+        ("tag = 5", "", "is a String"),
+        ("n = 1.5", "", "give a whole number"),
+        (
+            "",
+            "\n[[event]]\ntime = 1.0\nset = { \"a.stop_at\" = 3.0 }\n",
+            "an event can set only inputs and tunable parameters",
+        ),
+    ] {
+        let s = scenario(tmp.path(), a, "", extra);
+        let o = run(&s, &tmp.path().join("bad"));
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{a}: {e}");
+        assert!(e.contains(expected) && e.contains("s.toml:"), "{a}: {e}");
+    }
+    // An event may set a tunable parameter of the foreign FMU.
+    let s = scenario(
+        tmp.path(),
+        "",
+        "",
+        "\n[[event]]\ntime = 2.0\nset = { \"a.gain\" = 3.0, \"a.u\" = 1.0 }\n",
+    );
+    let out = tmp.path().join("ok");
+    let o = run(&s, &out);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (_, rows) = rows(&out);
+    assert_eq!(rows[3][1], "3", "a.y = gain u after the event at 2 s");
+}
+
+#[test]
+fn inspect_shows_every_attribute_of_a_foreign_fmu() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (shapes, sink) = build_fmus(tmp.path());
+    let o = orchestrator().arg("inspect").arg(&shapes).output().unwrap();
+    let t = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for want in [
+        "Real (Speed)",
+        "m/s",
+        "Enumeration (Mode)",
+        "slow=1 fast=2",
+        "default experiment: start 0 s, stop 5 s, step 1 s",
+        "generated by hand-written C",
+    ] {
+        assert!(t.contains(want), "{want}: {t}");
+    }
+    let o = orchestrator()
+        .args(["inspect", "--json"])
+        .arg(&sink)
+        .output()
+        .unwrap();
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(j["variables"].as_array().unwrap().len(), 2);
+    assert!(
+        j["variables"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|v| v["causality"] != "output"),
+        "the sink has no outputs"
+    );
+}
+
+/// An fmi2Error mid-run stops the run with exit code 3, naming the instance, the function and
+/// the FMU's message, and leaves a CSV of complete rows.
+#[test]
+fn an_fmu_error_mid_run_leaves_a_complete_csv() {
+    let tmp = tempfile::tempdir().unwrap();
+    build_fmus(tmp.path());
+    let s = scenario(tmp.path(), "", "fail_at = 3.0", "");
+    let out = tmp.path().join("out");
+    let o = run(&s, &out);
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(3), "{e}");
+    assert!(
+        e.contains("at t = 3 s")
+            && e.contains("fmi2DoStep")
+            && e.contains("'b'")
+            && e.contains("failing as asked"),
+        "{e}"
+    );
+    let text = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    assert!(text.ends_with('\n'));
+    let (header, rows) = rows(&out);
+    assert!(rows.iter().all(|r| r.len() == header.len()));
+    let times: Vec<&str> = rows.iter().map(|r| r[0].as_str()).collect();
+    assert_eq!(times, ["0", "1", "2", "3"]);
+}
