@@ -369,3 +369,39 @@ fn the_command_delay_compensation_holds_the_speed_under_jacobi() {
         "{compensated} rpm"
     );
 }
+
+/// The plant's free stream from a CSV file (`wind.source = 2`, `[[input]]`): a ramp from 12 to
+/// 14 m/s over the first minute reaches `plant.wind.u`, interpolated at every step.
+#[test]
+fn the_plant_wind_comes_from_an_input_file() {
+    require_fmus();
+    let tmp = tmp();
+    std::fs::write(
+        tmp.path().join("wind.csv"),
+        "time [s],plant.wind_in.u [m/s],plant.wind_in.v [m/s]\n0,12,0\n60,14,0\n",
+    )
+    .unwrap();
+    let edits = [
+        ("stop_time = 3600.0", "stop_time = 120.0"),
+        ("\"wind.source\" = 3", "\"wind.source\" = 2"),
+        (
+            "[[connection]]\nfrom = \"plant.turbine[{i}].x\"",
+            "[[input]]\nfile = \"wind.csv\"\n\n[[connection]]\nfrom = \"plant.turbine[{i}].x\"",
+        ),
+    ];
+    let sc = variant(tmp.path(), "paper_1x3_static.toml", &edits, "filewind");
+    let out = tmp.path().join("filewind");
+    orchestrator::run_scenario(&sc, &out, None, quiet()).unwrap();
+    let series = Series::read(&out.join("timeseries.csv")).unwrap();
+    let u = series.column("plant.wind.u").unwrap();
+    let t = series.column("time").unwrap();
+    for (ti, ui) in t.iter().zip(u) {
+        // The plant's wind over a step is the input set at its start.
+        let expected = if *ti <= 60.0 {
+            12.0 + 2.0 * ti / 60.0
+        } else {
+            14.0
+        };
+        assert!((ui - expected).abs() < 0.04, "t = {ti}: {ui} vs {expected}");
+    }
+}

@@ -288,3 +288,48 @@ fn an_fmu_error_mid_run_leaves_a_complete_csv() {
     let times: Vec<&str> = rows.iter().map(|r| r[0].as_str()).collect();
     assert_eq!(times, ["0", "1", "2", "3"]);
 }
+
+/// `[[input]]` files drive inputs of any type: continuous Reals interpolated, the rest held;
+/// set at the start time before initialisation ends, then before every step.
+#[test]
+fn inputs_come_from_csv_files() {
+    let tmp = tempfile::tempdir().unwrap();
+    build_fmus(tmp.path());
+    std::fs::write(
+        tmp.path().join("in.csv"),
+        "time [s],a.u [m/s],a.n,a.enable\n0,0,0,false\n2.5,2.5,2,false\n3,3,2,true\n5,5,2,true\n",
+    )
+    .unwrap();
+    let s = scenario(tmp.path(), "", "", "\n[[input]]\nfile = \"in.csv\"\n");
+    let out = tmp.path().join("out");
+    let o = run(&s, &out);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (_, rows) = rows(&out);
+    // a.y = u + 100 n + 1000 enable with the inputs set at the start of the step that ends at
+    // the row's time (the start time's inputs at t = 0).
+    let y: Vec<&str> = rows.iter().map(|r| r[1].as_str()).collect();
+    assert_eq!(y, ["0", "0", "1", "2", "1203", "1204"]);
+
+    for (csv, expected) in [
+        ("time,b.n\n0,1\n", "the input is connected (from 'a.count')"),
+        (
+            "time,a.u [km/h]\n0,1\n",
+            "unit [km/h], but 'a.u' is in [m/s]",
+        ),
+        ("time,a.gain\n0,1\n", "not an input"),
+        ("time,a.u\n0,1\n1,x\n", "in.csv:3: column 'a.u'"),
+    ] {
+        std::fs::write(tmp.path().join("in.csv"), csv).unwrap();
+        let o = run(&s, &tmp.path().join("bad"));
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{csv}: {e}");
+        assert!(e.contains(expected), "{csv}: {e}");
+    }
+    std::fs::remove_file(tmp.path().join("in.csv")).unwrap();
+    let o = run(&s, &tmp.path().join("bad"));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        e.contains("input file") && e.contains("in.csv") && e.contains("s.toml:"),
+        "{e}"
+    );
+}

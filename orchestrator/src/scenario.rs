@@ -32,6 +32,10 @@
 //! to = "b.level"                     # Boolean output feeds a Real input only with
 //! convert = "to_real"                # convert = "to_real" (true is 1)
 //!
+//! [[input]]
+//! file = "wind.csv"         # time [s], then instance.variable [unit] columns (like fmpy's
+//!                           # --input-file: continuous Reals interpolated, the rest held)
+//!
 //! [[event]]
 //! time = 500.0              # s, applied before the step that starts at this time
 //! set = { "turbine_3.target_y" = 70.0 }
@@ -174,6 +178,15 @@ pub struct ConnectionSection {
     pub convert: Option<Spanned<String>>,
 }
 
+/// `[[input]]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InputSection {
+    /// A CSV file (relative to the scenario file): `time [s]`, then `instance.variable [unit]`
+    /// columns.
+    pub file: Spanned<String>,
+}
+
 /// `[[event]]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -218,6 +231,9 @@ pub struct Scenario {
     /// `[[event]]`.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub event: Vec<EventSection>,
+    /// `[[input]]`: inputs from CSV files ([`crate::master::inputs`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub input: Vec<InputSection>,
     /// `[record]`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub record: Option<RecordSection>,
@@ -373,7 +389,16 @@ impl ScenarioFile {
 
     /// The .fmu path of an `[[fmu]]` entry, relative to the scenario file.
     pub fn fmu_path(&self, f: &FmuSection) -> PathBuf {
-        let p = Path::new(f.path.get_ref());
+        self.relative(f.path.get_ref())
+    }
+
+    /// The path of an `[[input]]` file (relative to this file's folder unless absolute).
+    pub fn input_path(&self, i: &InputSection) -> PathBuf {
+        self.relative(i.file.get_ref())
+    }
+
+    fn relative(&self, path: &str) -> PathBuf {
+        let p = Path::new(path);
         if p.is_absolute() {
             p.to_path_buf()
         } else {

@@ -1,6 +1,7 @@
-//! Manipulators: what changes slave variables between steps. The scenario's `[[event]]`s are
-//! one ([`ScenarioEvents`]).
+//! Manipulators: what changes slave variables between steps: the scenario's `[[event]]`s
+//! ([`ScenarioEvents`]) and its `[[input]]` files ([`FileInputs`]).
 
+use super::inputs::InputSeries;
 use super::plan::Events;
 use super::slave::set_value;
 use super::{Live, RunError};
@@ -38,6 +39,28 @@ impl Manipulator for ScenarioEvents<'_> {
                     .map_err(|stop| RunError::Fmu { t, stop })?;
             }
             self.next += 1;
+        }
+        Ok(())
+    }
+}
+
+/// The `[[input]]` files' series, each set before every step at the step's start time.
+pub struct FileInputs<'a> {
+    series: &'a [InputSeries],
+}
+
+impl<'a> FileInputs<'a> {
+    /// For a plan's input series.
+    pub fn new(series: &'a [InputSeries]) -> Self {
+        Self { series }
+    }
+}
+
+impl Manipulator for FileInputs<'_> {
+    fn before_step(&mut self, _k: u64, t: f64, live: &mut [Live]) -> Result<(), RunError> {
+        for s in self.series {
+            set_value(live[s.var.instance].slave.as_mut(), &s.var, &s.at(t))
+                .map_err(|stop| RunError::Fmu { t, stop })?;
         }
         Ok(())
     }

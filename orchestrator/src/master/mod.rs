@@ -13,12 +13,13 @@
 
 mod algorithm;
 mod events;
+pub mod inputs;
 mod plan;
 mod slave;
 pub mod values;
 
 pub use algorithm::{Algorithm, GaussSeidel, Jacobi, algorithm_for, stages};
-pub use events::{Manipulator, ScenarioEvents};
+pub use events::{FileInputs, Manipulator, ScenarioEvents};
 pub use plan::{Events, InstancePlan, Kind, Loader, Models, Plan, PlanError, VarRef};
 pub use slave::{Model, Slave, set_value};
 
@@ -243,7 +244,8 @@ fn simulate(
     observe(observers, 0, plan.t0, &bus)?;
     let mut algorithm = algorithm_for(plan)?;
     let mut events = ScenarioEvents::new(&plan.events);
-    let manipulators: &mut [&mut dyn Manipulator] = &mut [&mut events];
+    let mut files = FileInputs::new(&plan.inputs);
+    let manipulators: &mut [&mut dyn Manipulator] = &mut [&mut events, &mut files];
     let started = std::time::Instant::now();
     for k in 0..plan.ticks {
         let t = plan.time(k);
@@ -329,7 +331,8 @@ fn ended_by(
     Ok(end)
 }
 
-/// Sets up every slave, sets its parameters, initialises it and reads its outputs.
+/// Sets up every slave, sets its parameters and start values, enters initialization mode, sets
+/// the file inputs at the start time, initialises it and reads its outputs.
 fn initialize(plan: &Plan, live: &mut [Live], bus: &mut [f64]) -> Result<(), RunError> {
     let fail = |stop| RunError::Fmu { t: plan.t0, stop };
     for (l, ip) in live.iter_mut().zip(&plan.instances) {
@@ -340,6 +343,10 @@ fn initialize(plan: &Plan, live: &mut [Live], bus: &mut [f64]) -> Result<(), Run
             set_value(l.slave.as_mut(), v, val).map_err(fail)?;
         }
         l.slave.enter_initialization_mode().map_err(fail)?;
+    }
+    // File inputs at the start time, in initialization mode (where inputs may be set).
+    for s in &plan.inputs {
+        set_value(live[s.var.instance].slave.as_mut(), &s.var, &s.at(plan.t0)).map_err(fail)?;
     }
     for (l, ip) in live.iter_mut().zip(&plan.instances) {
         l.slave.exit_initialization_mode().map_err(fail)?;

@@ -1,6 +1,7 @@
 //! A scenario resolved to indices: every name checked against the model descriptions and
 //! turned into a value reference and a bus slot, before anything runs.
 
+use super::inputs::{self, InputSeries};
 use super::slave::Model;
 use super::values::{self, Moment};
 use crate::scenario::{
@@ -148,6 +149,8 @@ pub struct Plan {
     pub vars: HashMap<String, VarRef>,
     /// Events: tick -> assignments.
     pub events: Events,
+    /// Inputs driven by `[[input]]` files.
+    pub inputs: Vec<InputSeries>,
     /// Recorded columns: (name with unit, bus slot).
     pub record: Vec<(String, usize)>,
     /// Record every this many ticks.
@@ -224,6 +227,7 @@ impl Plan {
         let (t0, h) = (run.start_time, run.step);
         let ticks = r.ticks()?;
         let events = r.events(ticks)?;
+        let inputs = r.inputs(&events)?;
         let (record, record_every) = r.recording()?;
         let Resolver {
             fmus,
@@ -241,6 +245,7 @@ impl Plan {
             slot_of,
             vars,
             events,
+            inputs,
             record,
             record_every,
             t0,
@@ -705,6 +710,67 @@ impl<'f> Resolver<'f> {
             sets.push((v, typed));
         }
         Ok((k as u64, sets))
+    }
+
+    /// The `[[input]]` files read into series: each column an input of an instance, not
+    /// connected, not set by an event, in one file only.
+    fn inputs(&self, events: &Events) -> Result<Vec<InputSeries>, PlanError> {
+        let mut all: Vec<InputSeries> = Vec::new();
+        for section in &self.file.scenario.input {
+            let at = section.file.span().start;
+            let path = self.file.input_path(section);
+            let text = std::fs::read_to_string(&path)
+                .map_err(|e| self.error(at, format!("input file {}: {e}", path.display())))?;
+            let evented = |name: &str| {
+                events
+                    .iter()
+                    .any(|(_, sets)| sets.iter().any(|(v, _)| v.name == name))
+            };
+            let mut lookup = |full: &str| -> Result<_, String> {
+                let v = self.lookup(full, at).map_err(|e| match e {
+                    PlanError::Scenario(e) => e.message,
+                    other => other.to_string(),
+                })?;
+                let md = self.fmus[self.instances[v.instance].fmu]
+                    .1
+                    .model_description();
+                let scalar = split_name(full)
+                    .and_then(|(_, n)| md.variable(n))
+                    .expect("a resolved variable is in its model description");
+                if v.causality != Causality::Input {
+                    return Err(format!(
+                        "column '{full}': it is a {} variable, not an input",
+                        scalar.causality.xml_name()
+                    ));
+                }
+                if let Some(from) = self.connected.get(full) {
+                    return Err(format!(
+                        "column '{full}': the input is connected (from '{from}')"
+                    ));
+                }
+                if evented(full) {
+                    return Err(format!("column '{full}': an [[event]] sets it too"));
+                }
+                Ok((v, md, scalar))
+            };
+            let series = inputs::parse(&text, &mut lookup).map_err(|e| {
+                PlanError::Scenario(crate::scenario::ScenarioError {
+                    file: path.display().to_string(),
+                    line: e.line,
+                    message: e.message,
+                })
+            })?;
+            for s in series {
+                if all.iter().any(|o| o.var.name == s.var.name) {
+                    return Err(self.error(
+                        at,
+                        format!("input '{}' comes from two [[input]] files", s.var.name),
+                    ));
+                }
+                all.push(s);
+            }
+        }
+        Ok(all)
     }
 
     /// The recorded columns (name with unit, bus slot) and the recording interval in ticks.

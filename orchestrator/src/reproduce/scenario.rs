@@ -204,6 +204,7 @@ pub fn scenario(
         instance,
         connection,
         event: Vec::new(),
+        input: Vec::new(),
         record: Some(RecordSection {
             interval: Some(1.0),
             variables: variables.iter().map(|v| spanned(v.to_string())).collect(),
