@@ -122,7 +122,7 @@ pub fn run_scenario(
     }
     let mut plan = master::Plan::resolve(file)?;
     farm::check_neutral_positions(&plan)?;
-    if let Some(w) = threads_warning(&plan) {
+    for w in threads_warning(&plan).iter().chain(&plan.warnings) {
         eprintln!("orchestrator: warning: {w}");
     }
     std::fs::create_dir_all(out).map_err(|e| Error::Io {

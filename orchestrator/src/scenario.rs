@@ -37,7 +37,8 @@
 //!                           # --input-file: continuous Reals interpolated, the rest held)
 //!
 //! [[event]]
-//! time = 500.0              # s, applied before the step that starts at this time
+//! time = 500.0              # s, a communication point (others are refused unless
+//!                           # run.round_events = true), applied before the step from it
 //! set = { "turbine_3.target_y" = 70.0 }
 //!
 //! [record]
@@ -56,6 +57,13 @@
 //! events set only inputs and tunable parameters. A slave that returns `fmi2Discard` from
 //! `fmi2DoStep` and says `fmi2Terminated` ends the run cleanly, with a last row at its last
 //! successful time; a Discard without it is an error.
+//!
+//! Time: the row at `t` holds the values valid at `t`. The last step ends at the stop time. A
+//! decimated instance's outputs reach the other instances and the recording at the end of its
+//! macro step, when they are valid. The `t = start` row comes after initialisation, in this
+//! order: start values; every instance into initialization mode; the start-time events and file
+//! inputs; then in file order each instance gets its connected inputs from instances before it,
+//! leaves initialization mode and publishes its outputs.
 
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -92,6 +100,10 @@ pub struct RunSection {
     /// neighbours that do not read each other; default 1). The output is the same for any count.
     #[serde(default = "one")]
     pub threads: usize,
+    /// Apply an event whose time is not a communication point at the nearest one (with a
+    /// warning) instead of refusing it (default false).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub round_events: bool,
 }
 
 fn one() -> usize {

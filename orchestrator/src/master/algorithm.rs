@@ -115,7 +115,7 @@ impl Algorithm for Jacobi {
             }
         }
         for (l, ip) in live.iter().zip(&plan.instances) {
-            if ip.due(k) {
+            if ip.publishes(k, plan.ticks) {
                 l.scatter(ip, bus);
             }
         }
@@ -205,20 +205,21 @@ impl Algorithm for GaussSeidel {
                     // bus, and that failure is the one reported, whatever the thread count.
                     for ((l, ip), r) in live.iter().zip(ips).zip(results) {
                         r.map_err(fail)?;
-                        if ip.due(k) {
+                        if ip.publishes(k, plan.ticks) {
                             l.scatter(ip, bus);
                         }
                     }
                 }
                 _ => {
                     for (l, ip) in live.iter_mut().zip(ips) {
-                        if !ip.due(k) {
-                            continue;
+                        if ip.due(k) {
+                            l.gather(ip, bus);
+                            l.exchange_step(ip, t, plan.step_size(ip, t))
+                                .map_err(fail)?;
                         }
-                        l.gather(ip, bus);
-                        l.exchange_step(ip, t, plan.step_size(ip, t))
-                            .map_err(fail)?;
-                        l.scatter(ip, bus);
+                        if ip.publishes(k, plan.ticks) {
+                            l.scatter(ip, bus);
+                        }
                     }
                 }
             }

@@ -26,6 +26,14 @@ impl<'a> ScenarioEvents<'a> {
     pub fn new(events: &'a Events) -> Self {
         Self { events, next: 0 }
     }
+
+    /// As [`Self::new`], the first `applied` events already applied (at initialisation).
+    pub fn after(events: &'a Events, applied: usize) -> Self {
+        Self {
+            events,
+            next: applied,
+        }
+    }
 }
 
 impl Manipulator for ScenarioEvents<'_> {

@@ -119,6 +119,32 @@ impl Live {
         }
     }
 
+    /// Sets, in initialization mode, the connected inputs whose bus slot `ready` says holds a
+    /// value already (the rest keep their start values).
+    fn set_initial_inputs(
+        &mut self,
+        ip: &InstancePlan,
+        bus: &[f64],
+        ready: impl Fn(usize) -> bool,
+    ) -> Result<(), Stop> {
+        for (vr, s) in ip.input_vrs.iter().zip(&ip.input_slots) {
+            if ready(*s) {
+                self.slave.set_real(&[*vr], &[bus[*s]])?;
+            }
+        }
+        for (vr, s) in ip.int_input_vrs.iter().zip(&ip.int_input_slots) {
+            if ready(*s) {
+                self.slave.set_integer(&[*vr], &[bus[*s] as i32])?;
+            }
+        }
+        for (vr, s) in ip.bool_input_vrs.iter().zip(&ip.bool_input_slots) {
+            if ready(*s) {
+                self.slave.set_boolean(&[*vr], &[bus[*s] != 0.0])?;
+            }
+        }
+        Ok(())
+    }
+
     /// Sets the buffered inputs, steps from `t` over `h` and reads the outputs into the buffers.
     fn exchange_step(&mut self, ip: &InstancePlan, t: f64, h: f64) -> Result<(), Stop> {
         if !ip.input_vrs.is_empty() {
@@ -240,10 +266,10 @@ fn simulate(
     observers: &mut [&mut dyn Observer],
 ) -> Result<Finished, RunError> {
     let mut bus = vec![0.0; plan.signals];
-    initialize(plan, live, &mut bus)?;
+    let applied = initialize(plan, live, &mut bus)?;
     observe(observers, 0, plan.t0, &bus)?;
     let mut algorithm = algorithm_for(plan)?;
-    let mut events = ScenarioEvents::new(&plan.events);
+    let mut events = ScenarioEvents::after(&plan.events, applied);
     let mut files = FileInputs::new(&plan.inputs);
     let manipulators: &mut [&mut dyn Manipulator] = &mut [&mut events, &mut files];
     let started = std::time::Instant::now();
@@ -331,9 +357,17 @@ fn ended_by(
     Ok(end)
 }
 
-/// Sets up every slave, sets its parameters and start values, enters initialization mode, sets
-/// the file inputs at the start time, initialises it and reads its outputs.
-fn initialize(plan: &Plan, live: &mut [Live], bus: &mut [f64]) -> Result<(), RunError> {
+/// Initialisation, in this order (FMI 2.0 §4.2.4; the t = start row sees all of it):
+/// 1. every slave: `fmi2SetupExperiment`, its parameters and start values;
+/// 2. every slave: `fmi2EnterInitializationMode`;
+/// 3. the events at the start time and the file inputs at the start time;
+/// 4. in file order, every slave: its connected inputs whose source comes earlier in the file
+///    (already initialised: its outputs are on the bus), then `fmi2ExitInitializationMode`,
+///    then its outputs onto the bus. Inputs from later slaves keep their start values until
+///    the first step.
+///
+/// Returns the number of start-time events applied (the run skips them).
+fn initialize(plan: &Plan, live: &mut [Live], bus: &mut [f64]) -> Result<usize, RunError> {
     let fail = |stop| RunError::Fmu { t: plan.t0, stop };
     for (l, ip) in live.iter_mut().zip(&plan.instances) {
         l.slave
@@ -342,18 +376,35 @@ fn initialize(plan: &Plan, live: &mut [Live], bus: &mut [f64]) -> Result<(), Run
         for (v, val) in &ip.parameters {
             set_value(l.slave.as_mut(), v, val).map_err(fail)?;
         }
+    }
+    for l in live.iter_mut() {
         l.slave.enter_initialization_mode().map_err(fail)?;
     }
-    // File inputs at the start time, in initialization mode (where inputs may be set).
+    let mut start_events = 0;
+    for (_, sets) in plan.events.iter().take_while(|(tick, _)| *tick == 0) {
+        for (v, val) in sets {
+            set_value(live[v.instance].slave.as_mut(), v, val).map_err(fail)?;
+        }
+        start_events += 1;
+    }
     for s in &plan.inputs {
         set_value(live[s.var.instance].slave.as_mut(), &s.var, &s.at(plan.t0)).map_err(fail)?;
     }
-    for (l, ip) in live.iter_mut().zip(&plan.instances) {
+    // The instance whose output fills each bus slot.
+    let mut owner = vec![usize::MAX; plan.signals];
+    for (i, ip) in plan.instances.iter().enumerate() {
+        for s in ip.written_slots() {
+            owner[*s] = i;
+        }
+    }
+    for (i, (l, ip)) in live.iter_mut().zip(&plan.instances).enumerate() {
+        l.set_initial_inputs(ip, bus, |slot| owner[slot] < i)
+            .map_err(fail)?;
         l.slave.exit_initialization_mode().map_err(fail)?;
         l.get_outputs(ip).map_err(fail)?;
         l.scatter(ip, bus);
     }
-    Ok(())
+    Ok(start_events)
 }
 
 fn observe(

@@ -106,6 +106,13 @@ impl InstancePlan {
         k.is_multiple_of(self.decimation)
     }
 
+    /// Whether the outputs of its last step become valid at the end of tick `k` of `ticks`: a
+    /// decimated instance's macro step from tick `k - decimation + 1` ends there (or the run
+    /// does), so its outputs reach the bus then, not at the start of the macro step.
+    pub fn publishes(&self, k: u64, ticks: u64) -> bool {
+        (k + 1).is_multiple_of(self.decimation) || k + 1 == ticks
+    }
+
     /// The bus slots its connected inputs read, of every type.
     pub fn read_slots(&self) -> impl Iterator<Item = &usize> + Clone {
         self.input_slots
@@ -151,6 +158,8 @@ pub struct Plan {
     pub events: Events,
     /// Inputs driven by `[[input]]` files.
     pub inputs: Vec<InputSeries>,
+    /// What the resolution changed and the user should know (printed before the run).
+    pub warnings: Vec<String>,
     /// Recorded columns: (name with unit, bus slot).
     pub record: Vec<(String, usize)>,
     /// Record every this many ticks.
@@ -226,7 +235,8 @@ impl Plan {
         let run = &file.scenario.run;
         let (t0, h) = (run.start_time, run.step);
         let ticks = r.ticks()?;
-        let events = r.events(ticks)?;
+        let mut warnings = Vec::new();
+        let events = r.events(ticks, &mut warnings)?;
         let inputs = r.inputs(&events)?;
         let (record, record_every) = r.recording()?;
         let Resolver {
@@ -246,6 +256,7 @@ impl Plan {
             vars,
             events,
             inputs,
+            warnings,
             record,
             record_every,
             t0,
@@ -669,10 +680,10 @@ impl<'f> Resolver<'f> {
     }
 
     /// The events, each at its tick (of `ticks`), sorted.
-    fn events(&self, ticks: u64) -> Result<Events, PlanError> {
+    fn events(&self, ticks: u64, warnings: &mut Vec<String>) -> Result<Events, PlanError> {
         let mut events = Vec::new();
         for e in &self.file.scenario.event {
-            events.push(self.event(e, ticks)?);
+            events.push(self.event(e, ticks, warnings)?);
         }
         events.sort_by_key(|e| e.0);
         Ok(events)
@@ -683,6 +694,7 @@ impl<'f> Resolver<'f> {
         &self,
         e: &EventSection,
         ticks: u64,
+        warnings: &mut Vec<String>,
     ) -> Result<(u64, Vec<(VarRef, Value)>), PlanError> {
         let run = &self.file.scenario.run;
         let (t0, h) = (run.start_time, run.step);
@@ -692,6 +704,24 @@ impl<'f> Resolver<'f> {
             return Err(self.error(
                 e.time.span().start,
                 format!("event time {t} s outside [{t0}, {}) s", run.stop_time),
+            ));
+        }
+        let on_grid = t0 + k * h;
+        if (t - on_grid).abs() > 1e-9 * h.max(1.0) {
+            let below = t0 + ((t - t0) / h).floor() * h;
+            if !run.round_events {
+                return Err(self.error(
+                    e.time.span().start,
+                    format!(
+                        "event time {t} s is not a communication point (step {h} s): use {} or {} s, or set run.round_events = true",
+                        tidy(below),
+                        tidy(below + h)
+                    ),
+                ));
+            }
+            warnings.push(format!(
+                "event at {t} s applied at {} s, the nearest communication point (run.round_events)",
+                tidy(on_grid)
             ));
         }
         let mut sets = Vec::new();

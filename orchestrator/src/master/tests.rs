@@ -410,10 +410,11 @@ fn a_decimated_slave_steps_every_n_ticks_and_ends_at_the_stop_time() {
         .collect();
     assert_eq!(b, [(0.0, 3.0), (3.0, 3.0), (6.0, 3.0), (9.0, 1.0)]);
     assert_eq!(log.iter().filter(|(n, _, _)| n == "a").count(), 10);
-    // Between its steps b's outputs hold.
+    // b's outputs reach the bus when they are valid, at the end of each macro step (3, 6, 9
+    // and the stop time), and hold in between.
     assert_eq!(
         o.column("b.steps"),
-        [0.0, 1.0, 1.0, 1.0, 2.0, 2.0, 2.0, 3.0, 3.0, 3.0, 4.0]
+        [0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 2.0, 2.0, 2.0, 3.0, 4.0]
     );
 }
 
@@ -612,4 +613,41 @@ fn a_discard_ends_the_run_when_the_slave_asks_to_terminate() {
     assert!(e.contains("did not ask to terminate"), "{e}");
     assert!(e.contains("at t = 2 s"), "{e}");
     assert_eq!(o.rows.finished, Some((2.0, false)));
+}
+
+#[test]
+fn events_off_the_step_grid_are_refused_or_rounded_on_request() {
+    let event = "\n[[event]]\ntime = 1.4\nset = { \"b.offset\" = 2.0 }\n";
+    let text = scenario("stop_time = 3.0\nstep = 1.0", "") + event;
+    let e = simulate_with(&text, MOCK_XML).err().unwrap().to_string();
+    assert!(
+        e.contains("event time 1.4 s is not a communication point")
+            && e.contains("use 1 or 2 s, or set run.round_events = true")
+            && e.contains("mock.toml:"),
+        "{e}"
+    );
+    let text = scenario("stop_time = 3.0\nstep = 1.0\nround_events = true", "") + event;
+    let o = simulate_with(&text, MOCK_XML).unwrap();
+    o.result.as_ref().unwrap();
+    assert_eq!(o.plan.events[0].0, 1);
+    assert!(
+        o.plan.warnings[0].contains("applied at 1 s"),
+        "{:?}",
+        o.plan.warnings
+    );
+}
+
+/// The t = start row sees the start-time events and the connected inputs from slaves earlier in
+/// the file (initialised first).
+#[test]
+fn the_start_row_follows_the_initialisation_order() {
+    let text = scenario("stop_time = 2.0\nstep = 1.0", "").replace(
+        "parameters = { k = 1.0 }",
+        "parameters = { k = 1.0, offset = 5.0 }",
+    ) + "\n[[event]]\ntime = 0.0\nset = { \"b.offset\" = 7.0 }\n";
+    let o = simulate(&text);
+    o.result.as_ref().unwrap();
+    // b.y = u + offset with u = a.y = 5 at the start, set before b leaves initialization mode.
+    assert_eq!(o.column("a.y")[0], 5.0);
+    assert_eq!(o.column("b.y")[0], 12.0);
 }

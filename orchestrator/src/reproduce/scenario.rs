@@ -199,6 +199,7 @@ pub fn scenario(
             step: 1.0,
             algorithm: Algorithm::GaussSeidel,
             threads: spec.threads,
+            round_events: false,
         },
         fmu: vec![fmu("plant", plant), fmu("controller", controller)],
         instance,
