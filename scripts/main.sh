@@ -9,9 +9,11 @@ source "$(dirname "$0")/env.sh"
 cd "$ROOT"
 OUT="${1:-out}"
 mkdir -p "$OUT/plant-hour"
+# The venv first: it holds fmpy, and zig with cargo-zigbuild that build the FMU binaries for
+# glibc 2.17.
+ensure_venv
 cargo xtask package all
 cargo build --release --quiet -p orchestrator
-ensure_venv
 echo "== plant FMU alone under fmpy (axial-induction mode, Von Karman wind, 1 h)"
 "$VENV/bin/fmpy" simulate target/fmu/plant.fmu --output-file "$OUT/plant-hour/plant_hour.csv"
 "$VENV/bin/python" scripts/plant_summary.py "$OUT/plant-hour/plant_hour.csv" | tee "$OUT/plant-hour/summary.txt"

@@ -21,9 +21,9 @@ echo "== cargo clippy (all targets, -D warnings)"
 cargo clippy --workspace --all-targets --quiet -- -D warnings
 echo "== cargo doc (-D warnings)"
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --quiet
-echo "== package FMUs (the importer and end-to-end tests load them)"
-cargo xtask package all
 ensure_venv
+echo "== package FMUs for glibc 2.17 (the importer and end-to-end tests load them)"
+cargo xtask package all
 echo "== build a third-party FMU with pythonfmu (importer test of another exporter)"
 "$VENV/bin/pythonfmu" build -f scripts/thirdparty/Gain.py -d target/fmu > /dev/null
 echo "== modelDescription drift"

@@ -327,3 +327,68 @@ fn calls_in_the_wrong_state_are_left_to_the_fmu() {
     c.exit_initialization_mode().unwrap();
     c.do_step(0.0, 1.0).unwrap();
 }
+
+/// The GLIBC symbol versions a shared library needs (`readelf --version-info`, binutils), as
+/// (major, minor) pairs.
+fn glibc_versions(so: &[u8]) -> Vec<(u32, u32)> {
+    let tmp = tempfile::tempdir().unwrap();
+    let path = tmp.path().join("lib.so");
+    std::fs::write(&path, so).unwrap();
+    let out = std::process::Command::new("readelf")
+        .args(["--version-info", "--wide"])
+        .arg(&path)
+        .output()
+        .expect("readelf (binutils) reads the binaries' symbol versions");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    let mut versions: Vec<(u32, u32)> = text
+        .split_whitespace()
+        .filter_map(|w| w.strip_prefix("GLIBC_"))
+        .filter_map(|v| {
+            let mut parts = v.split('.');
+            Some((parts.next()?.parse().ok()?, parts.next()?.parse().ok()?))
+        })
+        .collect();
+    versions.sort_unstable();
+    versions.dedup();
+    versions
+}
+
+/// Both packaged binaries need at most GLIBC_2.17 (manylinux2014): the FMUs load on RHEL 7+,
+/// Ubuntu 14.04+ and most HPC clusters; the documentation says so.
+#[test]
+fn the_packaged_binaries_need_at_most_glibc_2_17() {
+    for name in ["plant", "controller"] {
+        let file = std::fs::File::open(fmu_path(name)).unwrap();
+        let mut zip = zip::ZipArchive::new(file).unwrap();
+        let mut so = Vec::new();
+        std::io::Read::read_to_end(
+            &mut zip.by_name(&format!("binaries/linux64/{name}.so")).unwrap(),
+            &mut so,
+        )
+        .unwrap();
+        let versions = glibc_versions(&so);
+        assert!(!versions.is_empty(), "{name}: no GLIBC versions found");
+        let newest = *versions.last().unwrap();
+        assert!(
+            newest <= (2, 17),
+            "{name}.so needs GLIBC_{}.{} (above 2.17): package with `cargo xtask package all` (cargo-zigbuild), not FOWF_NATIVE_FMU=1",
+            newest.0,
+            newest.1
+        );
+        let mut doc = String::new();
+        std::io::Read::read_to_string(
+            &mut zip.by_name("documentation/index.html").unwrap(),
+            &mut doc,
+        )
+        .unwrap();
+        assert!(doc.contains("glibc 2.17 or newer"), "{name}: {doc}");
+    }
+    // The check itself sees a host-glibc library (this test binary's libc needs are newer).
+    let own = std::fs::read(std::env::current_exe().unwrap()).unwrap();
+    assert!(glibc_versions(&own).last().is_some_and(|v| *v > (2, 17)));
+}

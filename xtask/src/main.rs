@@ -3,8 +3,9 @@
 //! * `cargo xtask md [--check]`: regenerate `modelDescription/*.xml` from the Rust variable
 //!   tables (the paper's 1x3 farm for the plant); `--check` fails when the committed files drift.
 //! * `cargo xtask package plant [--farm FILE] [--out FILE]`: build the plant cdylib in release
-//!   mode and write `target/fmu/plant.fmu` (modelDescription.xml, `binaries/linux64/plant.so`,
-//!   resources with the layout, the Cp/Ct table and the reference wind, documentation).
+//!   mode for glibc 2.17 (cargo-zigbuild from the project venv) and write `target/fmu/plant.fmu`
+//!   (modelDescription.xml, `binaries/linux64/plant.so`, resources with the layout, the Cp/Ct
+//!   table and the reference wind, documentation).
 //! * `cargo xtask package controller [--out FILE]`: `target/fmu/controller.fmu`.
 //! * `cargo xtask package all`: every FMU of the workspace with its default layout.
 #![forbid(unsafe_code)]
@@ -86,6 +87,58 @@ fn build_release(package: &str) -> anyhow::Result<()> {
         return Err(anyhow::anyhow!("cargo build -p {package} failed"));
     }
     Ok(())
+}
+
+/// The Rust target of the packaged FMU binaries: x86-64 Linux, glibc 2.17 (manylinux2014), so
+/// the FMUs load on RHEL/CentOS 7 and later, Ubuntu 14.04 and later, and HPC clusters.
+const PORTABLE_TARGET: &str = "x86_64-unknown-linux-gnu.2.17";
+
+/// What `documentation/index.html` says about the platforms.
+const PLATFORMS: &str = "<p>Platforms: Linux x86-64 (binaries/linux64) with glibc 2.17 or newer: RHEL/CentOS 7 and later, Ubuntu 14.04 and later, Debian 8 and later, most HPC clusters (built with cargo-zigbuild against the manylinux2014 glibc).</p>";
+
+/// Builds `package`'s cdylib for glibc 2.17 with cargo-zigbuild and zig from the project venv
+/// (`scripts/env.sh`'s `ensure_venv` installs both from PyPI) and returns the library
+/// `lib`. `FOWF_NATIVE_FMU=1` builds against the host's glibc instead (for development; the
+/// test suite refuses such binaries).
+fn build_fmu_library(package: &str, lib: &str) -> anyhow::Result<PathBuf> {
+    if std::env::var_os("FOWF_NATIVE_FMU").is_some_and(|v| v == "1") {
+        build_release(package)?;
+        return Ok(target_dir().join("release").join(lib));
+    }
+    let venv_bin = root().join(".venv").join("bin");
+    let zigbuild = venv_bin.join("cargo-zigbuild");
+    if !zigbuild.exists() {
+        return Err(anyhow::anyhow!(
+            "{} is missing: `source scripts/env.sh && ensure_venv` installs it (with zig) into the project venv; FOWF_NATIVE_FMU=1 builds against this machine's glibc instead",
+            zigbuild.display()
+        ));
+    }
+    // cargo-zigbuild finds zig as `python -m ziglang`: the venv's python first on PATH.
+    let path = std::env::join_paths(std::iter::once(venv_bin.clone()).chain(
+        std::env::split_paths(&std::env::var_os("PATH").unwrap_or_default()),
+    ))?;
+    let status = Command::new(&zigbuild)
+        .current_dir(root())
+        .env("PATH", path)
+        .args([
+            "zigbuild",
+            "--release",
+            "--quiet",
+            "--target",
+            PORTABLE_TARGET,
+        ])
+        .args(["-p", package])
+        .status()
+        .map_err(|e| anyhow::anyhow!("cannot run {}: {e}", zigbuild.display()))?;
+    if !status.success() {
+        return Err(anyhow::anyhow!(
+            "cargo zigbuild --target {PORTABLE_TARGET} -p {package} failed"
+        ));
+    }
+    Ok(target_dir()
+        .join("x86_64-unknown-linux-gnu")
+        .join("release")
+        .join(lib))
 }
 
 fn describe_plant(farm: Option<&Path>, layout_out: Option<&Path>) -> anyhow::Result<String> {
@@ -177,7 +230,7 @@ fn write_fmu(name: &str, out: Option<&Path>, entries: &[Entry]) -> anyhow::Resul
 
 fn documentation(title: &str, body: &str) -> Vec<u8> {
     format!(
-        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{title}</title></head>\n<body>\n<h1>{title}</h1>\n{body}\n</body></html>\n"
+        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{title}</title></head>\n<body>\n<h1>{title}</h1>\n{body}\n{PLATFORMS}\n</body></html>\n"
     )
     .into_bytes()
 }
@@ -187,7 +240,7 @@ fn package_plant(farm: Option<&Path>, out: Option<&Path>) -> anyhow::Result<Path
     let tmp_layout = target_dir().join("fmu").join("plant-farm.toml");
     std::fs::create_dir_all(tmp_layout.parent().expect("dir")).map_err(anyhow::Error::from)?;
     let xml = describe_plant(farm, Some(&tmp_layout))?;
-    let so = target_dir().join("release").join("libfmu_plant.so");
+    let so = build_fmu_library("fmu-plant", "libfmu_plant.so")?;
     let data = root().join("crates").join("plant-model").join("data");
     let read = |p: &Path| std::fs::read(p).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()));
     let n_turbines = xml.matches(".axial_induction\"").count();
@@ -246,7 +299,7 @@ wind, mooring, platform and wake options. The layout is <code>resources/farm.tom
 fn package_controller(out: Option<&Path>) -> anyhow::Result<PathBuf> {
     build_release("fmu-controller")?;
     let xml = describe_controller()?;
-    let so = target_dir().join("release").join("libfmu_controller.so");
+    let so = build_fmu_library("fmu-controller", "libfmu_controller.so")?;
     let data = std::fs::read(&so).map_err(|e| anyhow::anyhow!("{}: {e}", so.display()))?;
     let entries = vec![
         Entry {
