@@ -99,7 +99,7 @@ to = "c.u"
 convert = "to_real"
 
 [record]
-variables = ["a.y", "a.count", "a.odd", "a.mode_out", "b.y", "b.count"]
+variables = ["a.y", "a.count", "a.odd", "a.mode_out", "b.y", "b.count", "a.label"]
 {extra}"#,
         dir = dir.display()
     );
@@ -152,7 +152,8 @@ fn every_type_moves_through_its_own_functions() {
             "a.odd",
             "a.mode_out",
             "b.y [m/s]",
-            "b.count"
+            "b.count",
+            "a.label"
         ]
     );
     let col = |k: usize| rows.iter().map(|r| r[k].clone()).collect::<Vec<_>>();
@@ -162,6 +163,10 @@ fn every_type_moves_through_its_own_functions() {
     assert_eq!(col(4), ["2", "2", "2", "2", "2", "2"]);
     // Gauss-Seidel: b sees a's outputs of the same tick, b.y = u + 100 n + 1000 enable.
     assert_eq!(col(5)[1..], ["1103", "203", "1303", "403", "1503"]);
+    // The String output through fmi2GetString, always quoted in the file.
+    assert_eq!(col(7), ["x:0", "x:1", "x:2", "x:3", "x:4", "x:5"]);
+    let raw = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    assert!(raw.lines().nth(2).unwrap().ends_with(",\"x:1\""), "{raw}");
 }
 
 #[test]

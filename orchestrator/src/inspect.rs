@@ -44,13 +44,7 @@ pub struct VariableRow {
 impl VariableRow {
     /// The row of `v` in `md`.
     pub fn of(md: &ModelDescription, v: &ScalarVariable) -> Self {
-        let declared_type = match &v.ty {
-            VariableType::Real { declared_type, .. }
-            | VariableType::Integer { declared_type, .. }
-            | VariableType::Boolean { declared_type, .. }
-            | VariableType::String { declared_type, .. }
-            | VariableType::Enumeration { declared_type, .. } => declared_type.clone(),
-        };
+        let declared_type = v.ty.declared_type().map(str::to_string);
         let start = match &v.ty {
             VariableType::Real { start, .. } => start.map(|x| format!("{x}")),
             VariableType::Integer { start, .. } | VariableType::Enumeration { start, .. } => {

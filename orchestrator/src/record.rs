@@ -1,14 +1,15 @@
 //! Recorders: a time-series CSV (one column per recorded variable, unit in the header) and a
 //! progress bar on a terminal.
 //!
-//! The CSV goes through the `csv` crate (a name with a comma or a quote is quoted, and
-//! [`crate::plot::Series::read`] reads it back). Numbers are written with Rust's `Display` for
+//! The header goes through the `csv` crate (a name with a comma or a quote is quoted, and
+//! [`crate::plot::Series::read`] reads it back); rows are encoded directly: numbers as below,
+//! String outputs always quoted. Numbers are written with Rust's `Display` for
 //! `f64` — the shortest text that reads back to the same bits, `0` for zero — so identical runs
 //! give identical bytes. Each row is encoded whole, then handed to a file buffer flushed at the
 //! end and after a failure, so a run that stops early leaves a valid file whose last row is
 //! complete.
 
-use crate::master::{Observer, Plan};
+use crate::master::{Bus, Column, Observer, Plan};
 use std::io::Write;
 
 /// The header cell of the time column.
@@ -19,7 +20,7 @@ pub struct CsvRecorder {
     out: std::io::BufWriter<std::fs::File>,
     /// The row being encoded.
     line: Vec<u8>,
-    columns: Vec<usize>,
+    columns: Vec<Column>,
     every: u64,
     /// The last tick (its row is written whatever the interval: the file ends at the stop time).
     last: u64,
@@ -73,14 +74,14 @@ fn row_writer(line: &mut Vec<u8>) -> csv::Writer<&mut Vec<u8>> {
 }
 
 impl Observer for CsvRecorder {
-    fn observe(&mut self, tick: u64, t: f64, bus: &[f64]) -> std::io::Result<()> {
+    fn observe(&mut self, tick: u64, t: f64, bus: Bus<'_>) -> std::io::Result<()> {
         if !tick.is_multiple_of(self.every) && tick != self.last {
             return Ok(());
         }
         self.write_row(t, bus)
     }
 
-    fn observe_last(&mut self, _tick: u64, t: f64, bus: &[f64]) -> std::io::Result<()> {
+    fn observe_last(&mut self, _tick: u64, t: f64, bus: Bus<'_>) -> std::io::Result<()> {
         self.write_row(t, bus)
     }
 
@@ -90,18 +91,34 @@ impl Observer for CsvRecorder {
 }
 
 impl CsvRecorder {
-    /// One row: the time and every column.
-    fn write_row(&mut self, t: f64, bus: &[f64]) -> std::io::Result<()> {
-        let mut row = row_writer(&mut self.line);
-        for v in std::iter::once(t).chain(self.columns.iter().map(|c| bus[*c])) {
-            use std::fmt::Write as _;
-            self.number.clear();
-            let _ = write!(self.number, "{v}");
-            row.write_field(&self.number)?;
+    /// One row: the time and every column. Numbers never need quoting; Strings are always
+    /// quoted (a quote inside doubled), so a String that looks like a number stays one.
+    fn write_row(&mut self, t: f64, bus: Bus<'_>) -> std::io::Result<()> {
+        use std::fmt::Write as _;
+        self.number.clear();
+        let _ = write!(self.number, "{t}");
+        self.line.extend_from_slice(self.number.as_bytes());
+        for c in &self.columns {
+            self.line.push(b',');
+            match c {
+                Column::Number(s) => {
+                    self.number.clear();
+                    let _ = write!(self.number, "{}", bus.values[*s]);
+                    self.line.extend_from_slice(self.number.as_bytes());
+                }
+                Column::Text(s) => {
+                    self.line.push(b'"');
+                    for b in bus.texts[*s].bytes() {
+                        if b == b'"' {
+                            self.line.push(b'"');
+                        }
+                        self.line.push(b);
+                    }
+                    self.line.push(b'"');
+                }
+            }
         }
-        row.write_record(None::<&[u8]>)?;
-        row.flush()?;
-        drop(row);
+        self.line.push(b'\n');
         self.emit_row()?;
         self.rows += 1;
         Ok(())
@@ -134,7 +151,7 @@ impl Progress {
 }
 
 impl Observer for Progress {
-    fn observe(&mut self, tick: u64, t: f64, _bus: &[f64]) -> std::io::Result<()> {
+    fn observe(&mut self, tick: u64, t: f64, _bus: Bus<'_>) -> std::io::Result<()> {
         if let Some(bar) = &self.bar {
             bar.set_position(tick);
             // The message is redrawn at the bar's own rate; format only now and then.

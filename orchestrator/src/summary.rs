@@ -9,7 +9,7 @@
 //! `fallback_count` and `target_y_used`.
 
 use crate::limits::{Limits, short};
-use crate::master::{Observer, Plan};
+use crate::master::{Bus, Observer, Plan};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -381,7 +381,8 @@ fn worst(m: &mut (String, f64, f64), value: f64, t: f64) {
 }
 
 impl Observer for FarmSummary {
-    fn observe(&mut self, tick: u64, t: f64, bus: &[f64]) -> std::io::Result<()> {
+    fn observe(&mut self, tick: u64, t: f64, bus: Bus<'_>) -> std::io::Result<()> {
+        let bus = bus.values;
         let dt = t - self.t_prev;
         for tb in &mut self.turbines {
             let (p, x, y) = (bus[tb.power], bus[tb.x], bus[tb.y]);

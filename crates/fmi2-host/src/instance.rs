@@ -313,6 +313,32 @@ impl Instance {
         })
     }
 
+    /// `fmi2GetString` of all `vrs` in one call into `out` (same length). The FMU's strings are
+    /// copied at once (they are valid only until its next call); invalid UTF-8 is replaced, and
+    /// a null pointer reads as the empty string.
+    pub fn get_string(&mut self, vrs: &[u32], out: &mut [String]) -> Result<Outcome, Stop> {
+        if vrs.len() != out.len() {
+            return Err(self.length_mismatch("fmi2GetString", vrs.len(), out.len()));
+        }
+        let mut ptrs: Vec<*const std::ffi::c_char> = vec![std::ptr::null(); vrs.len()];
+        let result = self.call("fmi2GetString", |f, c| {
+            // SAFETY: `vrs` and `ptrs` hold `vrs.len()` elements; `ptrs` is exclusively borrowed.
+            unsafe { (f.get_string)(c, vrs.as_ptr(), vrs.len(), ptrs.as_mut_ptr()) }
+        });
+        if result.is_ok() {
+            for (o, p) in out.iter_mut().zip(&ptrs) {
+                o.clear();
+                if !p.is_null() {
+                    // SAFETY: a non-null fmi2String from the FMU is a NUL-terminated string that
+                    // stays valid until the next call into the FMU; it is copied here, before any.
+                    let text = unsafe { std::ffi::CStr::from_ptr(*p) };
+                    o.push_str(&text.to_string_lossy());
+                }
+            }
+        }
+        result
+    }
+
     /// `fmi2GetInteger` of all `vrs` in one call into `out` (same length).
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<Outcome, Stop> {
         if vrs.len() != out.len() {

@@ -20,10 +20,20 @@ pub mod values;
 
 pub use algorithm::{Algorithm, GaussSeidel, Jacobi, algorithm_for, stages};
 pub use events::{FileInputs, Manipulator, ScenarioEvents};
-pub use plan::{Events, InstancePlan, Kind, Loader, Models, Plan, PlanError, VarRef};
+pub use plan::{Column, Events, InstancePlan, Kind, Loader, Models, Plan, PlanError, VarRef};
 pub use slave::{Model, Slave, set_value};
 
 use fmi2_host::{LogSink, Stop};
+
+/// The values an observer sees: the number bus (Real, Integer, Enumeration, Boolean) and the
+/// text bus (the recorded String outputs).
+#[derive(Debug, Clone, Copy)]
+pub struct Bus<'a> {
+    /// By bus slot.
+    pub values: &'a [f64],
+    /// By text slot.
+    pub texts: &'a [String],
+}
 
 /// Sees the bus after initialisation and after every tick.
 pub trait Observer {
@@ -31,13 +41,13 @@ pub trait Observer {
     ///
     /// # Errors
     /// An I/O error of a recorder (the run stops).
-    fn observe(&mut self, tick: u64, t: f64, bus: &[f64]) -> std::io::Result<()>;
+    fn observe(&mut self, tick: u64, t: f64, bus: Bus<'_>) -> std::io::Result<()>;
     /// The last row of a run that a slave ended early (at `t`, its last successful time, which
     /// may lie between ticks): recorders write it whatever their interval.
     ///
     /// # Errors
     /// I/O.
-    fn observe_last(&mut self, tick: u64, t: f64, bus: &[f64]) -> std::io::Result<()> {
+    fn observe_last(&mut self, tick: u64, t: f64, bus: Bus<'_>) -> std::io::Result<()> {
         self.observe(tick, t, bus)
     }
     /// Called once at the end, also after a failure (flush files).
@@ -86,6 +96,7 @@ pub struct Live {
     out_buf: Vec<f64>,
     int_buf: Vec<i32>,
     bool_buf: Vec<bool>,
+    text_buf: Vec<String>,
     /// The message of the Discard with which this slave ended the run.
     discarded: Option<String>,
 }
@@ -101,6 +112,7 @@ impl Live {
             out_buf: vec![0.0; ip.output_vrs.len()],
             int_buf: vec![0; ip.int_vrs.len()],
             bool_buf: vec![false; ip.bool_vrs.len()],
+            text_buf: vec![String::new(); ip.string_vrs.len()],
             discarded: None,
         }
     }
@@ -173,7 +185,17 @@ impl Live {
         if !ip.bool_vrs.is_empty() {
             self.slave.get_boolean(&ip.bool_vrs, &mut self.bool_buf)?;
         }
+        if !ip.string_vrs.is_empty() {
+            self.slave.get_string(&ip.string_vrs, &mut self.text_buf)?;
+        }
         Ok(())
+    }
+
+    /// Copies the buffered String outputs onto the text bus.
+    fn scatter_texts(&self, ip: &InstancePlan, texts: &mut [String]) {
+        for (v, s) in self.text_buf.iter().zip(&ip.string_slots) {
+            texts[*s].clone_from(v);
+        }
     }
 
     /// Copies the buffered outputs onto the bus.
@@ -266,8 +288,12 @@ fn simulate(
     observers: &mut [&mut dyn Observer],
 ) -> Result<Finished, RunError> {
     let mut bus = vec![0.0; plan.signals];
+    let mut texts = vec![String::new(); plan.text_signals];
     let applied = initialize(plan, live, &mut bus)?;
-    observe(observers, 0, plan.t0, &bus)?;
+    for (l, ip) in live.iter().zip(&plan.instances) {
+        l.scatter_texts(ip, &mut texts);
+    }
+    observe(observers, 0, plan.t0, &bus, &texts)?;
     let mut algorithm = algorithm_for(plan)?;
     let mut events = ScenarioEvents::after(&plan.events, applied);
     let mut files = FileInputs::new(&plan.inputs);
@@ -279,11 +305,25 @@ fn simulate(
             m.before_step(k, t, live)?;
         }
         match algorithm.step(plan, live, &mut bus, k, t) {
-            Ok(()) => observe(observers, k + 1, plan.time(k + 1), &bus)?,
+            Ok(()) => {
+                for (l, ip) in live.iter().zip(&plan.instances) {
+                    if ip.publishes(k, plan.ticks) {
+                        l.scatter_texts(ip, &mut texts);
+                    }
+                }
+                observe(observers, k + 1, plan.time(k + 1), &bus, &texts)?;
+            }
             Err(RunError::Fmu { t, stop }) if stop.status == fmi2_host::Status::Discard => {
                 let end = ended_by(plan, live, &mut bus, t, stop)?;
+                for (l, ip) in live.iter().zip(&plan.instances) {
+                    l.scatter_texts(ip, &mut texts);
+                }
+                let view = Bus {
+                    values: &bus,
+                    texts: &texts,
+                };
                 for o in observers.iter_mut() {
-                    o.observe_last(k + 1, end, &bus)?;
+                    o.observe_last(k + 1, end, view)?;
                 }
                 let loop_time = started.elapsed().as_secs_f64();
                 for l in live.iter_mut() {
@@ -411,10 +451,11 @@ fn observe(
     observers: &mut [&mut dyn Observer],
     tick: u64,
     t: f64,
-    bus: &[f64],
+    values: &[f64],
+    texts: &[String],
 ) -> Result<(), RunError> {
     for o in observers.iter_mut() {
-        o.observe(tick, t, bus)?;
+        o.observe(tick, t, Bus { values, texts })?;
     }
     Ok(())
 }

@@ -24,6 +24,15 @@ pub enum Kind {
     String,
 }
 
+/// Where a recorded value is: a slot of the number bus or of the text bus.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Column {
+    /// Real, Integer, Enumeration or Boolean: the f64 bus.
+    Number(usize),
+    /// String: the text bus.
+    Text(usize),
+}
+
 /// A resolved variable of an instance.
 #[derive(Debug, Clone, PartialEq)]
 pub struct VarRef {
@@ -76,6 +85,10 @@ pub struct InstancePlan {
     pub bool_vrs: Vec<u32>,
     /// Bus slots of the Boolean outputs.
     pub bool_slots: Vec<usize>,
+    /// String outputs read after each step (`fmi2GetString`), recorded only.
+    pub string_vrs: Vec<u32>,
+    /// Their slots on the text bus.
+    pub string_slots: Vec<usize>,
 }
 
 impl InstancePlan {
@@ -98,7 +111,33 @@ impl InstancePlan {
             int_slots: Vec::new(),
             bool_vrs: Vec::new(),
             bool_slots: Vec::new(),
+            string_vrs: Vec::new(),
+            string_slots: Vec::new(),
         }
+    }
+
+    /// Adds a connected input of `kind` fed from bus slot `slot`.
+    fn add_input(&mut self, kind: Kind, vr: u32, slot: usize) {
+        let (vrs, slots) = match kind {
+            Kind::Real => (&mut self.input_vrs, &mut self.input_slots),
+            Kind::Integer => (&mut self.int_input_vrs, &mut self.int_input_slots),
+            Kind::Boolean => (&mut self.bool_input_vrs, &mut self.bool_input_slots),
+            Kind::String => unreachable!("String variables are not connected"),
+        };
+        vrs.push(vr);
+        slots.push(slot);
+    }
+
+    /// Adds an output of `kind` read into bus slot `slot` after each step.
+    fn add_output(&mut self, kind: Kind, vr: u32, slot: usize) {
+        let (vrs, slots) = match kind {
+            Kind::Real => (&mut self.output_vrs, &mut self.output_slots),
+            Kind::Integer => (&mut self.int_vrs, &mut self.int_slots),
+            Kind::Boolean => (&mut self.bool_vrs, &mut self.bool_slots),
+            Kind::String => (&mut self.string_vrs, &mut self.string_slots),
+        };
+        vrs.push(vr);
+        slots.push(slot);
     }
 
     /// Whether the instance steps at tick `k`.
@@ -160,8 +199,10 @@ pub struct Plan {
     pub inputs: Vec<InputSeries>,
     /// What the resolution changed and the user should know (printed before the run).
     pub warnings: Vec<String>,
-    /// Recorded columns: (name with unit, bus slot).
-    pub record: Vec<(String, usize)>,
+    /// Recorded columns: (name with unit, where the value is).
+    pub record: Vec<(String, Column)>,
+    /// Size of the text bus (String outputs).
+    pub text_signals: usize,
     /// Record every this many ticks.
     pub record_every: u64,
     /// Start time \[s].
@@ -243,6 +284,7 @@ impl Plan {
             fmus,
             instances,
             signals,
+            text_signals,
             slot_of,
             vars,
             ..
@@ -258,6 +300,7 @@ impl Plan {
             inputs,
             warnings,
             record,
+            text_signals,
             record_every,
             t0,
             h,
@@ -361,22 +404,8 @@ fn register_read(
     let s = *signals;
     *signals += 1;
     slot_of.insert(v.name.clone(), s);
-    let ip = &mut instances[v.instance];
-    match v.kind {
-        Kind::Real => {
-            ip.output_vrs.push(v.vr);
-            ip.output_slots.push(s);
-        }
-        Kind::Integer => {
-            ip.int_vrs.push(v.vr);
-            ip.int_slots.push(s);
-        }
-        Kind::Boolean => {
-            ip.bool_vrs.push(v.vr);
-            ip.bool_slots.push(s);
-        }
-        Kind::String => unreachable!("String outputs are refused before they get a bus slot"),
-    }
+    assert_ne!(v.kind, Kind::String, "String outputs go to the text bus");
+    instances[v.instance].add_output(v.kind, v.vr, s);
     s
 }
 
@@ -388,6 +417,7 @@ struct Resolver<'f> {
     index: HashMap<String, usize>,
     instances: Vec<InstancePlan>,
     signals: usize,
+    text_signals: usize,
     slot_of: HashMap<String, usize>,
     vars: HashMap<String, VarRef>,
     /// Connected input -> the output it comes from.
@@ -402,6 +432,7 @@ impl<'f> Resolver<'f> {
             index: HashMap::new(),
             instances: Vec::new(),
             signals: 0,
+            text_signals: 0,
             slot_of: HashMap::new(),
             vars: HashMap::new(),
             connected: HashMap::new(),
@@ -653,22 +684,7 @@ impl<'f> Resolver<'f> {
             ));
         }
         let s = self.read(&src);
-        let ip = &mut self.instances[dst.instance];
-        match dst.kind {
-            Kind::Real => {
-                ip.input_vrs.push(dst.vr);
-                ip.input_slots.push(s);
-            }
-            Kind::Integer => {
-                ip.int_input_vrs.push(dst.vr);
-                ip.int_input_slots.push(s);
-            }
-            Kind::Boolean => {
-                ip.bool_input_vrs.push(dst.vr);
-                ip.bool_input_slots.push(s);
-            }
-            Kind::String => unreachable!("refused above"),
-        }
+        self.instances[dst.instance].add_input(dst.kind, dst.vr, s);
         self.vars.insert(src.name.clone(), src);
         self.vars.insert(dst.name.clone(), dst);
         Ok(())
@@ -804,7 +820,7 @@ impl<'f> Resolver<'f> {
     }
 
     /// The recorded columns (name with unit, bus slot) and the recording interval in ticks.
-    fn recording(&mut self) -> Result<(Vec<(String, usize)>, u64), PlanError> {
+    fn recording(&mut self) -> Result<(Vec<(String, Column)>, u64), PlanError> {
         let rec = self.file.scenario.record.as_ref();
         let names: Vec<(String, usize)> = match rec {
             Some(r) if !r.variables.is_empty() => r
@@ -819,20 +835,31 @@ impl<'f> Resolver<'f> {
             _ => self.every_output(),
         };
         let mut record = Vec::new();
+        let mut texts: HashMap<String, usize> = HashMap::new();
         for (n, off) in names {
             let v = self.lookup(&n, off)?;
-            if v.kind == Kind::String {
-                return Err(self.error(
-                    off,
-                    format!("'{n}' is a String variable: only numbers can be recorded"),
-                ));
-            }
-            let s = self.read(&v);
+            let column = if v.kind == Kind::String {
+                if v.causality != Causality::Output {
+                    return Err(self.error(
+                        off,
+                        format!("'{n}' is not an output: only outputs are recorded"),
+                    ));
+                }
+                let next = self.text_signals;
+                let slot = *texts.entry(n.clone()).or_insert(next);
+                if slot == next {
+                    self.text_signals += 1;
+                    self.instances[v.instance].add_output(Kind::String, v.vr, slot);
+                }
+                Column::Text(slot)
+            } else {
+                Column::Number(self.read(&v))
+            };
             let head = match &v.unit {
                 Some(u) => format!("{n} [{u}]"),
                 None => n.clone(),
             };
-            record.push((head, s));
+            record.push((head, column));
             self.vars.insert(v.name.clone(), v);
         }
         let h = self.file.scenario.run.step;
@@ -843,7 +870,7 @@ impl<'f> Resolver<'f> {
         Ok((record, every))
     }
 
-    /// Every numeric output of every instance (the default recording).
+    /// Every output of every instance (the default recording).
     fn every_output(&self) -> Vec<(String, usize)> {
         let mut all = Vec::new();
         for inst in &self.instances {
@@ -851,7 +878,7 @@ impl<'f> Resolver<'f> {
             for v in md
                 .model_variables
                 .iter()
-                .filter(|v| v.causality == Causality::Output && kind_of(&v.ty) != Kind::String)
+                .filter(|v| v.causality == Causality::Output)
             {
                 all.push((format!("{}.{}", inst.name, v.name), 0));
             }

@@ -59,6 +59,11 @@ pub trait Slave: Send {
     /// # Errors
     /// The slave refused.
     fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<(), Stop>;
+    /// `fmi2GetString` (copied into `out`).
+    ///
+    /// # Errors
+    /// The slave refused.
+    fn get_string(&mut self, vrs: &[u32], out: &mut [String]) -> Result<(), Stop>;
     /// `fmi2DoStep` from `t` over `h`.
     ///
     /// # Errors
@@ -130,6 +135,9 @@ impl Slave for fmi2_host::Instance {
     }
     fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<(), Stop> {
         fmi2_host::Instance::get_boolean(self, vrs, out).map(drop)
+    }
+    fn get_string(&mut self, vrs: &[u32], out: &mut [String]) -> Result<(), Stop> {
+        fmi2_host::Instance::get_string(self, vrs, out).map(drop)
     }
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), Stop> {
         fmi2_host::Instance::do_step(self, t, h).map(drop)

@@ -113,6 +113,11 @@ impl Slave for MockSlave {
         out[0] = self.steps % 2 == 1;
         Ok(())
     }
+    fn get_string(&mut self, vrs: &[u32], out: &mut [String]) -> Result<(), Stop> {
+        assert_eq!(vrs, [9], "only label is a String output");
+        out[0] = format!("step \"{}\", done", self.steps);
+        Ok(())
+    }
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), Stop> {
         self.log.lock().unwrap().push((self.name.clone(), t, h));
         if t >= self.discard_at {
@@ -177,12 +182,14 @@ impl Model for MockModel {
 #[derive(Default)]
 struct Rows {
     rows: Vec<(u64, f64, Vec<f64>)>,
+    texts: Vec<Vec<String>>,
     finished: Option<(f64, bool)>,
 }
 
 impl Observer for Rows {
-    fn observe(&mut self, tick: u64, t: f64, bus: &[f64]) -> std::io::Result<()> {
-        self.rows.push((tick, t, bus.to_vec()));
+    fn observe(&mut self, tick: u64, t: f64, bus: Bus<'_>) -> std::io::Result<()> {
+        self.rows.push((tick, t, bus.values.to_vec()));
+        self.texts.push(bus.texts.to_vec());
         Ok(())
     }
     fn finish(&mut self, t: f64, completed: bool) -> std::io::Result<()> {
@@ -650,4 +657,21 @@ fn the_start_row_follows_the_initialisation_order() {
     // b.y = u + offset with u = a.y = 5 at the start, set before b leaves initialization mode.
     assert_eq!(o.column("a.y")[0], 5.0);
     assert_eq!(o.column("b.y")[0], 12.0);
+}
+
+/// String outputs are read with fmi2GetString and reach the observers on the text bus.
+#[test]
+fn string_outputs_are_recorded() {
+    let text = scenario("stop_time = 2.0\nstep = 1.0", "").replace(
+        r#"variables = ["a.y", "b.y", "b.steps"]"#,
+        r#"variables = ["a.y", "a.label"]"#,
+    );
+    let o = simulate(&text);
+    o.result.as_ref().unwrap();
+    assert_eq!(o.plan.record[1], ("a.label".to_string(), Column::Text(0)));
+    let labels: Vec<&str> = o.rows.texts.iter().map(|t| t[0].as_str()).collect();
+    assert_eq!(
+        labels,
+        ["step \"0\", done", "step \"1\", done", "step \"2\", done"]
+    );
 }

@@ -285,14 +285,7 @@ impl ModelDescription {
 
     /// The `declaredType` of `v`, resolved (`None`: none, or not defined).
     pub fn declared_type_of(&self, v: &ScalarVariable) -> Option<&TypeDefinition> {
-        let name = match &v.ty {
-            VariableType::Real { declared_type, .. }
-            | VariableType::Integer { declared_type, .. }
-            | VariableType::Boolean { declared_type, .. }
-            | VariableType::String { declared_type, .. }
-            | VariableType::Enumeration { declared_type, .. } => declared_type.as_deref()?,
-        };
-        self.simple_type(name).map(|t| &t.ty)
+        self.simple_type(v.ty.declared_type()?).map(|t| &t.ty)
     }
 
     /// The unit of a Real variable: its own, else its declared type's.

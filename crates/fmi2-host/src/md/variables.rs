@@ -141,6 +141,17 @@ variable_types! {
 }
 
 impl VariableType {
+    /// `declaredType`: the name of a `TypeDefinitions/SimpleType`.
+    pub fn declared_type(&self) -> Option<&str> {
+        match self {
+            VariableType::Real { declared_type, .. }
+            | VariableType::Integer { declared_type, .. }
+            | VariableType::Boolean { declared_type, .. }
+            | VariableType::String { declared_type, .. }
+            | VariableType::Enumeration { declared_type, .. } => declared_type.as_deref(),
+        }
+    }
+
     /// The element name: `Real`, `Integer`, `Boolean`, `String` or `Enumeration`.
     pub fn name(&self) -> &'static str {
         match self {
