@@ -41,7 +41,7 @@
 //!                           # run.round_events = true), applied before the step from it
 //! set = { "turbine_3.target_y" = 70.0 }
 //!
-//! [record]                  # outputs of every type; String values quoted in the CSV
+//! [record]                  # outputs of every type (String ones when named: quoted)
 //! interval = 1.0            # s, a multiple of the step
 //! variables = ["plant.farm.power", "plant.turbine[{i}].y"]   # default: every output
 //! for_each = [1, 2, 3]

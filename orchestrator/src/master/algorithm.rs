@@ -35,6 +35,19 @@ pub trait Algorithm {
 /// The algorithm a plan's `[run]` asks for.
 ///
 /// # Errors
+/// The failure a tick reports: the first Error or Fatal in file order, else the first Discard
+/// (a Discard of one slave must not hide another's Error), whatever the thread count.
+fn first_failure(results: impl IntoIterator<Item = Result<(), Stop>>) -> Option<Stop> {
+    let mut discard = None;
+    for stop in results.into_iter().filter_map(Result::err) {
+        if stop.status != fmi2_host::Status::Discard {
+            return Some(stop);
+        }
+        discard.get_or_insert(stop);
+    }
+    discard
+}
+
 /// A thread pool that cannot be built.
 pub fn algorithm_for(plan: &Plan) -> Result<Box<dyn Algorithm>, RunError> {
     let run: &RunSection = &plan.file.scenario.run;
@@ -103,8 +116,7 @@ impl Algorithm for Jacobi {
                         .map(|(l, ip)| step(l, ip))
                         .collect()
                 });
-                // The first failure in file order, whatever the thread count.
-                if let Some(e) = results.into_iter().find_map(Result::err) {
+                if let Some(e) = first_failure(results) {
                     return Err(fail(e));
                 }
             }
@@ -202,12 +214,19 @@ impl Algorithm for GaussSeidel {
                             .collect()
                     });
                     // As in turn: the outputs of the slaves before the first failure reach the
-                    // bus, and that failure is the one reported, whatever the thread count.
-                    for ((l, ip), r) in live.iter().zip(ips).zip(results) {
-                        r.map_err(fail)?;
+                    // bus, and that failure is the one reported, whatever the thread count (an
+                    // Error or Fatal of any slave before a Discard of another).
+                    let failure = first_failure(results.iter().cloned());
+                    for ((l, ip), r) in live.iter().zip(ips).zip(&results) {
+                        if r.is_err() {
+                            break;
+                        }
                         if ip.publishes(k, plan.ticks) {
                             l.scatter(ip, bus);
                         }
+                    }
+                    if let Some(e) = failure {
+                        return Err(fail(e));
                     }
                 }
                 _ => {

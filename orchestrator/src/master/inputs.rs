@@ -32,8 +32,10 @@ pub struct InputSeries {
 impl InputSeries {
     /// The value at time `t`.
     pub fn at(&self, t: f64) -> Value {
-        // The first row after t (a repeated time: after the last of them).
-        let next = self.times.partition_point(|x| *x <= t);
+        // The first row after t (a repeated time: after the last of them). A tick's time is
+        // `t0 + k h` in floating point: a row within a billionth of it counts as reached.
+        let reach = t + 1e-9 * t.abs().max(1.0);
+        let next = self.times.partition_point(|x| *x <= reach);
         if next == 0 {
             return self.values[0].clone();
         }
@@ -103,14 +105,24 @@ pub fn parse(text: &str, lookup: &mut Lookup<'_>) -> Result<Vec<InputSeries>, In
         let (name, unit) = split_unit(h);
         let (var, md, v) = lookup(name).map_err(|m| at(first_line, m))?;
         if let Some(u) = unit {
-            let declared = md.unit_of(v).unwrap_or("");
-            if u != declared {
-                return Err(at(
-                    first_line,
-                    format!(
-                        "column '{h}': unit [{u}], but '{name}' is in [{declared}] (convert the column, or name its unit)"
-                    ),
-                ));
+            match md.unit_of(v) {
+                Some(declared) if declared == u => {}
+                Some(declared) => {
+                    return Err(at(
+                        first_line,
+                        format!(
+                            "column '{h}': unit [{u}], but '{name}' is in [{declared}] (convert the column, or name its unit)"
+                        ),
+                    ));
+                }
+                None => {
+                    return Err(at(
+                        first_line,
+                        format!(
+                            "column '{h}': unit [{u}], but '{name}' has no unit (drop the unit from the header)"
+                        ),
+                    ));
+                }
             }
         }
         let interpolate =
@@ -179,7 +191,8 @@ pub fn parse(text: &str, lookup: &mut Lookup<'_>) -> Result<Vec<InputSeries>, In
 
 /// `"a.b [m/s]"` -> (`"a.b"`, `Some("m/s")`).
 fn split_unit(h: &str) -> (&str, Option<&str>) {
-    match h.trim().strip_suffix(']').and_then(|s| s.rsplit_once('[')) {
+    // " [" and not "[": `a.x[1]` is a structured name, `a.x [m]` a name and a unit.
+    match h.trim().strip_suffix(']').and_then(|s| s.rsplit_once(" [")) {
         Some((name, unit)) => (name.trim(), Some(unit.trim())),
         None => (h.trim(), None),
     }
@@ -268,6 +281,15 @@ mod tests {
     }
 
     #[test]
+    fn structured_names_and_tick_times_are_read_right() {
+        assert_eq!(split_unit("a.x[1]"), ("a.x[1]", None));
+        assert_eq!(split_unit("a.x[1] [m/s]"), ("a.x[1]", Some("m/s")));
+        // 3 x 0.3 is 0.8999999999999999 in floating point: a row at 0.9 has been reached.
+        let s = series("time,a.n\n0,1\n0.9,2\n").unwrap();
+        assert_eq!(s[0].at(3.0 * 0.3), Value::Int(2));
+    }
+
+    #[test]
     fn bad_files_name_the_line_and_the_rule() {
         for (text, line, expected) in [
             ("t,a.u\n0,1\n", 1, "first column must be the time"),
@@ -278,6 +300,7 @@ mod tests {
                 "unit [km/h], but 'a.u' is in [m/s]",
             ),
             ("time,a.x\n0,1\n", 1, "no variable x"),
+            ("time,a.n [1]\n0,1\n", 1, "'a.n' has no unit"),
             ("time,a.u\n0,1\n1,abc\n", 3, "is a Real, give a number"),
             ("time,a.u\n0,1\n1,60\n", 3, "above its max 50"),
             ("time,a.n\n0,1.5\n", 2, "give a whole number"),

@@ -313,17 +313,23 @@ fn simulate(
                 }
                 observe(observers, k + 1, plan.time(k + 1), &bus, &texts)?;
             }
-            Err(RunError::Fmu { t, stop }) if stop.status == fmi2_host::Status::Discard => {
-                let end = ended_by(plan, live, &mut bus, t, stop)?;
-                for (l, ip) in live.iter().zip(&plan.instances) {
-                    l.scatter_texts(ip, &mut texts);
-                }
+            Err(RunError::Fmu { t, stop })
+                if stop.status == fmi2_host::Status::Discard && stop.function == "fmi2DoStep" =>
+            {
+                let (end, i) = ended_by(plan, live, &mut bus, t, stop)?;
+                // Only the discarding instance's values change: the row shows the others as the
+                // algorithm left them, whatever the thread count.
+                live[i].scatter_texts(&plan.instances[i], &mut texts);
                 let view = Bus {
                     values: &bus,
                     texts: &texts,
                 };
-                for o in observers.iter_mut() {
-                    o.observe_last(k + 1, end, view)?;
+                // A slave that made no progress in the step adds no row (the tick's start row is
+                // already written).
+                if end > t {
+                    for o in observers.iter_mut() {
+                        o.observe_last(k + 1, end, view)?;
+                    }
                 }
                 let loop_time = started.elapsed().as_secs_f64();
                 for l in live.iter_mut() {
@@ -367,7 +373,7 @@ fn ended_by(
     bus: &mut [f64],
     t: f64,
     stop: Stop,
-) -> Result<f64, RunError> {
+) -> Result<(f64, usize), RunError> {
     let Some(i) = plan
         .instances
         .iter()
@@ -394,12 +400,12 @@ fn ended_by(
             .clone()
             .unwrap_or_else(|| "fmi2DoStep returned fmi2Discard".to_string()),
     );
-    Ok(end)
+    Ok((end, i))
 }
 
 /// Initialisation, in this order (FMI 2.0 §4.2.4; the t = start row sees all of it):
-/// 1. every slave: `fmi2SetupExperiment`, its parameters and start values;
-/// 2. every slave: `fmi2EnterInitializationMode`;
+/// 1. every slave: `fmi2SetupExperiment`, its parameters and start values (not of inputs);
+/// 2. every slave: `fmi2EnterInitializationMode`, then the start values of its inputs;
 /// 3. the events at the start time and the file inputs at the start time;
 /// 4. in file order, every slave: its connected inputs whose source comes earlier in the file
 ///    (already initialised: its outputs are on the bus), then `fmi2ExitInitializationMode`,
@@ -409,16 +415,21 @@ fn ended_by(
 /// Returns the number of start-time events applied (the run skips them).
 fn initialize(plan: &Plan, live: &mut [Live], bus: &mut [f64]) -> Result<usize, RunError> {
     let fail = |stop| RunError::Fmu { t: plan.t0, stop };
+    let is_input = |v: &VarRef| v.causality == fmi2_host::Causality::Input;
     for (l, ip) in live.iter_mut().zip(&plan.instances) {
         l.slave
             .setup_experiment(plan.t0, Some(plan.stop_time()))
             .map_err(fail)?;
-        for (v, val) in &ip.parameters {
+        for (v, val) in ip.parameters.iter().filter(|(v, _)| !is_input(v)) {
             set_value(l.slave.as_mut(), v, val).map_err(fail)?;
         }
     }
-    for l in live.iter_mut() {
+    // Inputs may be set from initialization mode on (FMI 2.0 §4.2.4), not when instantiated.
+    for (l, ip) in live.iter_mut().zip(&plan.instances) {
         l.slave.enter_initialization_mode().map_err(fail)?;
+        for (v, val) in ip.parameters.iter().filter(|(v, _)| is_input(v)) {
+            set_value(l.slave.as_mut(), v, val).map_err(fail)?;
+        }
     }
     let mut start_events = 0;
     for (_, sets) in plan.events.iter().take_while(|(tick, _)| *tick == 0) {

@@ -810,7 +810,10 @@ impl<'f> Resolver<'f> {
                 if all.iter().any(|o| o.var.name == s.var.name) {
                     return Err(self.error(
                         at,
-                        format!("input '{}' comes from two [[input]] files", s.var.name),
+                        format!(
+                            "input '{}' has two columns in the [[input]] files",
+                            s.var.name
+                        ),
                     ));
                 }
                 all.push(s);
@@ -870,7 +873,8 @@ impl<'f> Resolver<'f> {
         Ok((record, every))
     }
 
-    /// Every output of every instance (the default recording).
+    /// Every numeric output of every instance (the default recording; String outputs are
+    /// recorded when named, so that the default file stays all numbers for plotting).
     fn every_output(&self) -> Vec<(String, usize)> {
         let mut all = Vec::new();
         for inst in &self.instances {
@@ -878,7 +882,7 @@ impl<'f> Resolver<'f> {
             for v in md
                 .model_variables
                 .iter()
-                .filter(|v| v.causality == Causality::Output)
+                .filter(|v| v.causality == Causality::Output && kind_of(&v.ty) != Kind::String)
             {
                 all.push((format!("{}.{}", inst.name, v.name), 0));
             }

@@ -675,3 +675,21 @@ fn string_outputs_are_recorded() {
         ["step \"0\", done", "step \"1\", done", "step \"2\", done"]
     );
 }
+
+/// In a parallel Jacobi tick, another slave's Error is reported even when a slave before it in
+/// the file asked to terminate with a Discard. (Under Gauss-Seidel these two are in different
+/// stages: b is never stepped after a's Discard.)
+#[test]
+fn a_discard_never_hides_another_slaves_error() {
+    let text = scenario(
+        "stop_time = 5.0\nstep = 1.0\nalgorithm = \"jacobi\"\nthreads = 2",
+        "parameters = { fail_at = 2.0 }",
+    )
+    .replace(
+        "parameters = { k = 1.0 }",
+        "parameters = { k = 1.0, discard_at = 2.0 }",
+    );
+    let o = simulate(&text);
+    let e = o.result.expect_err("the Error is reported").to_string();
+    assert!(e.contains("mock failure at t = 2"), "{e}");
+}
