@@ -97,8 +97,6 @@ pub struct Live {
     int_buf: Vec<i32>,
     bool_buf: Vec<bool>,
     text_buf: Vec<String>,
-    /// The message of the Discard with which this slave ended the run.
-    discarded: Option<String>,
 }
 
 impl Live {
@@ -113,7 +111,6 @@ impl Live {
             int_buf: vec![0; ip.int_vrs.len()],
             bool_buf: vec![false; ip.bool_vrs.len()],
             text_buf: vec![String::new(); ip.string_vrs.len()],
-            discarded: None,
         }
     }
 
@@ -316,7 +313,7 @@ fn simulate(
             Err(RunError::Fmu { t, stop })
                 if stop.status == fmi2_host::Status::Discard && stop.function == "fmi2DoStep" =>
             {
-                let (end, i) = ended_by(plan, live, &mut bus, t, stop)?;
+                let (end, i, message) = ended_by(plan, live, &mut bus, t, stop)?;
                 // Only the discarding instance's values change: the row shows the others as the
                 // algorithm left them, whatever the thread count.
                 live[i].scatter_texts(&plan.instances[i], &mut texts);
@@ -331,49 +328,46 @@ fn simulate(
                         o.observe_last(k + 1, end, view)?;
                     }
                 }
-                let loop_time = started.elapsed().as_secs_f64();
-                for l in live.iter_mut() {
-                    let _ = l.slave.terminate();
-                }
-                let by = plan
-                    .instances
-                    .iter()
-                    .zip(live.iter())
-                    .find(|(_, l)| l.discarded.is_some())
-                    .and_then(|(ip, l)| Some((ip.name.clone(), l.discarded.clone()?)));
-                return Ok(Finished {
-                    ticks: k,
-                    loop_time,
-                    end_time: end,
-                    terminated_by: by,
-                });
+                let by = (plan.instances[i].name.clone(), message);
+                return Ok(finish(live, started, k, end, Some(by)));
             }
             Err(e) => return Err(e),
         }
     }
+    Ok(finish(live, started, plan.ticks, plan.stop_time(), None))
+}
+
+/// The end of a run that did not fail: every slave terminated after `ticks` ticks at `end_time`.
+fn finish(
+    live: &mut [Live],
+    started: std::time::Instant,
+    ticks: u64,
+    end_time: f64,
+    terminated_by: Option<(String, String)>,
+) -> Finished {
     let loop_time = started.elapsed().as_secs_f64();
     for l in live.iter_mut() {
         let _ = l.slave.terminate();
     }
-    Ok(Finished {
-        ticks: plan.ticks,
+    Finished {
+        ticks,
         loop_time,
-        end_time: plan.stop_time(),
-        terminated_by: None,
-    })
+        end_time,
+        terminated_by,
+    }
 }
 
 /// A Discard from `fmi2DoStep` of the step from `t` (FMI 2.0 §4.2.3): when the slave asks to
 /// terminate, its outputs after its last successful step go onto the bus and the run ends at
-/// that time (within the step; the step's start when the slave cannot say); otherwise the
-/// run fails.
+/// that time (within the step; the step's start when the slave cannot say): returns that time,
+/// the instance and its message. Otherwise the run fails.
 fn ended_by(
     plan: &Plan,
     live: &mut [Live],
     bus: &mut [f64],
     t: f64,
     stop: Stop,
-) -> Result<(f64, usize), RunError> {
+) -> Result<(f64, usize, String), RunError> {
     let Some(i) = plan
         .instances
         .iter()
@@ -395,12 +389,10 @@ fn ended_by(
     if live[i].get_outputs(ip).is_ok() {
         live[i].scatter(ip, bus);
     }
-    live[i].discarded = Some(
-        stop.last_message
-            .clone()
-            .unwrap_or_else(|| "fmi2DoStep returned fmi2Discard".to_string()),
-    );
-    Ok((end, i))
+    let message = stop
+        .last_message
+        .unwrap_or_else(|| "fmi2DoStep returned fmi2Discard".to_string());
+    Ok((end, i, message))
 }
 
 /// Initialisation, in this order (FMI 2.0 §4.2.4; the t = start row sees all of it):

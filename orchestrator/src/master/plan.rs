@@ -7,7 +7,7 @@ use super::values::{self, Moment};
 use crate::scenario::{
     ConnectionSection, EventSection, ScenarioError, ScenarioFile, Value, expand, split_name,
 };
-use fmi2_host::{Causality, Fmu, ModelDescription, VariableType};
+use fmi2_host::{Causality, Fmu, ModelDescription, ScalarVariable, VariableType};
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -571,13 +571,19 @@ impl<'f> Resolver<'f> {
         moment: Moment,
         offset: usize,
     ) -> Result<Value, PlanError> {
+        let (md, scalar) = self.scalar_of(v);
+        values::check(md, scalar, &v.name, value, moment).map_err(|m| self.error(offset, m))
+    }
+
+    /// The model description of a resolved variable's instance, and the variable in it.
+    fn scalar_of(&self, v: &VarRef) -> (&ModelDescription, &ScalarVariable) {
         let md = self.fmus[self.instances[v.instance].fmu]
             .1
             .model_description();
         let scalar = split_name(&v.name)
             .and_then(|(_, vname)| md.variable(vname))
             .expect("a resolved variable is in its model description");
-        values::check(md, scalar, &v.name, value, moment).map_err(|m| self.error(offset, m))
+        (md, scalar)
     }
 
     /// Parameters and start values of every instance, checked and in their variables' types.
@@ -777,12 +783,7 @@ impl<'f> Resolver<'f> {
                     PlanError::Scenario(e) => e.message,
                     other => other.to_string(),
                 })?;
-                let md = self.fmus[self.instances[v.instance].fmu]
-                    .1
-                    .model_description();
-                let scalar = split_name(full)
-                    .and_then(|(_, n)| md.variable(n))
-                    .expect("a resolved variable is in its model description");
+                let (md, scalar) = self.scalar_of(&v);
                 if v.causality != Causality::Input {
                     return Err(format!(
                         "column '{full}': it is a {} variable, not an input",
