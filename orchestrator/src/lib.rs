@@ -31,6 +31,7 @@ pub mod presets;
 pub mod record;
 pub mod reproduce;
 pub mod scenario;
+pub mod ssp;
 pub mod study;
 pub mod summary;
 pub mod sweep;
@@ -76,6 +77,9 @@ pub enum Error {
     /// A scenario mistake (file and line).
     #[error(transparent)]
     Scenario(#[from] scenario::ScenarioError),
+    /// A system file (SSP, OSP) that cannot be read or written.
+    #[error(transparent)]
+    Ssp(#[from] ssp::SspError),
 }
 
 /// Why `run.threads > 1` cannot speed a plan up, if it cannot: under Gauss-Seidel only

@@ -40,9 +40,11 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Cmd {
-    /// Run a scenario: writes DIR/timeseries.csv and DIR/summary.json.
+    /// Run a scenario, or a system file of another tool (an SSP 1.0 .ssp, an .ssd or a folder
+    /// holding SystemStructure.ssd): writes DIR/timeseries.csv and DIR/summary.json (for a system
+    /// file also DIR/scenario.toml, the scenario it was translated into, and DIR/ssp/).
     Run {
-        /// The scenario file (TOML; see scenarios/*.toml).
+        /// The scenario file (TOML; see scenarios/*.toml), or an .ssp/.ssd.
         scenario: PathBuf,
         /// Output folder.
         #[arg(long, default_value = "out/run")]
@@ -53,6 +55,25 @@ enum Cmd {
         /// Only errors from the FMUs' logs.
         #[arg(long)]
         quiet: bool,
+        /// For a system file: the communication step [s] (overrides its OSP baseStepSize).
+        #[arg(long)]
+        step: Option<f64>,
+        /// For a system file: the stop time [s] (overrides its DefaultExperiment stopTime).
+        #[arg(long)]
+        stop_time: Option<f64>,
+    },
+    /// Write a scenario's system (every instance with its FMU, parameter values and
+    /// connections, and the default experiment) for other co-simulation tools: an SSP 1.0
+    /// archive (.ssp) or an OSP OspSystemStructure.xml (the FMUs are copied beside it).
+    Export {
+        /// The scenario file.
+        scenario: PathBuf,
+        /// ssp or osp.
+        #[arg(long, value_parser = clap::builder::ValueParser::new(str::parse::<orchestrator::ssp::Format>))]
+        format: orchestrator::ssp::Format,
+        /// The .ssp to write (ssp), or the XML file (osp, conventionally OspSystemStructure.xml).
+        #[arg(long)]
+        out: PathBuf,
     },
     /// Find target positions and power targets by pattern search (the wind farm controller).
     Optimize {
@@ -342,8 +363,24 @@ fn run(cmd: Cmd) -> anyhow::Result<()> {
             out,
             threads,
             quiet,
+            step,
+            stop_time,
         } => {
-            let r = orchestrator::run_scenario(&scenario, &out, threads, sink(quiet))?;
+            let system = orchestrator::ssp::is_system_file(&scenario);
+            if !system && (step.is_some() || stop_time.is_some()) {
+                anyhow::bail!(
+                    "--step and --stop-time are for system files (.ssp, .ssd); a scenario gives them in [run]"
+                );
+            }
+            let path = if system {
+                let p = orchestrator::ssp::translate(&scenario, &out, step, stop_time)
+                    .map_err(orchestrator::Error::from)?;
+                say!("{}: translated into {}", scenario.display(), p.display());
+                p
+            } else {
+                scenario.clone()
+            };
+            let r = orchestrator::run_scenario(&path, &out, threads, sink(quiet))?;
             say!(
                 "{}: {} steps, {} s simulated in {:.3} s (real-time factor {:.0}); wrote {}/timeseries.csv ({} rows) and summary.json",
                 scenario.display(),
@@ -384,6 +421,28 @@ fn run(cmd: Cmd) -> anyhow::Result<()> {
             for f in orchestrator::plot::plot_dir(&dir)? {
                 say!("wrote {}", f.display());
             }
+        }
+        Cmd::Export {
+            scenario,
+            format,
+            out,
+        } => {
+            let file = orchestrator::scenario::ScenarioFile::load(&scenario)
+                .map_err(orchestrator::Error::from)?;
+            let plan =
+                orchestrator::master::Plan::resolve(file).map_err(orchestrator::Error::from)?;
+            let r = orchestrator::ssp::export(&plan, format, &out)
+                .map_err(orchestrator::Error::from)?;
+            for w in &r.warnings {
+                eprintln!("orchestrator: warning: {w}");
+            }
+            say!(
+                "wrote {}: {} components, {} connections, {} parameter values",
+                r.path.display(),
+                r.components,
+                r.connections,
+                r.parameters
+            );
         }
         Cmd::Inspect { fmu, json } => {
             let f = fmi2_host::Fmu::open(&fmu)?;

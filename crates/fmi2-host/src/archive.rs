@@ -59,7 +59,7 @@ impl Drop for UnpackedDir {
 
 /// The relative path an entry name stands for, or `None` if it is absolute, has a drive or
 /// root, or a `..` component (either separator counts). `.` and empty components are dropped.
-pub(crate) fn safe_relative_path(name: &str) -> Option<PathBuf> {
+pub fn safe_relative_path(name: &str) -> Option<PathBuf> {
     if name.starts_with('/') || name.starts_with('\\') {
         return None;
     }

@@ -45,6 +45,7 @@ mod instance;
 mod library;
 mod log;
 
+pub use archive::safe_relative_path as safe_entry_path;
 pub use error::HostError;
 pub use instance::Instance;
 pub use md::{

@@ -20,7 +20,7 @@ pub mod values;
 
 pub use algorithm::{Algorithm, GaussSeidel, Jacobi, algorithm_for, stages};
 pub use events::{FileInputs, Manipulator, ScenarioEvents};
-pub use plan::{Column, Events, InstancePlan, Kind, Loader, Models, Plan, PlanError, VarRef};
+pub use plan::{Column, Events, InstancePlan, Kind, Link, Loader, Models, Plan, PlanError, VarRef};
 pub use slave::{Model, Slave, set_value};
 
 use fmi2_host::{LogSink, Stop};

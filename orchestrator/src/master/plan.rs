@@ -50,6 +50,17 @@ pub struct VarRef {
     pub causality: Causality,
 }
 
+/// One resolved connection: an output feeding an input of another instance.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Link {
+    /// The output.
+    pub from: VarRef,
+    /// The input.
+    pub to: VarRef,
+    /// `convert = "to_real"`: an Integer, Enumeration or Boolean output feeds a Real input.
+    pub to_real: bool,
+}
+
 /// One instance of the plan.
 #[derive(Debug, Clone)]
 pub struct InstancePlan {
@@ -193,6 +204,8 @@ pub struct Plan {
     pub slot_of: HashMap<String, usize>,
     /// Resolved variables by full name (for observers).
     pub vars: HashMap<String, VarRef>,
+    /// Every connection, `{i}` templates expanded, in file order.
+    pub links: Vec<Link>,
     /// Events: tick -> assignments.
     pub events: Events,
     /// Inputs driven by `[[input]]` files.
@@ -287,6 +300,7 @@ impl Plan {
             text_signals,
             slot_of,
             vars,
+            links,
             ..
         } = r;
         Ok(Plan {
@@ -296,6 +310,7 @@ impl Plan {
             signals,
             slot_of,
             vars,
+            links,
             events,
             inputs,
             warnings,
@@ -422,6 +437,7 @@ struct Resolver<'f> {
     vars: HashMap<String, VarRef>,
     /// Connected input -> the output it comes from.
     connected: HashMap<String, String>,
+    links: Vec<Link>,
 }
 
 impl<'f> Resolver<'f> {
@@ -436,6 +452,7 @@ impl<'f> Resolver<'f> {
             slot_of: HashMap::new(),
             vars: HashMap::new(),
             connected: HashMap::new(),
+            links: Vec::new(),
         }
     }
 
@@ -691,6 +708,11 @@ impl<'f> Resolver<'f> {
         }
         let s = self.read(&src);
         self.instances[dst.instance].add_input(dst.kind, dst.vr, s);
+        self.links.push(Link {
+            from: src.clone(),
+            to: dst.clone(),
+            to_real: to_real.is_some(),
+        });
         self.vars.insert(src.name.clone(), src);
         self.vars.insert(dst.name.clone(), dst);
         Ok(())
