@@ -338,3 +338,157 @@ fn inputs_come_from_csv_files() {
         "{e}"
     );
 }
+
+/// String outputs connect to String inputs (fmi2GetString, then fmi2SetString before the step),
+/// under both algorithms: Gauss-Seidel hands `b` the label `a` wrote in the same tick, Jacobi
+/// the one of the previous communication point; the initial value reaches `b` before the first
+/// step.
+#[test]
+fn strings_connect_to_strings_under_both_algorithms() {
+    let tmp = tempfile::tempdir().unwrap();
+    build_fmus(tmp.path());
+    for (algorithm, expected) in [
+        ("gauss_seidel", ["", "x:1@0", "x:2@1", "x:3@2"]),
+        ("jacobi", ["", "x:0@0", "x:1@1", "x:2@2"]),
+    ] {
+        let text = format!(
+            "[run]\nstop_time = 3.0\nstep = 1.0\nalgorithm = \"{algorithm}\"\n\n[[fmu]]\nname = \"shapes\"\npath = \"{dir}/shapes.fmu\"\n\n[[instance]]\nname = \"a\"\nfmu = \"shapes\"\nparameters = {{ tag = \"x\" }}\n\n[[instance]]\nname = \"b\"\nfmu = \"shapes\"\n\n[[connection]]\nfrom = \"a.label\"\nto = \"b.note\"\n\n[record]\nvariables = [\"a.label\", \"b.echo\"]\n",
+            dir = tmp.path().display()
+        );
+        let s = tmp.path().join(format!("{algorithm}.toml"));
+        std::fs::write(&s, text).unwrap();
+        let out = tmp.path().join(algorithm);
+        let o = run(&s, &out);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let (header, rows) = rows(&out);
+        assert_eq!(header, ["time [s]", "a.label", "b.echo"]);
+        let echo: Vec<&str> = rows.iter().map(|r| r[2].as_str()).collect();
+        assert_eq!(echo, expected, "{algorithm}");
+    }
+}
+
+/// An SSP written by another tool (its own namespace prefixes, an unpacked folder, parameters
+/// inline and from an .ssv with a prefix-free binding, a step-size hint, no step annotation)
+/// runs with `--step`, exactly as the equivalent scenario.
+#[test]
+fn a_system_file_of_another_tool_runs_like_its_scenario() {
+    let tmp = tempfile::tempdir().unwrap();
+    build_fmus(tmp.path());
+    let sys = tmp.path().join("system");
+    std::fs::create_dir_all(sys.join("resources")).unwrap();
+    std::fs::copy(
+        tmp.path().join("shapes.fmu"),
+        sys.join("resources/shapes.fmu"),
+    )
+    .unwrap();
+    std::fs::write(
+        sys.join("b.ssv"),
+        r#"<?xml version="1.0"?>
+<p:ParameterSet xmlns:p="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="b">
+  <p:Parameters>
+    <p:Parameter name="gain"><p:Real value="0.5"/></p:Parameter>
+    <p:Parameter name="mode"><p:Enumeration value="fast"/></p:Parameter>
+  </p:Parameters>
+</p:ParameterSet>
+"#,
+    )
+    .unwrap();
+    std::fs::write(
+        sys.join("SystemStructure.ssd"),
+        r#"<?xml version="1.0" encoding="UTF-8"?>
+<s:SystemStructureDescription xmlns:s="http://ssp-standard.org/SSP1/SystemStructureDescription" xmlns:c="http://ssp-standard.org/SSP1/SystemStructureCommon" xmlns:v="http://ssp-standard.org/SSP1/SystemStructureParameterValues" xmlns:o="http://opensimulationplatform.com/SSP/OSPAnnotations" version="1.0" name="pair" generationTool="hand">
+  <s:System name="pair">
+    <s:Elements>
+      <s:Component name="a" source="resources/shapes.fmu" implementation="CoSimulation">
+        <s:Connectors>
+          <s:Connector name="count" kind="output"><c:Integer/></s:Connector>
+          <s:Connector name="y" kind="output"><c:Real/></s:Connector>
+          <s:Connector name="label" kind="output"><c:String/></s:Connector>
+        </s:Connectors>
+        <s:ParameterBindings>
+          <s:ParameterBinding>
+            <s:ParameterValues>
+              <v:ParameterSet version="1.0" name="a"><v:Parameters>
+                <v:Parameter name="u"><v:Real value="1.5"/></v:Parameter>
+                <v:Parameter name="tag"><v:String value="a&amp;b"/></v:Parameter>
+                <v:Parameter name="enable"><v:Boolean value="true"/></v:Parameter>
+              </v:Parameters></v:ParameterSet>
+            </s:ParameterValues>
+          </s:ParameterBinding>
+        </s:ParameterBindings>
+      </s:Component>
+      <s:Component name="b" source="resources/shapes.fmu">
+        <s:Connectors>
+          <s:Connector name="n" kind="input"><c:Integer/></s:Connector>
+          <s:Connector name="u" kind="input"><c:Real/></s:Connector>
+          <s:Connector name="note" kind="input"><c:String/></s:Connector>
+        </s:Connectors>
+        <s:ParameterBindings><s:ParameterBinding source="b.ssv"/></s:ParameterBindings>
+        <s:Annotations><c:Annotation type="com.opensimulationplatform"><o:StepSizeHint value="2.0"/></c:Annotation></s:Annotations>
+      </s:Component>
+    </s:Elements>
+    <s:Connections>
+      <s:Connection startElement="a" startConnector="count" endElement="b" endConnector="n"/>
+      <s:Connection startElement="a" startConnector="y" endElement="b" endConnector="u"/>
+      <s:Connection startElement="a" startConnector="label" endElement="b" endConnector="note"/>
+    </s:Connections>
+  </s:System>
+  <s:DefaultExperiment startTime="0" stopTime="6"/>
+</s:SystemStructureDescription>
+"#,
+    )
+    .unwrap();
+    let from_ssp = tmp.path().join("from_ssp");
+    // Without a step the run is refused, naming the option.
+    let o = orchestrator()
+        .args(["run", "--quiet", "--out"])
+        .arg(&from_ssp)
+        .arg(&sys)
+        .output()
+        .unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && e.contains("--step"), "{e}");
+    let o = orchestrator()
+        .args(["run", "--quiet", "--step", "1.0", "--out"])
+        .arg(&from_ssp)
+        .arg(&sys)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let translated = std::fs::read_to_string(from_ssp.join("scenario.toml")).unwrap();
+    assert!(translated.contains("decimation = 2"), "{translated}");
+    // The same system as a scenario.
+    let text = format!(
+        "[run]\nstop_time = 6.0\nstep = 1.0\n\n[[fmu]]\nname = \"shapes\"\npath = \"{dir}/system/resources/shapes.fmu\"\n\n[[instance]]\nname = \"a\"\nfmu = \"shapes\"\nparameters = {{ u = 1.5, tag = \"a&b\", enable = true }}\n\n[[instance]]\nname = \"b\"\nfmu = \"shapes\"\ndecimation = 2\nparameters = {{ gain = 0.5, mode = \"fast\" }}\n\n[[connection]]\nfrom = \"a.count\"\nto = \"b.n\"\n\n[[connection]]\nfrom = \"a.y\"\nto = \"b.u\"\n\n[[connection]]\nfrom = \"a.label\"\nto = \"b.note\"\n",
+        dir = tmp.path().display()
+    );
+    let s = tmp.path().join("pair.toml");
+    std::fs::write(&s, text).unwrap();
+    let from_toml = tmp.path().join("from_toml");
+    let o = run(&s, &from_toml);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (h1, r1) = rows(&from_ssp);
+    let (h2, r2) = rows(&from_toml);
+    assert_eq!(h1, h2);
+    assert_eq!(r1, r2);
+    let k = h1.iter().position(|h| h == "b.mode_out").unwrap();
+    assert!(r1.iter().all(|r| r[k] == "2"), "mode = fast from the .ssv");
+    // Exported back to SSP and run again: the same rows.
+    let ssp = tmp.path().join("pair.ssp");
+    let o = orchestrator()
+        .args(["export", "--format", "ssp", "--out"])
+        .arg(&ssp)
+        .arg(&s)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let again = tmp.path().join("again");
+    let o = orchestrator()
+        .args(["run", "--quiet", "--out"])
+        .arg(&again)
+        .arg(&ssp)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(rows(&again), (h1, r1));
+}

@@ -153,13 +153,34 @@ impl CoSimModel for Controller {
 
     fn do_step(&mut self, t: f64, h: f64, log: &mut Log) -> Result<(), ModelError> {
         let ts = self.params.sample_time;
+        let samples = h / ts;
+        if samples > MAX_SAMPLES_PER_STEP {
+            return Err(ModelError::error(format!(
+                "communication step h = {h} s spans {samples:.0} controller samples (sample_time = {ts} s), above the limit of {MAX_SAMPLES_PER_STEP} per step"
+            )));
+        }
+        // A master that skips time (t beyond the last step's end) gets the samples from t on:
+        // the skipped ones are not run late, all at once.
+        let first = ((t - self.start_time) / ts - 1e-9).ceil();
+        if first.is_finite() && first > self.next_sample as f64 {
+            self.next_sample = first as u64;
+        }
         let end = t + h;
+        let mut previous = f64::NEG_INFINITY;
         loop {
             let s = self.start_time + self.next_sample as f64 * ts;
             // Sample instants in [t, t + h), with float noise in t and h tolerated.
             if s >= end - 1e-9 * ts.max(1.0) {
                 break;
             }
+            if s <= previous {
+                // Found by the FMI fuzzer: beyond 2^53 sample times stop advancing, and this
+                // loop never ended.
+                return Err(ModelError::error(format!(
+                    "t = {s} s: time too large for sample_time = {ts} s (consecutive samples round to the same time)"
+                )));
+            }
+            previous = s;
             let m = self.measured;
             let targets = self.targets;
             let c = self
@@ -186,5 +207,9 @@ impl CoSimModel for Controller {
         Ok(())
     }
 }
+
+/// Most controller samples one `fmi2DoStep` runs (an hour of the paper's 1 s samples): a longer
+/// communication step leaves the platform without feedback for longer than any study needs.
+pub const MAX_SAMPLES_PER_STEP: f64 = 3600.0;
 
 fmi2_export::export_fmu!(Controller);

@@ -82,3 +82,41 @@ fn bad_parameters_fail_at_initialisation_naming_them() {
     let e = c.exit_initialization(&mut Log::new()).unwrap_err();
     assert!(e.message().contains("generator_speed_ref = 200"), "{e}");
 }
+
+/// Found by the FMI fuzzer: a master that jumped t far ahead made one DoStep run every skipped
+/// sample (minutes of QPs); and a step of days ran a sample per second of it. The skipped samples
+/// are now not run, and a step of more than an hour of samples is refused, naming the limit.
+#[test]
+fn a_time_jump_skips_samples_and_an_overlong_step_is_refused() {
+    let table = Controller::variables(None).unwrap();
+    let mut c = Controller::instantiate(None, &table).unwrap();
+    let mut log = Log::new();
+    c.set_real(vr::TARGET_Y, 40.0).unwrap();
+    c.exit_initialization(&mut log).unwrap();
+    c.do_step(0.0, 1.0, &mut log).unwrap();
+    let started = std::time::Instant::now();
+    c.do_step(1.0e9, 1.0, &mut log).unwrap();
+    // One sample, not a billion (generous bound; a sample takes microseconds).
+    assert!(started.elapsed().as_secs_f64() < 5.0);
+    assert!(c.get_real(vr::YAW).unwrap().is_finite());
+    let e = c.do_step(1.0e9 + 1.0, 3601.0, &mut log).unwrap_err();
+    assert!(
+        e.message().contains("3601 controller samples") && e.message().contains("limit of 3600"),
+        "{}",
+        e.message()
+    );
+    c.do_step(1.0e9 + 1.0, 3600.0, &mut log).unwrap();
+}
+
+/// Found by the FMI fuzzer: with a start time of 1e17 s, consecutive sample times round to the
+/// same double and DoStep never returned. It now refuses, naming the time and the sample time.
+#[test]
+fn a_start_time_too_large_for_the_sample_time_is_refused() {
+    let table = Controller::variables(None).unwrap();
+    let mut c = Controller::instantiate(None, &table).unwrap();
+    let mut log = Log::new();
+    c.enter_initialization(1.0e17, None, &mut log).unwrap();
+    c.exit_initialization(&mut log).unwrap();
+    let e = c.do_step(1.0e17, 1000.0, &mut log).unwrap_err();
+    assert!(e.message().contains("time too large"), "{}", e.message());
+}

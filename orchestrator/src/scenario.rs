@@ -27,8 +27,8 @@
 //! to = "turbine_{i}.y"
 //! for_each = [1, 2, 3]
 //!
-//! [[connection]]                     # Real, Integer (and Enumeration) and Boolean variables
-//! from = "a.count"                   # connect to their own type; an Integer, Enumeration or
+//! [[connection]]                     # Real, Integer (and Enumeration), Boolean and String
+//! from = "a.count"                   # variables connect to their own type; an Integer, Enumeration or
 //! to = "b.level"                     # Boolean output feeds a Real input only with
 //! convert = "to_real"                # convert = "to_real" (true is 1)
 //!

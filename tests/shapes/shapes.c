@@ -13,6 +13,8 @@
  *              fmi2Terminated (fmi2LastSuccessfulTime = stop_at)
  *  10 gain     Real tunable parameter                  11 mode_out  Integer output (= mode)
  *  12 fail_at  Real fixed parameter: fmi2DoStep from t >= fail_at returns fmi2Error
+ *  13 note     String input                            14 echo      String output: the note
+ *              and the step count it was read at ("note@count"), set by fmi2DoStep
  *
  * The FMI 2.0 types are declared here (the standard's headers are not needed).
  */
@@ -57,6 +59,8 @@ typedef struct {
     int n, count, mode, enable, terminated;
     char tag[64];
     char label[96];
+    char note[64];
+    char echo[96];
 } Shapes;
 
 static void log_error(Shapes *s, const char *message) {
@@ -205,6 +209,7 @@ EXPORT fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], 
     for (size_t i = 0; i < nvr; i++) {
         switch (vr[i]) {
         case 7: value[i] = s->tag; break;
+        case 14: value[i] = s->echo; break;
         case 8:
             snprintf(s->label, sizeof s->label, "%s:%d", s->tag, s->count);
             value[i] = s->label;
@@ -219,11 +224,14 @@ EXPORT fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], 
                                 const fmi2String value[]) {
     Shapes *s = c;
     for (size_t i = 0; i < nvr; i++) {
-        if (vr[i] != 7 || !value[i]) {
+        if ((vr[i] != 7 && vr[i] != 13) || !value[i]) {
             log_error(s, "fmi2SetString: not a settable String");
             return fmi2Error;
         }
-        snprintf(s->tag, sizeof s->tag, "%s", value[i]);
+        if (vr[i] == 7)
+            snprintf(s->tag, sizeof s->tag, "%s", value[i]);
+        else
+            snprintf(s->note, sizeof s->note, "%s", value[i]);
     }
     return fmi2OK;
 }
@@ -248,6 +256,7 @@ EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolea
                          "reached stop_at = %g s", s->stop_at);
         return fmi2Discard;
     }
+    snprintf(s->echo, sizeof s->echo, "%s@%d", s->note, s->count);
     s->count += 1;
     s->last_time = t + h;
     return fmi2OK;

@@ -22,6 +22,8 @@
     <ScalarVariable name="gain" valueReference="10" causality="parameter" variability="tunable" initial="exact"><Real start="1" min="0" max="10"/></ScalarVariable>
     <ScalarVariable name="mode_out" valueReference="11" causality="output" variability="discrete"><Integer/></ScalarVariable>
     <ScalarVariable name="fail_at" valueReference="12" causality="parameter" variability="fixed" initial="exact"><Real start="1e300"/></ScalarVariable>
+    <ScalarVariable name="note" valueReference="13" causality="input" variability="discrete"><String start=""/></ScalarVariable>
+    <ScalarVariable name="echo" valueReference="14" causality="output" variability="discrete"><String/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -30,6 +32,7 @@
       <Unknown index="6" dependencies=""/>
       <Unknown index="9" dependencies=""/>
       <Unknown index="12" dependencies=""/>
+      <Unknown index="15" dependencies=""/>
     </Outputs>
   </ModelStructure>
 </fmiModelDescription>

@@ -2,7 +2,7 @@
 
 use crate::HostError;
 use std::fs::File;
-use std::io::{self, Read, Write};
+use std::io::{self, Read, Seek, Write};
 use std::path::{Component, Path, PathBuf};
 use std::time::{SystemTime, UNIX_EPOCH};
 use zip::ZipArchive;
@@ -113,9 +113,9 @@ pub(crate) fn open_archive(path: &Path) -> Result<ZipArchive<File>, HostError> {
 }
 
 /// Reads `modelDescription.xml` from the archive root as text.
-pub(crate) fn read_model_description(
+pub(crate) fn read_model_description<R: Read + Seek>(
     path: &Path,
-    archive: &mut ZipArchive<File>,
+    archive: &mut ZipArchive<R>,
 ) -> Result<String, HostError> {
     const NAME: &str = "modelDescription.xml";
     let mut entry = match archive.by_name(NAME) {
@@ -144,7 +144,7 @@ pub(crate) fn read_model_description(
 }
 
 /// The folder names directly under `binaries/` in the archive.
-pub(crate) fn binary_platforms(archive: &ZipArchive<File>) -> Vec<String> {
+pub(crate) fn binary_platforms<R: Read + Seek>(archive: &ZipArchive<R>) -> Vec<String> {
     let mut out: Vec<String> = archive
         .file_names()
         .filter_map(|n| {
@@ -168,12 +168,12 @@ fn corrupt(path: &Path, entry: &str, message: String) -> HostError {
     }
 }
 
-/// Checks every entry name, then extracts all entries into `dir`.
-pub(crate) fn extract_all(
+/// Every entry's name, the relative path it is written to, and whether it is a folder; an
+/// error for the first name that would leave the unpacking folder.
+pub(crate) fn entry_targets<R: Read + Seek>(
     path: &Path,
-    archive: &mut ZipArchive<File>,
-    dir: &Path,
-) -> Result<(), HostError> {
+    archive: &mut ZipArchive<R>,
+) -> Result<Vec<(String, PathBuf, bool)>, HostError> {
     let mut targets = Vec::with_capacity(archive.len());
     for i in 0..archive.len() {
         let entry = archive
@@ -191,6 +191,33 @@ pub(crate) fn extract_all(
         };
         targets.push((name, rel, entry.is_dir()));
     }
+    Ok(targets)
+}
+
+/// Reads every entry to its end (decompression and CRC checks) without writing anything.
+pub(crate) fn read_all<R: Read + Seek>(
+    path: &Path,
+    archive: &mut ZipArchive<R>,
+) -> Result<(), HostError> {
+    for (i, (name, _, is_dir)) in entry_targets(path, archive)?.into_iter().enumerate() {
+        if is_dir {
+            continue;
+        }
+        let mut entry = archive
+            .by_index(i)
+            .map_err(|e| corrupt(path, &name, e.to_string()))?;
+        io::copy(&mut entry, &mut io::sink()).map_err(|e| corrupt(path, &name, e.to_string()))?;
+    }
+    Ok(())
+}
+
+/// Checks every entry name, then extracts all entries into `dir`.
+pub(crate) fn extract_all<R: Read + Seek>(
+    path: &Path,
+    archive: &mut ZipArchive<R>,
+    dir: &Path,
+) -> Result<(), HostError> {
+    let targets = entry_targets(path, archive)?;
     let unpack = |target: &Path, source: io::Error| HostError::Unpack {
         path: path.to_path_buf(),
         dir: target.to_path_buf(),

@@ -48,6 +48,7 @@ mod log;
 pub use archive::safe_relative_path as safe_entry_path;
 pub use error::HostError;
 pub use instance::Instance;
+pub use log::silent_callbacks;
 pub use md::{
     Causality, CoSimulation, DefaultExperiment, EnumerationItem, Initial, ModelDescription,
     ModelStructure, ScalarVariable, SimpleType, TypeDefinition, Unit, Unknown, Variability,
@@ -57,7 +58,7 @@ pub use md::{
 use archive::UnpackedDir;
 use fmi2::abi::fmi2Status;
 use libloading::Library;
-use library::Functions;
+pub use library::Functions;
 use std::ffi::CString;
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -284,6 +285,92 @@ fn is_c_identifier(s: &str) -> bool {
         && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
 }
 
+/// What [`check_archive`] found: the parsed model description, its GUID as a C string and the
+/// binary's entry name for this platform.
+struct Checked {
+    md: ModelDescription,
+    guid: CString,
+    binary: String,
+}
+
+/// Everything [`Fmu::open`] checks before it writes a file: the archive's `modelDescription.xml`
+/// (FMI 2.0 with `<CoSimulation>`, a C identifier, a GUID without NUL) and the binary for this
+/// platform.
+fn check_archive<R: std::io::Read + std::io::Seek>(
+    path: &Path,
+    archive: &mut zip::ZipArchive<R>,
+) -> Result<Checked, HostError> {
+    let fmu_path = path.to_path_buf();
+    let xml = archive::read_model_description(path, archive)?;
+    let md = md::parse(&xml).map_err(|e| match e {
+        md::ParseError::FmiVersion { found } => HostError::FmiVersion {
+            path: fmu_path.clone(),
+            found,
+        },
+        md::ParseError::Xml {
+            message,
+            line,
+            column,
+        } => HostError::Xml {
+            path: fmu_path.clone(),
+            line,
+            column,
+            message,
+        },
+        other @ md::ParseError::NotModelDescription { .. } => HostError::Xml {
+            path: fmu_path.clone(),
+            line: None,
+            column: None,
+            message: other.to_string(),
+        },
+    })?;
+    let identifier = match &md.co_simulation {
+        Some(cs) => cs.model_identifier.clone(),
+        None => return Err(HostError::NoCoSimulation { path: fmu_path }),
+    };
+    if !is_c_identifier(&identifier) {
+        return Err(HostError::InvalidModelIdentifier {
+            path: fmu_path,
+            identifier,
+        });
+    }
+    let guid = CString::new(md.guid.as_str()).map_err(|_| HostError::Xml {
+        path: fmu_path.clone(),
+        line: None,
+        column: None,
+        message: "the guid attribute contains a NUL character".to_string(),
+    })?;
+    let (platform, suffix) = platform();
+    let binary = format!("binaries/{platform}/{identifier}.{suffix}");
+    if archive.index_for_name(&binary).is_none() {
+        return Err(HostError::MissingBinary {
+            path: fmu_path,
+            binary,
+            available: archive::binary_platforms(archive),
+        });
+    }
+
+    Ok(Checked { md, guid, binary })
+}
+
+/// Checks an FMU archive held in memory as [`Fmu::open`] would, short of unpacking it and
+/// loading its binary: the model description, the binary's presence, every entry's name and
+/// every entry's data (decompression and CRC). `label` names it in errors. For checking
+/// untrusted archives (and fuzzing the reader).
+///
+/// # Errors
+/// The first [`HostError`] [`Fmu::open`] would report.
+pub fn check_fmu_bytes(bytes: &[u8], label: &Path) -> Result<ModelDescription, HostError> {
+    let mut archive =
+        zip::ZipArchive::new(std::io::Cursor::new(bytes)).map_err(|source| HostError::NotZip {
+            path: label.to_path_buf(),
+            source,
+        })?;
+    let checked = check_archive(label, &mut archive)?;
+    archive::read_all(label, &mut archive)?;
+    Ok(checked.md)
+}
+
 impl Fmu {
     /// Opens `path`: checks the archive, parses `modelDescription.xml` (FMI 2.0 with
     /// `<CoSimulation>`), unpacks everything into a fresh temporary folder and loads
@@ -291,54 +378,7 @@ impl Fmu {
     pub fn open(path: &Path) -> Result<Fmu, HostError> {
         let fmu_path = path.to_path_buf();
         let mut archive = archive::open_archive(path)?;
-        let xml = archive::read_model_description(path, &mut archive)?;
-        let md = md::parse(&xml).map_err(|e| match e {
-            md::ParseError::FmiVersion { found } => HostError::FmiVersion {
-                path: fmu_path.clone(),
-                found,
-            },
-            md::ParseError::Xml {
-                message,
-                line,
-                column,
-            } => HostError::Xml {
-                path: fmu_path.clone(),
-                line,
-                column,
-                message,
-            },
-            other @ md::ParseError::NotModelDescription { .. } => HostError::Xml {
-                path: fmu_path.clone(),
-                line: None,
-                column: None,
-                message: other.to_string(),
-            },
-        })?;
-        let identifier = match &md.co_simulation {
-            Some(cs) => cs.model_identifier.clone(),
-            None => return Err(HostError::NoCoSimulation { path: fmu_path }),
-        };
-        if !is_c_identifier(&identifier) {
-            return Err(HostError::InvalidModelIdentifier {
-                path: fmu_path,
-                identifier,
-            });
-        }
-        let guid = CString::new(md.guid.as_str()).map_err(|_| HostError::Xml {
-            path: fmu_path.clone(),
-            line: None,
-            column: None,
-            message: "the guid attribute contains a NUL character".to_string(),
-        })?;
-        let (platform, suffix) = platform();
-        let binary = format!("binaries/{platform}/{identifier}.{suffix}");
-        if archive.index_for_name(&binary).is_none() {
-            return Err(HostError::MissingBinary {
-                path: fmu_path,
-                binary,
-                available: archive::binary_platforms(&archive),
-            });
-        }
+        let Checked { md, guid, binary } = check_archive(path, &mut archive)?;
 
         let dir = UnpackedDir::create().map_err(|source| HostError::Unpack {
             path: fmu_path.clone(),

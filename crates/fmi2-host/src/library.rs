@@ -13,10 +13,12 @@ macro_rules! functions {
     ($( $field:ident = $name:literal : fn($($arg:ty),* $(,)?) $(-> $ret:ty)? ;)*) => {
         /// Raw pointers to the FMI functions of one loaded binary. They stay valid as long as the
         /// [`Library`] they were resolved from is loaded (both live in the same `Loaded`).
+        /// Public for callers that drive an FMU's C functions themselves (the fuzzing harness).
         #[allow(dead_code)] // all 34 are resolved (as FMPy does) although the master uses a few
+        #[allow(missing_docs)] // each field is the FMI function of the same name
         #[derive(Clone, Copy)]
-        pub(crate) struct Functions {
-            $( pub(crate) $field: unsafe extern "C" fn($($arg),*) $(-> $ret)?, )*
+        pub struct Functions {
+            $( pub $field: unsafe extern "C" fn($($arg),*) $(-> $ret)?, )*
         }
 
         /// The C names of the resolved functions, in declaration order.
@@ -29,7 +31,7 @@ macro_rules! functions {
             /// # Safety
             /// `lib` must be an FMI 2.0 binary: each symbol that exists must have the C
             /// signature of the standard (the types above), since it is used as such.
-            pub(crate) unsafe fn load(lib: &Library) -> Result<Functions, Vec<&'static str>> {
+            pub unsafe fn load(lib: &Library) -> Result<Functions, Vec<&'static str>> {
                 let mut missing: Vec<&'static str> = Vec::new();
                 $(
                     // SAFETY: the caller guarantees the symbol, if present, has this signature;

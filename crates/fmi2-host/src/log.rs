@@ -25,6 +25,18 @@ unsafe extern "C" {
     pub(crate) fn free(obj: *mut c_void);
 }
 
+/// Callbacks for driving an FMU's C functions directly (tests, fuzzing): the variadic logger
+/// with a null environment, which formats every message and drops it, and libc `calloc`/`free`.
+pub fn silent_callbacks() -> fmi2::abi::fmi2CallbackFunctions {
+    fmi2::abi::fmi2CallbackFunctions {
+        logger: Some(fmi2_host_logger_shim),
+        allocateMemory: Some(calloc),
+        freeMemory: Some(free),
+        stepFinished: None,
+        componentEnvironment: std::ptr::null_mut(),
+    }
+}
+
 /// What `componentEnvironment` points to: one per instance, owned by the `Instance` (or by
 /// `Fmu::instantiate` until `fmi2Instantiate` returns) and freed only after `fmi2FreeInstance`.
 pub(crate) struct LogEnv {

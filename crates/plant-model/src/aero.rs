@@ -129,14 +129,26 @@ impl CpCtTable {
         })
     }
 
-    /// The FOWFSim-Dyn grid (the default of plant and controller).
+    /// The FOWFSim-Dyn grid (the default of plant and controller), parsed once per process:
+    /// every plant and controller instance starts from it, and a 100-turbine farm instantiates
+    /// 101 of them.
     pub fn fowfsim() -> Self {
-        Self::from_csv(FOWFSIM_TABLE_CSV).expect("the shipped FOWFSim table parses")
+        static TABLE: std::sync::OnceLock<CpCtTable> = std::sync::OnceLock::new();
+        TABLE
+            .get_or_init(|| {
+                Self::from_csv(FOWFSIM_TABLE_CSV).expect("the shipped FOWFSim table parses")
+            })
+            .clone()
     }
 
-    /// The ROSCO table.
+    /// The ROSCO table (parsed once per process).
     pub fn rosco() -> Self {
-        Self::from_csv(ROSCO_TABLE_CSV).expect("the shipped ROSCO table parses")
+        static TABLE: std::sync::OnceLock<CpCtTable> = std::sync::OnceLock::new();
+        TABLE
+            .get_or_init(|| {
+                Self::from_csv(ROSCO_TABLE_CSV).expect("the shipped ROSCO table parses")
+            })
+            .clone()
     }
 
     /// Bilinear lookup at tip-speed ratio `tsr` and pitch `pitch` \[rad]; arguments outside the

@@ -27,6 +27,7 @@ pub trait Algorithm {
         plan: &Plan,
         live: &mut [Live],
         bus: &mut [f64],
+        texts: &mut [String],
         k: u64,
         t: f64,
     ) -> Result<(), RunError>;
@@ -94,11 +95,12 @@ impl Algorithm for Jacobi {
         plan: &Plan,
         live: &mut [Live],
         bus: &mut [f64],
+        texts: &mut [String],
         k: u64,
         t: f64,
     ) -> Result<(), RunError> {
         for (l, ip) in live.iter_mut().zip(&plan.instances) {
-            l.gather(ip, bus);
+            l.gather(ip, bus, texts);
         }
         let step = |l: &mut Live, ip: &InstancePlan| -> Result<(), Stop> {
             if ip.due(k) {
@@ -128,7 +130,7 @@ impl Algorithm for Jacobi {
         }
         for (l, ip) in live.iter().zip(&plan.instances) {
             if ip.publishes(k, plan.ticks) {
-                l.scatter(ip, bus);
+                l.scatter(ip, bus, texts);
             }
         }
         Ok(())
@@ -162,18 +164,26 @@ pub fn stages(instances: &[InstancePlan]) -> Vec<std::ops::Range<usize>> {
     let mut start = 0;
     let mut written: std::collections::HashSet<usize> = std::collections::HashSet::new();
     let mut read: std::collections::HashSet<usize> = std::collections::HashSet::new();
+    let mut written_text: std::collections::HashSet<usize> = std::collections::HashSet::new();
+    let mut read_text: std::collections::HashSet<usize> = std::collections::HashSet::new();
     for (k, ip) in instances.iter().enumerate() {
         let writes = ip.written_slots();
         let depends = ip.read_slots().any(|s| written.contains(s))
-            || writes.clone().any(|s| read.contains(s));
+            || writes.clone().any(|s| read.contains(s))
+            || ip.read_text_slots().any(|s| written_text.contains(s))
+            || ip.written_text_slots().any(|s| read_text.contains(s));
         if depends && k > start {
             out.push(start..k);
             start = k;
             written.clear();
             read.clear();
+            written_text.clear();
+            read_text.clear();
         }
         written.extend(writes);
         read.extend(ip.read_slots().copied());
+        written_text.extend(ip.written_text_slots());
+        read_text.extend(ip.read_text_slots().copied());
     }
     if start < instances.len() {
         out.push(start..instances.len());
@@ -187,6 +197,7 @@ impl Algorithm for GaussSeidel {
         plan: &Plan,
         live: &mut [Live],
         bus: &mut [f64],
+        texts: &mut [String],
         k: u64,
         t: f64,
     ) -> Result<(), RunError> {
@@ -198,7 +209,7 @@ impl Algorithm for GaussSeidel {
                     use rayon::prelude::*;
                     for (l, ip) in live.iter_mut().zip(ips) {
                         if ip.due(k) {
-                            l.gather(ip, bus);
+                            l.gather(ip, bus, texts);
                         }
                     }
                     let results: Vec<Result<(), Stop>> = p.install(|| {
@@ -222,7 +233,7 @@ impl Algorithm for GaussSeidel {
                             break;
                         }
                         if ip.publishes(k, plan.ticks) {
-                            l.scatter(ip, bus);
+                            l.scatter(ip, bus, texts);
                         }
                     }
                     if let Some(e) = failure {
@@ -232,12 +243,12 @@ impl Algorithm for GaussSeidel {
                 _ => {
                     for (l, ip) in live.iter_mut().zip(ips) {
                         if ip.due(k) {
-                            l.gather(ip, bus);
+                            l.gather(ip, bus, texts);
                             l.exchange_step(ip, t, plan.step_size(ip, t))
                                 .map_err(fail)?;
                         }
                         if ip.publishes(k, plan.ticks) {
-                            l.scatter(ip, bus);
+                            l.scatter(ip, bus, texts);
                         }
                     }
                 }

@@ -93,6 +93,7 @@ pub struct Live {
     in_buf: Vec<f64>,
     int_in_buf: Vec<i32>,
     bool_in_buf: Vec<bool>,
+    str_in_buf: Vec<String>,
     out_buf: Vec<f64>,
     int_buf: Vec<i32>,
     bool_buf: Vec<bool>,
@@ -107,6 +108,7 @@ impl Live {
             in_buf: vec![0.0; ip.input_vrs.len()],
             int_in_buf: vec![0; ip.int_input_vrs.len()],
             bool_in_buf: vec![false; ip.bool_input_vrs.len()],
+            str_in_buf: vec![String::new(); ip.string_input_vrs.len()],
             out_buf: vec![0.0; ip.output_vrs.len()],
             int_buf: vec![0; ip.int_vrs.len()],
             bool_buf: vec![false; ip.bool_vrs.len()],
@@ -114,9 +116,12 @@ impl Live {
         }
     }
 
-    /// Copies the connected inputs from the bus into the input buffers (Integer and Boolean
-    /// values are exact on the f64 bus).
-    fn gather(&mut self, ip: &InstancePlan, bus: &[f64]) {
+    /// Copies the connected inputs from the buses into the input buffers (Integer and Boolean
+    /// values are exact on the f64 bus; Strings come from the text bus).
+    fn gather(&mut self, ip: &InstancePlan, bus: &[f64], texts: &[String]) {
+        for (b, s) in self.str_in_buf.iter_mut().zip(&ip.string_input_slots) {
+            b.clone_from(&texts[*s]);
+        }
         for (b, s) in self.in_buf.iter_mut().zip(&ip.input_slots) {
             *b = bus[*s];
         }
@@ -134,8 +139,15 @@ impl Live {
         &mut self,
         ip: &InstancePlan,
         bus: &[f64],
+        texts: &[String],
         ready: impl Fn(usize) -> bool,
+        text_ready: impl Fn(usize) -> bool,
     ) -> Result<(), Stop> {
+        for (vr, s) in ip.string_input_vrs.iter().zip(&ip.string_input_slots) {
+            if text_ready(*s) {
+                self.slave.set_string(&[*vr], &[texts[*s].as_str()])?;
+            }
+        }
         for (vr, s) in ip.input_vrs.iter().zip(&ip.input_slots) {
             if ready(*s) {
                 self.slave.set_real(&[*vr], &[bus[*s]])?;
@@ -167,6 +179,10 @@ impl Live {
             self.slave
                 .set_boolean(&ip.bool_input_vrs, &self.bool_in_buf)?;
         }
+        if !ip.string_input_vrs.is_empty() {
+            let values: Vec<&str> = self.str_in_buf.iter().map(String::as_str).collect();
+            self.slave.set_string(&ip.string_input_vrs, &values)?;
+        }
         self.slave.do_step(t, h)?;
         self.get_outputs(ip)
     }
@@ -195,8 +211,9 @@ impl Live {
         }
     }
 
-    /// Copies the buffered outputs onto the bus.
-    fn scatter(&self, ip: &InstancePlan, bus: &mut [f64]) {
+    /// Copies the buffered outputs onto the buses.
+    fn scatter(&self, ip: &InstancePlan, bus: &mut [f64], texts: &mut [String]) {
+        self.scatter_texts(ip, texts);
         for (v, s) in self.out_buf.iter().zip(&ip.output_slots) {
             bus[*s] = *v;
         }
@@ -286,10 +303,7 @@ fn simulate(
 ) -> Result<Finished, RunError> {
     let mut bus = vec![0.0; plan.signals];
     let mut texts = vec![String::new(); plan.text_signals];
-    let applied = initialize(plan, live, &mut bus)?;
-    for (l, ip) in live.iter().zip(&plan.instances) {
-        l.scatter_texts(ip, &mut texts);
-    }
+    let applied = initialize(plan, live, &mut bus, &mut texts)?;
     observe(observers, 0, plan.t0, &bus, &texts)?;
     let mut algorithm = algorithm_for(plan)?;
     let mut events = ScenarioEvents::after(&plan.events, applied);
@@ -301,22 +315,16 @@ fn simulate(
         for m in manipulators.iter_mut() {
             m.before_step(k, t, live)?;
         }
-        match algorithm.step(plan, live, &mut bus, k, t) {
+        match algorithm.step(plan, live, &mut bus, &mut texts, k, t) {
             Ok(()) => {
-                for (l, ip) in live.iter().zip(&plan.instances) {
-                    if ip.publishes(k, plan.ticks) {
-                        l.scatter_texts(ip, &mut texts);
-                    }
-                }
                 observe(observers, k + 1, plan.time(k + 1), &bus, &texts)?;
             }
             Err(RunError::Fmu { t, stop })
                 if stop.status == fmi2_host::Status::Discard && stop.function == "fmi2DoStep" =>
             {
-                let (end, i, message) = ended_by(plan, live, &mut bus, t, stop)?;
                 // Only the discarding instance's values change: the row shows the others as the
                 // algorithm left them, whatever the thread count.
-                live[i].scatter_texts(&plan.instances[i], &mut texts);
+                let (end, i, message) = ended_by(plan, live, &mut bus, &mut texts, t, stop)?;
                 let view = Bus {
                     values: &bus,
                     texts: &texts,
@@ -365,6 +373,7 @@ fn ended_by(
     plan: &Plan,
     live: &mut [Live],
     bus: &mut [f64],
+    texts: &mut [String],
     t: f64,
     stop: Stop,
 ) -> Result<(f64, usize, String), RunError> {
@@ -387,7 +396,7 @@ fn ended_by(
     };
     // fmi2GetXXX is allowed after a discarded step; a slave that refuses leaves its last values.
     if live[i].get_outputs(ip).is_ok() {
-        live[i].scatter(ip, bus);
+        live[i].scatter(ip, bus, texts);
     }
     let message = stop
         .last_message
@@ -405,7 +414,12 @@ fn ended_by(
 ///    the first step.
 ///
 /// Returns the number of start-time events applied (the run skips them).
-fn initialize(plan: &Plan, live: &mut [Live], bus: &mut [f64]) -> Result<usize, RunError> {
+fn initialize(
+    plan: &Plan,
+    live: &mut [Live],
+    bus: &mut [f64],
+    texts: &mut [String],
+) -> Result<usize, RunError> {
     let fail = |stop| RunError::Fmu { t: plan.t0, stop };
     let is_input = |v: &VarRef| v.causality == fmi2_host::Causality::Input;
     for (l, ip) in live.iter_mut().zip(&plan.instances) {
@@ -435,17 +449,27 @@ fn initialize(plan: &Plan, live: &mut [Live], bus: &mut [f64]) -> Result<usize, 
     }
     // The instance whose output fills each bus slot.
     let mut owner = vec![usize::MAX; plan.signals];
+    let mut text_owner = vec![usize::MAX; plan.text_signals];
     for (i, ip) in plan.instances.iter().enumerate() {
         for s in ip.written_slots() {
             owner[*s] = i;
         }
+        for s in ip.written_text_slots() {
+            text_owner[*s] = i;
+        }
     }
     for (i, (l, ip)) in live.iter_mut().zip(&plan.instances).enumerate() {
-        l.set_initial_inputs(ip, bus, |slot| owner[slot] < i)
-            .map_err(fail)?;
+        l.set_initial_inputs(
+            ip,
+            bus,
+            texts,
+            |slot| owner[slot] < i,
+            |slot| text_owner[slot] < i,
+        )
+        .map_err(fail)?;
         l.slave.exit_initialization_mode().map_err(fail)?;
         l.get_outputs(ip).map_err(fail)?;
-        l.scatter(ip, bus);
+        l.scatter(ip, bus, texts);
     }
     Ok(start_events)
 }

@@ -74,6 +74,10 @@ pub struct InstancePlan {
     pub parameters: Vec<(VarRef, Value)>,
     /// Connected Real inputs: value references and bus slots (same order).
     pub input_vrs: Vec<u32>,
+    /// Value references of the connected String inputs.
+    pub string_input_vrs: Vec<u32>,
+    /// Text-bus slots of the connected String inputs.
+    pub string_input_slots: Vec<usize>,
     /// Bus slots of the connected Real inputs.
     pub input_slots: Vec<usize>,
     /// Connected Integer and Enumeration inputs (set with `fmi2SetInteger`).
@@ -116,6 +120,8 @@ impl InstancePlan {
             int_input_slots: Vec::new(),
             bool_input_vrs: Vec::new(),
             bool_input_slots: Vec::new(),
+            string_input_vrs: Vec::new(),
+            string_input_slots: Vec::new(),
             output_vrs: Vec::new(),
             output_slots: Vec::new(),
             int_vrs: Vec::new(),
@@ -133,7 +139,7 @@ impl InstancePlan {
             Kind::Real => (&mut self.input_vrs, &mut self.input_slots),
             Kind::Integer => (&mut self.int_input_vrs, &mut self.int_input_slots),
             Kind::Boolean => (&mut self.bool_input_vrs, &mut self.bool_input_slots),
-            Kind::String => unreachable!("String variables are not connected"),
+            Kind::String => (&mut self.string_input_vrs, &mut self.string_input_slots),
         };
         vrs.push(vr);
         slots.push(slot);
@@ -177,6 +183,16 @@ impl InstancePlan {
             .iter()
             .chain(&self.int_slots)
             .chain(&self.bool_slots)
+    }
+
+    /// The text-bus slots its connected String inputs read.
+    pub fn read_text_slots(&self) -> impl Iterator<Item = &usize> + Clone {
+        self.string_input_slots.iter()
+    }
+
+    /// The text-bus slots its String outputs write.
+    pub fn written_text_slots(&self) -> impl Iterator<Item = &usize> + Clone {
+        self.string_slots.iter()
     }
 }
 
@@ -438,6 +454,8 @@ struct Resolver<'f> {
     /// Connected input -> the output it comes from.
     connected: HashMap<String, String>,
     links: Vec<Link>,
+    /// Text-bus slot of every String output read, by full name.
+    text_slot_of: HashMap<String, usize>,
 }
 
 impl<'f> Resolver<'f> {
@@ -453,6 +471,7 @@ impl<'f> Resolver<'f> {
             vars: HashMap::new(),
             connected: HashMap::new(),
             links: Vec::new(),
+            text_slot_of: HashMap::new(),
         }
     }
 
@@ -664,14 +683,6 @@ impl<'f> Resolver<'f> {
             .as_ref()
             .map(|v| (v.get_ref().as_str(), v.span().start));
         match (src.kind, dst.kind, to_real) {
-            (Kind::String, _, _) | (_, Kind::String, _) => {
-                return Err(self.error(
-                    at_from,
-                    format!(
-                        "connection '{f}' -> '{t}': String variables cannot be connected (only recorded)"
-                    ),
-                ));
-            }
             (a, b, None) if a == b => {}
             (Kind::Integer | Kind::Boolean, Kind::Real, Some(("to_real", _))) => {}
             (a, b, Some((word, at))) if word != "to_real" || a == b || b != Kind::Real => {
@@ -706,7 +717,11 @@ impl<'f> Resolver<'f> {
                 format!("input '{t}' is connected twice (from '{prev}' and '{f}')"),
             ));
         }
-        let s = self.read(&src);
+        let s = if src.kind == Kind::String {
+            self.read_text(&src)
+        } else {
+            self.read(&src)
+        };
         self.instances[dst.instance].add_input(dst.kind, dst.vr, s);
         self.links.push(Link {
             from: src.clone(),
@@ -716,6 +731,18 @@ impl<'f> Resolver<'f> {
         self.vars.insert(src.name.clone(), src);
         self.vars.insert(dst.name.clone(), dst);
         Ok(())
+    }
+
+    /// The text-bus slot of a String output (registered once).
+    fn read_text(&mut self, v: &VarRef) -> usize {
+        if let Some(s) = self.text_slot_of.get(&v.name) {
+            return *s;
+        }
+        let slot = self.text_signals;
+        self.text_signals += 1;
+        self.text_slot_of.insert(v.name.clone(), slot);
+        self.instances[v.instance].add_output(Kind::String, v.vr, slot);
+        slot
     }
 
     /// The bus slot of an output (registered once).
@@ -861,7 +888,6 @@ impl<'f> Resolver<'f> {
             _ => self.every_output(),
         };
         let mut record = Vec::new();
-        let mut texts: HashMap<String, usize> = HashMap::new();
         for (n, off) in names {
             let v = self.lookup(&n, off)?;
             let column = if v.kind == Kind::String {
@@ -871,13 +897,7 @@ impl<'f> Resolver<'f> {
                         format!("'{n}' is not an output: only outputs are recorded"),
                     ));
                 }
-                let next = self.text_signals;
-                let slot = *texts.entry(n.clone()).or_insert(next);
-                if slot == next {
-                    self.text_signals += 1;
-                    self.instances[v.instance].add_output(Kind::String, v.vr, slot);
-                }
-                Column::Text(slot)
+                Column::Text(self.read_text(&v))
             } else {
                 Column::Number(self.read(&v))
             };

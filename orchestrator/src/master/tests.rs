@@ -553,7 +553,7 @@ fn connections_of_different_types_need_a_conversion_and_strings_none() {
             "convert = \"to_int\"\n",
             "the only conversion is \"to_real\"",
         ),
-        ("a.label", "b.u", "", "String variables cannot be connected"),
+        ("a.label", "b.u", "", "String output to Real input"),
     ] {
         let e = simulate_with(&base(from, to, extra), MOCK_XML)
             .err()

@@ -212,6 +212,19 @@ fn line_at(text: &str, offset: usize) -> usize {
         + 1
 }
 
+/// The line where the tag just read starts: its `<` is the last one before the reader's position
+/// (`<` cannot appear unescaped inside a tag).
+fn tag_line(text: &str, reader: &quick_xml::Reader<&[u8]>) -> usize {
+    let end = usize::try_from(reader.buffer_position())
+        .unwrap_or(usize::MAX)
+        .min(text.len());
+    let start = text.as_bytes()[..end]
+        .iter()
+        .rposition(|&b| b == b'<')
+        .unwrap_or(0);
+    line_at(text, start)
+}
+
 fn local(name: &[u8]) -> String {
     let n = match name.iter().position(|&b| b == b':') {
         Some(i) => &name[i + 1..],
@@ -293,33 +306,18 @@ pub fn parse_ssd(text: &str, file: &str, ssv: SsvSource<'_>) -> Result<System, S
     let mut binding: Option<(String, BTreeMap<String, Value>)> = None;
     let mut parameter: Option<(String, usize)> = None;
     loop {
-        let at = usize::try_from(reader.buffer_position()).unwrap_or(usize::MAX);
-        let line = line_at(text, at);
         let event = reader.read_event().map_err(|e| {
-            SspError::at(
-                file,
-                line_at(
-                    text,
-                    usize::try_from(reader.error_position()).unwrap_or(usize::MAX),
-                ),
-                format!("malformed XML: {e}"),
-            )
+            let at = usize::try_from(reader.error_position()).unwrap_or(usize::MAX);
+            SspError::at(file, line_at(text, at), format!("malformed XML: {e}"))
         })?;
+        let line = tag_line(text, &reader);
         let (e, empty) = match event {
             Event::Start(e) => (e, false),
             Event::Empty(e) => (e, true),
             Event::End(_) => {
                 let name = stack.pop().unwrap_or_default();
                 match name.as_str() {
-                    "ParameterBinding" => {
-                        if let (Some((prefix, values)), Some(c)) =
-                            (binding.take(), system.components.last_mut())
-                        {
-                            for (k, v) in values {
-                                c.parameters.insert(format!("{prefix}{k}"), v);
-                            }
-                        }
-                    }
+                    "ParameterBinding" => commit(&mut binding, &mut system),
                     "Parameter" => parameter = None,
                     _ => {}
                 }
@@ -511,9 +509,21 @@ pub fn parse_ssd(text: &str, file: &str, ssv: SsvSource<'_>) -> Result<System, S
             }
             _ => {}
         }
-        if !empty {
+        if empty {
+            // `<ssd:ParameterBinding source="..."/>` has no end tag to commit it at.
+            if name == "ParameterBinding" {
+                commit(&mut binding, &mut system);
+            }
+        } else {
             stack.push(name);
         }
+    }
+    if let Some(open) = stack.last() {
+        return Err(SspError::at(
+            file,
+            line_at(text, text.len()),
+            format!("malformed XML: <{open}> is not closed"),
+        ));
     }
     if !seen_root {
         return Err(SspError::at(
@@ -530,6 +540,15 @@ pub fn parse_ssd(text: &str, file: &str, ssv: SsvSource<'_>) -> Result<System, S
         ));
     }
     Ok(system)
+}
+
+/// Adds the values of the parameter binding just read to the current component.
+fn commit(binding: &mut Option<(String, BTreeMap<String, Value>)>, system: &mut System) {
+    if let (Some((prefix, values)), Some(c)) = (binding.take(), system.components.last_mut()) {
+        for (k, v) in values {
+            c.parameters.insert(format!("{prefix}{k}"), v);
+        }
+    }
 }
 
 /// A `<ssv:Real value=...>` (Integer, Boolean, String, Enumeration) element's value.
@@ -582,12 +601,12 @@ pub fn parse_parameter_set(text: &str, file: &str) -> Result<BTreeMap<String, Va
     let mut stack: Vec<String> = Vec::new();
     let mut root = false;
     loop {
-        let at = usize::try_from(reader.buffer_position()).unwrap_or(usize::MAX);
-        let line = line_at(text, at);
-        let (e, empty) = match reader
-            .read_event()
-            .map_err(|e| SspError::at(file, line, format!("malformed XML: {e}")))?
-        {
+        let event = reader.read_event().map_err(|e| {
+            let at = usize::try_from(reader.error_position()).unwrap_or(usize::MAX);
+            SspError::at(file, line_at(text, at), format!("malformed XML: {e}"))
+        })?;
+        let line = tag_line(text, &reader);
+        let (e, empty) = match event {
             Event::Start(e) => (e, false),
             Event::Empty(e) => (e, true),
             Event::End(_) => {
@@ -625,6 +644,13 @@ pub fn parse_parameter_set(text: &str, file: &str) -> Result<BTreeMap<String, Va
         if !empty {
             stack.push(name);
         }
+    }
+    if let Some(open) = stack.last() {
+        return Err(SspError::at(
+            file,
+            line_at(text, text.len()),
+            format!("malformed XML: <{open}> is not closed"),
+        ));
     }
     if !root {
         return Err(SspError::at(file, 1, "no <ssv:ParameterSet> element"));

@@ -1,1 +1,223 @@
+use super::*;
+use crate::scenario::Value;
+use std::path::Path;
 
+const SSD: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
+<s:SystemStructureDescription xmlns:s="http://ssp-standard.org/SSP1/SystemStructureDescription"
+    xmlns:c="http://ssp-standard.org/SSP1/SystemStructureCommon"
+    xmlns:v="http://ssp-standard.org/SSP1/SystemStructureParameterValues"
+    xmlns:o="http://opensimulationplatform.com/SSP/OSPAnnotations" version="1.0" name="two">
+  <s:System name="two">
+    <s:Elements>
+      <s:Component name="a" source="resources/shapes.fmu" type="application/x-fmu-sharedlibrary">
+        <s:Connectors><s:Connector name="count" kind="output"><c:Integer/></s:Connector></s:Connectors>
+        <s:ParameterBindings>
+          <s:ParameterBinding>
+            <s:ParameterValues>
+              <v:ParameterSet version="1.0" name="p"><v:Parameters>
+                <v:Parameter name="k"><v:Real value="2.5"/></v:Parameter>
+                <v:Parameter name="n0"><v:Integer value="3"/></v:Parameter>
+                <v:Parameter name="flag"><v:Boolean value="true"/></v:Parameter>
+                <v:Parameter name="label"><v:String value="x &amp; &quot;y&quot;"/></v:Parameter>
+                <v:Parameter name="mode"><v:Enumeration value="fast"/></v:Parameter>
+              </v:Parameters></v:ParameterSet>
+            </s:ParameterValues>
+          </s:ParameterBinding>
+          <s:ParameterBinding source="extra.ssv" prefix="sub."/>
+        </s:ParameterBindings>
+        <s:Annotations><c:Annotation type="com.opensimulationplatform"><o:StepSizeHint value="0.5"/></c:Annotation></s:Annotations>
+      </s:Component>
+      <s:Component name="b" source="resources/shapes.fmu"/>
+    </s:Elements>
+    <s:Connections>
+      <s:Connection startElement="a" startConnector="count" endElement="b" endConnector="n"/>
+    </s:Connections>
+  </s:System>
+  <s:DefaultExperiment startTime="1" stopTime="11">
+    <s:Annotations><c:Annotation type="com.opensimulationplatform">
+      <o:Algorithm><o:FixedStepAlgorithm baseStepSize="0.25"/></o:Algorithm>
+    </c:Annotation></s:Annotations>
+  </s:DefaultExperiment>
+</s:SystemStructureDescription>
+"#;
+
+const SSV: &str = r#"<ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="x">
+  <ssv:Parameters>
+    <ssv:Parameter name="gain"><ssv:Real value="-1e-7"/></ssv:Parameter>
+  </ssv:Parameters>
+</ssv:ParameterSet>"#;
+
+fn sources(source: &str) -> Result<(String, String), String> {
+    match source {
+        "extra.ssv" => Ok(("extra.ssv".into(), SSV.into())),
+        other => Err(format!("no {other}")),
+    }
+}
+
+fn parse(text: &str) -> Result<System, SspError> {
+    parse_ssd(text, "t.ssd", &sources)
+}
+
+#[test]
+fn any_prefix_every_parameter_type_sources_hints_and_the_experiment() {
+    let s = parse(SSD).unwrap();
+    assert_eq!(
+        (s.name.as_str(), s.start_time, s.stop_time, s.step),
+        ("two", 1.0, Some(11.0), Some(0.25))
+    );
+    assert_eq!(s.components.len(), 2);
+    let a = &s.components[0];
+    assert_eq!(
+        (a.name.as_str(), a.source.as_str(), a.step_hint, a.line),
+        ("a", "resources/shapes.fmu", Some(0.5), 8)
+    );
+    assert_eq!(a.parameters["k"], Value::Real(2.5));
+    assert_eq!(a.parameters["n0"], Value::Int(3));
+    assert_eq!(a.parameters["flag"], Value::Bool(true));
+    assert_eq!(a.parameters["label"], Value::Str("x & \"y\"".into()));
+    assert_eq!(a.parameters["mode"], Value::Str("fast".into()));
+    assert_eq!(a.parameters["sub.gain"], Value::Real(-1e-7));
+    assert!(s.components[1].parameters.is_empty());
+    assert_eq!(s.connections.len(), 1);
+    assert_eq!(s.connections[0].end_connector, "n");
+}
+
+#[test]
+fn the_translation_is_a_scenario_with_every_value_exact() {
+    let mut s = parse(SSD).unwrap();
+    s.base = Path::new("/x/sys").to_path_buf();
+    let text = s.to_scenario(Path::new("/x"), None, None).unwrap();
+    let file = crate::scenario::ScenarioFile::parse(Path::new("/x/scenario.toml"), text.clone())
+        .unwrap_or_else(|e| panic!("{e}\n{text}"));
+    let sc = &file.scenario;
+    assert_eq!(
+        (sc.run.start_time, sc.run.stop_time, sc.run.step),
+        (1.0, 11.0, 0.25)
+    );
+    assert_eq!(sc.fmu.len(), 1);
+    assert_eq!(sc.fmu[0].path.get_ref(), "sys/resources/shapes.fmu");
+    assert_eq!(sc.instance[0].decimation, 2);
+    let p = &sc.instance[0].parameters;
+    assert_eq!(p["sub.gain"].get_ref(), &Value::Real(-1e-7));
+    assert_eq!(p["label"].get_ref(), &Value::Str("x & \"y\"".into()));
+    assert_eq!(sc.connection[0].from.get_ref(), "a.count");
+    assert_eq!(sc.connection[0].to.get_ref(), "b.n");
+    // The command line overrides the file.
+    let text = s
+        .to_scenario(Path::new("/x"), Some(0.5), Some(3.0))
+        .unwrap();
+    assert!(
+        text.contains("step = 0.5") && text.contains("stop_time = 3.0"),
+        "{text}"
+    );
+}
+
+#[test]
+fn what_the_reader_refuses_is_named_with_its_line() {
+    let cases: [(&str, &str, &str); 8] = [
+        (
+            r#"<s:Connection startElement="a" startConnector="count" endElement="b" endConnector="n"/>"#,
+            r#"<s:Connection startElement="a" startConnector="count" endElement="b" endConnector="n"><c:LinearTransformation factor="2"/></s:Connection>"#,
+            "transformations are not supported",
+        ),
+        (
+            r#"<s:Connection startElement="a" startConnector="count" endElement="b" endConnector="n"/>"#,
+            r#"<s:Connection startConnector="count" endElement="b" endConnector="n"/>"#,
+            "system's own connectors",
+        ),
+        (
+            r#"<s:Component name="b" source="resources/shapes.fmu"/>"#,
+            r#"<s:System name="sub"/>"#,
+            "nested",
+        ),
+        (
+            r#"<v:Real value="2.5"/>"#,
+            r#"<v:Real value="NaN"/>"#,
+            "not a finite number",
+        ),
+        (
+            r#"<v:Integer value="3"/>"#,
+            r#"<v:Integer value="3000000000"/>"#,
+            "32 bits",
+        ),
+        (
+            r#"<s:ParameterBinding source="extra.ssv" prefix="sub."/>"#,
+            r#"<s:ParameterBinding source="missing.ssv"/>"#,
+            "no missing.ssv",
+        ),
+        (
+            r#"<s:Component name="b" source="resources/shapes.fmu"/>"#,
+            r#"<s:Component name="b.c" source="resources/shapes.fmu"/>"#,
+            "contains '.'",
+        ),
+        (
+            r#"<s:Component name="b" source="resources/shapes.fmu"/>"#,
+            r#"<s:Component name="b" source="x.jar" type="application/java-archive"/>"#,
+            "only FMUs",
+        ),
+    ];
+    for (from, to, says) in cases {
+        let text = SSD.replacen(from, to, 1);
+        assert_ne!(text, SSD, "{from}");
+        let line = text.lines().position(|l| l.contains(to)).unwrap() + 1;
+        let e = parse(&text).unwrap_err();
+        assert!(e.message.contains(says), "{to}: {e}");
+        assert_eq!(e.line, Some(line), "{to}: {e}");
+        assert!(e.to_string().starts_with(&format!("t.ssd:{line}: ")), "{e}");
+    }
+    let e = parse("<ssd:SystemStructureDescription><ssd:System name=\"a\">").unwrap_err();
+    assert!(e.message.contains("malformed XML"), "{e}");
+    let e = parse("<fmiModelDescription/>").unwrap_err();
+    assert!(e.message.contains("root element"), "{e}");
+}
+
+#[test]
+fn a_missing_step_or_a_hint_off_the_grid_is_refused() {
+    let s = parse(&SSD.replace(r#"<o:FixedStepAlgorithm baseStepSize="0.25"/>"#, "")).unwrap();
+    let e = s.to_scenario(Path::new("/x"), None, None).unwrap_err();
+    assert!(e.message.contains("--step"), "{e}");
+    assert!(s.to_scenario(Path::new("/x"), Some(0.5), None).is_ok());
+    let e = s.to_scenario(Path::new("/x"), Some(0.3), None).unwrap_err();
+    assert!(
+        e.message.contains("whole multiple") && e.line == Some(8),
+        "{e}"
+    );
+    let s = parse(&SSD.replace(r#" stopTime="11""#, "")).unwrap();
+    let e = s.to_scenario(Path::new("/x"), None, None).unwrap_err();
+    assert!(e.message.contains("--stop-time"), "{e}");
+}
+
+#[test]
+fn reals_are_written_to_read_back_exactly() {
+    let mut x = 0x1234_5678_9abc_def0_u64;
+    let mut values = vec![
+        0.0,
+        -0.0,
+        1.0,
+        0.1,
+        1e-7,
+        -3.5e300,
+        5e-324,
+        1e16,
+        9.999_999e15,
+        f64::MAX,
+    ];
+    for _ in 0..2000 {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        let v = f64::from_bits(x);
+        if v.is_finite() {
+            values.push(v);
+        }
+    }
+    for v in values {
+        let t = real_text(v);
+        assert_eq!(
+            t.parse::<f64>().unwrap().to_bits(),
+            v.to_bits(),
+            "{v:e} -> {t}"
+        );
+        assert!(t.len() < 26, "{t}");
+    }
+}
