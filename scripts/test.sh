@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The whole test suite: formatting, lints, rustdoc, unit/property/golden/integration tests, the
-# committed modelDescription files, packaging, the examples; the end-to-end tests in tests/
-# include the fmpy checks of both FMUs. Exits non-zero on any failure.
+# committed modelDescription files, packaging, the examples, a short run of every fuzz target;
+# the end-to-end tests in tests/ include the fmpy checks of both FMUs and the libcosim runs of
+# the exported system files. Exits non-zero on any failure.
 #
 # Usage: bash scripts/test.sh [--fast]
 #   --fast (or FAST=1): skip the slow tier, the tests marked #[ignore = "slow tier: ..."] (the
@@ -35,6 +36,8 @@ else
     echo "== cargo test (release, slow tier included)"
     cargo test --workspace --release --lib --bins --tests --examples -- --include-ignored
 fi
+echo "== fuzz smoke (libFuzzer on the nightly toolchain: 2000 executions of each target)"
+bash scripts/fuzz.sh --smoke
 echo "== doc tests"
 cargo test --workspace --release --doc
 echo "== examples"

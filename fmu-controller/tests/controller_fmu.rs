@@ -120,3 +120,22 @@ fn a_start_time_too_large_for_the_sample_time_is_refused() {
     let e = c.do_step(1.0e17, 1000.0, &mut log).unwrap_err();
     assert!(e.message().contains("time too large"), "{}", e.message());
 }
+
+/// Found by the FMI fuzzer: an initial torque above `torque_max` left the first sample's rate
+/// window empty and `f64::clamp` panicked (caught at the FMI boundary as fmi2Error). Such
+/// initial commands are now refused at initialisation, naming the parameter and its limits.
+#[test]
+fn initial_commands_outside_the_limits_are_refused_naming_them() {
+    let table = Controller::variables(None).unwrap();
+    for (vr, value, name) in [
+        (vr::INITIAL_TORQUE, 9.0e5, "initial_generator_torque"),
+        (vr::INITIAL_PITCH, 0.9, "initial_pitch"),
+    ] {
+        let mut c = Controller::instantiate(None, &table).unwrap();
+        let mut log = Log::new();
+        c.set_real(vr::TORQUE_MAX, 1.0e5).unwrap();
+        c.set_real(vr, value).unwrap();
+        let e = c.exit_initialization(&mut log).unwrap_err();
+        assert!(e.message().contains(name), "{}", e.message());
+    }
+}

@@ -75,13 +75,16 @@ pub fn parse(text: &str, lookup: &mut Lookup<'_>) -> Result<Vec<InputSeries>, In
         .trim(csv::Trim::All)
         .comment(Some(b'#'))
         .from_reader(text.as_bytes());
-    let header: Vec<String> = reader
+    let header_record = reader
         .headers()
         .map_err(|e| at(1, format!("header: {e}")))?
-        .iter()
-        .map(str::to_string)
-        .collect();
-    let first_line = 1;
+        .clone();
+    let header: Vec<String> = header_record.iter().map(str::to_string).collect();
+    // The header's own line: comment (and empty) lines may come before it.
+    let first_line = text
+        .lines()
+        .position(|l| !l.starts_with('#') && !l.trim().is_empty())
+        .map_or(1, |i| i + 1);
     match header.first().map(|h| split_unit(h)) {
         Some(("time", None | Some("s"))) => {}
         _ => {
@@ -130,16 +133,16 @@ pub fn parse(text: &str, lookup: &mut Lookup<'_>) -> Result<Vec<InputSeries>, In
         columns.push((var, md, v, interpolate, Vec::new()));
     }
     let mut times: Vec<f64> = Vec::new();
+    // The file's line of each record: the csv reader's own count skips comment lines.
+    let mut record_lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.starts_with('#') && !l.trim().is_empty())
+        .map(|(i, _)| i + 1)
+        .skip(1);
     for record in reader.records() {
-        let record = record.map_err(|e| {
-            let line = e
-                .position()
-                .map_or(0, |p| usize::try_from(p.line()).unwrap_or(0));
-            at(line, format!("{e}"))
-        })?;
-        let line = record
-            .position()
-            .map_or(0, |p| usize::try_from(p.line()).unwrap_or(0));
+        let line = record_lines.next().unwrap_or(0);
+        let record = record.map_err(|e| at(line, format!("{e}")))?;
         if record.len() != header.len() {
             return Err(at(
                 line,
@@ -307,6 +310,17 @@ mod tests {
             ("time,a.u\n5,1\n1,2\n", 3, "before the previous row"),
             ("time,a.u\n0,1,2\n", 2, "3 fields, but the header has 2"),
             ("time,a.u\n", 1, "no rows"),
+            // Comment lines count: the header and the rows keep their lines in the file.
+            (
+                "# wind\n# from the mast\ntime,a.x\n0,1\n",
+                3,
+                "no variable x",
+            ),
+            (
+                "# wind\ntime,a.u\n0,1\n# gust\n1,abc\n",
+                5,
+                "is a Real, give a number",
+            ),
         ] {
             let e = series(text).unwrap_err();
             assert!(e.message.contains(expected), "{text:?}: {e:?}");

@@ -808,6 +808,24 @@ impl<'f> Resolver<'f> {
                     ),
                 ));
             }
+            let d = self.instances[v.instance].decimation;
+            if (k as u64) % d != 0 {
+                let ip = &self.instances[v.instance];
+                let next = t0 + ((k / d as f64).ceil() * d as f64) * h;
+                let message = format!(
+                    "event at {} s sets '{name}' of instance '{}', which steps every {d} communication steps: the value acts only from its next step at {} s",
+                    tidy(on_grid),
+                    ip.name,
+                    tidy(next)
+                );
+                if !run.round_events {
+                    return Err(self.error(
+                        at,
+                        format!("{message}; move the event there, or set run.round_events = true"),
+                    ));
+                }
+                warnings.push(format!("{message} (run.round_events)"));
+            }
             sets.push((v, typed));
         }
         Ok((k as u64, sets))

@@ -693,3 +693,38 @@ fn a_discard_never_hides_another_slaves_error() {
     let e = o.result.expect_err("the Error is reported").to_string();
     assert!(e.contains("mock failure at t = 2"), "{e}");
 }
+
+/// An event for a decimated instance between its macro steps would act only at its next step:
+/// refused with the line and the time it would act, or applied with a warning under
+/// `run.round_events`.
+#[test]
+fn an_event_between_the_macro_steps_of_a_decimated_instance_is_refused() {
+    let text = |round: &str, time: f64| {
+        scenario(
+            &format!("stop_time = 10.0\nstep = 1.0{round}"),
+            &format!(
+                "decimation = 3\n\n[[event]]\ntime = {time:?}\nset = {{ \"b.offset\" = 2.0 }}"
+            ),
+        )
+    };
+    let e = simulate_with(&text("", 4.0), MOCK_XML)
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        e.contains("mock.toml:")
+            && e.contains("steps every 3 communication steps")
+            && e.contains("next step at 6 s"),
+        "{e}"
+    );
+    assert!(simulate_with(&text("", 3.0), MOCK_XML).is_ok());
+    let o = simulate_with(&text("\nround_events = true", 4.0), MOCK_XML).unwrap();
+    assert!(
+        o.plan
+            .warnings
+            .iter()
+            .any(|w| w.contains("next step at 6 s")),
+        "{:?}",
+        o.plan.warnings
+    );
+}

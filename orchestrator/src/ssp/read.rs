@@ -233,6 +233,90 @@ fn local(name: &[u8]) -> String {
     String::from_utf8_lossy(n).into_owned()
 }
 
+/// One step of [`Tags`]: an element opened (with its attributes by local name, its parent's
+/// local name and its line; `empty` for `<x/>`), or the element `name` closed.
+enum Tag {
+    Open {
+        name: String,
+        parent: String,
+        attrs: BTreeMap<String, String>,
+        empty: bool,
+        line: usize,
+    },
+    Close(String),
+}
+
+/// The elements of an XML text by local name, with the open ones on a stack: an unclosed element
+/// at the end, like malformed XML, is an error with its line.
+struct Tags<'a> {
+    reader: quick_xml::Reader<&'a [u8]>,
+    text: &'a str,
+    file: &'a str,
+    stack: Vec<String>,
+}
+
+impl<'a> Tags<'a> {
+    fn new(text: &'a str, file: &'a str) -> Self {
+        let mut reader = quick_xml::Reader::from_str(text);
+        reader.config_mut().trim_text(true);
+        Tags {
+            reader,
+            text,
+            file,
+            stack: Vec::new(),
+        }
+    }
+
+    /// The next element event, `None` at the end.
+    fn next(&mut self) -> Result<Option<Tag>, SspError> {
+        loop {
+            let event = self.reader.read_event().map_err(|e| {
+                let at = usize::try_from(self.reader.error_position()).unwrap_or(usize::MAX);
+                SspError::at(
+                    self.file,
+                    line_at(self.text, at),
+                    format!("malformed XML: {e}"),
+                )
+            })?;
+            let line = tag_line(self.text, &self.reader);
+            let (e, empty) = match event {
+                Event::Start(e) => (e, false),
+                Event::Empty(e) => (e, true),
+                Event::End(_) => return Ok(Some(Tag::Close(self.stack.pop().unwrap_or_default()))),
+                Event::Eof => {
+                    return match self.stack.last() {
+                        Some(open) => Err(SspError::at(
+                            self.file,
+                            line_at(self.text, self.text.len()),
+                            format!("malformed XML: <{open}> is not closed"),
+                        )),
+                        None => Ok(None),
+                    };
+                }
+                _ => continue,
+            };
+            let name = local(e.name().as_ref());
+            let attrs = attributes(&e, self.file, line)?;
+            let parent = self.stack.last().cloned().unwrap_or_default();
+            if !empty {
+                self.stack.push(name.clone());
+            }
+            return Ok(Some(Tag::Open {
+                name,
+                parent,
+                attrs,
+                empty,
+                line,
+            }));
+        }
+    }
+
+    /// Whether an element of this name is open (an ancestor of the next one).
+    fn inside(&self, name: &str) -> bool {
+        self.stack.iter().any(|s| s == name)
+    }
+}
+
 /// The attributes of `e` by local name.
 fn attributes(
     e: &BytesStart<'_>,
@@ -293,29 +377,19 @@ fn required(
 /// Malformed XML, a missing attribute, or a feature the reader refuses (see the module
 /// documentation), with the line.
 pub fn parse_ssd(text: &str, file: &str, ssv: SsvSource<'_>) -> Result<System, SspError> {
-    let mut reader = quick_xml::Reader::from_str(text);
-    reader.config_mut().trim_text(true);
+    let mut tags = Tags::new(text, file);
     let mut system = System {
         file: file.to_string(),
         ..System::default()
     };
-    let mut stack: Vec<String> = Vec::new();
     let mut seen_root = false;
     let mut systems = 0usize;
     // The parameter set being read inline: (prefix, values).
     let mut binding: Option<(String, BTreeMap<String, Value>)> = None;
     let mut parameter: Option<(String, usize)> = None;
-    loop {
-        let event = reader.read_event().map_err(|e| {
-            let at = usize::try_from(reader.error_position()).unwrap_or(usize::MAX);
-            SspError::at(file, line_at(text, at), format!("malformed XML: {e}"))
-        })?;
-        let line = tag_line(text, &reader);
-        let (e, empty) = match event {
-            Event::Start(e) => (e, false),
-            Event::Empty(e) => (e, true),
-            Event::End(_) => {
-                let name = stack.pop().unwrap_or_default();
+    while let Some(tag) = tags.next()? {
+        let (name, parent, attrs, empty, line) = match tag {
+            Tag::Close(name) => {
                 match name.as_str() {
                     "ParameterBinding" => commit(&mut binding, &mut system),
                     "Parameter" => parameter = None,
@@ -323,12 +397,15 @@ pub fn parse_ssd(text: &str, file: &str, ssv: SsvSource<'_>) -> Result<System, S
                 }
                 continue;
             }
-            Event::Eof => break,
-            _ => continue,
+            Tag::Open {
+                name,
+                parent,
+                attrs,
+                empty,
+                line,
+            } => (name, parent, attrs, empty, line),
         };
-        let name = local(e.name().as_ref());
-        let attrs = attributes(&e, file, line)?;
-        let parent = stack.last().map_or("", String::as_str);
+        let parent = parent.as_str();
         if !seen_root {
             if name != "SystemStructureDescription" {
                 return Err(SspError::at(
@@ -340,7 +417,7 @@ pub fn parse_ssd(text: &str, file: &str, ssv: SsvSource<'_>) -> Result<System, S
             seen_root = true;
             system.name = attrs.get("name").cloned().unwrap_or_default();
         }
-        let in_component = stack.iter().any(|s| s == "Component");
+        let in_component = tags.inside("Component");
         match (parent, name.as_str()) {
             ("SystemStructureDescription", "System") => systems += 1,
             ("Elements", "System") => {
@@ -509,21 +586,10 @@ pub fn parse_ssd(text: &str, file: &str, ssv: SsvSource<'_>) -> Result<System, S
             }
             _ => {}
         }
-        if empty {
-            // `<ssd:ParameterBinding source="..."/>` has no end tag to commit it at.
-            if name == "ParameterBinding" {
-                commit(&mut binding, &mut system);
-            }
-        } else {
-            stack.push(name);
+        // `<ssd:ParameterBinding source="..."/>` has no end tag to commit it at.
+        if empty && name == "ParameterBinding" {
+            commit(&mut binding, &mut system);
         }
-    }
-    if let Some(open) = stack.last() {
-        return Err(SspError::at(
-            file,
-            line_at(text, text.len()),
-            format!("malformed XML: <{open}> is not closed"),
-        ));
     }
     if !seen_root {
         return Err(SspError::at(
@@ -594,32 +660,26 @@ fn parameter_value(
 /// # Errors
 /// Malformed XML, a missing attribute or a bad value, with the line.
 pub fn parse_parameter_set(text: &str, file: &str) -> Result<BTreeMap<String, Value>, SspError> {
-    let mut reader = quick_xml::Reader::from_str(text);
-    reader.config_mut().trim_text(true);
+    let mut tags = Tags::new(text, file);
     let mut values = BTreeMap::new();
     let mut parameter: Option<String> = None;
-    let mut stack: Vec<String> = Vec::new();
     let mut root = false;
-    loop {
-        let event = reader.read_event().map_err(|e| {
-            let at = usize::try_from(reader.error_position()).unwrap_or(usize::MAX);
-            SspError::at(file, line_at(text, at), format!("malformed XML: {e}"))
-        })?;
-        let line = tag_line(text, &reader);
-        let (e, empty) = match event {
-            Event::Start(e) => (e, false),
-            Event::Empty(e) => (e, true),
-            Event::End(_) => {
-                if stack.pop().as_deref() == Some("Parameter") {
+    while let Some(tag) = tags.next()? {
+        let (name, parent, attrs, line) = match tag {
+            Tag::Close(name) => {
+                if name == "Parameter" {
                     parameter = None;
                 }
                 continue;
             }
-            Event::Eof => break,
-            _ => continue,
+            Tag::Open {
+                name,
+                parent,
+                attrs,
+                line,
+                ..
+            } => (name, parent, attrs, line),
         };
-        let name = local(e.name().as_ref());
-        let attrs = attributes(&e, file, line)?;
         if !root {
             if name != "ParameterSet" {
                 return Err(SspError::at(
@@ -630,7 +690,7 @@ pub fn parse_parameter_set(text: &str, file: &str) -> Result<BTreeMap<String, Va
             }
             root = true;
         }
-        match (stack.last().map_or("", String::as_str), name.as_str()) {
+        match (parent.as_str(), name.as_str()) {
             ("Parameters", "Parameter") => {
                 parameter = Some(required(&attrs, "name", "<ssv:Parameter>", file, line)?);
             }
@@ -641,16 +701,6 @@ pub fn parse_parameter_set(text: &str, file: &str) -> Result<BTreeMap<String, Va
             }
             _ => {}
         }
-        if !empty {
-            stack.push(name);
-        }
-    }
-    if let Some(open) = stack.last() {
-        return Err(SspError::at(
-            file,
-            line_at(text, text.len()),
-            format!("malformed XML: <{open}> is not closed"),
-        ));
     }
     if !root {
         return Err(SspError::at(file, 1, "no <ssv:ParameterSet> element"));

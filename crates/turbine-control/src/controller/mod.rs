@@ -262,6 +262,30 @@ impl TurbineController {
         for (n, v) in [("neutral_x", neutral[0]), ("neutral_y", neutral[1])] {
             crate::check_range(n, v, -1e6, 1e6, "m")?;
         }
+        // The first sample moves from these at the rate limits, so they must lie within the
+        // saturation limits (found by the FMI fuzzer: a torque above torque_max made the rate
+        // window empty).
+        crate::check_range(
+            "initial_pitch",
+            initial.pitch,
+            params.pitch_min,
+            params.pitch_max,
+            "rad",
+        )?;
+        crate::check_range(
+            "initial_yaw",
+            initial.yaw,
+            -params.yaw_max,
+            params.yaw_max,
+            "rad",
+        )?;
+        crate::check_range(
+            "initial_generator_torque",
+            initial.generator_torque,
+            0.0,
+            params.torque_max,
+            "N m",
+        )?;
         let data = TurbineData::new(plant, table)?;
         let model: Box<dyn PredictionModel> = match params.model {
             PredictionModelKind::Reduced => Box::new(ReducedModel { data: data.clone() }),

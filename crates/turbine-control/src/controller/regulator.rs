@@ -175,15 +175,15 @@ impl TurbineController {
         // exact minimiser often is) then never shows a rate above it when a master divides the
         // difference of two rounded samples by the step.
         let step = |rate_max: f64| rate_max * ts * RATE_INSIDE;
-        let pitch_lo = (self.last.pitch - step(p.pitch_rate_max)).max(p.pitch_min);
-        let pitch_hi = (self.last.pitch + step(p.pitch_rate_max)).min(p.pitch_max);
+        let (pitch_lo, pitch_hi) = window(
+            self.last.pitch,
+            step(p.pitch_rate_max),
+            p.pitch_min,
+            p.pitch_max,
+        );
         let mut pitch = cmd[0].clamp(pitch_lo, pitch_hi);
-        let yaw = cmd[1]
-            .clamp(
-                self.last.yaw - step(p.yaw_rate_max),
-                self.last.yaw + step(p.yaw_rate_max),
-            )
-            .clamp(-p.yaw_max, p.yaw_max);
+        let (yaw_lo, yaw_hi) = window(self.last.yaw, step(p.yaw_rate_max), -p.yaw_max, p.yaw_max);
+        let yaw = cmd[1].clamp(yaw_lo, yaw_hi);
         let eta = self.data.params.rotor.generator_efficiency;
         let wg = generator_speed.max(p.generator_speed_min * 0.5);
         // The power the rotor can give at the current yaw (rotor-normal wind ~ wind cos(yaw),
@@ -228,9 +228,11 @@ impl TurbineController {
             .min(p.rated_power * (1.0 - POWER_HEADROOM * (1 + 2 * p.command_delay) as f64))
             * speed_factor;
         self.power_demand = demand;
-        let (torque_lo, torque_hi) = (
-            (self.last.generator_torque - step(p.torque_rate_max)).max(0.0),
-            (self.last.generator_torque + step(p.torque_rate_max)).min(p.torque_max),
+        let (torque_lo, torque_hi) = window(
+            self.last.generator_torque,
+            step(p.torque_rate_max),
+            0.0,
+            p.torque_max,
         );
         let torque_at = |speed: f64| {
             if demand.is_finite() {
@@ -381,5 +383,48 @@ impl TurbineController {
             yaw,
         };
         self.last
+    }
+}
+
+/// The commands reachable in one sample from `last` at rate `step` within `[min, max]`. A `last`
+/// outside the limits (the new controller refuses such initial commands) moves toward them at
+/// the rate limit and is then held at the nearer bound: the window is never empty.
+fn window(last: f64, step: f64, min: f64, max: f64) -> (f64, f64) {
+    let lo = (last - step).max(min);
+    let hi = (last + step).min(max);
+    if lo <= hi {
+        (lo, hi)
+    } else if last > max {
+        (lo.min(max).max(min), lo.min(max).max(min))
+    } else {
+        (hi.max(min).min(max), hi.max(min).min(max))
+    }
+}
+
+#[cfg(test)]
+mod window_tests {
+    use super::window;
+
+    #[test]
+    fn the_window_is_never_empty_and_stays_within_the_limits() {
+        assert_eq!(window(0.5, 0.1, 0.0, 1.0), (0.4, 0.6));
+        assert_eq!(window(0.95, 0.1, 0.0, 1.0), (0.85, 1.0));
+        // From above the range (the fuzzer's torque 28093 N m against torque_max = 1 N m).
+        assert_eq!(window(28_093.5, 10.0, 0.0, 1.0), (1.0, 1.0));
+        assert_eq!(window(-5.0, 1.0, 0.0, 1.0), (0.0, 0.0));
+        let mut x = 0x2545_f491_4f6c_dd1d_u64;
+        for _ in 0..10_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let f = |k: u64| ((x >> k) & 0xffff) as f64 / 100.0 - 300.0;
+            let (last, step, a, b) = (f(0), f(16).abs(), f(32), f(48));
+            let (min, max) = (a.min(b), a.max(b));
+            let (lo, hi) = window(last, step, min, max);
+            assert!(
+                min <= lo && lo <= hi && hi <= max,
+                "{last} {step} {min} {max}: {lo} {hi}"
+            );
+        }
     }
 }
