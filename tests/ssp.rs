@@ -155,6 +155,10 @@ fn check_farm(tmp: &Path, scenario: &Path, stop: f64) {
     let b = libcosim_matches(&osp, stop, &csv, tmp);
     assert_eq!(a, b);
     assert!(a > 5000, "{a} values compared");
+    println!(
+        "{}: libcosim from SSP and from OSP: {a} values each, bit-identical",
+        scenario.display()
+    );
 }
 
 /// The closed-loop 1x3 farm (plant and three controller FMUs, 33 connections) in libcosim from
