@@ -6,9 +6,12 @@
 //! value references (the FMU's own, of any type, or arbitrary), values of every type, strings
 //! that are not UTF-8, step sizes from 1e-9 s to 1e300 s, states saved, restored, serialised,
 //! mangled and deserialised, status queries of every kind, in any order, including calls that the
-//! FMI 2.0 state machine forbids. The driver keeps to the C contract itself: every pointer it
-//! passes is NULL or valid for the count it passes, and it frees what it owns. What the FMU must
-//! do is return a status (or NULL) without crashing, hanging or unwinding.
+//! FMI 2.0 state machine forbids. The driver keeps to the memory contract itself: every array
+//! pointer it passes is NULL with a count of 0 or valid for the count, and it frees what it owns.
+//! It deliberately breaks the rest of the contract (NULL or empty instance names, NULL callbacks,
+//! NULL strings in `fmi2SetString`), which our FMUs harden against: a conforming FMU of another
+//! exporter might crash on those without a bug. What our FMUs must do is return a status (or
+//! NULL) without crashing, hanging or unwinding.
 
 /// The plant FMU's committed model description.
 pub const PLANT_MD: &str = include_str!("../../../modelDescription/plant.xml");
@@ -40,10 +43,13 @@ impl Described {
     /// If the text is not a valid FMI 2.0 model description (the driver is given our own).
     pub fn from_xml(xml: &str) -> Self {
         let md: ModelDescription = fmi2_host::md::parse(xml).expect("a valid model description");
+        // File-name parameters (the plant's `wind.file`, `snapshot.file`) are left out: set to
+        // fuzzed bytes they would make the FMU read or write any path (the first plant campaign
+        // wrote a 2 MB snapshot to a file it named `F`).
         let of = |f: fn(&VariableType) -> bool| {
             md.model_variables
                 .iter()
-                .filter(|v| f(&v.ty))
+                .filter(|v| f(&v.ty) && !v.name.ends_with(".file"))
                 .map(|v| v.value_reference)
                 .collect::<Vec<u32>>()
         };
@@ -151,6 +157,10 @@ const MAX_DO_STEPS: usize = 6;
 
 /// The most simulated time the valid steps of one sequence add up to \[s].
 const MAX_SIMULATED: f64 = 30.0;
+
+/// The longest step either FMU accepts \[s] (the plant's limit; the controller's, 3600 samples,
+/// is shorter at its 1 s sample time).
+const MAX_ACCEPTED_STEP: f64 = 86_400.0;
 
 /// How many FMU states the driver holds at most.
 const MAX_STATES: usize = 4;
@@ -317,9 +327,10 @@ pub unsafe fn fmi_sequence(f: &Functions, d: &Described, data: &[u8]) {
                 15 if do_steps < MAX_DO_STEPS => {
                     do_steps += 1;
                     let h = b.step();
-                    if h > 0.0 && h.is_finite() {
-                        // Valid steps cost a controller sample (a QP) per second: a budget
-                        // keeps every input fast, so a slow one is a finding.
+                    // Steps within the FMUs' limits cost a controller sample (a QP) per
+                    // second: a budget keeps every input fast, so a slow one is a finding.
+                    // Longer ones go through: the FMUs must refuse them at once.
+                    if h > 0.0 && h <= MAX_ACCEPTED_STEP {
                         if simulated + h > MAX_SIMULATED {
                             continue;
                         }

@@ -137,9 +137,11 @@ pub fn read(path: &Path, unpack_to: &Path) -> Result<System, SspError> {
     let file = ssd_path.display().to_string();
     let ssv_base = base.clone();
     let mut system = parse_ssd(&text, &file, &|source: &str| {
-        let Some(rel) = fmi2_host::safe_entry_path(source) else {
+        let decoded = percent_decoded(source);
+        let Some(rel) = fmi2_host::safe_entry_path(&decoded).filter(|r| !r.as_os_str().is_empty())
+        else {
             return Err(format!(
-                "parameter source '{source}' leaves the system's folder"
+                "parameter source '{source}' is not a file inside the system's folder"
             ));
         };
         let p = ssv_base.join(rel);
@@ -151,8 +153,14 @@ pub fn read(path: &Path, unpack_to: &Path) -> Result<System, SspError> {
     Ok(system)
 }
 
-/// Unpacks the `.ssp` archive `path` into `dir` (emptied first), refusing entries that would
-/// leave it.
+/// The file that marks a folder as unpacked by [`unpack`] (and so safe to empty).
+const UNPACKED_MARK: &str = ".unpacked-by-orchestrator";
+
+/// The most an `.ssp` may unpack to (a guard against zip bombs).
+const MAX_UNPACKED_BYTES: u64 = 16 << 30;
+
+/// Unpacks the `.ssp` archive `path` into `dir` (emptied first if an earlier unpack made it),
+/// refusing entries that would leave it and archives that unpack to more than 16 GiB.
 fn unpack(path: &Path, dir: &Path) -> Result<(), SspError> {
     let err = |message: String| SspError {
         file: path.display().to_string(),
@@ -168,10 +176,23 @@ fn unpack(path: &Path, dir: &Path) -> Result<(), SspError> {
     })?;
     let mut zip = zip::ZipArchive::new(std::io::BufReader::new(file))
         .map_err(|e| err(format!("not an .ssp: not a zip archive ({e})")))?;
+    // Only a folder this function made is emptied: `--out .` must not delete a user's `ssp/`.
     if dir.exists() {
+        if !dir.join(UNPACKED_MARK).is_file() {
+            return Err(SspError {
+                file: dir.display().to_string(),
+                line: None,
+                message: format!(
+                    "exists and was not unpacked by orchestrator (no {UNPACKED_MARK}): remove it or choose another --out"
+                ),
+            });
+        }
         std::fs::remove_dir_all(dir).map_err(|e| SspError::io(dir, &e))?;
     }
     std::fs::create_dir_all(dir).map_err(|e| SspError::io(dir, &e))?;
+    std::fs::write(dir.join(UNPACKED_MARK), b"")
+        .map_err(|e| SspError::io(&dir.join(UNPACKED_MARK), &e))?;
+    let mut total: u64 = 0;
     for i in 0..zip.len() {
         let mut entry = zip
             .by_index(i)
@@ -193,8 +214,17 @@ fn unpack(path: &Path, dir: &Path) -> Result<(), SspError> {
             std::fs::create_dir_all(parent).map_err(|e| SspError::io(parent, &e))?;
         }
         let mut out = std::fs::File::create(&target).map_err(|e| SspError::io(&target, &e))?;
-        std::io::copy(&mut entry, &mut out)
+        // The cap counts the bytes written, not the sizes the archive claims.
+        let room = MAX_UNPACKED_BYTES - total;
+        let written = std::io::copy(&mut std::io::Read::take(&mut entry, room + 1), &mut out)
             .map_err(|e| err(format!("corrupt entry '{name}': {e}")))?;
+        total += written;
+        if written > room {
+            return Err(err(format!(
+                "unpacks to more than {} GiB: refused",
+                MAX_UNPACKED_BYTES >> 30
+            )));
+        }
     }
     Ok(())
 }
@@ -456,12 +486,16 @@ pub fn parse_ssd(text: &str, file: &str, ssv: SsvSource<'_>) -> Result<System, S
                     ));
                 }
                 let cname = required(&attrs, "name", "<ssd:Component>", file, line)?;
-                if cname.contains('.') || cname.is_empty() {
+                if cname.is_empty()
+                    || !cname
+                        .chars()
+                        .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+                {
                     return Err(SspError::at(
                         file,
                         line,
                         format!(
-                            "component name '{cname}' is empty or contains '.', which instance.variable names cannot hold"
+                            "component name '{cname}': the master's instance names use letters, digits, '_' or '-' (no '.', which separates instance and variable)"
                         ),
                     ));
                 }
@@ -478,6 +512,13 @@ pub fn parse_ssd(text: &str, file: &str, ssv: SsvSource<'_>) -> Result<System, S
                     line,
                     ..Component::default()
                 });
+            }
+            ("ParameterBindings", "ParameterBinding") if !in_component => {
+                return Err(SspError::at(
+                    file,
+                    line,
+                    "parameter bindings of the system itself are not supported: bind the values on its components",
+                ));
             }
             ("ParameterBindings", "ParameterBinding") => {
                 if let Some(t) = attrs.get("type")
@@ -708,8 +749,54 @@ pub fn parse_parameter_set(text: &str, file: &str) -> Result<BTreeMap<String, Va
     Ok(values)
 }
 
+/// `s` as a TOML basic string on one line (valid as a key too): `"` and `\` escaped, control
+/// characters as `\uXXXX`.
 fn toml_string(s: &str) -> String {
-    toml::Value::String(s.to_string()).to_string()
+    let mut out = String::with_capacity(s.len() + 2);
+    out.push('"');
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            c if c.is_control() => out.push_str(&format!("\\u{:04X}", u32::from(c))),
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}
+
+/// `s` fit for a `#` comment: control characters (a newline would end the comment) as spaces.
+fn comment_text(s: &str) -> String {
+    s.chars()
+        .map(|c| if c.is_control() { ' ' } else { c })
+        .collect()
+}
+
+/// A URI reference's path with its `%XX` escapes decoded (an SSP `source` is an `xs:anyURI`);
+/// malformed escapes stay as they are.
+fn percent_decoded(s: &str) -> String {
+    let b = s.as_bytes();
+    let hex = |c: u8| char::from(c).to_digit(16);
+    let mut out = Vec::with_capacity(b.len());
+    let mut i = 0;
+    while i < b.len() {
+        match (
+            b[i],
+            b.get(i + 1).copied().and_then(hex),
+            b.get(i + 2).copied().and_then(hex),
+        ) {
+            (b'%', Some(h), Some(l)) => {
+                out.push((h * 16 + l) as u8);
+                i += 3;
+            }
+            (c, _, _) => {
+                out.push(c);
+                i += 1;
+            }
+        }
+    }
+    String::from_utf8_lossy(&out).into_owned()
 }
 
 fn toml_value(v: &Value) -> String {
@@ -752,11 +839,27 @@ impl System {
                     .into(),
             )
         })?;
+        if !(h.is_finite() && h > 0.0) {
+            return Err(err(
+                1,
+                format!("communication step {h} s: need a finite step > 0"),
+            ));
+        }
+        if !(stop.is_finite() && stop > self.start_time) {
+            return Err(err(
+                1,
+                format!(
+                    "stop time {stop} s: need a finite time after the start time {} s",
+                    self.start_time
+                ),
+            ));
+        }
         let mut t = String::new();
         let _ = writeln!(
             t,
             "# Translated by `orchestrator run` from {} (SSP system '{}').\n# Each section's comment gives its line in the SSD.\n",
-            self.file, self.name
+            comment_text(&self.file),
+            comment_text(&self.name)
         );
         let _ = writeln!(
             t,
@@ -770,7 +873,10 @@ impl System {
             if sources.iter().any(|(s, _)| s == &c.source) {
                 continue;
             }
-            let Some(rel) = fmi2_host::safe_entry_path(c.source.trim_start_matches("./")) else {
+            let decoded = percent_decoded(&c.source);
+            let Some(rel) =
+                fmi2_host::safe_entry_path(&decoded).filter(|r| !r.as_os_str().is_empty())
+            else {
                 return Err(err(
                     c.line,
                     format!(

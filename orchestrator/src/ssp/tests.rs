@@ -148,7 +148,7 @@ fn what_the_reader_refuses_is_named_with_its_line() {
         (
             r#"<s:Component name="b" source="resources/shapes.fmu"/>"#,
             r#"<s:Component name="b.c" source="resources/shapes.fmu"/>"#,
-            "contains '.'",
+            "letters, digits",
         ),
         (
             r#"<s:Component name="b" source="resources/shapes.fmu"/>"#,
@@ -220,4 +220,90 @@ fn reals_are_written_to_read_back_exactly() {
         );
         assert!(t.len() < 26, "{t}");
     }
+}
+
+#[test]
+fn review_findings_stay_fixed() {
+    // Values of the system itself would be dropped or land on the wrong component.
+    let text = SSD.replacen(
+        "    <s:Elements>",
+        "    <s:ParameterBindings><s:ParameterBinding source=\"extra.ssv\"/></s:ParameterBindings>\n    <s:Elements>",
+        1,
+    );
+    let e = parse(&text).unwrap_err();
+    assert!(
+        e.message.contains("of the system itself") && e.line == Some(7),
+        "{e}"
+    );
+    // Names the master cannot hold are refused at their SSD line.
+    let e = parse(&SSD.replace("name=\"b\" source", "name=\"Engine 1\" source")).unwrap_err();
+    assert!(e.message.contains("letters, digits"), "{e}");
+    // A name with a line break cannot inject TOML; a percent-escaped source is decoded.
+    let mut s = parse(&SSD.replace(
+        "version=\"1.0\" name=\"two\"",
+        "version=\"1.0\" name=\"two&#10;[[fmu]]\"",
+    ))
+    .unwrap();
+    s.components[0]
+        .parameters
+        .insert("we\"ird\nkey".into(), Value::Str("a\u{1}b".into()));
+    s.components[0].source = "resources/my%20shapes.fmu".into();
+    s.base = Path::new("/x/sys").to_path_buf();
+    let text = s.to_scenario(Path::new("/x"), None, None).unwrap();
+    let table: toml::Table = text.parse().unwrap_or_else(|e| panic!("{e}\n{text}"));
+    // Two sources (no injected third [[fmu]]).
+    assert_eq!(table["fmu"].as_array().unwrap().len(), 2, "{text}");
+    assert!(text.contains("sys/resources/my shapes.fmu"), "{text}");
+    let p = &table["instance"].as_array().unwrap()[0]["parameters"];
+    assert_eq!(p["we\"ird\nkey"].as_str(), Some("a\u{1}b"));
+    // Overrides must be finite, the step positive, the stop after the start.
+    for (step, stop) in [
+        (Some(f64::NAN), None),
+        (Some(0.0), None),
+        (None, Some(f64::INFINITY)),
+        (None, Some(0.5)),
+    ] {
+        assert!(
+            s.to_scenario(Path::new("/x"), step, stop).is_err(),
+            "{step:?} {stop:?}"
+        );
+    }
+}
+
+#[test]
+fn an_existing_folder_is_not_emptied_unless_an_unpack_made_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    let ssp = tmp.path().join("x.ssp");
+    let mut zip = zip::ZipWriter::new(std::fs::File::create(&ssp).unwrap());
+    zip.start_file(
+        "SystemStructure.ssd",
+        zip::write::SimpleFileOptions::default(),
+    )
+    .unwrap();
+    std::io::Write::write_all(&mut zip, SSD.as_bytes()).unwrap();
+    zip.finish().unwrap();
+    let mine = tmp.path().join("ssp");
+    std::fs::create_dir_all(&mine).unwrap();
+    std::fs::write(mine.join("keep.txt"), "user data").unwrap();
+    let e = read(&ssp, &mine).unwrap_err();
+    assert!(
+        e.message.contains("was not unpacked by orchestrator"),
+        "{e}"
+    );
+    assert!(mine.join("keep.txt").exists());
+    let fresh = tmp.path().join("fresh");
+    // Twice: the second run may empty what the first unpacked. (The SSD names an .ssv that the
+    // archive lacks, so reading stops there, after unpacking.)
+    for _ in 0..2 {
+        let e = read(&ssp, &fresh).unwrap_err();
+        assert!(e.message.contains("extra.ssv"), "{e}");
+    }
+}
+
+#[test]
+fn attributes_keep_tabs_and_line_breaks() {
+    assert_eq!(
+        super::write::attr_for_tests("a\tb\nc\r\"<&"),
+        "a&#9;b&#10;c&#13;&quot;&lt;&amp;"
+    );
 }

@@ -90,6 +90,21 @@ fn exportable(plan: &Plan) -> Result<Vec<String>, SspError> {
             "convert = \"to_real\": SSP 1.0 connects only connectors of the same type (and OSP has no type conversion)".into(),
         ));
     }
+    for ip in &plan.instances {
+        for (v, value) in &ip.parameters {
+            if let Value::Str(text) = value
+                && let Some(c) = text
+                    .chars()
+                    .find(|c| c.is_control() && !matches!(c, '\t' | '\n' | '\r'))
+            {
+                return Err(SspError::from(f.error(format!(
+                    "'{}' holds the control character U+{:04X}, which XML 1.0 cannot hold",
+                    v.name,
+                    u32::from(c)
+                ))));
+            }
+        }
+    }
     let mut warnings = Vec::new();
     if s.run.algorithm == Algorithm::GaussSeidel {
         warnings.push(
@@ -150,8 +165,19 @@ fn local_name(v: &VarRef) -> &str {
     v.name.split_once('.').map_or(v.name.as_str(), |(_, n)| n)
 }
 
-fn attr(s: &str) -> std::borrow::Cow<'_, str> {
+/// [`attr`] for the unit tests.
+#[cfg(test)]
+pub(super) fn attr_for_tests(s: &str) -> String {
+    attr(s)
+}
+
+fn attr(s: &str) -> String {
+    // Parsers turn a raw tab or line break in an attribute into a space: written as
+    // references they survive (the characters XML 1.0 cannot hold are refused before).
     escape(s)
+        .replace('\t', "&#9;")
+        .replace('\n', "&#10;")
+        .replace('\r', "&#13;")
 }
 
 fn write_ssp(plan: &Plan, files: &[(PathBuf, String)], out: &Path) -> Result<(), SspError> {
@@ -224,15 +250,13 @@ fn ssd_text(plan: &Plan, files: &[(PathBuf, String)]) -> String {
                 VariableType::String { .. } => "<ssc:String/>".to_string(),
                 VariableType::Enumeration { declared_type, .. } => {
                     let declared_type = declared_type.as_deref().unwrap_or_default();
-                    if !enumerations.iter().any(|(n, _)| n == declared_type) {
-                        let items = md
-                            .items_of(v)
-                            .iter()
-                            .map(|i| (i.name.clone(), i.value))
-                            .collect();
-                        enumerations.push((declared_type.to_string(), items));
-                    }
-                    format!("<ssc:Enumeration name=\"{}\"/>", attr(declared_type))
+                    let items: Vec<(String, i32)> = md
+                        .items_of(v)
+                        .iter()
+                        .map(|i| (i.name.clone(), i.value))
+                        .collect();
+                    let name = enumeration_name(&mut enumerations, declared_type, items);
+                    format!("<ssc:Enumeration name=\"{}\"/>", attr(&name))
                 }
             };
             let _ = writeln!(
@@ -311,6 +335,30 @@ fn ssd_text(plan: &Plan, files: &[(PathBuf, String)]) -> String {
     x
 }
 
+/// The SSD name of the enumeration type `declared` with `items`: two FMUs may declare types of
+/// the same name with different items, which then get distinct names (`Name_2`, ...).
+fn enumeration_name(
+    known: &mut Vec<(String, Vec<(String, i32)>)>,
+    declared: &str,
+    items: Vec<(String, i32)>,
+) -> String {
+    let mut name = declared.to_string();
+    let mut k = 2;
+    loop {
+        match known.iter().find(|(n, _)| *n == name) {
+            Some((_, same)) if *same == items => return name,
+            Some(_) => {
+                name = format!("{declared}_{k}");
+                k += 1;
+            }
+            None => {
+                known.push((name.clone(), items));
+                return name;
+            }
+        }
+    }
+}
+
 /// A parameter's `ssv:` element: its type from the variable (an Enumeration by item name).
 fn ssv_value(plan: &Plan, v: &VarRef, value: &Value) -> String {
     let (md, var) = variable(plan, v);
@@ -367,8 +415,7 @@ fn write_osp(plan: &Plan, files: &[(PathBuf, String)], out: &Path) -> Result<(),
     x.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     let _ = writeln!(
         x,
-        "<!-- {} exported by orchestrator {} -->",
-        escape(&system_name(plan)),
+        "<!-- exported by orchestrator {} -->",
         env!("CARGO_PKG_VERSION")
     );
     x.push_str("<OspSystemStructure xmlns=\"http://opensimulationplatform.com/MSMI/OSPSystemStructure\" version=\"0.1\">\n");
