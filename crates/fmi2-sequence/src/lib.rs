@@ -192,7 +192,7 @@ pub unsafe fn fmi_sequence(f: &Functions, d: &Described, data: &[u8]) {
             eprintln!("fmi2-sequence: op {op} at byte {}", b.at);
             std::time::Instant::now()
         });
-        // SAFETY (for every call below): `c` is NULL or the live instance returned by
+        // SAFETY: for every call below, `c` is NULL or the live instance returned by
         // `instantiate` and not yet freed; every array pointer is NULL with a zero count or
         // points to a buffer of at least the count passed; strings are NUL-terminated and kept
         // alive in `keep` or on the stack for the call; states are ones the FMU returned for
@@ -216,8 +216,8 @@ pub unsafe fn fmi_sequence(f: &Functions, d: &Described, data: &[u8]) {
                         2 => c"file:///tmp".to_owned(),
                         _ => CString::default(),
                     };
-                    let null_name = b.u8() % 8 == 0;
-                    let null_guid = b.u8() % 8 == 0;
+                    let null_name = b.u8().is_multiple_of(8);
+                    let null_guid = b.u8().is_multiple_of(8);
                     let null_location = b.bool();
                     let which = b.u8() % 8;
                     let functions: *const fmi2::abi::fmi2CallbackFunctions = match which {
@@ -225,7 +225,7 @@ pub unsafe fn fmi_sequence(f: &Functions, d: &Described, data: &[u8]) {
                         1 => &no_logger,
                         _ => &callbacks,
                     };
-                    let fmu_type = if b.u8() % 8 == 0 { 0 } else { 1 };
+                    let fmu_type = if b.u8().is_multiple_of(8) { 0 } else { 1 };
                     keep.extend([name, guid, location]);
                     let [name, guid, location] = &keep[keep.len() - 3..] else {
                         unreachable!()
@@ -295,7 +295,13 @@ pub unsafe fn fmi_sequence(f: &Functions, d: &Described, data: &[u8]) {
                     let texts: Vec<CString> = (0..vrs.len()).map(|_| b.text()).collect();
                     let values: Vec<fmi2String> = texts
                         .iter()
-                        .map(|t| if b.u8() % 8 == 0 { null() } else { t.as_ptr() })
+                        .map(|t| {
+                            if b.u8().is_multiple_of(8) {
+                                null()
+                            } else {
+                                t.as_ptr()
+                            }
+                        })
                         .collect();
                     (f.set_string)(c, ptr(&vrs), vrs.len(), ptr(&values));
                 }
@@ -336,7 +342,11 @@ pub unsafe fn fmi_sequence(f: &Functions, d: &Described, data: &[u8]) {
                         }
                         simulated += h;
                     }
-                    let at = if b.u8() % 4 == 0 { b.time() } else { time };
+                    let at = if b.u8().is_multiple_of(4) {
+                        b.time()
+                    } else {
+                        time
+                    };
                     let status = (f.do_step)(c, at, h, fmi2Boolean::from(b.bool()));
                     if status == fmi2::abi::fmi2OK {
                         time = at + h;
@@ -382,7 +392,11 @@ pub unsafe fn fmi_sequence(f: &Functions, d: &Described, data: &[u8]) {
                     let mut size = 0usize;
                     if (f.serialized_fmu_state_size)(c, s, &mut size) <= 1 && size < (64 << 20) {
                         let mut buf = vec![0u8; size];
-                        let give = if b.u8() % 8 == 0 { size / 2 } else { size };
+                        let give = if b.u8().is_multiple_of(8) {
+                            size / 2
+                        } else {
+                            size
+                        };
                         if (f.serialize_fmu_state)(c, s, buf.as_mut_ptr().cast::<fmi2Byte>(), give)
                             <= 1
                         {
@@ -399,7 +413,7 @@ pub unsafe fn fmi_sequence(f: &Functions, d: &Described, data: &[u8]) {
                             bytes[i] ^= b.u8();
                         }
                     }
-                    if b.u8() % 8 == 0 {
+                    if b.u8().is_multiple_of(8) {
                         bytes.truncate(b.u32() as usize % (bytes.len() + 1));
                     }
                     let mut s: fmi2FMUstate = null_mut();
@@ -504,7 +518,7 @@ unsafe fn free_all(f: &Functions, c: &mut fmi2Component, states: &mut Vec<fmi2FM
 /// A state the driver holds, or NULL.
 fn pick(b: &mut Bytes<'_>, states: &[fmi2FMUstate]) -> fmi2FMUstate {
     let k = usize::from(b.u8());
-    if states.is_empty() || k % 5 == 0 {
+    if states.is_empty() || k.is_multiple_of(5) {
         null_mut()
     } else {
         states[k % states.len()]

@@ -21,9 +21,12 @@ pub use fmi2_sequence::{CONTROLLER_MD, Described, PLANT_MD, assert_instantiates,
 use orchestrator::master::{Model, Plan, Slave};
 use std::path::Path;
 
+/// A fuzz target's body: any bytes in, no panic out.
+pub type Target = fn(&[u8]);
+
 /// The fuzz targets by name (the folder names under `fuzz/seeds` and `fuzz/regressions`), except
 /// the two FMI sequence targets, which need an FMU's functions.
-pub const PARSER_TARGETS: &[(&str, fn(&[u8]))] = &[
+pub const PARSER_TARGETS: &[(&str, Target)] = &[
     ("model_description", model_description),
     ("archive", archive),
     ("scenario", scenario),

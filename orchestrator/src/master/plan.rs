@@ -809,7 +809,7 @@ impl<'f> Resolver<'f> {
                 ));
             }
             let d = self.instances[v.instance].decimation;
-            if (k as u64) % d != 0 {
+            if !(k as u64).is_multiple_of(d) {
                 let ip = &self.instances[v.instance];
                 let next = t0 + ((k / d as f64).ceil() * d as f64) * h;
                 let message = format!(
