@@ -405,3 +405,65 @@ fn the_plant_wind_comes_from_an_input_file() {
         assert!((ui - expected).abs() < 0.04, "t = {ti}: {ui} vs {expected}");
     }
 }
+
+/// A mean wind that turns and slows, from a CSV file (`wind.mean_source = 2`, `[[input]]`),
+/// with the reference series' turbulence on top: the plant's mean outputs follow the file's
+/// ramps (linear between rows, held over each step) and the free stream fluctuates about them.
+#[test]
+fn the_plant_mean_wind_turns_by_an_input_file() {
+    require_fmus();
+    let tmp = tmp();
+    let six_deg = 6f64.to_radians();
+    std::fs::write(
+        tmp.path().join("mean.csv"),
+        format!(
+            "time [s],plant.wind_mean_in.speed [m/s],plant.wind_mean_in.direction [rad]\n0,14,0\n30,14,0\n90,12,{six_deg}\n"
+        ),
+    )
+    .unwrap();
+    let edits = [
+        ("stop_time = 3600.0", "stop_time = 120.0"),
+        (
+            "\"wind.source\" = 3",
+            "\"wind.source\" = 3, \"wind.mean_source\" = 2",
+        ),
+        (
+            "\"plant.farm.power\", \"plant.wind.u\", \"plant.wind.v\",",
+            "\"plant.farm.power\", \"plant.wind.u\", \"plant.wind.v\", \"plant.wind.mean_speed\", \"plant.wind.mean_direction\",",
+        ),
+        (
+            "[[connection]]\nfrom = \"plant.turbine[{i}].x\"",
+            "[[input]]\nfile = \"mean.csv\"\n\n[[connection]]\nfrom = \"plant.turbine[{i}].x\"",
+        ),
+    ];
+    let sc = variant(tmp.path(), "paper_1x3_static.toml", &edits, "turning");
+    let out = tmp.path().join("turning");
+    orchestrator::run_scenario(&sc, &out, None, quiet()).unwrap();
+    let series = Series::read(&out.join("timeseries.csv")).unwrap();
+    let col = |name: &str| series.column(name).unwrap();
+    let (t, speed, dir) = (
+        col("time"),
+        col("plant.wind.mean_speed"),
+        col("plant.wind.mean_direction"),
+    );
+    let (u, v) = (col("plant.wind.u"), col("plant.wind.v"));
+    let mut fluctuation = 0.0f64;
+    for k in 1..t.len() {
+        // Over the step that ends at t[k], the input set at its start t[k-1] holds.
+        let start = t[k - 1];
+        let f = ((start - 30.0) / 60.0).clamp(0.0, 1.0);
+        let (s_exp, d_exp) = (14.0 - 2.0 * f, six_deg * f);
+        assert!(
+            (speed[k] - s_exp).abs() < 1e-9 && (dir[k] - d_exp).abs() < 1e-9,
+            "t = {}: {} m/s, {} rad vs {s_exp}, {d_exp}",
+            t[k],
+            speed[k],
+            dir[k]
+        );
+        fluctuation = fluctuation.max((u[k].hypot(v[k]) - speed[k]).abs());
+    }
+    assert!(fluctuation > 0.1 && fluctuation < 3.0, "{fluctuation}");
+    let last = t.len() - 1;
+    let turned = v[last].atan2(u[last]).to_degrees();
+    assert!((turned - 6.0).abs() < 4.0, "{turned} deg");
+}

@@ -18,6 +18,7 @@ use fmi2_export::{CoSimModel, Log, ModelError};
 use plant_model::Layout;
 use plant_model::aero::CpCtTable;
 use plant_model::farm::{Controls, FarmModel, FarmParams, TurbineOutputs};
+use plant_model::mean_wind::{MeanWindPoint, MeanWindSchedule, TurningWind, check_direction};
 use plant_model::wind::{VonKarmanParams, WindField, WindSample, WindSeries};
 use std::path::Path;
 use std::sync::Arc;
@@ -74,6 +75,50 @@ pub mod wind_source {
     pub const FILE: i32 = 4;
 }
 
+/// Where a changing mean wind comes from (`wind.mean_source`); the turbulence of
+/// `wind.source` rides on it.
+pub mod mean_source {
+    /// The source's own mean, constant.
+    pub const CONSTANT: i32 = 0;
+    /// One change by parameters: from the source's mean to `wind.change.speed` and
+    /// `wind.change.direction`, a ramp from `wind.change.start` over `wind.change.duration`
+    /// (0: a step).
+    pub const CHANGE: i32 = 1;
+    /// The inputs `wind_mean_in.speed`, `wind_mean_in.direction` (e.g. from an input file).
+    pub const INPUTS: i32 = 2;
+}
+
+/// One change of the mean wind, by parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeanWindChange {
+    /// Start of the ramp \[s].
+    pub start: f64,
+    /// Duration of the ramp \[s] (0: a step).
+    pub duration: f64,
+    /// Speed after the change [m/s].
+    pub speed: f64,
+    /// Direction after the change \[rad].
+    pub direction: f64,
+}
+
+impl Default for MeanWindChange {
+    fn default() -> Self {
+        Self {
+            start: 1800.0,
+            duration: 600.0,
+            speed: plant_model::reference::PAPER_MEAN_WIND,
+            direction: 8f64.to_radians(),
+        }
+    }
+}
+
+/// Range of `wind.change.start` \[s].
+pub const CHANGE_START_BOUNDS: plant_model::Bounds =
+    plant_model::Bounds::new("wind.change.start", -1e9, 1e9, "s");
+/// Range of `wind.change.duration` \[s].
+pub const CHANGE_DURATION_BOUNDS: plant_model::Bounds =
+    plant_model::Bounds::new("wind.change.duration", 0.0, 1e7, "s");
+
 /// Initial and neutral position of one platform \[m].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SitePositions {
@@ -116,6 +161,15 @@ pub struct Plant {
     wind: VonKarmanParams,
     wind_in: [f64; 2],
     wind_file: String,
+    mean_source: i32,
+    change: MeanWindChange,
+    mean_in: [f64; 2],
+    /// The turbulence the scheduled mean carries, kept for `wind.mean_source = 2`.
+    turbulence: Option<Arc<WindSeries>>,
+    /// Mean speed and direction when the mean does not change (sources 0, 1, 3, 4).
+    steady_mean: Option<[f64; 2]>,
+    /// A direction warning was logged for the inputs.
+    warned_direction: bool,
     controls: Vec<Controls>,
     sites: Vec<SitePositions>,
     snapshot: Snapshot,
@@ -135,6 +189,12 @@ impl Plant {
             wind: VonKarmanParams::default(),
             wind_in: [plant_model::reference::PAPER_MEAN_WIND, 0.0],
             wind_file: String::new(),
+            mean_source: mean_source::CONSTANT,
+            change: MeanWindChange::default(),
+            mean_in: [plant_model::reference::PAPER_MEAN_WIND, 0.0],
+            turbulence: None,
+            steady_mean: None,
+            warned_direction: false,
             controls: vec![Controls::default(); layout.len()],
             sites: layout
                 .sites
@@ -164,7 +224,107 @@ impl Plant {
         }
     }
 
-    fn wind_field(&self) -> Result<WindField, ModelError> {
+    /// The free stream of `wind.source`, with the changing mean of `wind.mean_source` (and its
+    /// direction warnings).
+    fn wind_field(&mut self) -> Result<(WindField, Vec<String>), ModelError> {
+        let source = self.source_field()?;
+        let (mean, turbulence) = match &source {
+            WindField::Constant { u, v } => (MeanWindPoint::from_components(0.0, *u, *v), None),
+            WindField::Series(s) => {
+                let [(mu, _), (mv, _)] = s.statistics();
+                (MeanWindPoint::from_components(0.0, mu, mv), Some(s.clone()))
+            }
+            _ => {
+                if self.mean_source != mean_source::CONSTANT {
+                    return Err(ModelError::error(format!(
+                        "wind.mean_source = {} needs a wind.source with a mean (0, 1, 3 or 4); wind.source = 2 takes the whole wind from wind_in.u/v",
+                        self.mean_source
+                    )));
+                }
+                return Ok((source, Vec::new()));
+            }
+        };
+        let what = match self.wind_source {
+            wind_source::CONSTANT | wind_source::VON_KARMAN => "wind.mean_u, wind.mean_v",
+            wind_source::REFERENCE_SERIES => "the reference wind series' mean",
+            _ => "the mean of wind.file",
+        };
+        let bad = |e: plant_model::ModelError| ModelError::error(e.to_string());
+        let mut warnings: Vec<String> = check_direction(what, mean.direction)
+            .map_err(bad)?
+            .into_iter()
+            .collect();
+        let schedule = match self.mean_source {
+            mean_source::CONSTANT => {
+                self.steady_mean = Some([mean.speed, mean.direction]);
+                return Ok((source, warnings));
+            }
+            mean_source::CHANGE => {
+                let c = self.change;
+                let from = MeanWindPoint {
+                    time: c.start,
+                    ..mean
+                };
+                let to = MeanWindPoint {
+                    time: c.start + c.duration,
+                    speed: c.speed,
+                    direction: c.direction,
+                };
+                let s = MeanWindSchedule::new(vec![from, to])
+                    .map_err(|e| ModelError::error(format!("wind.change: {e}")))?;
+                warnings
+                    .extend(check_direction("wind.change.direction", c.direction).map_err(bad)?);
+                s
+            }
+            mean_source::INPUTS => {
+                let (s, warning) = self.input_schedule()?;
+                self.warned_direction = warning.is_some();
+                warnings.extend(warning);
+                s
+            }
+            other => {
+                return Err(ModelError::error(format!(
+                    "wind.mean_source = {other} outside [0, 2]"
+                )));
+            }
+        };
+        self.steady_mean = None;
+        self.turbulence = turbulence.clone();
+        let wind = TurningWind::new(schedule, turbulence).map_err(bad)?;
+        Ok((WindField::Turning(Arc::new(wind)), warnings))
+    }
+
+    /// The held mean of the inputs `wind_mean_in.*`, and a direction warning.
+    fn input_schedule(&self) -> Result<(MeanWindSchedule, Option<String>), ModelError> {
+        let [speed, direction] = self.mean_in;
+        let bad = |e: plant_model::ModelError| ModelError::error(e.to_string());
+        let speed_bounds = plant_model::mean_wind::SPEED;
+        plant_model::check_range(
+            "wind_mean_in.speed",
+            speed,
+            speed_bounds.min,
+            speed_bounds.max,
+            speed_bounds.unit,
+        )
+        .map_err(bad)?;
+        let warning = check_direction("wind_mean_in.direction", direction).map_err(bad)?;
+        let schedule = MeanWindSchedule::constant(speed, direction).map_err(bad)?;
+        Ok((schedule, warning))
+    }
+
+    /// The mean wind speed and direction now.
+    fn mean_wind_now(&self) -> [f64; 2] {
+        match self.model.as_ref().map(|m| (m.wind(), m.time())) {
+            Some((WindField::Turning(w), t)) => {
+                let m = w.schedule().at(t);
+                [m.speed, m.direction]
+            }
+            Some((WindField::External(w), _)) => [w.u.hypot(w.v), w.v.atan2(w.u)],
+            _ => self.steady_mean.unwrap_or([0.0, 0.0]),
+        }
+    }
+
+    fn source_field(&self) -> Result<WindField, ModelError> {
         match self.wind_source {
             wind_source::CONSTANT => Ok(WindField::Constant {
                 u: self.wind.mean_u,
@@ -230,12 +390,27 @@ impl Plant {
         self.model.as_ref()
     }
 
-    fn push_inputs(&mut self) -> Result<(), ModelError> {
+    fn push_inputs(&mut self, log: &mut Log) -> Result<(), ModelError> {
         let wind = self.external_wind();
         let external = self.wind_source == wind_source::INPUTS;
+        let mean_inputs = if self.mean_source == mean_source::INPUTS && self.model.is_some() {
+            let (schedule, warning) = self.input_schedule()?;
+            if let Some(w) = warning.filter(|_| !self.warned_direction) {
+                self.warned_direction = true;
+                log.warning(w);
+            }
+            let wind = TurningWind::new(schedule, self.turbulence.clone())
+                .map_err(|e| ModelError::error(e.to_string()))?;
+            Some(WindField::Turning(Arc::new(wind)))
+        } else {
+            None
+        };
         let Some(m) = self.model.as_mut() else {
             return Ok(());
         };
+        if let Some(w) = mean_inputs {
+            m.set_wind(w);
+        }
         for (i, c) in self.controls.iter().enumerate() {
             m.set_controls(i, *c)
                 .map_err(|e| ModelError::error(e.to_string()))?;
@@ -296,7 +471,10 @@ impl CoSimModel for Plant {
     fmi2_export::table_access!();
 
     fn exit_initialization(&mut self, log: &mut Log) -> Result<(), ModelError> {
-        let wind = self.wind_field()?;
+        let (wind, warnings) = self.wind_field()?;
+        for w in warnings {
+            log.warning(w);
+        }
         let layout = self.layout();
         let mut model = FarmModel::new(&layout, self.params.clone(), wind, self.table.clone())
             .map_err(|e| ModelError::error(e.to_string()))?;
@@ -318,7 +496,7 @@ impl CoSimModel for Plant {
             ),
         );
         self.model = Some(model);
-        self.push_inputs()?;
+        self.push_inputs(log)?;
         Ok(())
     }
 
@@ -328,7 +506,7 @@ impl CoSimModel for Plant {
                 "communication step h = {h} s above the limit of {MAX_COMMUNICATION_STEP} s"
             )));
         }
-        self.push_inputs()?;
+        self.push_inputs(log)?;
         let m = self
             .model
             .as_mut()

@@ -9,11 +9,14 @@
 //! uses `1000 i + offset`. Names are structured (`turbine[2].yaw`), units SI with display units
 //! (deg, rpm, kN, kN.m, MW).
 
-use crate::{Plant, WIND_IN_U_BOUNDS, WIND_IN_V_BOUNDS};
+use crate::{
+    CHANGE_DURATION_BOUNDS, CHANGE_START_BOUNDS, Plant, WIND_IN_U_BOUNDS, WIND_IN_V_BOUNDS,
+};
 use fmi2::table::{standard_log_categories, standard_units};
 use fmi2::{DefaultExperiment, VarTable};
 use fmi2_export::ModelError;
 use plant_model::farm::{ActuationMode, Controls, FarmParams, PlatformParams, RotorParams};
+use plant_model::mean_wind;
 use plant_model::wake::{
     RotorAverage, RotorBoundary, Stencil, Superposition, WakeInit, WakeParams,
 };
@@ -46,6 +49,42 @@ fmi2_export::variables! {
             [unit("m/s", None), limits(WIND_IN_V_BOUNDS.min, WIND_IN_V_BOUNDS.max),
              describe("Free-stream V when wind.source = 2 (inputs)")],
             field(|m| m.wind_in[1]);
+        WIND_MEAN_IN_SPEED = 7, "wind_mean_in.speed", Real, Input, Continuous,
+            [unit("m/s", None), limits(mean_wind::SPEED.min, mean_wind::SPEED.max),
+             describe("Mean wind speed when wind.mean_source = 2 (inputs), held over the step; the turbulence of wind.source rides on it")],
+            field(|m| m.mean_in[0]);
+        WIND_MEAN_IN_DIRECTION = 8, "wind_mean_in.direction", Real, Input, Continuous,
+            [unit("rad", Some("deg")), limits(-mean_wind::DIRECTION_MAX, mean_wind::DIRECTION_MAX),
+             describe("Mean wind direction from the x axis, toward +y, when wind.mean_source = 2 (inputs); a warning beyond 15 deg, where the 1-D wakes along x err by more than 3.5 %")],
+            field(|m| m.mean_in[1]);
+        WIND_MEAN_SPEED = 9, "wind.mean_speed", Real, Output, Continuous,
+            [unit("m/s", None), depends_on(vec![]),
+             describe("Mean wind speed now (the schedule or inputs of wind.mean_source, else the source's mean), without turbulence")],
+            get(|m| m.mean_wind_now()[0]);
+        WIND_MEAN_DIRECTION = 70, "wind.mean_direction", Real, Output, Continuous,
+            [unit("rad", Some("deg")), depends_on(vec![]),
+             describe("Mean wind direction now, from the x axis toward +y, without turbulence")],
+            get(|m| m.mean_wind_now()[1]);
+        WIND_MEAN_SOURCE = 71, "wind.mean_source", Integer, Parameter, Fixed,
+            [limits(0.0, 2.0),
+             describe("Changing mean wind, with the turbulence of wind.source on top: 0: none (the source's mean); 1: one change by the wind.change parameters; 2: the inputs wind_mean_in.speed/direction")],
+            field(|m| m.mean_source);
+        WIND_CHANGE_START = 72, "wind.change.start", Real, Parameter, Fixed,
+            [unit("s", None), limits(CHANGE_START_BOUNDS.min, CHANGE_START_BOUNDS.max),
+             describe("Start of the mean wind's change (wind.mean_source = 1)")],
+            field(|m| m.change.start);
+        WIND_CHANGE_DURATION = 73, "wind.change.duration", Real, Parameter, Fixed,
+            [unit("s", None), limits(CHANGE_DURATION_BOUNDS.min, CHANGE_DURATION_BOUNDS.max),
+             describe("Duration of the change, a linear ramp in speed and direction (0: a step)")],
+            field(|m| m.change.duration);
+        WIND_CHANGE_SPEED = 74, "wind.change.speed", Real, Parameter, Fixed,
+            [unit("m/s", None), limits(mean_wind::SPEED.min, mean_wind::SPEED.max),
+             describe("Mean wind speed after the change")],
+            field(|m| m.change.speed);
+        WIND_CHANGE_DIRECTION = 75, "wind.change.direction", Real, Parameter, Fixed,
+            [unit("rad", Some("deg")), limits(-mean_wind::DIRECTION_MAX, mean_wind::DIRECTION_MAX),
+             describe("Mean wind direction after the change, from the x axis toward +y")],
+            field(|m| m.change.direction);
         TABLE_CLAMPS = 6, "farm.table_clamps", Integer, Output, Discrete,
             [depends_on(vec![]),
              describe("Count of Cp/Ct lookups clamped to the table range (rotor mode)")],

@@ -187,3 +187,132 @@ fn a_velocity_snapshot_shows_the_wakes() {
     assert!(near(525.0, 0.0) < 12.5, "{}", near(525.0, 0.0));
     assert!((near(525.0, 480.0) - 14.0).abs() < 1e-9);
 }
+
+/// A plant of fixed platforms in a constant wind, with `setup` applied, run to `stop` in 10-s
+/// steps; returns it and the log.
+fn run_fixed(setup: impl Fn(&mut Plant), stop: f64) -> (Plant, Log) {
+    let table = Plant::variables(None).unwrap();
+    let mut p = Plant::instantiate(None, &table).unwrap();
+    p.set_integer(vr::WIND_SOURCE, 0).unwrap();
+    p.set_boolean(vr::PLATFORM_FIXED, true).unwrap();
+    setup(&mut p);
+    let mut log = Log::new();
+    p.exit_initialization(&mut log).unwrap();
+    let steps = (stop / 10.0).round() as usize;
+    for k in 0..steps {
+        p.do_step(10.0 * k as f64, 10.0, &mut log).unwrap();
+    }
+    (p, log)
+}
+
+fn inflow_speed(p: &Plant, turbine: u32) -> f64 {
+    p.get_real(turbine * vr::STRIDE + vr::T_WIND_SPEED).unwrap()
+}
+
+#[test]
+fn a_turning_mean_wind_ends_where_the_turned_steady_wind_is() {
+    let deg = f64::to_radians;
+    let turn = |p: &mut Plant| {
+        p.set_integer(vr::WIND_MEAN_SOURCE, 1).unwrap();
+        p.set_real(vr::WIND_CHANGE_START, 100.0).unwrap();
+        p.set_real(vr::WIND_CHANGE_DURATION, 300.0).unwrap();
+        p.set_real(vr::WIND_CHANGE_SPEED, 14.0).unwrap();
+        p.set_real(vr::WIND_CHANGE_DIRECTION, deg(10.0)).unwrap();
+    };
+    // Half way through the ramp: 5 deg, on the mean outputs and on the free stream.
+    let (half, _) = run_fixed(turn, 250.0);
+    let dir = half.get_real(vr::WIND_MEAN_DIRECTION).unwrap();
+    assert!((dir - deg(5.0)).abs() < 1e-12, "{}", dir.to_degrees());
+    let (u, v) = (
+        half.get_real(vr::WIND_U).unwrap(),
+        half.get_real(vr::WIND_V).unwrap(),
+    );
+    assert!((v.atan2(u) - deg(5.0)).abs() < 1e-12 && (u.hypot(v) - 14.0).abs() < 1e-12);
+    // Long after the turn, the wakes have settled where a steady 10-deg wind puts them (the
+    // wakes' lateral velocity relaxes with a time constant of about 150 s): turbine 2 leaves
+    // turbine 1's wake.
+    let (turned, _) = run_fixed(turn, 3000.0);
+    let steady = |p: &mut Plant| {
+        p.set_real(vr::WIND_MEAN_U, 14.0 * deg(10.0).cos()).unwrap();
+        p.set_real(vr::WIND_MEAN_V, 14.0 * deg(10.0).sin()).unwrap();
+    };
+    let (steady, _) = run_fixed(steady, 3000.0);
+    let (straight, _) = run_fixed(|_| {}, 3000.0);
+    for t in 1..=3 {
+        let (a, b) = (inflow_speed(&turned, t), inflow_speed(&steady, t));
+        assert!((a - b).abs() < 1e-3, "turbine {t}: {a} vs {b}");
+    }
+    let (before, after) = (inflow_speed(&straight, 2), inflow_speed(&turned, 2));
+    assert!(after > before + 1.5, "turbine 2: {before} -> {after}");
+}
+
+#[test]
+fn the_mean_from_inputs_carries_the_turbulence() {
+    let table = Plant::variables(None).unwrap();
+    let mut p = Plant::instantiate(None, &table).unwrap();
+    p.set_integer(vr::WIND_MEAN_SOURCE, 2).unwrap();
+    p.set_real(vr::WIND_MEAN_IN_SPEED, 12.0).unwrap();
+    p.set_real(vr::WIND_MEAN_IN_DIRECTION, 4f64.to_radians())
+        .unwrap();
+    let mut log = Log::new();
+    p.exit_initialization(&mut log).unwrap();
+    let mut speeds = Vec::new();
+    for k in 0..120 {
+        if k == 60 {
+            // A direction beyond 15 deg runs, with one warning.
+            p.set_real(vr::WIND_MEAN_IN_DIRECTION, 20f64.to_radians())
+                .unwrap();
+        }
+        p.do_step(k as f64, 1.0, &mut log).unwrap();
+        let (u, v) = (
+            p.get_real(vr::WIND_U).unwrap(),
+            p.get_real(vr::WIND_V).unwrap(),
+        );
+        speeds.push((u.hypot(v), v.atan2(u).to_degrees()));
+    }
+    assert_eq!(p.get_real(vr::WIND_MEAN_SPEED).unwrap(), 12.0);
+    // Turbulence on top: the speed varies about 12 m/s (TI 3.6 %), the direction about 20 deg.
+    let spread = speeds[..60]
+        .iter()
+        .map(|s| (s.0 - 12.0).abs())
+        .fold(0.0, f64::max);
+    assert!(spread > 0.05 && spread < 2.0, "{spread}");
+    let turned = speeds[60..].iter().map(|s| s.1).sum::<f64>() / 60.0;
+    assert!((turned - 20.0).abs() < 3.0, "{turned}");
+    let mean = p.get_real(vr::WIND_MEAN_DIRECTION).unwrap();
+    assert!((mean.to_degrees() - 20.0).abs() < 1e-12);
+    let warnings: Vec<_> = log
+        .entries()
+        .iter()
+        .filter(|e| e.message.contains("beyond 15 deg"))
+        .collect();
+    assert_eq!(warnings.len(), 1, "{:?}", log.entries());
+    // Beyond 30 deg the step is refused (the FMI runtime refuses the value already, by the
+    // variable's max).
+    p.set_real(vr::WIND_MEAN_IN_DIRECTION, 31f64.to_radians())
+        .unwrap();
+    let e = p.do_step(120.0, 1.0, &mut log).unwrap_err();
+    assert!(
+        e.message().contains("wind_mean_in.direction") && e.message().contains("[-30, 30]"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_changing_mean_needs_a_source_with_a_mean_and_a_valid_direction() {
+    let table = Plant::variables(None).unwrap();
+    let mut p = Plant::instantiate(None, &table).unwrap();
+    p.set_integer(vr::WIND_SOURCE, 2).unwrap();
+    p.set_integer(vr::WIND_MEAN_SOURCE, 1).unwrap();
+    let e = p.exit_initialization(&mut Log::new()).unwrap_err();
+    assert!(e.message().contains("wind.mean_source = 1 needs"), "{e}");
+    // A steady mean 40 deg off the x axis is beyond the wakes' range.
+    let mut p = Plant::instantiate(None, &table).unwrap();
+    p.set_real(vr::WIND_MEAN_U, 12.0).unwrap();
+    p.set_real(vr::WIND_MEAN_V, 10.0).unwrap();
+    let e = p.exit_initialization(&mut Log::new()).unwrap_err();
+    assert!(
+        e.message().contains("wind.mean_u, wind.mean_v") && e.message().contains("39.8"),
+        "{e}"
+    );
+}

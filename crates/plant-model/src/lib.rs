@@ -22,6 +22,7 @@
 pub mod aero;
 pub mod farm;
 pub mod layout;
+pub mod mean_wind;
 pub mod mooring;
 pub mod reference;
 pub mod trim;

@@ -1,4 +1,5 @@
-//! Free-stream wind: constant, a stored or synthesised time series, or set from outside.
+//! Free-stream wind: constant, a stored or synthesised time series, set from outside, or a
+//! changing mean with turbulence on top ([`crate::mean_wind`]).
 //!
 //! Von Karman spectra (one-sided, f in Hz, `n = f L / U`, Burton et al., Wind Energy Handbook):
 //! `S_u(f) = 4 sigma_u^2 (L/U) / (1 + 70.8 n^2)^(5/6)` and
@@ -343,6 +344,8 @@ pub enum WindField {
     Series(std::sync::Arc<WindSeries>),
     /// Set from outside before each step (e.g. FMU inputs), held over the step.
     External(WindSample),
+    /// A mean that changes speed and turns, with a series' turbulence on top.
+    Turning(std::sync::Arc<crate::mean_wind::TurningWind>),
 }
 
 impl WindField {
@@ -358,6 +361,7 @@ impl WindField {
             },
             WindField::Series(s) => s.at(t),
             WindField::External(s) => *s,
+            WindField::Turning(w) => w.at(t),
         }
     }
 }
