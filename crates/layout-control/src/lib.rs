@@ -11,12 +11,16 @@
 //!   docs/farm-controller.md §3);
 //! * [`search`]: MATLAB-style GPS with 2N poll directions, mesh expansion 2 and contraction 0.5,
 //!   a mesh tolerance and an episode budget; the polls are evaluated in parallel (rayon) and the
-//!   result does not depend on the thread count (complete polls, ties broken by direction order).
+//!   result does not depend on the thread count (complete polls, ties broken by direction order);
+//! * [`realtime`]: the controller in the loop: free-stream estimate from the turbines'
+//!   measurements, a re-optimisation trigger, warm re-optimisation and staged transitions that
+//!   keep the platforms apart.
 #![forbid(unsafe_code)]
 
 pub mod calibrate;
 pub mod episode;
 pub mod objective;
+pub mod realtime;
 pub mod search;
 
 pub use episode::{Episode, EpisodeResult, Method};

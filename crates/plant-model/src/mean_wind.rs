@@ -35,9 +35,11 @@ use crate::{Bounds, ModelError};
 use std::sync::Arc;
 
 /// Direction beyond which the 1-D wakes' geometry errs by more than 3.5 % \[rad] (15 deg).
-pub const DIRECTION_WARN: f64 = 15.0 * std::f64::consts::PI / 180.0;
-/// Largest direction the plant accepts \[rad] (30 deg: 15 % error in the wakes' geometry).
-pub const DIRECTION_MAX: f64 = 30.0 * std::f64::consts::PI / 180.0;
+pub const DIRECTION_WARN: f64 = 15f64.to_radians();
+/// Largest direction the plant accepts \[deg] (15 % error in the wakes' geometry).
+pub const DIRECTION_MAX_DEG: f64 = 30.0;
+/// [`DIRECTION_MAX_DEG`] \[rad], as `to_radians` gives it for a value in degrees.
+pub const DIRECTION_MAX: f64 = DIRECTION_MAX_DEG.to_radians();
 /// Range of a scheduled mean speed.
 pub const SPEED: Bounds = Bounds::new("mean wind speed", 1.0, 60.0, "m/s");
 
@@ -72,10 +74,11 @@ impl MeanWindPoint {
 pub fn check_direction(what: &str, direction: f64) -> Result<Option<String>, ModelError> {
     // Degrees to 1e-6, so that 30 deg prints as 30.
     let deg = (direction.to_degrees() * 1e6).round() / 1e6;
-    if !direction.is_finite() || direction.abs() > DIRECTION_MAX {
+    // A relative 1e-12 lets 30 deg through after a round trip through components.
+    if !direction.is_finite() || direction.abs() > DIRECTION_MAX * (1.0 + 1e-12) {
         return Err(ModelError::Parameter(format!(
             "{what}: wind direction {deg} deg outside [-{max}, {max}] deg, the range of the 1-D wakes along x; turn the layout so the wind blows along x",
-            max = DIRECTION_MAX.to_degrees().round()
+            max = DIRECTION_MAX_DEG
         )));
     }
     if direction.abs() > DIRECTION_WARN {
@@ -360,6 +363,10 @@ mod tests {
         assert!(e.contains("third point"), "{e}");
         let e = err(vec![point(f64::NAN, 14.0, 0.0)]);
         assert!(e.contains("not finite"), "{e}");
+        // 30 deg is accepted, also from components.
+        assert!(MeanWindSchedule::new(vec![point(0.0, 14.0, -30.0)]).is_ok());
+        let v = 14.0 * 30f64.to_radians().tan();
+        assert!(check_direction("p", v.atan2(14.0)).is_ok());
         // 20 deg is accepted with a warning naming the error.
         let s = MeanWindSchedule::new(vec![point(0.0, 14.0, -20.0)]).unwrap();
         let w = s.warnings();

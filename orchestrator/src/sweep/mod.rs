@@ -177,7 +177,7 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> SweepError + '_ {
 
 /// Limits of the axes (the plant's own ranges; a cross-wind over 30 deg leaves the 1-D wakes'
 /// small-angle validity, and more than 10,000 cases is almost surely a typing mistake).
-const DIRECTION_MAX_DEG: f64 = 30.0;
+const DIRECTION_MAX_DEG: f64 = plant_model::mean_wind::DIRECTION_MAX_DEG;
 const CASES_MAX: usize = 10_000;
 
 /// The cases of `axes`, in order: wind, TI, direction, seed, algorithm (the last varies

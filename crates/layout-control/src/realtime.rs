@@ -1,0 +1,699 @@
+//! The wind farm controller in the loop: it estimates the free stream from what the turbines
+//! measure, re-optimises the layout when the wind has changed, and moves the targets without
+//! letting platforms cross.
+//!
+//! * Estimate, at every sample: the free-stream speed is the mean incident speed of the
+//!   turbines within `free_share` of the fastest, which are the unwaked ones. The direction is the
+//!   mean of their nacelle directions. The controller does not read the plant's parameters.
+//! * Trigger: the mean of the estimates over the last `window` (10 min) has moved from the wind
+//!   of the last optimisation by more than `direction_trigger` (2 deg) or `speed_trigger`
+//!   (1 m/s), and the last optimisation is at least `min_interval` (5 min) old. The layout is
+//!   then optimised for the mean of the last `optimise_window` (2 min), the wind now. The
+//!   first optimisation comes at the first sample, on that sample's estimate.
+//! * Re-optimisation: the pattern search of [`crate::search`] over the yaws. It uses the
+//!   estimated wind, by default with the steady method, and starts warm from the current yaws.
+//!   The new targets are the equilibrium positions of the best yaws. The power targets are
+//!   the objective's dispatch.
+//! * Transition: each platform travels about a straight line from its current target to its
+//!   new one, at its own pace. Two platforms whose paths, or a path and a standing platform,
+//!   come closer than `min_spacing` do not move together: the moves are put in stages, and a
+//!   stage starts when the previous one has arrived (every moving platform within
+//!   `arrival_tolerance` of its target). A layout that no order of stages can reach is
+//!   refused, and the old targets are kept.
+//!
+//! Deterministic: the estimates, the trigger and the search depend only on the inputs (the
+//! search's result does not depend on its thread count).
+
+use crate::{Episode, LayoutError, Objective, PatternSearch};
+use std::collections::VecDeque;
+
+/// What the farm controller reads from turbine `i` at a sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Measurement {
+    /// Platform position \[m].
+    pub position: [f64; 2],
+    /// Incident wind speed at the rotor [m/s].
+    pub wind_speed: f64,
+    /// Nacelle wind direction from the x axis, toward +y \[rad].
+    pub wind_direction: f64,
+}
+
+/// Settings (defaults in [`Default`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RealtimeSettings {
+    /// Averaging window of the estimates the trigger compares \[s] (600).
+    pub window: f64,
+    /// Averaging window of the wind a re-optimisation is made for \[s] (120): shorter than
+    /// `window`, so that the new layout is for the wind now rather than the 10-min mean,
+    /// which lags a turn by half its length.
+    pub optimise_window: f64,
+    /// Direction change that triggers a re-optimisation \[rad] (2 deg).
+    pub direction_trigger: f64,
+    /// Speed change that triggers a re-optimisation [m/s] (1).
+    pub speed_trigger: f64,
+    /// Least time between optimisations \[s] (300).
+    pub min_interval: f64,
+    /// Turbines within this share of the fastest incident speed count as unwaked (0.98).
+    pub free_share: f64,
+    /// Least distance between two platforms during a transition \[m] (2 D = 252).
+    pub min_spacing: f64,
+    /// A moving platform has arrived within this distance of its target \[m] (10).
+    pub arrival_tolerance: f64,
+    /// Re-optimise at all (false: one optimisation at the start, the one-shot layout).
+    pub reoptimise: bool,
+}
+
+impl Default for RealtimeSettings {
+    fn default() -> Self {
+        Self {
+            window: 600.0,
+            optimise_window: 120.0,
+            direction_trigger: 2f64.to_radians(),
+            speed_trigger: 1.0,
+            min_interval: 300.0,
+            free_share: 0.98,
+            min_spacing: 2.0 * plant_model::RotorParams::default().diameter,
+            arrival_tolerance: 10.0,
+            reoptimise: true,
+        }
+    }
+}
+
+impl RealtimeSettings {
+    /// Checks the settings.
+    ///
+    /// # Errors
+    /// The first value out of range, with its limits.
+    pub fn validate(&self) -> Result<(), LayoutError> {
+        let chk = |n: &str, v: f64, lo: f64, hi: f64| {
+            if v.is_finite() && v >= lo && v <= hi {
+                Ok(())
+            } else {
+                Err(LayoutError::Parameter(format!(
+                    "farm controller {n} = {v} outside [{lo}, {hi}]"
+                )))
+            }
+        };
+        chk("window", self.window, 1.0, 86_400.0)?;
+        chk("optimise_window", self.optimise_window, 0.0, self.window)?;
+        chk("direction_trigger", self.direction_trigger, 0.0, 0.5)?;
+        chk("speed_trigger", self.speed_trigger, 0.0, 20.0)?;
+        chk("min_interval", self.min_interval, 0.0, 86_400.0)?;
+        chk("free_share", self.free_share, 0.5, 1.0)?;
+        chk("min_spacing", self.min_spacing, 0.0, 1e4)?;
+        chk("arrival_tolerance", self.arrival_tolerance, 0.01, 1e3)?;
+        Ok(())
+    }
+}
+
+/// One re-optimisation, for logs and studies.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reoptimisation {
+    /// Time of the decision \[s].
+    pub time: f64,
+    /// Estimated free-stream speed it optimised for [m/s].
+    pub speed: f64,
+    /// Estimated direction \[rad].
+    pub direction: f64,
+    /// The best yaws \[rad].
+    pub yaw: Vec<f64>,
+    /// The new targets \[m].
+    pub targets: Vec<[f64; 2]>,
+    /// Power targets \[W].
+    pub power_targets: Vec<f64>,
+    /// Episodes the search ran.
+    pub episodes: usize,
+    /// The search budget ran out before the mesh reached its tolerance.
+    pub budget_hit: bool,
+    /// The objective's value of the new layout (for scenario 1 the sum of rotor-normal winds
+    /// [m/s] or the power [MW], positive; for scenario 2 its cost).
+    pub cost: f64,
+    /// Transition stages (1: every platform moves at once; 0: the layout was refused).
+    pub stages: usize,
+    /// Why the layout was refused, if it was.
+    pub refused: Option<String>,
+}
+
+/// The farm controller's state.
+#[derive(Debug, Clone)]
+pub struct RealtimeFarmController {
+    episode: Episode,
+    search: PatternSearch,
+    objective: Objective,
+    settings: RealtimeSettings,
+    window: VecDeque<(f64, f64, f64)>,
+    /// The wind of the last optimisation (speed, direction).
+    basis: Option<(f64, f64)>,
+    last_time: f64,
+    yaw: Vec<f64>,
+    /// Targets handed to the turbines now.
+    targets: Vec<[f64; 2]>,
+    power_targets: Vec<f64>,
+    /// The transition: the final targets and the stages still to start.
+    pending: VecDeque<Vec<usize>>,
+    goal: Vec<[f64; 2]>,
+    moving: Vec<usize>,
+    history: Vec<Reoptimisation>,
+}
+
+impl RealtimeFarmController {
+    /// A controller for `episode`'s layout (its wind and direction are replaced by the
+    /// estimates), searching with `search` for `objective`. The targets start at the neutral
+    /// positions, with zero yaw.
+    ///
+    /// # Errors
+    /// Invalid settings.
+    pub fn new(
+        episode: Episode,
+        search: PatternSearch,
+        objective: Objective,
+        settings: RealtimeSettings,
+    ) -> Result<Self, LayoutError> {
+        settings.validate()?;
+        search.validate()?;
+        episode.validate()?;
+        let n = episode.layout.len();
+        let targets: Vec<[f64; 2]> = episode.layout.sites.iter().map(|s| s.neutral).collect();
+        Ok(Self {
+            episode,
+            search,
+            objective,
+            settings,
+            window: VecDeque::new(),
+            basis: None,
+            last_time: f64::NEG_INFINITY,
+            yaw: vec![0.0; n],
+            goal: targets.clone(),
+            targets,
+            power_targets: vec![0.0; n],
+            pending: VecDeque::new(),
+            moving: Vec::new(),
+            history: Vec::new(),
+        })
+    }
+
+    /// The targets the turbines should hold now \[m].
+    pub fn targets(&self) -> &[[f64; 2]] {
+        &self.targets
+    }
+
+    /// The power targets \[W].
+    pub fn power_targets(&self) -> &[f64] {
+        &self.power_targets
+    }
+
+    /// The yaws of the current layout \[rad].
+    pub fn yaw(&self) -> &[f64] {
+        &self.yaw
+    }
+
+    /// Every optimisation so far.
+    pub fn history(&self) -> &[Reoptimisation] {
+        &self.history
+    }
+
+    /// The mean estimate over the last `span` seconds of the window: speed and direction, or
+    /// none before the first sample.
+    pub fn estimate(&self, span: f64) -> Option<(f64, f64)> {
+        let &(t_last, _, _) = self.window.back()?;
+        let (mut s, mut d, mut n) = (0.0, 0.0, 0.0);
+        for w in self
+            .window
+            .iter()
+            .rev()
+            .take_while(|w| w.0 >= t_last - span)
+        {
+            s += w.1;
+            d += w.2;
+            n += 1.0;
+        }
+        Some((s / n, d / n))
+    }
+
+    /// Takes the measurements at time `t` \[s]; re-optimises when the trigger fires and
+    /// advances the transition. Returns the re-optimisation made at this sample, if any.
+    ///
+    /// # Errors
+    /// A measurement count that is not the layout's, non-finite or impossible values (named),
+    /// or a search failure.
+    pub fn step(
+        &mut self,
+        t: f64,
+        measurements: &[Measurement],
+    ) -> Result<Option<Reoptimisation>, LayoutError> {
+        let n = self.episode.layout.len();
+        if measurements.len() != n {
+            return Err(LayoutError::Parameter(format!(
+                "{} measurements for {n} turbines",
+                measurements.len()
+            )));
+        }
+        for (i, m) in measurements.iter().enumerate() {
+            let ok = m.position.iter().all(|x| x.is_finite())
+                && m.wind_speed.is_finite()
+                && m.wind_speed >= 0.0
+                && m.wind_direction.is_finite();
+            if !ok {
+                return Err(LayoutError::Parameter(format!(
+                    "turbine {}: measurement {m:?} not finite (speed must be >= 0)",
+                    i + 1
+                )));
+            }
+        }
+        if !t.is_finite() {
+            return Err(LayoutError::Parameter(format!("time {t} s not finite")));
+        }
+        let (speed, direction) = free_stream(measurements, self.settings.free_share);
+        self.window.push_back((t, speed, direction));
+        while let Some(&(t0, _, _)) = self.window.front() {
+            if t0 < t - self.settings.window {
+                self.window.pop_front();
+            } else {
+                break;
+            }
+        }
+        self.advance_transition(measurements);
+        let Some((mean_speed, mean_direction)) = self.estimate(self.settings.window) else {
+            return Ok(None);
+        };
+        let due = match self.basis {
+            None => Some((speed, direction)),
+            Some((s0, d0)) => {
+                let moved = (mean_direction - d0).abs() > self.settings.direction_trigger
+                    || (mean_speed - s0).abs() > self.settings.speed_trigger;
+                let rested = t - self.last_time >= self.settings.min_interval;
+                (self.settings.reoptimise && moved && rested)
+                    .then(|| self.estimate(self.settings.optimise_window))
+                    .flatten()
+            }
+        };
+        let Some((s, d)) = due else {
+            return Ok(None);
+        };
+        let r = self.reoptimise(t, s, d)?;
+        self.history.push(r.clone());
+        Ok(Some(r))
+    }
+
+    fn reoptimise(
+        &mut self,
+        t: f64,
+        speed: f64,
+        direction: f64,
+    ) -> Result<Reoptimisation, LayoutError> {
+        let mut episode = self.episode.clone();
+        episode.wind = speed.clamp(3.0, 40.0);
+        episode.direction = direction.clamp(-0.5, 0.5);
+        let bound = self.search.bound;
+        let start: Vec<f64> = self.yaw.iter().map(|g| g.clamp(-bound, bound)).collect();
+        let result = self.search.run(&episode, &self.objective, &start)?;
+        self.basis = Some((speed, direction));
+        self.last_time = t;
+        let targets = result.best.position.clone();
+        let power_targets = self.objective.dispatch(&result.best);
+        let plan = plan_transition(&self.goal, &targets, self.settings.min_spacing);
+        let (stages, refused) = match plan {
+            Ok(stages) => {
+                let count = stages.len();
+                self.yaw = result.best.yaw.clone();
+                self.power_targets = power_targets.clone();
+                self.goal = targets.clone();
+                self.pending = stages.into();
+                self.moving.clear();
+                self.start_next_stage();
+                (count, None)
+            }
+            Err(why) => (0, Some(why)),
+        };
+        Ok(Reoptimisation {
+            time: t,
+            speed,
+            direction,
+            yaw: result.best.yaw,
+            targets,
+            power_targets,
+            episodes: result.episodes,
+            budget_hit: result.budget_hit,
+            cost: match self.objective {
+                Objective::PowerTracking { .. } => result.cost,
+                _ => -result.cost,
+            },
+            stages,
+            refused,
+        })
+    }
+
+    fn start_next_stage(&mut self) {
+        if let Some(stage) = self.pending.pop_front() {
+            for &i in &stage {
+                self.targets[i] = self.goal[i];
+            }
+            self.moving = stage;
+        }
+    }
+
+    fn advance_transition(&mut self, measurements: &[Measurement]) {
+        if self.pending.is_empty() {
+            return;
+        }
+        let arrived = self.moving.iter().all(|&i| {
+            let p = measurements[i].position;
+            let g = self.goal[i];
+            (p[0] - g[0]).hypot(p[1] - g[1]) <= self.settings.arrival_tolerance
+        });
+        if arrived {
+            self.start_next_stage();
+        }
+    }
+}
+
+/// Free-stream speed and direction from one sample of measurements (see the module docs).
+pub fn free_stream(measurements: &[Measurement], free_share: f64) -> (f64, f64) {
+    let fastest = measurements
+        .iter()
+        .map(|m| m.wind_speed)
+        .fold(0.0, f64::max);
+    let (mut s, mut d, mut k) = (0.0, 0.0, 0.0);
+    for m in measurements {
+        if m.wind_speed >= free_share * fastest {
+            s += m.wind_speed;
+            d += m.wind_direction;
+            k += 1.0;
+        }
+    }
+    (s / k, d / k)
+}
+
+/// Least distance between segments `a0-a1` and `b0-b1` \[m].
+pub fn segment_distance(a0: [f64; 2], a1: [f64; 2], b0: [f64; 2], b1: [f64; 2]) -> f64 {
+    let sub = |p: [f64; 2], q: [f64; 2]| [p[0] - q[0], p[1] - q[1]];
+    let cross = |p: [f64; 2], q: [f64; 2]| p[0] * q[1] - p[1] * q[0];
+    let (da, db) = (sub(a1, a0), sub(b1, b0));
+    // Proper intersection: the endpoints of each lie on opposite sides of the other.
+    let side = |o: [f64; 2], d: [f64; 2], p: [f64; 2]| cross(d, sub(p, o));
+    let (s1, s2) = (side(a0, da, b0), side(a0, da, b1));
+    let (s3, s4) = (side(b0, db, a0), side(b0, db, a1));
+    if s1 * s2 < 0.0 && s3 * s4 < 0.0 {
+        return 0.0;
+    }
+    let point = |p: [f64; 2], o: [f64; 2], d: [f64; 2]| {
+        let l2 = d[0] * d[0] + d[1] * d[1];
+        let f = if l2 > 0.0 {
+            ((p[0] - o[0]) * d[0] + (p[1] - o[1]) * d[1]) / l2
+        } else {
+            0.0
+        }
+        .clamp(0.0, 1.0);
+        let c = [o[0] + f * d[0], o[1] + f * d[1]];
+        (p[0] - c[0]).hypot(p[1] - c[1])
+    };
+    point(a0, b0, db)
+        .min(point(a1, b0, db))
+        .min(point(b0, a0, da))
+        .min(point(b1, a0, da))
+}
+
+/// Stages that move every platform from `from` to `to` keeping `min_spacing`: platforms in one
+/// stage move together (their straight paths keep the spacing whatever their pace), and the
+/// others stand at their start (later stages) or their end (earlier stages).
+///
+/// # Errors
+/// A platform that no stage can take: the error names it and the one in its way.
+pub fn plan_transition(
+    from: &[[f64; 2]],
+    to: &[[f64; 2]],
+    min_spacing: f64,
+) -> Result<Vec<Vec<usize>>, String> {
+    let n = from.len();
+    let moves: Vec<usize> = (0..n).filter(|&i| from[i] != to[i]).collect();
+    // Path i against platform j standing at p.
+    let clear_of_point =
+        |i: usize, p: [f64; 2]| segment_distance(from[i], to[i], p, p) >= min_spacing;
+    let mut stages: Vec<Vec<usize>> = Vec::new();
+    // Stage index of each platform (None: not moving or not placed yet).
+    let mut stage_of: Vec<Option<usize>> = vec![None; n];
+    for &i in &moves {
+        let mut placed = false;
+        'stages: for k in 0..=stages.len() {
+            for j in 0..n {
+                if j == i {
+                    continue;
+                }
+                let ok = match stage_of[j] {
+                    Some(sj) if sj == k => {
+                        segment_distance(from[i], to[i], from[j], to[j]) >= min_spacing
+                    }
+                    // j moves earlier: it stands at its end while i moves.
+                    Some(sj) if sj < k => clear_of_point(i, to[j]),
+                    // j moves later: it stands at its start.
+                    Some(_) => clear_of_point(i, from[j]),
+                    // j moves but is not placed yet: checked against i when it is.
+                    None if moves.contains(&j) => true,
+                    // j does not move.
+                    None => clear_of_point(i, from[j]),
+                };
+                if !ok {
+                    continue 'stages;
+                }
+            }
+            // i fits in stage k; the already placed platforms must stay clear of i too.
+            let fits = (0..n).all(|j| match stage_of[j] {
+                Some(sj) if sj < k => clear_of_point(j, from[i]),
+                Some(sj) if sj > k => clear_of_point(j, to[i]),
+                _ => true,
+            });
+            if !fits {
+                continue;
+            }
+            if k == stages.len() {
+                stages.push(Vec::new());
+            }
+            stages[k].push(i);
+            stage_of[i] = Some(k);
+            placed = true;
+            break;
+        }
+        if !placed {
+            let blocker = (0..n)
+                .filter(|&j| j != i)
+                .min_by(|&a, &b| {
+                    let da = segment_distance(from[i], to[i], from[a], to[a]);
+                    let db = segment_distance(from[i], to[i], from[b], to[b]);
+                    da.total_cmp(&db)
+                })
+                .map_or(0, |j| j + 1);
+            return Err(format!(
+                "turbine {}'s move from ({:.1}, {:.1}) to ({:.1}, {:.1}) m passes within {min_spacing} m of turbine {blocker} in every order; the old targets are kept",
+                i + 1,
+                from[i][0],
+                from[i][1],
+                to[i][0],
+                to[i][1]
+            ));
+        }
+    }
+    if stages.is_empty() {
+        stages.push(Vec::new());
+    }
+    Ok(stages)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Method;
+    use plant_model::{FarmParams, Layout};
+
+    fn controller(reoptimise: bool) -> RealtimeFarmController {
+        let mut episode = Episode::paper(Layout::paper_1x3(), FarmParams::default());
+        episode.method = Method::Steady;
+        let search = PatternSearch {
+            threads: 1,
+            ..PatternSearch::default()
+        };
+        let settings = RealtimeSettings {
+            reoptimise,
+            ..RealtimeSettings::default()
+        };
+        RealtimeFarmController::new(episode, search, Objective::MaxWind, settings).unwrap()
+    }
+
+    /// Measurements of a 1x3 row in a free stream of `speed` from `direction`: the first
+    /// turbine unwaked, the others slower.
+    fn row(speed: f64, direction: f64, targets: &[[f64; 2]]) -> Vec<Measurement> {
+        targets
+            .iter()
+            .enumerate()
+            .map(|(i, p)| Measurement {
+                position: *p,
+                wind_speed: speed * if i == 0 { 1.0 } else { 0.85 },
+                wind_direction: direction,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn segments() {
+        let d = segment_distance([0.0, 0.0], [10.0, 0.0], [5.0, 3.0], [5.0, 8.0]);
+        assert!((d - 3.0).abs() < 1e-12);
+        assert_eq!(
+            segment_distance([0.0, 0.0], [10.0, 0.0], [5.0, -1.0], [5.0, 1.0]),
+            0.0
+        );
+        let d = segment_distance([0.0, 0.0], [0.0, 0.0], [3.0, 4.0], [3.0, 4.0]);
+        assert!((d - 5.0).abs() < 1e-12);
+        // Parallel, overlapping in x.
+        let d = segment_distance([0.0, 0.0], [10.0, 0.0], [2.0, 2.0], [12.0, 2.0]);
+        assert!((d - 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn crossing_paths_are_staged_and_impossible_ones_refused() {
+        // Two platforms swapping sides 300 m apart would cross: staged one after the other
+        // cannot help either (each would pass through the other's spot), so refused.
+        let from = [[0.0, -150.0], [0.0, 150.0]];
+        let to = [[0.0, 150.0], [0.0, -150.0]];
+        let e = plan_transition(&from, &to, 100.0).unwrap_err();
+        assert!(e.contains("turbine 1") && e.contains("turbine 2"), "{e}");
+        // Platform 2 moving into where platform 1 was, while 1 moves away: 1 first.
+        let from = [[0.0, 0.0], [0.0, 200.0]];
+        let to = [[0.0, -200.0], [0.0, 20.0]];
+        let stages = plan_transition(&from, &to, 100.0).unwrap();
+        assert_eq!(stages, vec![vec![0], vec![1]]);
+        // Far apart: one stage.
+        let from = [[0.0, 0.0], [882.0, 0.0], [1764.0, 0.0]];
+        let to = [[10.0, 40.0], [890.0, -60.0], [1770.0, 30.0]];
+        assert_eq!(
+            plan_transition(&from, &to, 252.0).unwrap(),
+            vec![vec![0, 1, 2]]
+        );
+    }
+
+    proptest::proptest! {
+        /// Every stage of a plan keeps the spacing, whatever the pace of each platform.
+        #[test]
+        fn plans_keep_the_spacing(
+            moves in proptest::collection::vec((-300.0f64..300.0, -300.0f64..300.0), 4),
+        ) {
+            let from = [[0.0, 0.0], [400.0, 0.0], [0.0, 400.0], [400.0, 400.0]];
+            let to: Vec<[f64; 2]> =
+                from.iter().zip(&moves).map(|(f, m)| [f[0] + m.0, f[1] + m.1]).collect();
+            let spacing = 150.0;
+            if let Ok(stages) = plan_transition(&from, &to, spacing) {
+                let mut stage_of = [usize::MAX; 4];
+                for (k, s) in stages.iter().enumerate() {
+                    for &i in s { stage_of[i] = k; }
+                }
+                for k in 0..stages.len() {
+                    for i in 0..4 {
+                        for j in 0..4 {
+                            if i == j { continue; }
+                            // Where each is during stage k: a path, its start or its end.
+                            let seg = |p: usize| -> ([f64; 2], [f64; 2]) {
+                                if stage_of[p] == usize::MAX { (from[p], from[p]) }
+                                else if stage_of[p] == k { (from[p], to[p]) }
+                                else if stage_of[p] < k { (to[p], to[p]) }
+                                else { (from[p], from[p]) }
+                            };
+                            let (a0, a1) = seg(i);
+                            let (b0, b1) = seg(j);
+                            // Both standing: only the final/initial spacing, which is the
+                            // layout's own; check pairs where one moves.
+                            if a0 == a1 && b0 == b1 { continue; }
+                            proptest::prop_assert!(segment_distance(a0, a1, b0, b1) >= spacing - 1e-9,
+                                "stage {k}: {i} and {j}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_direction_step_moves_the_targets_and_noise_does_not() {
+        let mut c = controller(true);
+        let mut t = 0.0;
+        // Start-up: the first sample optimises for 14 m/s along x.
+        let r0 = c.step(t, &row(14.0, 0.0, c.targets())).unwrap().unwrap();
+        assert_eq!(r0.stages, 1);
+        let first = c.targets().to_vec();
+        // 20 minutes of noise below the trigger (+-1 deg, +-0.5 m/s): no re-optimisation.
+        for k in 1..=1200 {
+            t = k as f64;
+            let noise = ((k * 7919) % 200) as f64 / 100.0 - 1.0;
+            let m = row(14.0 + 0.5 * noise, noise.to_radians(), c.targets());
+            assert!(c.step(t, &m).unwrap().is_none(), "t = {t}");
+        }
+        assert_eq!(c.targets(), &first[..]);
+        // The wind turns to 8 deg: once the 10-min mean has moved by 2 deg, the layout is
+        // re-optimised for the window's mean.
+        let mut fired = None;
+        for k in 1201..=2400 {
+            t = k as f64;
+            if let Some(r) = c
+                .step(t, &row(14.0, 8f64.to_radians(), c.targets()))
+                .unwrap()
+            {
+                fired = Some(r);
+                break;
+            }
+        }
+        let r = fired.expect("a re-optimisation after the turn");
+        assert!(r.time > 1200.0 && r.time < 1400.0, "{}", r.time);
+        assert!(r.direction > 2f64.to_radians(), "{}", r.direction);
+        // It optimised for the wind of the last 2 minutes, 8 deg, not the lagging 10-min mean.
+        assert!(
+            (r.direction - 8f64.to_radians()).abs() < 1e-12,
+            "{}",
+            r.direction
+        );
+        assert!(r.refused.is_none() && r.stages == 1);
+        let moved = (0..3)
+            .map(|i| (c.targets()[i][0] - first[i][0]).hypot(c.targets()[i][1] - first[i][1]))
+            .fold(0.0, f64::max);
+        assert!(moved > 5.0, "{moved} m");
+        // The right way: in the turned wind the new layout beats the old one (steady farm, the
+        // objective the controller optimises).
+        let mut turned = c.episode.clone();
+        turned.direction = 8f64.to_radians();
+        let cost = |yaw: &[f64]| Objective::MaxWind.cost(&turned.run(yaw).unwrap());
+        let (old, new) = (cost(&r0.yaw), cost(&r.yaw));
+        assert!(
+            new < old - 0.05,
+            "sum of rotor-normal winds {} -> {}",
+            -old,
+            -new
+        );
+        // Within the next 5 minutes no second optimisation, even though the mean moves on.
+        for k in 1..300 {
+            let tk = r.time + k as f64;
+            assert!(
+                c.step(tk, &row(14.0, 8f64.to_radians(), c.targets()))
+                    .unwrap()
+                    .is_none()
+            );
+        }
+    }
+
+    #[test]
+    fn the_one_shot_controller_optimises_once() {
+        let mut c = controller(false);
+        assert!(c.step(0.0, &row(14.0, 0.0, c.targets())).unwrap().is_some());
+        for k in 1..1500 {
+            let m = row(12.0, 8f64.to_radians(), c.targets());
+            assert!(c.step(k as f64, &m).unwrap().is_none());
+        }
+        assert_eq!(c.history().len(), 1);
+    }
+
+    #[test]
+    fn bad_measurements_are_named() {
+        let mut c = controller(true);
+        let mut m = row(14.0, 0.0, c.targets());
+        m[1].wind_speed = f64::NAN;
+        let e = c.step(0.0, &m).unwrap_err().to_string();
+        assert!(e.contains("turbine 2"), "{e}");
+        let e = c.step(0.0, &m[..2]).unwrap_err().to_string();
+        assert!(e.contains("2 measurements for 3 turbines"), "{e}");
+    }
+}
