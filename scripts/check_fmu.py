@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """fmpy-based checks of this project's FMUs, as an outside importer sees them.
 
-Usage:  python scripts/check_fmu.py FMU [--profile plant|generic] [--stop T]
+Usage:  python scripts/check_fmu.py FMU [--profile generic|plant|controller|farm_controller] [--stop T]
 
 Generic checks (any FMI 2.0 CS FMU):
   * `fmpy validate` reports no problem;
@@ -17,6 +17,11 @@ Plant profile (the FOWFSim-Dyn farm, paper 1x3 layout):
   * V7: free-floating turbine 1 settles at a surge offset of 90.92 m (thrust 1.2574 MN) within 0.1 m;
   * a parameter out of range (negative mooring line length) fails at exitInitializationMode with a
     message naming the parameter and its limit.
+
+Farm controller profile (the wind farm controller in the loop, paper 1x3 layout), through
+`fmpy.simulate_fmu` with an input signal for the turbines' measurements:
+  * noise of +-1.5 deg and +-0.6 m/s below the trigger makes no re-optimisation;
+  * a direction step of 8 deg re-optimises within 5 min and moves the row's targets toward +y.
 
 Prints one line per check and a final 'N passed, M failed' line; exits non-zero on any failure.
 """
@@ -269,10 +274,48 @@ def controller_checks(fmu, md, unzipdir):
         sl.freeInstance()
 
 
+def farm_controller_checks(fmu, md):
+    import numpy as np
+    names = {v.name for v in md.modelVariables}
+    n = sum(1 for x in names if x.endswith(".wind_direction"))
+    fields = [("time", np.float64)]
+    for i in range(1, n + 1):
+        fields += [(f"turbine[{i}].{q}", np.float64) for q in ("x", "y", "wind_speed", "wind_direction")]
+    start = {v.name: float(v.start) for v in md.modelVariables if v.start is not None and v.type == "Real"}
+    def signal(stop, wind):
+        rows = []
+        for k in range(int(stop) + 1):
+            speed, direction = wind(float(k))
+            row = [float(k)]
+            for i in range(1, n + 1):
+                # The platforms stand at their neutral positions; turbine 1 is the unwaked one.
+                row += [start[f"turbine[{i}].neutral_x"], start[f"turbine[{i}].neutral_y"],
+                        speed * (1.0 if i == 1 else 0.85), direction]
+            rows.append(tuple(row))
+        return np.array(rows, dtype=fields)
+    out = ["reoptimisations", "last_optimisation_time", "estimate.direction"] + [f"turbine[{i}].target_y" for i in range(1, n + 1)]
+    def noise(t):
+        x = (int(t) * 7919 % 200) / 100.0 - 1.0
+        return 14.0 + 0.6 * x, math.radians(1.5 * x)
+    r = fmpy.simulate_fmu(fmu, stop_time=1200.0, step_size=4.0, input=signal(1200, noise), output=out)
+    count = int(r["reoptimisations"][-1])
+    check("noise below the trigger: no re-optimisation", count == 1, f"{count} optimisation(s) in 1200 s")
+    step = lambda t: (14.0, 0.0) if t < 600.0 else (14.0, math.radians(8.0))
+    r = fmpy.simulate_fmu(fmu, stop_time=1200.0, step_size=4.0, input=signal(1200, step), output=out)
+    count = int(r["reoptimisations"][-1])
+    t_last = float(r["last_optimisation_time"][-1])
+    before = [float(r[f"turbine[{i}].target_y"][0]) for i in range(1, n + 1)]
+    after = [float(r[f"turbine[{i}].target_y"][-1]) for i in range(1, n + 1)]
+    check("a direction step of 8 deg re-optimises within 5 min", count >= 2 and 600.0 < t_last <= 900.0,
+          f"{count} optimisations, the last at {t_last:.0f} s")
+    check("the targets move toward +y with the turn", sum(after) > sum(before),
+          "target_y " + ", ".join(f"{a:.1f}" for a in before) + " -> " + ", ".join(f"{a:.1f}" for a in after) + " m")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("fmu")
-    ap.add_argument("--profile", default="generic", choices=["generic", "plant", "controller"])
+    ap.add_argument("--profile", default="generic", choices=["generic", "plant", "controller", "farm_controller"])
     ap.add_argument("--stop", type=float, default=200.0, help="duration of the two-instance run [s]")
     args = ap.parse_args()
     fmu = os.path.abspath(args.fmu)
@@ -285,6 +328,8 @@ def main():
     generic_checks(fmu, md, args.stop)
     if args.profile == "plant":
         plant_checks(fmu, md)
+    if args.profile == "farm_controller":
+        farm_controller_checks(fmu, md)
     if args.profile == "controller":
         unzipdir = extract(fmu)
         try:

@@ -37,3 +37,8 @@ fn the_plant_fmu_passes_the_fmpy_checks() {
 fn the_controller_fmu_passes_the_fmpy_checks() {
     check("controller", "controller");
 }
+
+#[test]
+fn the_farm_controller_fmu_passes_the_fmpy_checks() {
+    check("farm_controller", "farm_controller");
+}

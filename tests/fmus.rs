@@ -358,11 +358,11 @@ fn glibc_versions(so: &[u8]) -> Vec<(u32, u32)> {
     versions
 }
 
-/// Both packaged binaries need at most GLIBC_2.17 (manylinux2014): the FMUs load on RHEL 7+,
+/// Every packaged binary needs at most GLIBC_2.17 (manylinux2014): the FMUs load on RHEL 7+,
 /// Ubuntu 14.04+ and most HPC clusters; the documentation says so.
 #[test]
 fn the_packaged_binaries_need_at_most_glibc_2_17() {
-    for name in ["plant", "controller"] {
+    for name in ["plant", "controller", "farm_controller"] {
         let file = std::fs::File::open(fmu_path(name)).unwrap();
         let mut zip = zip::ZipArchive::new(file).unwrap();
         let mut so = Vec::new();

@@ -2,10 +2,10 @@
 //! [`turbine_control`]. One instance per turbine; any number of instances per process (all state
 //! lives in the instance).
 //!
-//! Sampling: the controller samples at `t_start + k T_s`. `fmi2DoStep(t, h)` runs every sample
-//! instant in `[t, t + h)` with the inputs set before the call; the outputs are discrete and hold
-//! between samples, so they are right for any communication step (smaller, equal to or larger
-//! than `T_s`).
+//! Sampling ([`SampleClock`]): the controller samples at `t_start + k T_s`. `fmi2DoStep(t, h)`
+//! runs every sample instant in `[t, t + h)` with the inputs set before the call; the outputs
+//! are discrete and hold between samples, so they are right for any communication step
+//! (smaller, equal to or larger than `T_s`).
 //!
 //! Measurements may be NaN (a sensor dropout): the controller follows its last plan, logs a
 //! warning, and returns fmi2Error only after `max_invalid_samples` consecutive bad samples.
@@ -14,7 +14,7 @@
 pub mod variables;
 
 use fmi2::VarTable;
-use fmi2_export::{CoSimModel, Log, ModelError};
+use fmi2_export::{CoSimModel, Log, ModelError, SampleClock};
 use plant_model::aero::CpCtTable;
 use plant_model::farm::FarmParams;
 use plant_model::reference::{
@@ -38,7 +38,7 @@ pub struct Controller {
     controller: Option<TurbineController>,
     commands: Commands,
     start_time: f64,
-    next_sample: u64,
+    clock: SampleClock,
 }
 
 impl Clone for Controller {
@@ -55,7 +55,7 @@ impl Clone for Controller {
             controller: None,
             commands: self.commands,
             start_time: self.start_time,
-            next_sample: 0,
+            clock: SampleClock::new(self.start_time, self.params.sample_time),
         }
     }
 }
@@ -101,7 +101,7 @@ impl Controller {
             controller: None,
             commands: initial,
             start_time: 0.0,
-            next_sample: 0,
+            clock: SampleClock::new(0.0, ControllerParams::default().sample_time),
         }
     }
 
@@ -147,40 +147,13 @@ impl CoSimModel for Controller {
         .map_err(|e| ModelError::error(e.to_string()))?;
         log.info("logEvents", format!("controller initialised: {:?}", c));
         self.controller = Some(c);
-        self.next_sample = 0;
+        self.clock = SampleClock::new(self.start_time, self.params.sample_time);
         Ok(())
     }
 
     fn do_step(&mut self, t: f64, h: f64, log: &mut Log) -> Result<(), ModelError> {
-        let ts = self.params.sample_time;
-        let samples = h / ts;
-        if samples > MAX_SAMPLES_PER_STEP {
-            return Err(ModelError::error(format!(
-                "communication step h = {h} s spans {samples:.0} controller samples (sample_time = {ts} s), above the limit of {MAX_SAMPLES_PER_STEP} per step"
-            )));
-        }
-        // A master that skips time (t beyond the last step's end) gets the samples from t on:
-        // the skipped ones are not run late, all at once.
-        let first = ((t - self.start_time) / ts - 1e-9).ceil();
-        if first.is_finite() && first > self.next_sample as f64 {
-            self.next_sample = first as u64;
-        }
-        let end = t + h;
-        let mut previous = f64::NEG_INFINITY;
-        loop {
-            let s = self.start_time + self.next_sample as f64 * ts;
-            // Sample instants in [t, t + h), with float noise in t and h tolerated.
-            if s >= end - 1e-9 * ts.max(1.0) {
-                break;
-            }
-            if s <= previous {
-                // Found by the FMI fuzzer: beyond 2^53 sample times stop advancing, and this
-                // loop never ended.
-                return Err(ModelError::error(format!(
-                    "t = {s} s: time too large for sample_time = {ts} s (consecutive samples round to the same time)"
-                )));
-            }
-            previous = s;
+        let mut samples = self.clock.step(t, h, MAX_SAMPLES_PER_STEP)?;
+        while let Some(s) = samples.next_sample()? {
             let m = self.measured;
             let targets = self.targets;
             let c = self
@@ -202,7 +175,6 @@ impl CoSimModel for Controller {
                     log.info("logEvents", e.clone());
                 }
             }
-            self.next_sample += 1;
         }
         Ok(())
     }

@@ -101,7 +101,7 @@ fn a_time_jump_skips_samples_and_an_overlong_step_is_refused() {
     assert!(c.get_real(vr::YAW).unwrap().is_finite());
     let e = c.do_step(1.0e9 + 1.0, 3601.0, &mut log).unwrap_err();
     assert!(
-        e.message().contains("3601 controller samples") && e.message().contains("limit of 3600"),
+        e.message().contains("spans 3601 samples") && e.message().contains("limit of 3600"),
         "{}",
         e.message()
     );

@@ -24,7 +24,7 @@ use std::path::Path;
 use std::sync::Arc;
 
 /// Layout file name inside `resources/`.
-pub const FARM_FILE: &str = "farm.toml";
+pub const FARM_FILE: &str = plant_model::layout::FARM_FILE;
 /// Cp/Ct table file name inside `resources/`.
 pub const TABLE_FILE: &str = "cp_ct.csv";
 /// Longest communication step accepted \[s] (one day; longer steps are almost surely a unit
@@ -39,19 +39,7 @@ pub const WIND_FILE: &str = "wind_reference.csv";
 /// # Errors
 /// An unreadable or invalid farm file, with its path.
 pub fn layout_from_resources(resources: Option<&Path>) -> Result<Layout, ModelError> {
-    match resources {
-        Some(dir) => {
-            let path = dir.join(FARM_FILE);
-            if !path.exists() {
-                return Ok(Layout::paper_1x3());
-            }
-            let text = std::fs::read_to_string(&path)
-                .map_err(|e| ModelError::error(format!("cannot read {}: {e}", path.display())))?;
-            Layout::from_toml(&text)
-                .map_err(|e| ModelError::error(format!("{}: {e}", path.display())))
-        }
-        None => Ok(Layout::paper_1x3()),
-    }
+    Layout::from_resources(resources).map_err(ModelError::error)
 }
 
 /// Range of the `wind_in.u` input [m/s].

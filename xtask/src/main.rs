@@ -7,6 +7,8 @@
 //!   (modelDescription.xml, `binaries/linux64/plant.so`, resources with the layout, the Cp/Ct
 //!   table and the reference wind, documentation).
 //! * `cargo xtask package controller [--out FILE]`: `target/fmu/controller.fmu`.
+//! * `cargo xtask package farm_controller [--out FILE]`: `target/fmu/farm_controller.fmu`
+//!   (the paper's 1x3 layout).
 //! * `cargo xtask package all`: every FMU of the workspace with its default layout.
 #![forbid(unsafe_code)]
 
@@ -35,7 +37,7 @@ enum Cmd {
     },
     /// Build and package an FMU.
     Package {
-        /// `plant`, `controller` or `all`.
+        /// `plant`, `controller`, `farm_controller` or `all`.
         which: String,
         /// Farm layout file (grid or explicit list) for the plant.
         #[arg(long)]
@@ -158,12 +160,21 @@ fn describe_controller() -> anyhow::Result<String> {
     String::from_utf8(run(&mut Command::new(&exe))?).map_err(anyhow::Error::from)
 }
 
+fn describe_farm_controller() -> anyhow::Result<String> {
+    let exe = target_dir()
+        .join("release")
+        .join("farm-controller-describe");
+    String::from_utf8(run(&mut Command::new(&exe))?).map_err(anyhow::Error::from)
+}
+
 fn md(check: bool) -> anyhow::Result<()> {
     build_release("fmu-plant")?;
     build_release("fmu-controller")?;
+    build_release("fmu-farm-controller")?;
     let files = [
         ("plant.xml", describe_plant(None, None)?),
         ("controller.xml", describe_controller()?),
+        ("farm_controller.xml", describe_farm_controller()?),
     ];
     let dir = root().join("modelDescription");
     std::fs::create_dir_all(&dir).map_err(anyhow::Error::from)?;
@@ -331,6 +342,35 @@ and diagnostics (<code>solver_status, solve_iterations, fallback_count</code>; <
     write_fmu("controller", out, &entries)
 }
 
+fn package_farm_controller(out: Option<&Path>) -> anyhow::Result<PathBuf> {
+    build_release("fmu-farm-controller")?;
+    let xml = describe_farm_controller()?;
+    let so = build_fmu_library("fmu-farm-controller", "libfmu_farm_controller.so")?;
+    let data = std::fs::read(&so).map_err(|e| anyhow::anyhow!("{}: {e}", so.display()))?;
+    let entries = vec![
+        Entry {
+            path: "modelDescription.xml".into(),
+            data: xml.into_bytes(),
+            executable: false,
+        },
+        Entry {
+            path: "binaries/linux64/farm_controller.so".into(),
+            data,
+            executable: true,
+        },
+        Entry {
+            path: "documentation/index.html".into(),
+            data: documentation(
+                "farm_controller: the wind farm controller in the loop",
+                "<p>FMI 2.0 Co-Simulation FMU of the wind farm controller, one instance per farm (the paper's 1x3 layout; <code>turbine[i].neutral_x/y</code> move its sites). It estimates the free-stream speed and direction from what the turbines measure (inputs <code>turbine[i].x, y, wind_speed, wind_direction</code>), re-optimises the target layout by pattern search when the 10-min mean has moved by more than <code>trigger.direction</code> or <code>trigger.speed</code> (at most once per <code>trigger.min_interval</code>), and moves the targets in stages that keep <code>min_spacing</code> between platforms.</p>\n\
+<p>Outputs (discrete): <code>turbine[i].target_x, target_y, power_target</code> for the turbine controllers, the estimate and counters. Parameters: <code>objective</code> (0 sum of rotor-normal winds, 1 power, 2 <code>demand</code>), <code>method</code> (0 steady, 1 episodes), <code>reoptimise</code>, the trigger, the search budget, <code>mooring.line_length</code>.</p>",
+            ),
+            executable: false,
+        },
+    ];
+    write_fmu("farm_controller", out, &entries)
+}
+
 fn main() {
     let cli = Cli::parse();
     let result = match cli.cmd {
@@ -341,11 +381,17 @@ fn main() {
             "controller" => {
                 package_controller(out.as_deref()).map(|p| println!("wrote {}", p.display()))
             }
+            "farm_controller" => {
+                package_farm_controller(out.as_deref()).map(|p| println!("wrote {}", p.display()))
+            }
             "all" => package_plant(None, None)
                 .map(|p| println!("wrote {}", p.display()))
-                .and_then(|()| package_controller(None).map(|p| println!("wrote {}", p.display()))),
+                .and_then(|()| package_controller(None).map(|p| println!("wrote {}", p.display())))
+                .and_then(|()| {
+                    package_farm_controller(None).map(|p| println!("wrote {}", p.display()))
+                }),
             other => Err(anyhow::anyhow!(
-                "unknown FMU '{other}' (expected plant, controller or all)"
+                "unknown FMU '{other}' (expected plant, controller, farm_controller or all)"
             )),
         },
     };

@@ -75,6 +75,7 @@ mod instance;
 mod log;
 mod model;
 pub mod runtime;
+mod sampling;
 mod state;
 pub mod uri;
 pub mod variables;
@@ -87,6 +88,7 @@ pub use crate::log::{
     LOG_STATUS_WARNING, Log, LogEntry, LogLevel, escape_message,
 };
 pub use crate::model::{CoSimModel, ModelError, check_start_values};
+pub use crate::sampling::{SampleClock, StepSamples};
 pub use crate::uri::resource_uri_to_path;
 pub use crate::variables::FieldValue;
 

@@ -207,6 +207,11 @@ impl RealtimeFarmController {
         &self.yaw
     }
 
+    /// Transition stages not started yet (0 once every platform has its final target).
+    pub fn pending_stages(&self) -> usize {
+        self.pending.len()
+    }
+
     /// Every optimisation so far.
     pub fn history(&self) -> &[Reoptimisation] {
         &self.history

@@ -20,6 +20,9 @@
 //! ```
 
 use crate::ModelError;
+
+/// The layout file's name in an FMU's `resources/`.
+pub const FARM_FILE: &str = "farm.toml";
 use serde::{Deserialize, Serialize};
 
 /// One turbine site.
@@ -129,6 +132,24 @@ impl Layout {
         let l = Self { sites };
         l.validate(0.0)?;
         Ok(l)
+    }
+
+    /// The layout of an FMU's resources: `dir/farm.toml`, or the paper's 1x3 row when there is
+    /// no folder or no such file.
+    ///
+    /// # Errors
+    /// An unreadable or invalid farm file, named with its path.
+    pub fn from_resources(dir: Option<&std::path::Path>) -> Result<Self, String> {
+        let Some(dir) = dir else {
+            return Ok(Self::paper_1x3());
+        };
+        let path = dir.join(FARM_FILE);
+        if !path.exists() {
+            return Ok(Self::paper_1x3());
+        }
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        Self::from_toml(&text).map_err(|e| format!("{}: {e}", path.display()))
     }
 
     /// Parses a layout file (grid or explicit list).

@@ -1,0 +1,154 @@
+//! The farm controller adapter through its `CoSimModel` contract: the committed
+//! modelDescription, the start-up optimisation at initialisation, a direction step in its
+//! inputs, noise below the trigger, the one-shot mode, and bad parameters. (fmpy drives the
+//! packaged FMU in `scripts/check_fmu.py --profile farm_controller`.)
+
+use fmi2_export::{CoSimModel, Log};
+use fmu_farm_controller::FarmController;
+use fmu_farm_controller::variables::{self, vr};
+
+fn committed() -> String {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../modelDescription/farm_controller.xml");
+    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+#[test]
+fn committed_model_description_matches_the_variable_table() {
+    let xml =
+        fmi2::write_model_description(&variables::variables(&plant_model::Layout::paper_1x3()));
+    assert!(
+        xml == committed(),
+        "modelDescription/farm_controller.xml drifted: run `cargo xtask md`"
+    );
+}
+
+fn instance() -> FarmController {
+    let table = FarmController::variables(None).unwrap();
+    FarmController::instantiate(None, &table).unwrap()
+}
+
+/// Sets the three turbines' inputs: turbine 1 unwaked, the others at 85 % of its speed.
+fn measure(c: &mut FarmController, speed: f64, direction: f64) {
+    for i in 1..=3u32 {
+        let x = c.get_real(i * vr::STRIDE + vr::T_TARGET_X).unwrap();
+        let y = c.get_real(i * vr::STRIDE + vr::T_TARGET_Y).unwrap();
+        c.set_real(i * vr::STRIDE + vr::T_X, x).unwrap();
+        c.set_real(i * vr::STRIDE + vr::T_Y, y).unwrap();
+        let s = if i == 1 { speed } else { 0.85 * speed };
+        c.set_real(i * vr::STRIDE + vr::T_WIND_SPEED, s).unwrap();
+        c.set_real(i * vr::STRIDE + vr::T_WIND_DIRECTION, direction)
+            .unwrap();
+    }
+}
+
+fn targets_y(c: &FarmController) -> Vec<f64> {
+    (1..=3u32)
+        .map(|i| c.get_real(i * vr::STRIDE + vr::T_TARGET_Y).unwrap())
+        .collect()
+}
+
+#[test]
+fn the_start_up_layout_is_ready_at_the_start_time() {
+    let mut c = instance();
+    // Before initialisation: the neutral positions.
+    assert_eq!(targets_y(&c), vec![0.0, 0.0, 0.0]);
+    let mut log = Log::new();
+    c.exit_initialization(&mut log).unwrap();
+    assert_eq!(c.get_integer(vr::REOPTIMISATIONS).unwrap(), 1);
+    let y = targets_y(&c);
+    // The paper's scenario-1 pattern: turbines 1 and 3 to one side, turbine 2 to the other.
+    assert!(y[0] * y[1] < 0.0 && y[1] * y[2] < 0.0, "{y:?}");
+    assert!(y.iter().all(|v| v.abs() > 30.0 && v.abs() < 150.0), "{y:?}");
+    let p: f64 = (1..=3u32)
+        .map(|i| c.get_real(i * vr::STRIDE + vr::T_POWER_TARGET).unwrap())
+        .sum();
+    assert!(p > 5e6 && p <= 15e6, "{p}");
+    assert!(
+        log.entries()
+            .iter()
+            .any(|e| e.message.contains("layout optimised"))
+    );
+}
+
+fn run(
+    c: &mut FarmController,
+    log: &mut Log,
+    from: f64,
+    to: f64,
+    h: f64,
+    wind: impl Fn(f64) -> (f64, f64),
+) {
+    let mut t = from;
+    while t < to - 1e-9 {
+        let (s, d) = wind(t);
+        measure(c, s, d);
+        c.do_step(t, h, log).unwrap();
+        t += h;
+    }
+}
+
+#[test]
+fn a_direction_step_moves_the_targets_and_noise_below_the_trigger_does_not() {
+    let mut c = instance();
+    let mut log = Log::new();
+    c.exit_initialization(&mut log).unwrap();
+    let first = targets_y(&c);
+    // 20 min of noise: +-1.5 deg and +-0.6 m/s about 14 m/s along x, in 4-s steps.
+    run(&mut c, &mut log, 0.0, 1200.0, 4.0, |t| {
+        let k = (t as u64 * 7919) % 200;
+        let noise = k as f64 / 100.0 - 1.0;
+        (14.0 + 0.6 * noise, (1.5 * noise).to_radians())
+    });
+    assert_eq!(c.get_integer(vr::REOPTIMISATIONS).unwrap(), 1);
+    assert_eq!(targets_y(&c), first);
+    // A step to +8 deg at t = 1200 s.
+    run(&mut c, &mut log, 1200.0, 1800.0, 4.0, |_| {
+        (14.0, 8f64.to_radians())
+    });
+    assert!(c.get_integer(vr::REOPTIMISATIONS).unwrap() >= 2);
+    let t_last = c.get_real(vr::LAST_TIME).unwrap();
+    assert!(t_last > 1200.0 && t_last < 1500.0, "{t_last}");
+    let est = c.get_real(vr::ESTIMATE_DIRECTION).unwrap().to_degrees();
+    assert!(est > 2.0 && est <= 8.0 + 1e-9, "{est}");
+    let after = targets_y(&c);
+    assert_ne!(after, first);
+    // The wakes deflect toward +y with the turn, and the layout follows: the yaws' centre of
+    // the row's targets moves toward +y.
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    assert!(mean(&after) > mean(&first), "{first:?} -> {after:?}");
+    assert_eq!(c.get_integer(vr::REFUSED).unwrap(), 0);
+}
+
+#[test]
+fn the_one_shot_mode_holds_the_start_up_layout() {
+    let mut c = instance();
+    c.set_boolean(vr::REOPTIMISE, false).unwrap();
+    let mut log = Log::new();
+    c.exit_initialization(&mut log).unwrap();
+    let first = targets_y(&c);
+    run(&mut c, &mut log, 0.0, 1800.0, 10.0, |t| {
+        (
+            if t < 600.0 { 14.0 } else { 11.0 },
+            if t < 600.0 { 0.0 } else { 0.14 },
+        )
+    });
+    assert_eq!(c.get_integer(vr::REOPTIMISATIONS).unwrap(), 1);
+    assert_eq!(targets_y(&c), first);
+}
+
+#[test]
+fn bad_parameters_are_named() {
+    let mut c = instance();
+    c.set_integer(vr::OBJECTIVE, 7).unwrap();
+    let e = c.exit_initialization(&mut Log::new()).unwrap_err();
+    assert!(e.message().contains("objective = 7"), "{e}");
+    let mut c = instance();
+    c.set_real(vr::OPTIMISE_WINDOW, 1000.0).unwrap();
+    let e = c.exit_initialization(&mut Log::new()).unwrap_err();
+    assert!(e.message().contains("optimise_window = 1000"), "{e}");
+    let mut c = instance();
+    c.set_real(vr::STRIDE + vr::T_NEUTRAL_X, 800.0).unwrap();
+    let e = c.exit_initialization(&mut Log::new()).unwrap_err();
+    assert!(e.message().contains("turbines 1 and 2"), "{e}");
+}
