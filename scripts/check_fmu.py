@@ -304,7 +304,8 @@ def farm_controller_checks(fmu, md):
     r = fmpy.simulate_fmu(fmu, stop_time=1200.0, step_size=4.0, input=signal(1200, step), output=out)
     count = int(r["reoptimisations"][-1])
     t_last = float(r["last_optimisation_time"][-1])
-    before = [float(r[f"turbine[{i}].target_y"][0]) for i in range(1, n + 1)]
+    k = max(j for j, t in enumerate(r["time"]) if t < 600.0)
+    before = [float(r[f"turbine[{i}].target_y"][k]) for i in range(1, n + 1)]
     after = [float(r[f"turbine[{i}].target_y"][-1]) for i in range(1, n + 1)]
     check("a direction step of 8 deg re-optimises within 5 min", count >= 2 and 600.0 < t_last <= 900.0,
           f"{count} optimisations, the last at {t_last:.0f} s")

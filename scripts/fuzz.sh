@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Fuzzing of everything that reads untrusted input, with libFuzzer (cargo-fuzz, nightly
 # toolchain): the modelDescription parser, the FMU archive reader, the scenario and farm-file
-# parsers, the SSP reader, and FMI 2.0 call sequences with arbitrary arguments on both FMUs'
+# parsers, the SSP reader, and FMI 2.0 call sequences with arbitrary arguments on the three FMUs'
 # exported C functions. The targets are in fuzz/fuzz_targets/, their bodies in
 # crates/fuzz-targets and crates/fmi2-sequence.
 #
@@ -29,7 +29,7 @@ if [ "${1:-}" = "--smoke" ]; then SMOKE=1; RUNS=2000; shift; fi
 if [[ "${1:-}" =~ ^[0-9]+$ ]]; then RUNS="$1"; shift; fi
 TARGETS=("$@")
 if [ ${#TARGETS[@]} -eq 0 ]; then
-    TARGETS=(model_description archive scenario farm_file ssp fmi_plant fmi_controller)
+    TARGETS=(model_description archive scenario farm_file ssp fmi_plant fmi_controller fmi_farm_controller)
 fi
 
 if ! rustup toolchain list | grep -q '^nightly'; then

@@ -272,3 +272,37 @@ fn events_input_files_and_conversions_are_not_exported() {
     );
     assert!(e.contains("ssp or osp"), "{e}");
 }
+
+/// The three control tiers in one loop (plant, farm controller, three turbine controllers;
+/// 54 connections) on a wind that steps to 8 deg at 60 s, so that the farm controller
+/// re-optimises at 300 s within the run: libcosim from the SSP and from the OSP file gives the
+/// orchestrator's Jacobi run bit for bit.
+#[test]
+fn the_three_tier_farm_runs_identically_in_libcosim() {
+    require_fmus();
+    let tmp = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(root().join("scenarios/paper_1x3_realtime.toml"))
+        .unwrap()
+        .replace("algorithm = \"gauss_seidel\"", "algorithm = \"jacobi\"")
+        .replace("stop_time = 3600.0", "stop_time = 330.0")
+        .replace(
+            "\"wind.change.start\" = 1500.0",
+            "\"wind.change.start\" = 60.0",
+        )
+        .replace(
+            "\"wind.change.duration\" = 600.0",
+            "\"wind.change.duration\" = 0.0",
+        )
+        .replace(
+            "\"../target/fmu/",
+            &format!("\"{}/", root().join("target/fmu").display()),
+        );
+    assert!(text.contains("\"wind.change.start\" = 60.0"));
+    let cut = text.find("[record]").expect("the scenario records");
+    let sc = tmp.path().join("three_tier.toml");
+    std::fs::write(&sc, &text[..cut]).unwrap();
+    check_farm(tmp.path(), &sc, 330.0);
+    let (_, ours) = table(&tmp.path().join("ours/timeseries.csv"));
+    let count = ours["farm.reoptimisations"].last().copied();
+    assert_eq!(count, Some(2.0), "the run covers a re-optimisation");
+}

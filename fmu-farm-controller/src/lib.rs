@@ -10,8 +10,10 @@
 //!   controllers' `target_x`, `target_y`, `power_target`), the estimate, and counters of the
 //!   re-optimisations.
 //! * Sampling ([`SampleClock`]) at `t_start + k sample_time`. The first sample, the start-up
-//!   optimisation, runs in `fmi2ExitInitializationMode` on the inputs set by then, so the
-//!   targets are valid at the start time.
+//!   optimisation, runs in the first `fmi2DoStep`, on measurements of the initialised plant:
+//!   during initialisation a master may hand over the plant's values from before its own
+//!   initialisation (libcosim passes zeros), or none. Until then the targets are the neutral
+//!   positions.
 //! * Deterministic: the search runs on one thread inside `fmi2DoStep`.
 #![forbid(unsafe_code)]
 
@@ -233,8 +235,14 @@ impl CoSimModel for FarmController {
         .map_err(|e| ModelError::error(e.to_string()))?;
         self.controller = Some(controller);
         self.clock = SampleClock::new(self.start_time, self.sample_time);
-        self.sample(self.start_time, log)?;
-        self.clock.skip_first();
+        log.info(
+            "logEvents",
+            format!(
+                "farm controller initialised: {} turbines, first optimisation at t = {} s",
+                self.neutral.len(),
+                self.start_time
+            ),
+        );
         Ok(())
     }
 

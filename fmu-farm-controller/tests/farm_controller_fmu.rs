@@ -49,12 +49,16 @@ fn targets_y(c: &FarmController) -> Vec<f64> {
 }
 
 #[test]
-fn the_start_up_layout_is_ready_at_the_start_time() {
+fn the_start_up_layout_comes_at_the_first_sample() {
     let mut c = instance();
-    // Before initialisation: the neutral positions.
-    assert_eq!(targets_y(&c), vec![0.0, 0.0, 0.0]);
     let mut log = Log::new();
     c.exit_initialization(&mut log).unwrap();
+    // Until the first sample: the neutral positions (a master may pass the plant's values from
+    // before its initialisation, so none are trusted then).
+    assert_eq!(targets_y(&c), vec![0.0, 0.0, 0.0]);
+    assert_eq!(c.get_integer(vr::REOPTIMISATIONS).unwrap(), 0);
+    measure(&mut c, 14.0, 0.0);
+    c.do_step(0.0, 1.0, &mut log).unwrap();
     assert_eq!(c.get_integer(vr::REOPTIMISATIONS).unwrap(), 1);
     let y = targets_y(&c);
     // The paper's scenario-1 pattern: turbines 1 and 3 to one side, turbine 2 to the other.
@@ -93,9 +97,11 @@ fn a_direction_step_moves_the_targets_and_noise_below_the_trigger_does_not() {
     let mut c = instance();
     let mut log = Log::new();
     c.exit_initialization(&mut log).unwrap();
+    measure(&mut c, 14.0, 0.0);
+    c.do_step(0.0, 4.0, &mut log).unwrap();
     let first = targets_y(&c);
     // 20 min of noise: +-1.5 deg and +-0.6 m/s about 14 m/s along x, in 4-s steps.
-    run(&mut c, &mut log, 0.0, 1200.0, 4.0, |t| {
+    run(&mut c, &mut log, 4.0, 1200.0, 4.0, |t| {
         let k = (t as u64 * 7919) % 200;
         let noise = k as f64 / 100.0 - 1.0;
         (14.0 + 0.6 * noise, (1.5 * noise).to_radians())
@@ -126,8 +132,10 @@ fn the_one_shot_mode_holds_the_start_up_layout() {
     c.set_boolean(vr::REOPTIMISE, false).unwrap();
     let mut log = Log::new();
     c.exit_initialization(&mut log).unwrap();
+    measure(&mut c, 14.0, 0.0);
+    c.do_step(0.0, 10.0, &mut log).unwrap();
     let first = targets_y(&c);
-    run(&mut c, &mut log, 0.0, 1800.0, 10.0, |t| {
+    run(&mut c, &mut log, 10.0, 1800.0, 10.0, |t| {
         (
             if t < 600.0 { 14.0 } else { 11.0 },
             if t < 600.0 { 0.0 } else { 0.14 },

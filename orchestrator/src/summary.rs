@@ -287,10 +287,19 @@ impl FarmSummary {
             let x = plan.read(&p("x"))?;
             let y = plan.read(&p("y"))?;
             let speed = plan.read(&p("generator_speed"));
-            let ci = plan
+            // The turbine controller: an instance that reads the turbine's y and commands a
+            // yaw (a farm controller reads y too, but sets targets).
+            let readers: Vec<(usize, String)> = plan
                 .instances
                 .iter()
-                .position(|inst| inst.input_slots.contains(&y));
+                .enumerate()
+                .filter(|(_, inst)| inst.input_slots.contains(&y))
+                .map(|(k, inst)| (k, inst.name.clone()))
+                .collect();
+            let ci = readers
+                .into_iter()
+                .find(|(_, name)| plan.read(&format!("{name}.yaw")).is_some())
+                .map(|(k, _)| k);
             let limits = ci.map(|ci| Limits::of_instance(plan, ci));
             let target_requested = ci.and_then(|ci| crate::limits::parameter(plan, ci, "target_y"));
             let rated = ci

@@ -33,11 +33,6 @@ impl SampleClock {
         self.period
     }
 
-    /// Marks the first sample as taken (a model that samples in initialisation).
-    pub fn skip_first(&mut self) {
-        self.next = self.next.max(1);
-    }
-
     /// The samples of the step `[t, t + h)`; at most `max_samples` of them.
     ///
     /// # Errors

@@ -17,6 +17,8 @@
 pub const PLANT_MD: &str = include_str!("../../../modelDescription/plant.xml");
 /// The controller FMU's committed model description.
 pub const CONTROLLER_MD: &str = include_str!("../../../modelDescription/controller.xml");
+/// The farm controller FMU's committed model description.
+pub const FARM_CONTROLLER_MD: &str = include_str!("../../../modelDescription/farm_controller.xml");
 
 use fmi2::abi::{
     fmi2Boolean, fmi2Byte, fmi2Component, fmi2FMUstate, fmi2Integer, fmi2Real, fmi2Status,

@@ -3,7 +3,9 @@
 //! and so do deterministic pseudo-random inputs. The FMI sequences run on the packaged FMUs'
 //! shared libraries (`cargo xtask package all`), loaded as any importer loads them.
 
-use fmi2_sequence::{CONTROLLER_MD, Described, PLANT_MD, assert_instantiates, fmi_sequence};
+use fmi2_sequence::{
+    CONTROLLER_MD, Described, FARM_CONTROLLER_MD, PLANT_MD, assert_instantiates, fmi_sequence,
+};
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
@@ -76,7 +78,11 @@ fn load(fmu: &str, dir: &Path) -> (libloading::Library, fmi2_host::Functions) {
 #[test]
 fn fmi_sequences_replay_on_the_packaged_fmus() {
     let tmp = tempfile::tempdir().unwrap();
-    for (fmu, md) in [("plant", PLANT_MD), ("controller", CONTROLLER_MD)] {
+    for (fmu, md) in [
+        ("plant", PLANT_MD),
+        ("controller", CONTROLLER_MD),
+        ("farm_controller", FARM_CONTROLLER_MD),
+    ] {
         let (_lib, f) = load(fmu, tmp.path());
         let d = Described::from_xml(md);
         // SAFETY: the FMU's own functions (kept loaded by `_lib`) and description.
