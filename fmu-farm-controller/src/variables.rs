@@ -181,7 +181,6 @@ mod tests {
 
     #[test]
     fn every_variable_answers_its_getter_and_parameters_their_setter() {
-        use fmi2_export::CoSimModel;
         for layout in [
             plant_model::Layout::paper_1x3(),
             plant_model::Layout::grid(&plant_model::GridLayout {
@@ -197,24 +196,7 @@ mod tests {
             let t = variables(&layout);
             t.check().unwrap_or_else(|p| panic!("{p:#?}"));
             let mut c = FarmController::new(&layout);
-            for v in &t.variables {
-                let ok = match v.ty {
-                    fmi2::ScalarType::Real => c.get_real(v.vr).map(|_| ()),
-                    fmi2::ScalarType::Integer => c.get_integer(v.vr).map(|_| ()),
-                    fmi2::ScalarType::Boolean => c.get_boolean(v.vr).map(|_| ()),
-                    fmi2::ScalarType::String => c.get_string(v.vr).map(|_| ()),
-                };
-                assert!(ok.is_ok(), "{}: {ok:?}", v.name);
-                if let Some(start) = &v.start {
-                    let ok = match start {
-                        fmi2::Start::Real(x) => c.set_real(v.vr, *x),
-                        fmi2::Start::Integer(x) => c.set_integer(v.vr, *x),
-                        fmi2::Start::Boolean(x) => c.set_boolean(v.vr, *x),
-                        fmi2::Start::String(x) => c.set_string(v.vr, x),
-                    };
-                    assert!(ok.is_ok(), "{}: {ok:?}", v.name);
-                }
-            }
+            fmi2_export::check_table_access(&mut c, &t).unwrap_or_else(|f| panic!("{f:#?}"));
             let n = layout.len();
             assert!(t.by_name(&format!("turbine[{n}].target_y")).is_some());
         }

@@ -387,27 +387,9 @@ mod tests {
     /// forward to the table fails here, not at run time.
     #[test]
     fn every_variable_answers_its_getter_and_parameters_their_setter() {
-        use fmi2_export::CoSimModel;
         let mut p = Plant::new(&Layout::paper_1x3());
         let t = table(&p);
-        for v in &t.variables {
-            let ok = match v.ty {
-                fmi2::ScalarType::Real => p.get_real(v.vr).map(|_| ()),
-                fmi2::ScalarType::Integer => p.get_integer(v.vr).map(|_| ()),
-                fmi2::ScalarType::Boolean => p.get_boolean(v.vr).map(|_| ()),
-                fmi2::ScalarType::String => p.get_string(v.vr).map(|_| ()),
-            };
-            assert!(ok.is_ok(), "{}: {ok:?}", v.name);
-            if let Some(start) = &v.start {
-                let ok = match start {
-                    fmi2::Start::Real(x) => p.set_real(v.vr, *x),
-                    fmi2::Start::Integer(x) => p.set_integer(v.vr, *x),
-                    fmi2::Start::Boolean(x) => p.set_boolean(v.vr, *x),
-                    fmi2::Start::String(x) => p.set_string(v.vr, x),
-                };
-                assert!(ok.is_ok(), "{}: {ok:?}", v.name);
-            }
-        }
+        fmi2_export::check_table_access(&mut p, &t).unwrap_or_else(|f| panic!("{f:#?}"));
         // A value reference of no variable is refused by name of its type.
         assert!(p.var_get_real(999).is_err());
         assert!(p.var_get_real(vr::WIND_SOURCE).is_err());

@@ -307,10 +307,19 @@ wind, mooring, platform and wake options. The layout is <code>resources/farm.tom
     write_fmu("plant", out, &entries)
 }
 
-fn package_controller(out: Option<&Path>) -> anyhow::Result<PathBuf> {
-    build_release("fmu-controller")?;
-    let xml = describe_controller()?;
-    let so = build_fmu_library("fmu-controller", "libfmu_controller.so")?;
+/// Packages a resource-free FMU: its modelDescription (from `describe`), the portable binary of
+/// `package` and a documentation page with `title` and the HTML `body`.
+fn package_plain(
+    name: &str,
+    package: &str,
+    describe: fn() -> anyhow::Result<String>,
+    (title, body): (&str, &str),
+    out: Option<&Path>,
+) -> anyhow::Result<PathBuf> {
+    build_release(package)?;
+    let xml = describe()?;
+    let lib = format!("lib{}.so", package.replace('-', "_"));
+    let so = build_fmu_library(package, &lib)?;
     let data = std::fs::read(&so).map_err(|e| anyhow::anyhow!("{}: {e}", so.display()))?;
     let entries = vec![
         Entry {
@@ -319,15 +328,27 @@ fn package_controller(out: Option<&Path>) -> anyhow::Result<PathBuf> {
             executable: false,
         },
         Entry {
-            path: "binaries/linux64/controller.so".into(),
+            path: format!("binaries/linux64/{name}.so"),
             data,
             executable: true,
         },
         Entry {
             path: "documentation/index.html".into(),
-            data: documentation(
-                "controller: floating wind turbine MPC",
-                "<p>FMI 2.0 Co-Simulation FMU of one floating wind turbine's controller (instantiate it once per turbine): \
+            data: documentation(title, body),
+            executable: false,
+        },
+    ];
+    write_fmu(name, out, &entries)
+}
+
+fn package_controller(out: Option<&Path>) -> anyhow::Result<PathBuf> {
+    package_plain(
+        "controller",
+        "fmu-controller",
+        describe_controller,
+        (
+            "controller: floating wind turbine MPC",
+            "<p>FMI 2.0 Co-Simulation FMU of one floating wind turbine's controller (instantiate it once per turbine): \
 a constant-power regulator (generator torque, eq 12 of Jard &amp; Snaiki) and a gain-scheduled model predictive controller \
 (Clarabel QP, move blocking, Table 1 limits) that moves the platform to <code>target_y</code> with collective pitch and nacelle yaw.</p>\n\
 <p>Inputs: measured <code>x, y, vx, vy, rotor_speed, generator_speed, wind_speed</code> and the targets \
@@ -335,40 +356,23 @@ a constant-power regulator (generator torque, eq 12 of Jard &amp; Snaiki) and a 
 and diagnostics (<code>solver_status, solve_iterations, fallback_count</code>; <code>solve_time</code> is a local variable).</p>\n\
 <p>Parameters: <code>model</code> (0 reduced 5-state, 1 15-state), <code>sample_time</code>, horizons, weights, limits, \
 <code>start_delay</code>, <code>neutral_x/neutral_y</code>.</p>",
-            ),
-            executable: false,
-        },
-    ];
-    write_fmu("controller", out, &entries)
+        ),
+        out,
+    )
 }
 
 fn package_farm_controller(out: Option<&Path>) -> anyhow::Result<PathBuf> {
-    build_release("fmu-farm-controller")?;
-    let xml = describe_farm_controller()?;
-    let so = build_fmu_library("fmu-farm-controller", "libfmu_farm_controller.so")?;
-    let data = std::fs::read(&so).map_err(|e| anyhow::anyhow!("{}: {e}", so.display()))?;
-    let entries = vec![
-        Entry {
-            path: "modelDescription.xml".into(),
-            data: xml.into_bytes(),
-            executable: false,
-        },
-        Entry {
-            path: "binaries/linux64/farm_controller.so".into(),
-            data,
-            executable: true,
-        },
-        Entry {
-            path: "documentation/index.html".into(),
-            data: documentation(
-                "farm_controller: the wind farm controller in the loop",
-                "<p>FMI 2.0 Co-Simulation FMU of the wind farm controller, one instance per farm (the paper's 1x3 layout; <code>turbine[i].neutral_x/y</code> move its sites). It estimates the free-stream speed and direction from what the turbines measure (inputs <code>turbine[i].x, y, wind_speed, wind_direction</code>), re-optimises the target layout by pattern search when the 10-min mean has moved by more than <code>trigger.direction</code> or <code>trigger.speed</code> (at most once per <code>trigger.min_interval</code>), and moves the targets in stages that keep <code>min_spacing</code> between platforms.</p>\n\
+    package_plain(
+        "farm_controller",
+        "fmu-farm-controller",
+        describe_farm_controller,
+        (
+            "farm_controller: the wind farm controller in the loop",
+            "<p>FMI 2.0 Co-Simulation FMU of the wind farm controller, one instance per farm (the paper's 1x3 layout; <code>turbine[i].neutral_x/y</code> move its sites). It estimates the free-stream speed and direction from what the turbines measure (inputs <code>turbine[i].x, y, wind_speed, wind_direction</code>), re-optimises the target layout by pattern search when the 10-min mean has moved by more than <code>trigger.direction</code> or <code>trigger.speed</code> (at most once per <code>trigger.min_interval</code>), and moves the targets in stages that keep <code>min_spacing</code> between platforms.</p>\n\
 <p>Outputs (discrete): <code>turbine[i].target_x, target_y, power_target</code> for the turbine controllers, the estimate and counters. Parameters: <code>objective</code> (0 sum of rotor-normal winds, 1 power, 2 <code>demand</code>), <code>method</code> (0 steady, 1 episodes), <code>reoptimise</code>, the trigger, the search budget, <code>mooring.line_length</code>.</p>",
-            ),
-            executable: false,
-        },
-    ];
-    write_fmu("farm_controller", out, &entries)
+        ),
+        out,
+    )
 }
 
 fn main() {

@@ -87,7 +87,7 @@ pub use crate::log::{
     LOG_ALL, LOG_EVENTS, LOG_STATUS_DISCARD, LOG_STATUS_ERROR, LOG_STATUS_FATAL,
     LOG_STATUS_WARNING, Log, LogEntry, LogLevel, escape_message,
 };
-pub use crate::model::{CoSimModel, ModelError, check_start_values};
+pub use crate::model::{CoSimModel, ModelError, check_start_values, check_table_access};
 pub use crate::sampling::{SampleClock, StepSamples};
 pub use crate::uri::resource_uri_to_path;
 pub use crate::variables::FieldValue;

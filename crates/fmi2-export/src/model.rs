@@ -275,3 +275,43 @@ pub fn check_start_values<M: CoSimModel>(resources: Option<&Path>) -> Result<(),
         Err(problems)
     }
 }
+
+/// Reads every variable of `table` through the model's `get_*` methods and sets every start
+/// value through its `set_*` methods, as the runtime would, so that a type the adapter does not
+/// forward to its variable table fails in a unit test, not at run time.
+///
+/// # Errors
+/// Each variable whose getter or setter failed, with the error.
+pub fn check_table_access<M: CoSimModel>(
+    model: &mut M,
+    table: &VarTable,
+) -> Result<(), Vec<String>> {
+    let mut failed = Vec::new();
+    for v in &table.variables {
+        let got = match v.ty {
+            fmi2::ScalarType::Real => model.get_real(v.vr).map(|_| ()),
+            fmi2::ScalarType::Integer => model.get_integer(v.vr).map(|_| ()),
+            fmi2::ScalarType::Boolean => model.get_boolean(v.vr).map(|_| ()),
+            fmi2::ScalarType::String => model.get_string(v.vr).map(|_| ()),
+        };
+        if let Err(e) = got {
+            failed.push(format!("get {}: {e}", v.name));
+        }
+        if let Some(start) = &v.start {
+            let set = match start {
+                fmi2::Start::Real(x) => model.set_real(v.vr, *x),
+                fmi2::Start::Integer(x) => model.set_integer(v.vr, *x),
+                fmi2::Start::Boolean(x) => model.set_boolean(v.vr, *x),
+                fmi2::Start::String(x) => model.set_string(v.vr, x),
+            };
+            if let Err(e) = set {
+                failed.push(format!("set {}: {e}", v.name));
+            }
+        }
+    }
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        Err(failed)
+    }
+}
