@@ -54,6 +54,7 @@ pub struct FarmController {
     objective: i32,
     demand: f64,
     method: i32,
+    regulated: bool,
     sample_time: f64,
     measured: Vec<Measurement>,
     controller: Option<RealtimeFarmController>,
@@ -90,6 +91,7 @@ impl FarmController {
             objective: objective::MAX_WIND,
             demand: 13e6,
             method: 0,
+            regulated: false,
             sample_time: 1.0,
             measured,
             controller: None,
@@ -226,6 +228,16 @@ impl CoSimModel for FarmController {
                 )));
             }
         };
+        if self.regulated {
+            let table = plant_model::aero::CpCtTable::fowfsim();
+            let induction = layout_control::calibrate::regulated_induction(
+                &self.params,
+                &table,
+                &layout_control::calibrate::SteadyRegulator::default(),
+            )
+            .map_err(|e| ModelError::error(format!("regulated_episodes: {e}")))?;
+            episode.regulated = Some(std::sync::Arc::new(induction));
+        }
         let controller = RealtimeFarmController::new(
             episode,
             self.search.clone(),

@@ -59,6 +59,9 @@ fmi2_export::variables! {
             [limits(0.0, 1.0),
              describe("Objective evaluation: 0 the steady state (default, milliseconds per evaluation); 1 the paper's 2000-s episodes")],
             field(|m| m.method);
+        REGULATED = 27, "regulated_episodes", Boolean, Parameter, Fixed,
+            [describe("Evaluate layouts with each rotor's thrust as its power regulator sets it (the induction of the steady operating point at each wind, capped at rated power) instead of a = 0.3")],
+            field(|m| m.regulated);
         REOPTIMISE = 13, "reoptimise", Boolean, Parameter, Fixed,
             [describe("Re-optimise when the trigger fires (false: the start-up optimisation only, the one-shot layout)")],
             field(|m| m.settings.reoptimise);
