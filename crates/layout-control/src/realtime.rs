@@ -126,7 +126,7 @@ pub struct Reoptimisation {
     /// The search budget ran out before the mesh reached its tolerance.
     pub budget_hit: bool,
     /// The objective's value of the new layout (for scenario 1 the sum of rotor-normal winds
-    /// [m/s] or the power [MW], positive; for scenario 2 its cost).
+    /// \[m/s] or the power \[MW], positive; for scenario 2 its cost).
     pub cost: f64,
     /// Transition stages (1: every platform moves at once; 0: the layout was refused).
     pub stages: usize,
