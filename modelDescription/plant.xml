@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="plant" guid="{8f969844-a571-5738-b565-08a487b1f5bd}" description="FOWFSim-Dyn floating offshore wind farm plant (3 turbines): dynamic wakes, surge/sway platforms on catenary moorings, NREL 5-MW rotors" version="0.1.0" generationTool="fowf-fmu fmi2 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="plant" guid="{86cbed04-32c5-51d5-8cb1-7075eedb3860}" description="FOWFSim-Dyn floating offshore wind farm plant (3 turbines): dynamic wakes, surge/sway platforms on catenary moorings, NREL 5-MW rotors" version="0.1.0" generationTool="fowf-fmu fmi2 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="plant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -227,7 +227,7 @@
       <Real unit="s" min="0.001" max="2" start="0.5"/>
     </ScalarVariable>
     <!-- index 45 -->
-    <ScalarVariable name="snapshot.time" valueReference="60" description="Write the farm&apos;s velocity field to snapshot.file at the first step ending at or after this time (&lt; 0: never)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="snapshot.time" valueReference="60" description="Write the farm&apos;s velocity field to snapshot.file at the first step ending at or after this time (&lt; 0: never; see snapshot.every)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="-1" max="10000000" start="-1"/>
     </ScalarVariable>
     <!-- index 46 -->
@@ -239,302 +239,306 @@
       <Real unit="m" min="1" max="1000" start="10"/>
     </ScalarVariable>
     <!-- index 48 -->
+    <ScalarVariable name="snapshot.every" valueReference="63" description="Repeat the snapshot every this many seconds after snapshot.time (0: once); &apos;{t}&apos; in snapshot.file becomes each snapshot&apos;s time in whole seconds" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" max="10000000" start="0"/>
+    </ScalarVariable>
+    <!-- index 49 -->
     <ScalarVariable name="turbine[1].axial_induction" valueReference="1001" description="Axial induction factor (actuation_mode 0)" causality="input" variability="continuous">
       <Real min="0" max="0.5" start="0.3"/>
     </ScalarVariable>
-    <!-- index 49 -->
+    <!-- index 50 -->
     <ScalarVariable name="turbine[1].pitch" valueReference="1002" description="Collective blade pitch, + toward feather (actuation_mode 1)" causality="input" variability="continuous">
       <Real unit="rad" displayUnit="deg" min="-0.5235987755982988" max="0.5235987755982988" start="-0.12842132636174275"/>
     </ScalarVariable>
-    <!-- index 50 -->
+    <!-- index 51 -->
     <ScalarVariable name="turbine[1].generator_torque" valueReference="1003" description="Generator torque on the high-speed shaft (actuation_mode 1)" causality="input" variability="continuous">
       <Real unit="N.m" displayUnit="kN.m" min="0" max="1000000" start="43093.55150917838"/>
     </ScalarVariable>
-    <!-- index 51 -->
+    <!-- index 52 -->
     <ScalarVariable name="turbine[1].yaw" valueReference="1004" description="Nacelle yaw from +x, positive toward +y" causality="input" variability="continuous">
       <Real unit="rad" displayUnit="deg" min="-1.5707963267948966" max="1.5707963267948966" start="0"/>
     </ScalarVariable>
-    <!-- index 52 -->
+    <!-- index 53 -->
     <ScalarVariable name="turbine[1].initial_x" valueReference="1010" description="Initial platform x" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-1000000" max="1000000" start="84"/>
     </ScalarVariable>
-    <!-- index 53 -->
+    <!-- index 54 -->
     <ScalarVariable name="turbine[1].initial_y" valueReference="1011" description="Initial platform y" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-1000000" max="1000000" start="0"/>
     </ScalarVariable>
-    <!-- index 54 -->
+    <!-- index 55 -->
     <ScalarVariable name="turbine[1].neutral_x" valueReference="1012" description="Neutral position x (centre of the anchor pattern)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-1000000" max="1000000" start="0"/>
     </ScalarVariable>
-    <!-- index 55 -->
+    <!-- index 56 -->
     <ScalarVariable name="turbine[1].neutral_y" valueReference="1013" description="Neutral position y" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-1000000" max="1000000" start="0"/>
     </ScalarVariable>
-    <!-- index 56 -->
+    <!-- index 57 -->
     <ScalarVariable name="turbine[1].x" valueReference="1020" description="Platform x (surge, downwind)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 57 -->
+    <!-- index 58 -->
     <ScalarVariable name="turbine[1].y" valueReference="1021" description="Platform y (sway)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 58 -->
+    <!-- index 59 -->
     <ScalarVariable name="turbine[1].vx" valueReference="1022" description="Platform velocity x" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 59 -->
+    <!-- index 60 -->
     <ScalarVariable name="turbine[1].vy" valueReference="1023" description="Platform velocity y" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 60 -->
+    <!-- index 61 -->
     <ScalarVariable name="turbine[1].wind_normal" valueReference="1024" description="Rotor-normal relative wind V_perp = |V_rel| cos(yaw - theta_rel)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 61 -->
+    <!-- index 62 -->
     <ScalarVariable name="turbine[1].wind_speed" valueReference="1025" description="Incident effective wind speed |V_i| (eq 4)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 62 -->
+    <!-- index 63 -->
     <ScalarVariable name="turbine[1].rotor_speed" valueReference="1026" description="Rotor speed (0 in actuation_mode 0, which has no rotor dynamics)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s" displayUnit="rpm"/>
     </ScalarVariable>
-    <!-- index 63 -->
+    <!-- index 64 -->
     <ScalarVariable name="turbine[1].generator_speed" valueReference="1027" description="Generator speed (gearbox 97; 0 in actuation_mode 0)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s" displayUnit="rpm"/>
     </ScalarVariable>
-    <!-- index 64 -->
+    <!-- index 65 -->
     <ScalarVariable name="turbine[1].thrust" valueReference="1028" description="Thrust magnitude (eq 6)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <!-- index 65 -->
+    <!-- index 66 -->
     <ScalarVariable name="turbine[1].power" valueReference="1029" description="Power: eq 10 in actuation_mode 1; aerodynamic, uncapped, in mode 0" causality="output" variability="continuous" initial="calculated">
       <Real unit="W" displayUnit="MW"/>
     </ScalarVariable>
-    <!-- index 66 -->
+    <!-- index 67 -->
     <ScalarVariable name="turbine[1].ct" valueReference="1030" description="Thrust coefficient" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 67 -->
+    <!-- index 68 -->
     <ScalarVariable name="turbine[1].cp" valueReference="1031" description="Power coefficient" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 68 -->
+    <!-- index 69 -->
     <ScalarVariable name="turbine[1].relative_yaw" valueReference="1032" description="Yaw relative to the relative wind" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- index 69 -->
+    <!-- index 70 -->
     <ScalarVariable name="turbine[1].inflow_u" valueReference="1033" description="Incident effective wind, x component" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 70 -->
+    <!-- index 71 -->
     <ScalarVariable name="turbine[1].inflow_v" valueReference="1034" description="Incident effective wind, y component" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 71 -->
+    <!-- index 72 -->
     <ScalarVariable name="turbine[1].tip_speed_ratio" valueReference="1035" description="Tip-speed ratio lambda = w_r R / V_perp (rotor mode)" causality="output" variability="continuous" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
-    <!-- index 72 -->
+    <!-- index 73 -->
     <ScalarVariable name="turbine[1].wind_direction" valueReference="1036" description="Direction of the incident effective wind from the x axis, atan2(V_y, V_x) (a nacelle vane&apos;s reading plus the yaw)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- index 73 -->
+    <!-- index 74 -->
     <ScalarVariable name="turbine[2].axial_induction" valueReference="2001" description="Axial induction factor (actuation_mode 0)" causality="input" variability="continuous">
       <Real min="0" max="0.5" start="0.3"/>
     </ScalarVariable>
-    <!-- index 74 -->
+    <!-- index 75 -->
     <ScalarVariable name="turbine[2].pitch" valueReference="2002" description="Collective blade pitch, + toward feather (actuation_mode 1)" causality="input" variability="continuous">
       <Real unit="rad" displayUnit="deg" min="-0.5235987755982988" max="0.5235987755982988" start="-0.12842132636174275"/>
     </ScalarVariable>
-    <!-- index 75 -->
+    <!-- index 76 -->
     <ScalarVariable name="turbine[2].generator_torque" valueReference="2003" description="Generator torque on the high-speed shaft (actuation_mode 1)" causality="input" variability="continuous">
       <Real unit="N.m" displayUnit="kN.m" min="0" max="1000000" start="43093.55150917838"/>
     </ScalarVariable>
-    <!-- index 76 -->
+    <!-- index 77 -->
     <ScalarVariable name="turbine[2].yaw" valueReference="2004" description="Nacelle yaw from +x, positive toward +y" causality="input" variability="continuous">
       <Real unit="rad" displayUnit="deg" min="-1.5707963267948966" max="1.5707963267948966" start="0"/>
     </ScalarVariable>
-    <!-- index 77 -->
+    <!-- index 78 -->
     <ScalarVariable name="turbine[2].initial_x" valueReference="2010" description="Initial platform x" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-1000000" max="1000000" start="966"/>
     </ScalarVariable>
-    <!-- index 78 -->
+    <!-- index 79 -->
     <ScalarVariable name="turbine[2].initial_y" valueReference="2011" description="Initial platform y" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-1000000" max="1000000" start="0"/>
     </ScalarVariable>
-    <!-- index 79 -->
+    <!-- index 80 -->
     <ScalarVariable name="turbine[2].neutral_x" valueReference="2012" description="Neutral position x (centre of the anchor pattern)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-1000000" max="1000000" start="882"/>
     </ScalarVariable>
-    <!-- index 80 -->
+    <!-- index 81 -->
     <ScalarVariable name="turbine[2].neutral_y" valueReference="2013" description="Neutral position y" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-1000000" max="1000000" start="0"/>
     </ScalarVariable>
-    <!-- index 81 -->
+    <!-- index 82 -->
     <ScalarVariable name="turbine[2].x" valueReference="2020" description="Platform x (surge, downwind)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 82 -->
+    <!-- index 83 -->
     <ScalarVariable name="turbine[2].y" valueReference="2021" description="Platform y (sway)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 83 -->
+    <!-- index 84 -->
     <ScalarVariable name="turbine[2].vx" valueReference="2022" description="Platform velocity x" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 84 -->
+    <!-- index 85 -->
     <ScalarVariable name="turbine[2].vy" valueReference="2023" description="Platform velocity y" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 85 -->
+    <!-- index 86 -->
     <ScalarVariable name="turbine[2].wind_normal" valueReference="2024" description="Rotor-normal relative wind V_perp = |V_rel| cos(yaw - theta_rel)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 86 -->
+    <!-- index 87 -->
     <ScalarVariable name="turbine[2].wind_speed" valueReference="2025" description="Incident effective wind speed |V_i| (eq 4)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 87 -->
+    <!-- index 88 -->
     <ScalarVariable name="turbine[2].rotor_speed" valueReference="2026" description="Rotor speed (0 in actuation_mode 0, which has no rotor dynamics)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s" displayUnit="rpm"/>
     </ScalarVariable>
-    <!-- index 88 -->
+    <!-- index 89 -->
     <ScalarVariable name="turbine[2].generator_speed" valueReference="2027" description="Generator speed (gearbox 97; 0 in actuation_mode 0)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s" displayUnit="rpm"/>
     </ScalarVariable>
-    <!-- index 89 -->
+    <!-- index 90 -->
     <ScalarVariable name="turbine[2].thrust" valueReference="2028" description="Thrust magnitude (eq 6)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <!-- index 90 -->
+    <!-- index 91 -->
     <ScalarVariable name="turbine[2].power" valueReference="2029" description="Power: eq 10 in actuation_mode 1; aerodynamic, uncapped, in mode 0" causality="output" variability="continuous" initial="calculated">
       <Real unit="W" displayUnit="MW"/>
     </ScalarVariable>
-    <!-- index 91 -->
+    <!-- index 92 -->
     <ScalarVariable name="turbine[2].ct" valueReference="2030" description="Thrust coefficient" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 92 -->
+    <!-- index 93 -->
     <ScalarVariable name="turbine[2].cp" valueReference="2031" description="Power coefficient" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 93 -->
+    <!-- index 94 -->
     <ScalarVariable name="turbine[2].relative_yaw" valueReference="2032" description="Yaw relative to the relative wind" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- index 94 -->
+    <!-- index 95 -->
     <ScalarVariable name="turbine[2].inflow_u" valueReference="2033" description="Incident effective wind, x component" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 95 -->
+    <!-- index 96 -->
     <ScalarVariable name="turbine[2].inflow_v" valueReference="2034" description="Incident effective wind, y component" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 96 -->
+    <!-- index 97 -->
     <ScalarVariable name="turbine[2].tip_speed_ratio" valueReference="2035" description="Tip-speed ratio lambda = w_r R / V_perp (rotor mode)" causality="output" variability="continuous" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
-    <!-- index 97 -->
+    <!-- index 98 -->
     <ScalarVariable name="turbine[2].wind_direction" valueReference="2036" description="Direction of the incident effective wind from the x axis, atan2(V_y, V_x) (a nacelle vane&apos;s reading plus the yaw)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- index 98 -->
+    <!-- index 99 -->
     <ScalarVariable name="turbine[3].axial_induction" valueReference="3001" description="Axial induction factor (actuation_mode 0)" causality="input" variability="continuous">
       <Real min="0" max="0.5" start="0.3"/>
     </ScalarVariable>
-    <!-- index 99 -->
+    <!-- index 100 -->
     <ScalarVariable name="turbine[3].pitch" valueReference="3002" description="Collective blade pitch, + toward feather (actuation_mode 1)" causality="input" variability="continuous">
       <Real unit="rad" displayUnit="deg" min="-0.5235987755982988" max="0.5235987755982988" start="-0.12842132636174275"/>
     </ScalarVariable>
-    <!-- index 100 -->
+    <!-- index 101 -->
     <ScalarVariable name="turbine[3].generator_torque" valueReference="3003" description="Generator torque on the high-speed shaft (actuation_mode 1)" causality="input" variability="continuous">
       <Real unit="N.m" displayUnit="kN.m" min="0" max="1000000" start="43093.55150917838"/>
     </ScalarVariable>
-    <!-- index 101 -->
+    <!-- index 102 -->
     <ScalarVariable name="turbine[3].yaw" valueReference="3004" description="Nacelle yaw from +x, positive toward +y" causality="input" variability="continuous">
       <Real unit="rad" displayUnit="deg" min="-1.5707963267948966" max="1.5707963267948966" start="0"/>
     </ScalarVariable>
-    <!-- index 102 -->
+    <!-- index 103 -->
     <ScalarVariable name="turbine[3].initial_x" valueReference="3010" description="Initial platform x" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-1000000" max="1000000" start="1848"/>
     </ScalarVariable>
-    <!-- index 103 -->
+    <!-- index 104 -->
     <ScalarVariable name="turbine[3].initial_y" valueReference="3011" description="Initial platform y" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-1000000" max="1000000" start="0"/>
     </ScalarVariable>
-    <!-- index 104 -->
+    <!-- index 105 -->
     <ScalarVariable name="turbine[3].neutral_x" valueReference="3012" description="Neutral position x (centre of the anchor pattern)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-1000000" max="1000000" start="1764"/>
     </ScalarVariable>
-    <!-- index 105 -->
+    <!-- index 106 -->
     <ScalarVariable name="turbine[3].neutral_y" valueReference="3013" description="Neutral position y" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-1000000" max="1000000" start="0"/>
     </ScalarVariable>
-    <!-- index 106 -->
+    <!-- index 107 -->
     <ScalarVariable name="turbine[3].x" valueReference="3020" description="Platform x (surge, downwind)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 107 -->
+    <!-- index 108 -->
     <ScalarVariable name="turbine[3].y" valueReference="3021" description="Platform y (sway)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 108 -->
+    <!-- index 109 -->
     <ScalarVariable name="turbine[3].vx" valueReference="3022" description="Platform velocity x" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 109 -->
+    <!-- index 110 -->
     <ScalarVariable name="turbine[3].vy" valueReference="3023" description="Platform velocity y" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 110 -->
+    <!-- index 111 -->
     <ScalarVariable name="turbine[3].wind_normal" valueReference="3024" description="Rotor-normal relative wind V_perp = |V_rel| cos(yaw - theta_rel)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 111 -->
+    <!-- index 112 -->
     <ScalarVariable name="turbine[3].wind_speed" valueReference="3025" description="Incident effective wind speed |V_i| (eq 4)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 112 -->
+    <!-- index 113 -->
     <ScalarVariable name="turbine[3].rotor_speed" valueReference="3026" description="Rotor speed (0 in actuation_mode 0, which has no rotor dynamics)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s" displayUnit="rpm"/>
     </ScalarVariable>
-    <!-- index 113 -->
+    <!-- index 114 -->
     <ScalarVariable name="turbine[3].generator_speed" valueReference="3027" description="Generator speed (gearbox 97; 0 in actuation_mode 0)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s" displayUnit="rpm"/>
     </ScalarVariable>
-    <!-- index 114 -->
+    <!-- index 115 -->
     <ScalarVariable name="turbine[3].thrust" valueReference="3028" description="Thrust magnitude (eq 6)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <!-- index 115 -->
+    <!-- index 116 -->
     <ScalarVariable name="turbine[3].power" valueReference="3029" description="Power: eq 10 in actuation_mode 1; aerodynamic, uncapped, in mode 0" causality="output" variability="continuous" initial="calculated">
       <Real unit="W" displayUnit="MW"/>
     </ScalarVariable>
-    <!-- index 116 -->
+    <!-- index 117 -->
     <ScalarVariable name="turbine[3].ct" valueReference="3030" description="Thrust coefficient" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 117 -->
+    <!-- index 118 -->
     <ScalarVariable name="turbine[3].cp" valueReference="3031" description="Power coefficient" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 118 -->
+    <!-- index 119 -->
     <ScalarVariable name="turbine[3].relative_yaw" valueReference="3032" description="Yaw relative to the relative wind" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- index 119 -->
+    <!-- index 120 -->
     <ScalarVariable name="turbine[3].inflow_u" valueReference="3033" description="Incident effective wind, x component" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 120 -->
+    <!-- index 121 -->
     <ScalarVariable name="turbine[3].inflow_v" valueReference="3034" description="Incident effective wind, y component" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 121 -->
+    <!-- index 122 -->
     <ScalarVariable name="turbine[3].tip_speed_ratio" valueReference="3035" description="Tip-speed ratio lambda = w_r R / V_perp (rotor mode)" causality="output" variability="continuous" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
-    <!-- index 122 -->
+    <!-- index 123 -->
     <ScalarVariable name="turbine[3].wind_direction" valueReference="3036" description="Direction of the incident effective wind from the x axis, atan2(V_y, V_x) (a nacelle vane&apos;s reading plus the yaw)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
@@ -547,7 +551,6 @@
       <Unknown index="8" dependencies=""/>
       <Unknown index="9" dependencies=""/>
       <Unknown index="15" dependencies=""/>
-      <Unknown index="56" dependencies=""/>
       <Unknown index="57" dependencies=""/>
       <Unknown index="58" dependencies=""/>
       <Unknown index="59" dependencies=""/>
@@ -564,7 +567,7 @@
       <Unknown index="70" dependencies=""/>
       <Unknown index="71" dependencies=""/>
       <Unknown index="72" dependencies=""/>
-      <Unknown index="81" dependencies=""/>
+      <Unknown index="73" dependencies=""/>
       <Unknown index="82" dependencies=""/>
       <Unknown index="83" dependencies=""/>
       <Unknown index="84" dependencies=""/>
@@ -581,7 +584,7 @@
       <Unknown index="95" dependencies=""/>
       <Unknown index="96" dependencies=""/>
       <Unknown index="97" dependencies=""/>
-      <Unknown index="106" dependencies=""/>
+      <Unknown index="98" dependencies=""/>
       <Unknown index="107" dependencies=""/>
       <Unknown index="108" dependencies=""/>
       <Unknown index="109" dependencies=""/>
@@ -598,6 +601,7 @@
       <Unknown index="120" dependencies=""/>
       <Unknown index="121" dependencies=""/>
       <Unknown index="122" dependencies=""/>
+      <Unknown index="123" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="1"/>
@@ -606,7 +610,6 @@
       <Unknown index="8"/>
       <Unknown index="9"/>
       <Unknown index="15"/>
-      <Unknown index="56"/>
       <Unknown index="57"/>
       <Unknown index="58"/>
       <Unknown index="59"/>
@@ -623,7 +626,7 @@
       <Unknown index="70"/>
       <Unknown index="71"/>
       <Unknown index="72"/>
-      <Unknown index="81"/>
+      <Unknown index="73"/>
       <Unknown index="82"/>
       <Unknown index="83"/>
       <Unknown index="84"/>
@@ -640,7 +643,7 @@
       <Unknown index="95"/>
       <Unknown index="96"/>
       <Unknown index="97"/>
-      <Unknown index="106"/>
+      <Unknown index="98"/>
       <Unknown index="107"/>
       <Unknown index="108"/>
       <Unknown index="109"/>
@@ -657,6 +660,7 @@
       <Unknown index="120"/>
       <Unknown index="121"/>
       <Unknown index="122"/>
+      <Unknown index="123"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -293,14 +293,15 @@ def farm_controller_checks(fmu, md):
                         speed * (1.0 if i == 1 else 0.85), direction]
             rows.append(tuple(row))
         return np.array(rows, dtype=fields)
-    out = ["reoptimisations", "last_optimisation_time", "estimate.direction"] + [f"turbine[{i}].target_y" for i in range(1, n + 1)]
+    out = ["reoptimisations", "last_optimisation_time", "estimate.direction", "layout_choice"] + [f"turbine[{i}].target_y" for i in range(1, n + 1)]
+    # Below rated (10 m/s), where moving out of the wakes pays.
     def noise(t):
         x = (int(t) * 7919 % 200) / 100.0 - 1.0
-        return 14.0 + 0.6 * x, math.radians(1.5 * x)
+        return 10.0 + 0.6 * x, math.radians(1.5 * x)
     r = fmpy.simulate_fmu(fmu, stop_time=1200.0, step_size=4.0, input=signal(1200, noise), output=out)
     count = int(r["reoptimisations"][-1])
     check("noise below the trigger: no re-optimisation", count == 1, f"{count} optimisation(s) in 1200 s")
-    step = lambda t: (14.0, 0.0) if t < 600.0 else (14.0, math.radians(8.0))
+    step = lambda t: (10.0, 0.0) if t < 600.0 else (10.0, math.radians(8.0))
     r = fmpy.simulate_fmu(fmu, stop_time=1200.0, step_size=4.0, input=signal(1200, step), output=out)
     count = int(r["reoptimisations"][-1])
     t_last = float(r["last_optimisation_time"][-1])
@@ -311,6 +312,14 @@ def farm_controller_checks(fmu, md):
           f"{count} optimisations, the last at {t_last:.0f} s")
     check("the targets move toward +y with the turn", sum(after) > sum(before),
           "target_y " + ", ".join(f"{a:.1f}" for a in before) + " -> " + ", ".join(f"{a:.1f}" for a in after) + " m")
+    # At 14 m/s the turned wakes mostly miss the rotors, all at rated: back to the unyawed layout.
+    step = lambda t: (14.0, 0.0) if t < 600.0 else (14.0, math.radians(8.0))
+    r = fmpy.simulate_fmu(fmu, stop_time=1200.0, step_size=4.0, input=signal(1200, step), output=out)
+    after = [float(r[f"turbine[{i}].target_y"][-1]) for i in range(1, n + 1)]
+    choice = int(r["layout_choice"][-1])
+    check("at rated wind after the turn the targets return to the unyawed layout",
+          choice == 2 and all(abs(a) < 1.0 for a in after),
+          f"layout_choice {choice}, target_y " + ", ".join(f"{a:.1f}" for a in after) + " m")
 
 
 def main():

@@ -1,6 +1,7 @@
 //! The farm controller adapter through its `CoSimModel` contract: the committed
-//! modelDescription, the start-up optimisation at initialisation, a direction step in its
-//! inputs, noise below the trigger, the one-shot mode, and bad parameters. (fmpy drives the
+//! modelDescription, the start-up optimisation after the first 2 min, a direction step in its
+//! inputs, noise below the trigger, the return to the unyawed layout at rated wind, the static
+//! and the one-shot modes, and bad parameters. (fmpy drives the
 //! packaged FMU in `scripts/check_fmu.py --profile farm_controller`.)
 
 use fmi2_export::{CoSimModel, Log};
@@ -49,7 +50,7 @@ fn targets_y(c: &FarmController) -> Vec<f64> {
 }
 
 #[test]
-fn the_start_up_layout_comes_at_the_first_sample() {
+fn the_start_up_layout_comes_once_the_estimate_spans_the_optimise_window() {
     let mut c = instance();
     let mut log = Log::new();
     c.exit_initialization(&mut log).unwrap();
@@ -57,21 +58,31 @@ fn the_start_up_layout_comes_at_the_first_sample() {
     // before its initialisation, so none are trusted then).
     assert_eq!(targets_y(&c), vec![0.0, 0.0, 0.0]);
     assert_eq!(c.get_integer(vr::REOPTIMISATIONS).unwrap(), 0);
+    assert_eq!(c.get_integer(vr::LAYOUT_CHOICE).unwrap(), -1);
     measure(&mut c, 14.0, 0.0);
     c.do_step(0.0, 1.0, &mut log).unwrap();
+    // The first sample dispatches the power targets (scenario 1: rated) and waits for 2 min
+    // of estimates before it optimises.
+    assert_eq!(c.get_integer(vr::REOPTIMISATIONS).unwrap(), 0);
+    let p: f64 = (1..=3u32)
+        .map(|i| c.get_real(i * vr::STRIDE + vr::T_POWER_TARGET).unwrap())
+        .sum();
+    assert_eq!(p, 15e6);
+    run(&mut c, &mut log, 1.0, 120.0, 1.0, |_| (14.0, 0.0));
+    assert_eq!(c.get_integer(vr::REOPTIMISATIONS).unwrap(), 0);
+    run(&mut c, &mut log, 120.0, 121.0, 1.0, |_| (14.0, 0.0));
     assert_eq!(c.get_integer(vr::REOPTIMISATIONS).unwrap(), 1);
+    assert_eq!(c.get_real(vr::LAST_TIME).unwrap(), 120.0);
+    assert_eq!(c.get_integer(vr::LAYOUT_CHOICE).unwrap(), 0);
+    assert!(c.get_real(vr::PREDICTED_GAIN).unwrap() > 0.01);
     let y = targets_y(&c);
     // The paper's scenario-1 pattern: turbines 1 and 3 to one side, turbine 2 to the other.
     assert!(y[0] * y[1] < 0.0 && y[1] * y[2] < 0.0, "{y:?}");
     assert!(y.iter().all(|v| v.abs() > 30.0 && v.abs() < 150.0), "{y:?}");
-    let p: f64 = (1..=3u32)
-        .map(|i| c.get_real(i * vr::STRIDE + vr::T_POWER_TARGET).unwrap())
-        .sum();
-    assert!(p > 5e6 && p <= 15e6, "{p}");
     assert!(
         log.entries()
             .iter()
-            .any(|e| e.message.contains("layout optimised"))
+            .any(|e| e.message.contains("layout optimised") && e.message.contains("Searched"))
     );
 }
 
@@ -94,23 +105,24 @@ fn run(
 
 #[test]
 fn a_direction_step_moves_the_targets_and_noise_below_the_trigger_does_not() {
+    // Below rated (10 m/s), where moving out of the wakes pays.
     let mut c = instance();
     let mut log = Log::new();
     c.exit_initialization(&mut log).unwrap();
-    measure(&mut c, 14.0, 0.0);
-    c.do_step(0.0, 4.0, &mut log).unwrap();
+    run(&mut c, &mut log, 0.0, 124.0, 4.0, |_| (10.0, 0.0));
+    assert_eq!(c.get_integer(vr::REOPTIMISATIONS).unwrap(), 1);
     let first = targets_y(&c);
-    // 20 min of noise: +-1.5 deg and +-0.6 m/s about 14 m/s along x, in 4-s steps.
-    run(&mut c, &mut log, 4.0, 1200.0, 4.0, |t| {
+    // 20 min of noise: +-1.5 deg and +-0.6 m/s about 10 m/s along x, in 4-s steps.
+    run(&mut c, &mut log, 124.0, 1200.0, 4.0, |t| {
         let k = (t as u64 * 7919) % 200;
         let noise = k as f64 / 100.0 - 1.0;
-        (14.0 + 0.6 * noise, (1.5 * noise).to_radians())
+        (10.0 + 0.6 * noise, (1.5 * noise).to_radians())
     });
     assert_eq!(c.get_integer(vr::REOPTIMISATIONS).unwrap(), 1);
     assert_eq!(targets_y(&c), first);
     // A step to +8 deg at t = 1200 s.
     run(&mut c, &mut log, 1200.0, 1800.0, 4.0, |_| {
-        (14.0, 8f64.to_radians())
+        (10.0, 8f64.to_radians())
     });
     assert!(c.get_integer(vr::REOPTIMISATIONS).unwrap() >= 2);
     let t_last = c.get_real(vr::LAST_TIME).unwrap();
@@ -127,15 +139,54 @@ fn a_direction_step_moves_the_targets_and_noise_below_the_trigger_does_not() {
 }
 
 #[test]
+fn at_rated_wind_after_a_turn_the_targets_return_to_the_unyawed_layout() {
+    // 14 m/s: along x the row gains by moving; turned 8 deg the wakes mostly miss the rotors,
+    // all of them at rated, and no yawed layout predicts min_gain (1 %) more.
+    let mut c = instance();
+    let mut log = Log::new();
+    c.exit_initialization(&mut log).unwrap();
+    run(&mut c, &mut log, 0.0, 124.0, 4.0, |_| (14.0, 0.0));
+    assert_eq!(c.get_integer(vr::LAYOUT_CHOICE).unwrap(), 0);
+    assert!(targets_y(&c).iter().all(|y| y.abs() > 30.0));
+    run(&mut c, &mut log, 124.0, 1800.0, 4.0, |t| {
+        (14.0, if t < 600.0 { 0.0 } else { 8f64.to_radians() })
+    });
+    assert!(c.get_integer(vr::REOPTIMISATIONS).unwrap() >= 2);
+    assert_eq!(c.get_integer(vr::LAYOUT_CHOICE).unwrap(), 2);
+    assert_eq!(c.get_real(vr::PREDICTED_GAIN).unwrap(), 0.0);
+    assert!(
+        targets_y(&c).iter().all(|y| y.abs() < 1.0),
+        "{:?}",
+        targets_y(&c)
+    );
+    for i in 1..=3u32 {
+        assert_eq!(c.get_real(i * vr::STRIDE + vr::T_YAW_PLAN).unwrap(), 0.0);
+    }
+    // The static farm (reposition = false) never leaves the unyawed layout.
+    let mut c = instance();
+    c.set_boolean(vr::REPOSITION, false).unwrap();
+    c.exit_initialization(&mut log).unwrap();
+    run(&mut c, &mut log, 0.0, 1800.0, 4.0, |t| {
+        (14.0, if t < 600.0 { 0.0 } else { 8f64.to_radians() })
+    });
+    assert!(c.get_integer(vr::REOPTIMISATIONS).unwrap() >= 2);
+    assert!(
+        targets_y(&c).iter().all(|y| y.abs() < 1.0),
+        "{:?}",
+        targets_y(&c)
+    );
+}
+
+#[test]
 fn the_one_shot_mode_holds_the_start_up_layout() {
     let mut c = instance();
     c.set_boolean(vr::REOPTIMISE, false).unwrap();
     let mut log = Log::new();
     c.exit_initialization(&mut log).unwrap();
-    measure(&mut c, 14.0, 0.0);
-    c.do_step(0.0, 10.0, &mut log).unwrap();
+    run(&mut c, &mut log, 0.0, 130.0, 10.0, |_| (14.0, 0.0));
+    assert_eq!(c.get_integer(vr::REOPTIMISATIONS).unwrap(), 1);
     let first = targets_y(&c);
-    run(&mut c, &mut log, 10.0, 1800.0, 10.0, |t| {
+    run(&mut c, &mut log, 130.0, 1800.0, 10.0, |t| {
         (
             if t < 600.0 { 14.0 } else { 11.0 },
             if t < 600.0 { 0.0 } else { 0.14 },

@@ -125,8 +125,43 @@ pub struct Snapshot {
     pub file: String,
     /// Grid spacing \[m].
     pub spacing: f64,
-    /// Written already.
-    pub done: bool,
+    /// Repeat every this many seconds after `time` (0: once); the file name's `{t}` becomes
+    /// each snapshot's time in whole seconds.
+    pub every: f64,
+    /// Snapshots written so far.
+    pub written: u32,
+}
+
+impl Snapshot {
+    /// Time of the next snapshot \[s], if one is due at all.
+    fn next_time(&self) -> Option<f64> {
+        if self.time < 0.0 || self.file.is_empty() || (self.every <= 0.0 && self.written > 0) {
+            return None;
+        }
+        Some(self.time + f64::from(self.written) * self.every.max(0.0))
+    }
+
+    /// The file of the snapshot at `time`.
+    fn file_at(&self, time: f64) -> String {
+        self.file.replace("{t}", &format!("{}", time.round()))
+    }
+
+    /// A repeated snapshot needs `{t}` in its file name, or each would overwrite the last.
+    fn check(&self) -> Result<(), ModelError> {
+        if self.every > 0.0 && self.every < 1.0 {
+            return Err(ModelError::error(format!(
+                "snapshot.every = {} s: 0 (once) or at least 1 s",
+                self.every
+            )));
+        }
+        if self.every > 0.0 && !self.file.is_empty() && !self.file.contains("{t}") {
+            return Err(ModelError::error(format!(
+                "snapshot.every = {} s needs '{{t}}' in snapshot.file ('{}'), or each snapshot would overwrite the last",
+                self.every, self.file
+            )));
+        }
+        Ok(())
+    }
 }
 
 impl Default for Snapshot {
@@ -135,7 +170,8 @@ impl Default for Snapshot {
             time: -1.0,
             file: String::new(),
             spacing: 10.0,
-            done: false,
+            every: 0.0,
+            written: 0,
         }
     }
 }
@@ -459,6 +495,7 @@ impl CoSimModel for Plant {
     fmi2_export::table_access!();
 
     fn exit_initialization(&mut self, log: &mut Log) -> Result<(), ModelError> {
+        self.snapshot.check()?;
         let (wind, warnings) = self.wind_field()?;
         for w in warnings {
             log.warning(w);
@@ -505,17 +542,22 @@ impl CoSimModel for Plant {
             log.warning(format!("t = {} s: a Cp/Ct lookup left the table range and was clamped (counted in farm.table_clamps)", t + h));
         }
         self.last_clamps = clamps;
-        let snap = &self.snapshot;
-        if !snap.done && snap.time >= 0.0 && t + h >= snap.time - 1e-9 && !snap.file.is_empty() {
-            self.snapshot.done = true;
+        while let Some(due) = self.snapshot.next_time() {
+            if t + h < due - 1e-9 {
+                break;
+            }
+            self.snapshot.written += 1;
             if let Some(m) = self.model.as_ref() {
-                let file = &self.snapshot.file;
-                write_snapshot(m, Path::new(file), self.snapshot.spacing)
+                let file = self.snapshot.file_at(due);
+                write_snapshot(m, Path::new(&file), self.snapshot.spacing)
                     .map_err(|e| ModelError::error(format!("snapshot.file '{file}': {e}")))?;
                 log.info(
                     "logEvents",
                     format!("t = {} s: velocity snapshot written to {file}", t + h),
                 );
+            }
+            if self.snapshot.every <= 0.0 {
+                break;
             }
         }
         Ok(())

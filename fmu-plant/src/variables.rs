@@ -214,7 +214,7 @@ fmi2_export::variables! {
             field(|m| m.params.max_step);
         SNAPSHOT_TIME = 60, "snapshot.time", Real, Parameter, Fixed,
             [unit("s", None), limits(-1.0, 1e7),
-             describe("Write the farm's velocity field to snapshot.file at the first step ending at or after this time (< 0: never)")],
+             describe("Write the farm's velocity field to snapshot.file at the first step ending at or after this time (< 0: never; see snapshot.every)")],
             field(|m| m.snapshot.time);
         SNAPSHOT_FILE = 61, "snapshot.file", String, Parameter, Fixed,
             [describe("CSV file for the velocity snapshot (x, y, u, v); empty: none")],
@@ -222,6 +222,10 @@ fmi2_export::variables! {
         SNAPSHOT_SPACING = 62, "snapshot.spacing", Real, Parameter, Fixed,
             [unit("m", None), limits(1.0, 1000.0), describe("Grid spacing of the velocity snapshot")],
             field(|m| m.snapshot.spacing);
+        SNAPSHOT_EVERY = 63, "snapshot.every", Real, Parameter, Fixed,
+            [unit("s", None), limits(0.0, 1e7),
+             describe("Repeat the snapshot every this many seconds after snapshot.time (0: once); '{t}' in snapshot.file becomes each snapshot's time in whole seconds")],
+            field(|m| m.snapshot.every);
     }
     indexed(stride = 1000, count = |m| m.controls.len(), prefix = "turbine[{}].") {
         T_AXIAL_INDUCTION = 1, "axial_induction", Real, Input, Continuous,

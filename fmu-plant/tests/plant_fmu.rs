@@ -316,3 +316,41 @@ fn a_changing_mean_needs_a_source_with_a_mean_and_a_valid_direction() {
         "{e}"
     );
 }
+
+#[test]
+fn repeated_snapshots_are_written_at_their_times_and_need_a_time_in_the_name() {
+    let table = Plant::variables(None).unwrap();
+    let dir = std::env::temp_dir().join(format!("plant-snapshots-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let pattern = dir.join("field_{t}.csv");
+    let mut p = Plant::instantiate(None, &table).unwrap();
+    p.set_integer(vr::WIND_SOURCE, 0).unwrap();
+    p.set_real(vr::SNAPSHOT_TIME, 20.0).unwrap();
+    p.set_real(vr::SNAPSHOT_EVERY, 30.0).unwrap();
+    p.set_real(vr::SNAPSHOT_SPACING, 50.0).unwrap();
+    p.set_string(vr::SNAPSHOT_FILE, pattern.to_str().unwrap())
+        .unwrap();
+    let mut log = Log::new();
+    p.exit_initialization(&mut log).unwrap();
+    for k in 0..10 {
+        p.do_step(10.0 * k as f64, 10.0, &mut log).unwrap();
+    }
+    let mut written: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    written.sort();
+    let _ = std::fs::remove_dir_all(&dir);
+    assert_eq!(
+        written,
+        ["field_20.csv", "field_50.csv", "field_80.csv"],
+        "snapshots at 20 s and every 30 s up to 100 s"
+    );
+    // Without '{t}' every snapshot would overwrite the last: refused, naming the parameter.
+    let mut p = Plant::instantiate(None, &table).unwrap();
+    p.set_real(vr::SNAPSHOT_TIME, 20.0).unwrap();
+    p.set_real(vr::SNAPSHOT_EVERY, 30.0).unwrap();
+    p.set_string(vr::SNAPSHOT_FILE, "field.csv").unwrap();
+    let e = p.exit_initialization(&mut Log::new()).unwrap_err();
+    assert!(format!("{e:?}").contains("snapshot.every"), "{e:?}");
+}

@@ -1,10 +1,12 @@
-//! The plant FMU of any farm layout, made without cargo or the source tree: a packaged plant FMU
-//! (the template, any layout) is copied entry by entry, with `resources/farm.toml` replaced by the
-//! layout and `modelDescription.xml` by the one generated for it from the plant's variable table
-//! ([`fmu_plant::variables`], the same table the binary serves: one source of truth). The binary
-//! reads its layout from `resources/farm.toml` at instantiation, so no rebuild is needed.
+//! The plant FMU, or the farm controller FMU, of any farm layout, made without cargo or the
+//! source tree: a packaged FMU (the template, any layout) is copied entry by entry, with
+//! `resources/farm.toml` replaced by the layout and `modelDescription.xml` by the one generated
+//! for it from the FMU's variable table ([`fmu_plant::variables`],
+//! [`farm_controller_fmi::variables`]: the same tables the binaries serve, one source of truth).
+//! The binaries read their layout from `resources/farm.toml` at instantiation, so no rebuild is
+//! needed.
 //!
-//! The template must come from the same plant as this orchestrator: its own modelDescription must
+//! The template must come from the same FMU as this orchestrator: its own modelDescription must
 //! be the one the table generates for its own layout, else the variable table of its binary may
 //! differ from the one written in, and it is refused.
 
@@ -40,12 +42,58 @@ pub enum FarmFmuError {
 /// Rotor diameter of the plant's turbines \[m]: the closest two neutral positions may be.
 pub const MIN_SPACING: f64 = 126.0;
 
+/// The FMUs whose interface follows the layout.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LayoutFmu {
+    /// The farm plant (`plant.so`).
+    Plant,
+    /// The wind farm controller in the loop (`farm_controller.so`).
+    FarmController,
+}
+
+impl LayoutFmu {
+    fn binary(self) -> &'static str {
+        match self {
+            LayoutFmu::Plant => "binaries/linux64/plant.so",
+            LayoutFmu::FarmController => "binaries/linux64/farm_controller.so",
+        }
+    }
+
+    fn table(self, layout: &Layout) -> fmi2::VarTable {
+        match self {
+            LayoutFmu::Plant => fmu_plant::variables::variables(layout),
+            LayoutFmu::FarmController => farm_controller_fmi::variables::variables(layout),
+        }
+    }
+
+    fn package_command(self) -> &'static str {
+        match self {
+            LayoutFmu::Plant => "cargo xtask package plant",
+            LayoutFmu::FarmController => "cargo xtask package farm_controller",
+        }
+    }
+}
+
 /// Writes to `out` the plant FMU of `layout`, made from the packaged plant FMU `template`.
 ///
 /// # Errors
 /// An unreadable or foreign template, a layout with turbines closer than one rotor diameter, an
 /// unwritable `out` (a partly written file is removed).
 pub fn plant_fmu_for(template: &Path, layout: &Layout, out: &Path) -> Result<(), FarmFmuError> {
+    fmu_for(LayoutFmu::Plant, template, layout, out)
+}
+
+/// Writes to `out` the FMU `kind` of `layout`, made from the packaged FMU `template` of that
+/// kind.
+///
+/// # Errors
+/// As [`plant_fmu_for`]; a template of another kind is refused.
+pub fn fmu_for(
+    kind: LayoutFmu,
+    template: &Path,
+    layout: &Layout,
+    out: &Path,
+) -> Result<(), FarmFmuError> {
     layout
         .validate(MIN_SPACING)
         .map_err(|e| FarmFmuError::Layout(e.to_string()))?;
@@ -82,25 +130,26 @@ pub fn plant_fmu_for(template: &Path, layout: &Layout, out: &Path) -> Result<(),
             .map(|(_, d, _)| d)
     };
     let xml = entry("modelDescription.xml").ok_or_else(|| bad("no modelDescription.xml".into()))?;
-    if entry("binaries/linux64/plant.so").is_none() {
-        return Err(bad(
-            "no binaries/linux64/plant.so: not a plant FMU of this toolkit".into(),
-        ));
+    if entry(kind.binary()).is_none() {
+        return Err(bad(format!(
+            "no {}: not a {kind:?} FMU of this toolkit",
+            kind.binary()
+        )));
     }
     let own_layout = match entry("resources/farm.toml") {
         Some(t) => Layout::from_toml(&String::from_utf8_lossy(t))
             .map_err(|e| bad(format!("resources/farm.toml: {e}")))?,
         None => Layout::paper_1x3(),
     };
-    let own_xml = fmi2::write_model_description(&fmu_plant::variables::variables(&own_layout));
+    let own_xml = fmi2::write_model_description(&kind.table(&own_layout));
     if xml.as_slice() != own_xml.as_bytes() {
-        return Err(bad(
-            "its modelDescription.xml is not the one this orchestrator's plant table gives for its layout: \
-             the template comes from another version of the plant (package it again: cargo xtask package plant)"
-                .into(),
-        ));
+        return Err(bad(format!(
+            "its modelDescription.xml is not the one this orchestrator's {kind:?} table gives for its layout: \
+             the template comes from another version (package it again: {})",
+            kind.package_command()
+        )));
     }
-    let table = fmu_plant::variables::variables(&layout);
+    let table = kind.table(&layout);
     let new_xml = fmi2::write_model_description(&table);
     let mut replaced = false;
     for (name, data, _) in &mut entries {

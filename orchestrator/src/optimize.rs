@@ -441,7 +441,6 @@ pub fn search_from(
     starts: &[Vec<f64>],
 ) -> Result<Setpoints, OptimizeError> {
     let objective_kind = objective_of(objective, demand)?;
-    let power = PowerModel::default();
     let n = episode.layout.len();
     let tie = layout_control::identical_rows(&episode.layout, episode.direction);
     let (tie_map, variables) = tie.clone().unwrap_or_else(|| ((0..n).collect(), n));
@@ -541,12 +540,8 @@ pub fn search_from(
             });
         }
     }
-    let power_target = match objective_kind {
-        // Scenario 1 asks for rated power: the turbine controller limits the demand to what its
-        // rotor can give, online (docs/farm-controller.md §3.3).
-        Objective::MaxWind | Objective::MaxPower { .. } => vec![power.rated; n],
-        Objective::PowerTracking { .. } => objective_kind.dispatch(&r.best),
-    };
+    // Scenario 1 asks for rated power; scenario 2 splits the demand by capacity.
+    let power_target = objective_kind.dispatch(&r.best);
     Ok(Setpoints {
         objective: objective.to_string(),
         method: episode.method.name().to_string(),

@@ -113,17 +113,15 @@ impl Objective {
         }
     }
 
-    /// Power targets per turbine \[W] for an episode's operating point: scenario 1 the capacity
-    /// of each turbine, scenario 2 the demand in proportion to the capacities.
+    /// Power targets per turbine \[W] for an episode's operating point. Scenario 1 asks every
+    /// turbine for rated power: its controller limits the demand to what its rotor can give,
+    /// online, so a model that underrates a waked rotor's wind does not cap its power
+    /// (docs/farm-controller.md §3.3). Scenario 2 splits the demand in proportion to the
+    /// capacities.
     pub fn dispatch(&self, r: &EpisodeResult) -> Vec<f64> {
         match self {
-            Objective::MaxWind => {
-                let p = PowerModel::default();
-                r.wind_normal.iter().map(|v| p.available(*v)).collect()
-            }
-            Objective::MaxPower { power } => {
-                r.wind_normal.iter().map(|v| power.available(*v)).collect()
-            }
+            Objective::MaxWind => vec![PowerModel::default().rated; r.wind_normal.len()],
+            Objective::MaxPower { power } => vec![power.rated; r.wind_normal.len()],
             Objective::PowerTracking { demand, power } => {
                 let cap: Vec<f64> = r.wind_normal.iter().map(|v| power.available(*v)).collect();
                 let total: f64 = cap.iter().sum();
@@ -133,6 +131,28 @@ impl Objective {
                     vec![demand / cap.len().max(1) as f64; cap.len()]
                 }
             }
+        }
+    }
+
+    /// Farm power the turbine controllers can deliver at an episode's operating point \[W]:
+    /// `sum_i A_i` with the objective's rotor constants (the defaults for [`Objective::MaxWind`]).
+    /// It is what the farm controller weighs a yawed layout against the unyawed one with.
+    pub fn deliverable(&self, r: &EpisodeResult) -> f64 {
+        let power = match self {
+            Objective::MaxWind => PowerModel::default(),
+            Objective::PowerTracking { power, .. } | Objective::MaxPower { power } => *power,
+        };
+        r.wind_normal.iter().map(|v| power.available(*v)).sum()
+    }
+
+    /// Scenario 2: the episode's capacity meets the demand with its headroom (scenario 1:
+    /// always true).
+    pub fn meets_demand(&self, r: &EpisodeResult) -> bool {
+        match self {
+            Objective::PowerTracking { demand, power } => {
+                self.supplied(r) >= demand * (1.0 + power.headroom)
+            }
+            _ => true,
         }
     }
 

@@ -9,11 +9,22 @@
 //!   of the last optimisation by more than `direction_trigger` (2 deg) or `speed_trigger`
 //!   (1 m/s), and the last optimisation is at least `min_interval` (5 min) old. The layout is
 //!   then optimised for the mean of the last `optimise_window` (2 min), the wind now. The
-//!   first optimisation comes at the first sample, on that sample's estimate.
+//!   first optimisation comes once the estimates span `optimise_window`, on their mean: one
+//!   sample's nacelle directions scatter by degrees in turbulence. Until then the layout is
+//!   the unyawed one, with the power targets dispatched for the first sample's estimate.
 //! * Re-optimisation: the pattern search of [`crate::search`] over the yaws. It uses the
 //!   estimated wind, by default with the steady method, and starts warm from the current yaws.
 //!   The new targets are the equilibrium positions of the best yaws. The power targets are
 //!   the objective's dispatch.
+//! * The least move wins ties ([`LayoutChoice`]). Each layout is scored by the power the
+//!   turbine controllers could deliver with it ([`Objective::deliverable`]), expected over the
+//!   spread of the measured free-stream speed (three-point quadrature). A yawed layout must
+//!   beat the unyawed one by `min_gain` (1 %), the size of the steady model's error in the
+//!   closed loop, and a new layout must beat the one held now by as much. So the farm returns
+//!   to the unyawed layout where the turned wakes miss the rotors, and keeps its layout when
+//!   another predicts no more than the model's error. In scenario 2 the unyawed layout is
+//!   taken if it meets the demand with its headroom, else the held one if it does, else the
+//!   search's.
 //! * Transition: each platform travels about a straight line from its current target to its
 //!   new one, at its own pace. Two platforms whose paths, or a path and a standing platform,
 //!   come closer than `min_spacing` do not move together: the moves are put in stages, and a
@@ -61,6 +72,14 @@ pub struct RealtimeSettings {
     pub arrival_tolerance: f64,
     /// Re-optimise at all (false: one optimisation at the start, the one-shot layout).
     pub reoptimise: bool,
+    /// Move the platforms at all (false: the static farm; every optimisation keeps the
+    /// unyawed layout and only dispatches the power targets for the wind).
+    pub reposition: bool,
+    /// Least predicted gain of a yawed layout over the unyawed one, as a share of the
+    /// unyawed farm's power (0.01): below it the unyawed layout is kept, because the steady
+    /// model's error in the closed loop is of that size (scenario 1). In scenario 2 the
+    /// unyawed layout is kept whenever it meets the demand with its headroom.
+    pub min_gain: f64,
 }
 
 impl Default for RealtimeSettings {
@@ -75,6 +94,8 @@ impl Default for RealtimeSettings {
             min_spacing: 2.0 * plant_model::RotorParams::default().diameter,
             arrival_tolerance: 10.0,
             reoptimise: true,
+            reposition: true,
+            min_gain: 0.01,
         }
     }
 }
@@ -102,7 +123,33 @@ impl RealtimeSettings {
         chk("free_share", self.free_share, 0.5, 1.0)?;
         chk("min_spacing", self.min_spacing, 0.0, 1e4)?;
         chk("arrival_tolerance", self.arrival_tolerance, 0.01, 1e3)?;
+        chk("min_gain", self.min_gain, 0.0, 1.0)?;
         Ok(())
+    }
+}
+
+/// The layout an optimisation chose (see the module docs for the rule).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LayoutChoice {
+    /// The pattern search's layout: it predicts `min_gain` more than the others.
+    Searched,
+    /// The layout held now (its targets kept): the search's does not predict `min_gain` more,
+    /// and the held one predicts `min_gain` more than the unyawed one (scenario 2: it still
+    /// meets the demand, the unyawed one does not).
+    Held,
+    /// Every yaw zero: no yawed layout predicts `min_gain` more (scenario 2: the unyawed
+    /// layout meets the demand), or the farm does not reposition.
+    Unyawed,
+}
+
+impl LayoutChoice {
+    /// Code of the farm controller FMU's `layout_choice` output.
+    pub fn code(self) -> i32 {
+        match self {
+            LayoutChoice::Searched => 0,
+            LayoutChoice::Held => 1,
+            LayoutChoice::Unyawed => 2,
+        }
     }
 }
 
@@ -128,7 +175,13 @@ pub struct Reoptimisation {
     /// The objective's value of the new layout (for scenario 1 the sum of rotor-normal winds
     /// \[m/s] or the power \[MW], positive; for scenario 2 its cost).
     pub cost: f64,
-    /// Transition stages (1: every platform moves at once; 0: the layout was refused).
+    /// Predicted power of the chosen layout over the unyawed one, as a share of the unyawed
+    /// farm's: [`Objective::deliverable`] expected over the measured speed spread.
+    pub predicted_gain: f64,
+    /// Which layout the optimisation chose.
+    pub choice: LayoutChoice,
+    /// Transition stages (1: every platform moves at once; 0: no move, the layout held or
+    /// refused).
     pub stages: usize,
     /// Why the layout was refused, if it was.
     pub refused: Option<String>,
@@ -154,6 +207,8 @@ pub struct RealtimeFarmController {
     goal: Vec<[f64; 2]>,
     moving: Vec<usize>,
     history: Vec<Reoptimisation>,
+    /// Time of the first sample.
+    first_time: Option<f64>,
 }
 
 impl RealtimeFarmController {
@@ -189,6 +244,7 @@ impl RealtimeFarmController {
             pending: VecDeque::new(),
             moving: Vec::new(),
             history: Vec::new(),
+            first_time: None,
         })
     }
 
@@ -281,8 +337,14 @@ impl RealtimeFarmController {
         let Some((mean_speed, mean_direction)) = self.estimate(self.settings.window) else {
             return Ok(None);
         };
+        let first_time = *self.first_time.get_or_insert(t);
+        if t == first_time {
+            self.provisional_dispatch(speed, direction)?;
+        }
         let due = match self.basis {
-            None => Some((speed, direction)),
+            None => (t - first_time >= self.settings.optimise_window)
+                .then(|| self.estimate(self.settings.optimise_window))
+                .flatten(),
             Some((s0, d0)) => {
                 let moved = (mean_direction - d0).abs() > self.settings.direction_trigger
                     || (mean_speed - s0).abs() > self.settings.speed_trigger;
@@ -309,43 +371,158 @@ impl RealtimeFarmController {
         let mut episode = self.episode.clone();
         episode.wind = speed.clamp(3.0, 40.0);
         episode.direction = direction.clamp(-0.5, 0.5);
-        let bound = self.search.bound;
-        let start: Vec<f64> = self.yaw.iter().map(|g| g.clamp(-bound, bound)).collect();
-        let result = self.search.run(&episode, &self.objective, &start)?;
+        let n = self.yaw.len();
+        let unyawed = episode.run(&vec![0.0; n])?;
+        let (searched, episodes, budget_hit) = if self.settings.reposition {
+            let bound = self.search.bound;
+            let start: Vec<f64> = self.yaw.iter().map(|g| g.clamp(-bound, bound)).collect();
+            let r = self.search.run(&episode, &self.objective, &start)?;
+            (r.best, r.episodes, r.budget_hit)
+        } else {
+            (unyawed.clone(), 1, false)
+        };
+        // The layout held now, in the new wind (none while unyawed).
+        let held = if self.yaw.iter().any(|g| *g != 0.0) {
+            Some(episode.run(&self.yaw)?)
+        } else {
+            None
+        };
+        let spread = self.speed_spread();
+        let expected =
+            |r: &crate::EpisodeResult| self.expected_deliverable(&episode, &r.yaw, spread);
+        let base = expected(&unyawed)?;
+        let choice = if !self.settings.reposition {
+            LayoutChoice::Unyawed
+        } else if let Objective::PowerTracking { .. } = self.objective {
+            if self.objective.meets_demand(&unyawed) {
+                LayoutChoice::Unyawed
+            } else if held
+                .as_ref()
+                .is_some_and(|h| self.objective.meets_demand(h))
+            {
+                LayoutChoice::Held
+            } else {
+                LayoutChoice::Searched
+            }
+        } else {
+            let margin = 1.0 + self.settings.min_gain;
+            let e_searched = expected(&searched)?;
+            let e_held = held.as_ref().map(&expected).transpose()?;
+            match e_held {
+                Some(e_held) if e_held >= margin * base && e_searched < margin * e_held => {
+                    LayoutChoice::Held
+                }
+                _ if e_searched >= margin * base => LayoutChoice::Searched,
+                _ => LayoutChoice::Unyawed,
+            }
+        };
+        let best = match choice {
+            LayoutChoice::Searched => searched,
+            LayoutChoice::Held => held.expect("a held layout is yawed"),
+            LayoutChoice::Unyawed => unyawed,
+        };
+        let predicted_gain = if base > 0.0 {
+            expected(&best)? / base - 1.0
+        } else {
+            0.0
+        };
+        let cost = self.objective.cost(&best);
         self.basis = Some((speed, direction));
         self.last_time = t;
-        let targets = result.best.position.clone();
-        let power_targets = self.objective.dispatch(&result.best);
-        let plan = plan_transition(&self.goal, &targets, self.settings.min_spacing);
-        let (stages, refused) = match plan {
-            Ok(stages) => {
-                let count = stages.len();
-                self.yaw = result.best.yaw.clone();
-                self.power_targets = power_targets.clone();
-                self.goal = targets.clone();
-                self.pending = stages.into();
-                self.moving.clear();
-                self.start_next_stage();
-                (count, None)
+        let power_targets = self.objective.dispatch(&best);
+        let (targets, stages, refused) = if choice == LayoutChoice::Held {
+            // The targets stay (an unfinished transition goes on); the power targets follow
+            // the wind.
+            self.power_targets = power_targets.clone();
+            (self.goal.clone(), 0, None)
+        } else {
+            let targets = best.position.clone();
+            match plan_transition(&self.goal, &targets, self.settings.min_spacing) {
+                Ok(stages) => {
+                    let count = stages.len();
+                    self.yaw = best.yaw.clone();
+                    self.power_targets = power_targets.clone();
+                    self.goal = targets.clone();
+                    self.pending = stages.into();
+                    self.moving.clear();
+                    self.start_next_stage();
+                    (targets, count, None)
+                }
+                Err(why) => (targets, 0, Some(why)),
             }
-            Err(why) => (0, Some(why)),
         };
         Ok(Reoptimisation {
             time: t,
             speed,
             direction,
-            yaw: result.best.yaw,
+            yaw: best.yaw,
             targets,
             power_targets,
-            episodes: result.episodes,
-            budget_hit: result.budget_hit,
+            episodes,
+            budget_hit,
             cost: match self.objective {
-                Objective::PowerTracking { .. } => result.cost,
-                _ => -result.cost,
+                Objective::PowerTracking { .. } => cost,
+                _ => -cost,
             },
+            predicted_gain,
+            choice,
             stages,
             refused,
         })
+    }
+
+    /// Standard deviation of the free-stream speed estimates over the trigger window [m/s]:
+    /// the turbulence and the gusts a layout must hold through.
+    fn speed_spread(&self) -> f64 {
+        let n = self.window.len() as f64;
+        if n < 2.0 {
+            return 0.0;
+        }
+        let mean = self.window.iter().map(|w| w.1).sum::<f64>() / n;
+        (self
+            .window
+            .iter()
+            .map(|w| (w.1 - mean).powi(2))
+            .sum::<f64>()
+            / (n - 1.0))
+            .sqrt()
+    }
+
+    /// The power the turbine controllers could deliver with `yaw` [W], expected over free-stream
+    /// speeds spread by `spread` about the estimate: three-point Gauss-Hermite quadrature
+    /// (`V +- sqrt(3) sigma`, weights 1/6, 2/3, 1/6). Near rated the capped power is not a
+    /// smooth function of the mean wind: a waked rotor just above rated at the mean spends
+    /// the lulls below it.
+    fn expected_deliverable(
+        &self,
+        episode: &Episode,
+        yaw: &[f64],
+        spread: f64,
+    ) -> Result<f64, LayoutError> {
+        if spread <= 0.0 {
+            return Ok(self.objective.deliverable(&episode.run(yaw)?));
+        }
+        let mut total = 0.0;
+        for (offset, weight) in [
+            (-3f64.sqrt(), 1.0 / 6.0),
+            (0.0, 2.0 / 3.0),
+            (3f64.sqrt(), 1.0 / 6.0),
+        ] {
+            let mut e = episode.clone();
+            e.wind = (episode.wind + offset * spread).clamp(3.0, 40.0);
+            total += weight * self.objective.deliverable(&e.run(yaw)?);
+        }
+        Ok(total)
+    }
+
+    /// Power targets of the unyawed layout for a first estimate, until the first optimisation.
+    fn provisional_dispatch(&mut self, speed: f64, direction: f64) -> Result<(), LayoutError> {
+        let mut episode = self.episode.clone();
+        episode.wind = speed.clamp(3.0, 40.0);
+        episode.direction = direction.clamp(-0.5, 0.5);
+        let unyawed = episode.run(&vec![0.0; self.yaw.len()])?;
+        self.power_targets = self.objective.dispatch(&unyawed);
+        Ok(())
     }
 
     fn start_next_stage(&mut self) {
@@ -616,36 +793,59 @@ mod tests {
 
     #[test]
     fn a_direction_step_moves_the_targets_and_noise_does_not() {
+        // Below rated (10 m/s), where moving out of the wakes pays.
+        let v = 10.0;
         let mut c = controller(true);
-        let mut t = 0.0;
-        // Start-up: the first sample optimises for 14 m/s along x.
-        let r0 = c.step(t, &row(14.0, 0.0, c.targets())).unwrap().unwrap();
+        // Start-up: the power targets are dispatched at the first sample, and the layout is
+        // optimised once the estimates span the 2-min window, on their mean.
+        assert!(c.step(0.0, &row(v, 0.0, c.targets())).unwrap().is_none());
+        assert!(
+            c.power_targets().iter().all(|p| *p > 1e6),
+            "{:?}",
+            c.power_targets()
+        );
+        let mut r0 = None;
+        for k in 1..=120 {
+            let noise: f64 = if k % 2 == 0 { 1.0 } else { -1.0 };
+            let m = row(v, noise.to_radians(), c.targets());
+            r0 = c.step(k as f64, &m).unwrap();
+            assert_eq!(r0.is_some(), k == 120, "t = {k} s");
+        }
+        let r0 = r0.unwrap();
         assert_eq!(r0.stages, 1);
+        assert_eq!(
+            r0.choice,
+            LayoutChoice::Searched,
+            "predicted gain {}",
+            r0.predicted_gain
+        );
+        assert!(
+            r0.direction.abs() < 0.02f64.to_radians(),
+            "{}",
+            r0.direction
+        );
         let first = c.targets().to_vec();
+        let mut t;
         // 20 minutes of noise below the trigger (+-1 deg, +-0.5 m/s): no re-optimisation.
-        for k in 1..=1200 {
+        for k in 121..=1320 {
             t = k as f64;
             let noise = ((k * 7919) % 200) as f64 / 100.0 - 1.0;
-            let m = row(14.0 + 0.5 * noise, noise.to_radians(), c.targets());
+            let m = row(v + 0.5 * noise, noise.to_radians(), c.targets());
             assert!(c.step(t, &m).unwrap().is_none(), "t = {t}");
         }
         assert_eq!(c.targets(), &first[..]);
         // The wind turns to 8 deg: once the 10-min mean has moved by 2 deg, the layout is
         // re-optimised for the window's mean.
         let mut fired = None;
-        for k in 1201..=2400 {
+        for k in 1321..=2520 {
             t = k as f64;
-            if let Some(r) = c
-                .step(t, &row(14.0, 8f64.to_radians(), c.targets()))
-                .unwrap()
-            {
+            if let Some(r) = c.step(t, &row(v, 8f64.to_radians(), c.targets())).unwrap() {
                 fired = Some(r);
                 break;
             }
         }
         let r = fired.expect("a re-optimisation after the turn");
-        assert!(r.time > 1200.0 && r.time < 1400.0, "{}", r.time);
-        assert!(r.direction > 2f64.to_radians(), "{}", r.direction);
+        assert!(r.time > 1320.0 && r.time < 1520.0, "{}", r.time);
         // It optimised for the wind of the last 2 minutes, 8 deg, not the lagging 10-min mean.
         assert!(
             (r.direction - 8f64.to_radians()).abs() < 1e-12,
@@ -661,6 +861,7 @@ mod tests {
         // objective the controller optimises).
         let mut turned = c.episode.clone();
         turned.direction = 8f64.to_radians();
+        turned.wind = v;
         let cost = |yaw: &[f64]| Objective::MaxWind.cost(&turned.run(yaw).unwrap());
         let (old, new) = (cost(&r0.yaw), cost(&r.yaw));
         assert!(
@@ -673,18 +874,142 @@ mod tests {
         for k in 1..300 {
             let tk = r.time + k as f64;
             assert!(
-                c.step(tk, &row(14.0, 8f64.to_radians(), c.targets()))
+                c.step(tk, &row(v, 8f64.to_radians(), c.targets()))
                     .unwrap()
                     .is_none()
             );
         }
     }
 
+    /// Runs `c` for `seconds` of a steady wind after `t0`; returns the optimisations made.
+    fn hold(
+        c: &mut RealtimeFarmController,
+        t0: f64,
+        seconds: usize,
+        speed: f64,
+        direction: f64,
+    ) -> Vec<Reoptimisation> {
+        (0..seconds)
+            .filter_map(|k| {
+                let m = row(speed, direction, c.targets());
+                c.step(t0 + k as f64, &m).unwrap()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_unyawed_layout_is_kept_where_the_predicted_gain_is_below_the_margin() {
+        // At 14 m/s from 8 deg the turned wakes mostly miss the rotors and every rotor is
+        // above rated: no layout predicts 1 % more power, so the targets return to the
+        // unyawed equilibrium.
+        let mut c = controller(true);
+        let r = hold(&mut c, 0.0, 121, 10.0, 0.0);
+        assert!(r[0].choice == LayoutChoice::Searched && r[0].yaw.iter().any(|g| g.abs() > 0.05));
+        let r = hold(&mut c, 121.0, 1500, 14.0, 8f64.to_radians());
+        let last = r.last().expect("re-optimised after the turn");
+        assert_eq!(
+            last.choice,
+            LayoutChoice::Unyawed,
+            "predicted gain {}",
+            last.predicted_gain
+        );
+        assert!(last.predicted_gain < 0.01);
+        assert!(c.yaw().iter().all(|g| *g == 0.0));
+        let unyawed = {
+            let mut e = c.episode.clone();
+            e.wind = last.speed;
+            e.direction = last.direction;
+            e.run(&[0.0; 3]).unwrap().position
+        };
+        assert_eq!(c.targets(), &unyawed[..]);
+        // With no margin the search's layout is taken even for a gain below 1 %.
+        let mut eager = controller(true);
+        eager.settings.min_gain = 0.0;
+        let r = hold(&mut eager, 0.0, 121, 14.0, 8f64.to_radians());
+        assert!(
+            r[0].choice == LayoutChoice::Searched || r[0].predicted_gain <= 0.0,
+            "{:?}",
+            r[0]
+        );
+    }
+
+    #[test]
+    fn demand_met_unyawed_keeps_the_unyawed_layout_and_the_static_farm_never_yaws() {
+        let mut episode = Episode::paper(Layout::paper_1x3(), FarmParams::default());
+        episode.method = Method::Steady;
+        let search = PatternSearch {
+            threads: 1,
+            ..PatternSearch::default()
+        };
+        let power = crate::objective::PowerModel::default();
+        let tracking = |demand: f64, reposition: bool| {
+            let settings = RealtimeSettings {
+                reposition,
+                ..RealtimeSettings::default()
+            };
+            let objective = Objective::PowerTracking { demand, power };
+            RealtimeFarmController::new(episode.clone(), search.clone(), objective, settings)
+                .unwrap()
+        };
+        // 6 MW from a 1x3 row in 14 m/s: met unyawed.
+        let mut c = tracking(6e6, true);
+        let r = hold(&mut c, 0.0, 121, 14.0, 0.0);
+        assert!(r[0].choice == LayoutChoice::Unyawed && c.yaw().iter().all(|g| *g == 0.0));
+        let sum: f64 = c.power_targets().iter().sum();
+        assert!((sum - 6e6).abs() < 1.0, "{sum}");
+        // 13 MW at 11 m/s needs the platforms out of the wakes ...
+        let mut c = tracking(13e6, true);
+        let r = hold(&mut c, 0.0, 121, 11.0, 0.0);
+        assert_eq!(r[0].choice, LayoutChoice::Searched, "{:?}", r[0]);
+        // ... which the static farm does not do: it stays unyawed at every optimisation.
+        let mut c = tracking(13e6, false);
+        let mut r = hold(&mut c, 0.0, 121, 11.0, 0.0);
+        r.extend(hold(&mut c, 121.0, 1500, 10.0, 8f64.to_radians()));
+        assert!(
+            r.len() >= 2
+                && r.iter()
+                    .all(|x| x.choice == LayoutChoice::Unyawed && x.episodes == 1)
+        );
+        assert!(c.yaw().iter().all(|g| *g == 0.0));
+    }
+
+    #[test]
+    fn a_layout_that_predicts_no_more_than_the_margin_over_the_held_one_is_not_taken() {
+        // Optimised at 10 m/s, then the wind slows to 8.5 m/s: the held layout still beats
+        // the unyawed one, and a new search's layout must beat the held one by min_gain.
+        let run = |min_gain: f64| {
+            let mut c = controller(true);
+            c.settings.min_gain = min_gain;
+            let first = hold(&mut c, 0.0, 121, 10.0, 0.0);
+            let before = c.targets().to_vec();
+            let r = hold(&mut c, 121.0, 1500, 8.5, 0.0);
+            (
+                c,
+                first,
+                before,
+                r.last().cloned().expect("re-optimised after the slow-down"),
+            )
+        };
+        let (c, first, before, last) = run(0.01);
+        assert_eq!(last.choice, LayoutChoice::Held, "{last:?}");
+        // The held targets stay put, no transition; the layout is the first optimisation's.
+        assert_eq!(c.targets(), &before[..]);
+        assert_eq!(last.stages, 0);
+        assert_eq!(c.yaw(), &first[0].yaw[..]);
+        // It still predicts more than min_gain over the unyawed layout at 8.5 m/s.
+        assert!(last.predicted_gain > 0.01, "{}", last.predicted_gain);
+        // With a 50 % margin no yawed layout is ever taken.
+        let (c, first, _, last) = run(0.5);
+        assert_eq!(first[0].choice, LayoutChoice::Unyawed);
+        assert_eq!(last.choice, LayoutChoice::Unyawed);
+        assert!(c.yaw().iter().all(|g| *g == 0.0));
+    }
+
     #[test]
     fn the_one_shot_controller_optimises_once() {
         let mut c = controller(false);
-        assert!(c.step(0.0, &row(14.0, 0.0, c.targets())).unwrap().is_some());
-        for k in 1..1500 {
+        assert_eq!(hold(&mut c, 0.0, 121, 10.0, 0.0).len(), 1);
+        for k in 121..1500 {
             let m = row(12.0, 8f64.to_radians(), c.targets());
             assert!(c.step(k as f64, &m).unwrap().is_none());
         }

@@ -48,6 +48,12 @@ fmi2_export::variables! {
         OBJECTIVE_VALUE = 8, "objective_value", Real, Output, Discrete,
             [describe("The last optimisation's objective: sum of rotor-normal winds [m/s], power [MW], or the demand's cost")],
             get(|m| m.last.as_ref().map_or(0.0, |r| r.cost));
+        PREDICTED_GAIN = 9, "predicted_gain", Real, Output, Discrete,
+            [unit("1", None), describe("The last optimisation's predicted power of the chosen layout over the unyawed one, as a share of the unyawed farm's (expected over the measured speed spread)")],
+            get(|m| m.last.as_ref().map_or(0.0, |r| r.predicted_gain));
+        LAYOUT_CHOICE = 28, "layout_choice", Integer, Output, Discrete,
+            [describe("The last optimisation's layout: 0 the search's, 1 the one held (no other predicts min_gain more), 2 unyawed (no yawed layout predicts min_gain more, the demand met unyawed, or reposition = false); -1 before the first")],
+            get(|m| m.last.as_ref().map_or(-1, |r| r.choice.code()));
         OBJECTIVE = 10, "objective", Integer, Parameter, Fixed,
             [limits(0.0, 2.0),
              describe("0: maximise the sum of rotor-normal winds (the paper's scenario 1); 1: maximise the power the turbine controllers can deliver; 2: meet demand with the least yaw (scenario 2)")],
@@ -65,6 +71,13 @@ fmi2_export::variables! {
         REOPTIMISE = 13, "reoptimise", Boolean, Parameter, Fixed,
             [describe("Re-optimise when the trigger fires (false: the start-up optimisation only, the one-shot layout)")],
             field(|m| m.settings.reoptimise);
+        REPOSITION = 29, "reposition", Boolean, Parameter, Fixed,
+            [describe("Move the platforms (false: the static farm, unyawed, with the power targets dispatched for the estimated wind)")],
+            field(|m| m.settings.reposition);
+        MIN_GAIN = 30, "min_gain", Real, Parameter, Fixed,
+            [unit("1", None), limits(0.0, 1.0),
+             describe("Least predicted gain of a yawed layout over the unyawed one, as a share of the farm's power: below it the unyawed layout is kept (the steady model's error in the closed loop)")],
+            field(|m| m.settings.min_gain);
         WINDOW = 14, "trigger.window", Real, Parameter, Fixed,
             [unit("s", None), limits(1.0, 86_400.0), describe("Averaging window of the estimate the trigger compares (the 10-min mean)")],
             field(|m| m.settings.window);
