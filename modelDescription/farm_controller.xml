@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="farm_controller" guid="{cd7d2574-3a1d-56f6-8250-be42ffbdddde}" description="Wind farm controller in the loop (3 turbines): free-stream estimate, re-optimisation trigger, pattern search for the target layout, staged transitions" version="0.1.0" generationTool="fowf-fmu fmi2 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="farm_controller" guid="{22c76d47-0dde-52c6-975f-c66df7527393}" description="Wind farm controller in the loop (3 turbines): free-stream estimate, re-optimisation trigger, pattern search for the target layout, staged transitions" version="0.1.0" generationTool="fowf-fmu fmi2 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="farm_controller" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -103,174 +103,190 @@
       <Real unit="1" min="0" max="1" start="0.01"/>
     </ScalarVariable>
     <!-- index 18 -->
+    <ScalarVariable name="calibrate" valueReference="31" description="Correct the model by the measured rotor winds: after a window with every platform at its target, each rotor&apos;s predicted winds are scaled by its measured mean incident speed over the model&apos;s (in [0.8, 1.2]) in the layouts&apos; scores, the demand&apos;s check and the dispatch" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <!-- index 19 -->
     <ScalarVariable name="trigger.window" valueReference="14" description="Averaging window of the estimate the trigger compares (the 10-min mean)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="1" max="86400" start="600"/>
     </ScalarVariable>
-    <!-- index 19 -->
+    <!-- index 20 -->
     <ScalarVariable name="trigger.direction" valueReference="15" description="Re-optimise when the mean direction moved by more than this since the last optimisation" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" min="0" max="0.5" start="0.03490658503988659"/>
     </ScalarVariable>
-    <!-- index 20 -->
+    <!-- index 21 -->
     <ScalarVariable name="trigger.speed" valueReference="16" description="Re-optimise when the mean speed moved by more than this" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s" min="0" max="20" start="1"/>
     </ScalarVariable>
-    <!-- index 21 -->
+    <!-- index 22 -->
     <ScalarVariable name="trigger.min_interval" valueReference="17" description="Least time between two optimisations" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" max="86400" start="300"/>
     </ScalarVariable>
-    <!-- index 22 -->
+    <!-- index 23 -->
     <ScalarVariable name="optimise_window" valueReference="18" description="The wind a re-optimisation is made for: the mean estimate over this last span (at most trigger.window)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" max="86400" start="120"/>
     </ScalarVariable>
-    <!-- index 23 -->
+    <!-- index 24 -->
     <ScalarVariable name="free_share" valueReference="19" description="Turbines within this share of the fastest incident speed count as unwaked in the estimate" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.5" max="1" start="0.98"/>
     </ScalarVariable>
-    <!-- index 24 -->
+    <!-- index 25 -->
     <ScalarVariable name="min_spacing" valueReference="20" description="Least distance between platforms during a transition: moves that would come closer wait for each other" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" max="10000" start="252"/>
     </ScalarVariable>
-    <!-- index 25 -->
+    <!-- index 26 -->
     <ScalarVariable name="arrival_tolerance" valueReference="21" description="A moving platform has arrived within this distance of its target (the next stage starts)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0.01" max="1000" start="10"/>
     </ScalarVariable>
-    <!-- index 26 -->
+    <!-- index 27 -->
     <ScalarVariable name="sample_time" valueReference="22" description="Sample time of the estimate and the trigger" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.01" max="3600" start="1"/>
     </ScalarVariable>
-    <!-- index 27 -->
+    <!-- index 28 -->
     <ScalarVariable name="search.max_episodes" valueReference="23" description="Episode budget of one optimisation" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="100000" start="200"/>
     </ScalarVariable>
-    <!-- index 28 -->
+    <!-- index 29 -->
     <ScalarVariable name="search.yaw_bound" valueReference="24" description="Yaw bound of the search" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" min="0.01" max="1.5" start="0.5235987755982988"/>
     </ScalarVariable>
-    <!-- index 29 -->
+    <!-- index 30 -->
     <ScalarVariable name="search.complete_poll" valueReference="25" description="Complete polls (MATLAB&apos;s default) or opportunistic sweeps (faster for many turbines)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <!-- index 30 -->
+    <!-- index 31 -->
     <ScalarVariable name="mooring.line_length" valueReference="26" description="Mooring line length of the farm model the targets come from (the plant&apos;s parameter of the same name)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="187" max="2454.4596627567544" start="920"/>
     </ScalarVariable>
-    <!-- index 31 -->
+    <!-- index 32 -->
     <ScalarVariable name="turbine[1].x" valueReference="1001" description="Measured platform x" causality="input" variability="continuous">
       <Real unit="m" min="-1000000" max="1000000" start="0"/>
     </ScalarVariable>
-    <!-- index 32 -->
+    <!-- index 33 -->
     <ScalarVariable name="turbine[1].y" valueReference="1002" description="Measured platform y" causality="input" variability="continuous">
       <Real unit="m" min="-1000000" max="1000000" start="0"/>
     </ScalarVariable>
-    <!-- index 33 -->
+    <!-- index 34 -->
     <ScalarVariable name="turbine[1].wind_speed" valueReference="1003" description="Incident wind speed at the rotor" causality="input" variability="continuous">
       <Real unit="m/s" min="0" max="80" start="14"/>
     </ScalarVariable>
-    <!-- index 34 -->
+    <!-- index 35 -->
     <ScalarVariable name="turbine[1].wind_direction" valueReference="1004" description="Nacelle wind direction from the x axis toward +y" causality="input" variability="continuous">
       <Real unit="rad" displayUnit="deg" min="-3.141592653589793" max="3.141592653589793" start="0"/>
     </ScalarVariable>
-    <!-- index 35 -->
+    <!-- index 36 -->
     <ScalarVariable name="turbine[1].neutral_x" valueReference="1010" description="Neutral position x (centre of the anchor pattern) in the farm model" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-1000000" max="1000000" start="0"/>
     </ScalarVariable>
-    <!-- index 36 -->
+    <!-- index 37 -->
     <ScalarVariable name="turbine[1].neutral_y" valueReference="1011" description="Neutral position y" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-1000000" max="1000000" start="0"/>
     </ScalarVariable>
-    <!-- index 37 -->
+    <!-- index 38 -->
     <ScalarVariable name="turbine[1].target_x" valueReference="1020" description="Target platform x for the turbine controller" causality="output" variability="discrete" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 38 -->
+    <!-- index 39 -->
     <ScalarVariable name="turbine[1].target_y" valueReference="1021" description="Target platform y" causality="output" variability="discrete" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 39 -->
+    <!-- index 40 -->
     <ScalarVariable name="turbine[1].power_target" valueReference="1022" description="Power target for the turbine controller: its capacity (objectives 0, 1) or its share of the demand (2)" causality="output" variability="discrete" initial="calculated">
       <Real unit="W" displayUnit="MW"/>
     </ScalarVariable>
-    <!-- index 40 -->
+    <!-- index 41 -->
+    <ScalarVariable name="turbine[1].model_correction" valueReference="1024" description="The model correction of this rotor&apos;s winds at the last optimisation (1: none)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- index 42 -->
     <ScalarVariable name="turbine[1].yaw_plan" valueReference="1023" description="The yaw the optimised layout was found with (the turbine controller chooses its own)" causality="output" variability="discrete" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- index 41 -->
+    <!-- index 43 -->
     <ScalarVariable name="turbine[2].x" valueReference="2001" description="Measured platform x" causality="input" variability="continuous">
       <Real unit="m" min="-1000000" max="1000000" start="882"/>
     </ScalarVariable>
-    <!-- index 42 -->
+    <!-- index 44 -->
     <ScalarVariable name="turbine[2].y" valueReference="2002" description="Measured platform y" causality="input" variability="continuous">
       <Real unit="m" min="-1000000" max="1000000" start="0"/>
     </ScalarVariable>
-    <!-- index 43 -->
+    <!-- index 45 -->
     <ScalarVariable name="turbine[2].wind_speed" valueReference="2003" description="Incident wind speed at the rotor" causality="input" variability="continuous">
       <Real unit="m/s" min="0" max="80" start="14"/>
     </ScalarVariable>
-    <!-- index 44 -->
+    <!-- index 46 -->
     <ScalarVariable name="turbine[2].wind_direction" valueReference="2004" description="Nacelle wind direction from the x axis toward +y" causality="input" variability="continuous">
       <Real unit="rad" displayUnit="deg" min="-3.141592653589793" max="3.141592653589793" start="0"/>
     </ScalarVariable>
-    <!-- index 45 -->
+    <!-- index 47 -->
     <ScalarVariable name="turbine[2].neutral_x" valueReference="2010" description="Neutral position x (centre of the anchor pattern) in the farm model" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-1000000" max="1000000" start="882"/>
     </ScalarVariable>
-    <!-- index 46 -->
+    <!-- index 48 -->
     <ScalarVariable name="turbine[2].neutral_y" valueReference="2011" description="Neutral position y" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-1000000" max="1000000" start="0"/>
     </ScalarVariable>
-    <!-- index 47 -->
+    <!-- index 49 -->
     <ScalarVariable name="turbine[2].target_x" valueReference="2020" description="Target platform x for the turbine controller" causality="output" variability="discrete" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 48 -->
+    <!-- index 50 -->
     <ScalarVariable name="turbine[2].target_y" valueReference="2021" description="Target platform y" causality="output" variability="discrete" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 49 -->
+    <!-- index 51 -->
     <ScalarVariable name="turbine[2].power_target" valueReference="2022" description="Power target for the turbine controller: its capacity (objectives 0, 1) or its share of the demand (2)" causality="output" variability="discrete" initial="calculated">
       <Real unit="W" displayUnit="MW"/>
     </ScalarVariable>
-    <!-- index 50 -->
+    <!-- index 52 -->
+    <ScalarVariable name="turbine[2].model_correction" valueReference="2024" description="The model correction of this rotor&apos;s winds at the last optimisation (1: none)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- index 53 -->
     <ScalarVariable name="turbine[2].yaw_plan" valueReference="2023" description="The yaw the optimised layout was found with (the turbine controller chooses its own)" causality="output" variability="discrete" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- index 51 -->
+    <!-- index 54 -->
     <ScalarVariable name="turbine[3].x" valueReference="3001" description="Measured platform x" causality="input" variability="continuous">
       <Real unit="m" min="-1000000" max="1000000" start="1764"/>
     </ScalarVariable>
-    <!-- index 52 -->
+    <!-- index 55 -->
     <ScalarVariable name="turbine[3].y" valueReference="3002" description="Measured platform y" causality="input" variability="continuous">
       <Real unit="m" min="-1000000" max="1000000" start="0"/>
     </ScalarVariable>
-    <!-- index 53 -->
+    <!-- index 56 -->
     <ScalarVariable name="turbine[3].wind_speed" valueReference="3003" description="Incident wind speed at the rotor" causality="input" variability="continuous">
       <Real unit="m/s" min="0" max="80" start="14"/>
     </ScalarVariable>
-    <!-- index 54 -->
+    <!-- index 57 -->
     <ScalarVariable name="turbine[3].wind_direction" valueReference="3004" description="Nacelle wind direction from the x axis toward +y" causality="input" variability="continuous">
       <Real unit="rad" displayUnit="deg" min="-3.141592653589793" max="3.141592653589793" start="0"/>
     </ScalarVariable>
-    <!-- index 55 -->
+    <!-- index 58 -->
     <ScalarVariable name="turbine[3].neutral_x" valueReference="3010" description="Neutral position x (centre of the anchor pattern) in the farm model" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-1000000" max="1000000" start="1764"/>
     </ScalarVariable>
-    <!-- index 56 -->
+    <!-- index 59 -->
     <ScalarVariable name="turbine[3].neutral_y" valueReference="3011" description="Neutral position y" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-1000000" max="1000000" start="0"/>
     </ScalarVariable>
-    <!-- index 57 -->
+    <!-- index 60 -->
     <ScalarVariable name="turbine[3].target_x" valueReference="3020" description="Target platform x for the turbine controller" causality="output" variability="discrete" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 58 -->
+    <!-- index 61 -->
     <ScalarVariable name="turbine[3].target_y" valueReference="3021" description="Target platform y" causality="output" variability="discrete" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 59 -->
+    <!-- index 62 -->
     <ScalarVariable name="turbine[3].power_target" valueReference="3022" description="Power target for the turbine controller: its capacity (objectives 0, 1) or its share of the demand (2)" causality="output" variability="discrete" initial="calculated">
       <Real unit="W" displayUnit="MW"/>
     </ScalarVariable>
-    <!-- index 60 -->
+    <!-- index 63 -->
+    <ScalarVariable name="turbine[3].model_correction" valueReference="3024" description="The model correction of this rotor&apos;s winds at the last optimisation (1: none)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- index 64 -->
     <ScalarVariable name="turbine[3].yaw_plan" valueReference="3023" description="The yaw the optimised layout was found with (the turbine controller chooses its own)" causality="output" variability="discrete" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
@@ -287,18 +303,21 @@
       <Unknown index="8"/>
       <Unknown index="9"/>
       <Unknown index="10"/>
-      <Unknown index="37"/>
       <Unknown index="38"/>
       <Unknown index="39"/>
       <Unknown index="40"/>
-      <Unknown index="47"/>
-      <Unknown index="48"/>
+      <Unknown index="41"/>
+      <Unknown index="42"/>
       <Unknown index="49"/>
       <Unknown index="50"/>
-      <Unknown index="57"/>
-      <Unknown index="58"/>
-      <Unknown index="59"/>
+      <Unknown index="51"/>
+      <Unknown index="52"/>
+      <Unknown index="53"/>
       <Unknown index="60"/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
+      <Unknown index="63"/>
+      <Unknown index="64"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="1"/>
@@ -311,18 +330,21 @@
       <Unknown index="8"/>
       <Unknown index="9"/>
       <Unknown index="10"/>
-      <Unknown index="37"/>
       <Unknown index="38"/>
       <Unknown index="39"/>
       <Unknown index="40"/>
-      <Unknown index="47"/>
-      <Unknown index="48"/>
+      <Unknown index="41"/>
+      <Unknown index="42"/>
       <Unknown index="49"/>
       <Unknown index="50"/>
-      <Unknown index="57"/>
-      <Unknown index="58"/>
-      <Unknown index="59"/>
+      <Unknown index="51"/>
+      <Unknown index="52"/>
+      <Unknown index="53"/>
       <Unknown index="60"/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
+      <Unknown index="63"/>
+      <Unknown index="64"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

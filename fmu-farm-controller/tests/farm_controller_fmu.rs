@@ -24,9 +24,13 @@ fn committed_model_description_matches_the_variable_table() {
     );
 }
 
+/// An instance without calibration: the made-up downstream winds of [`measure`] (85 % of the
+/// free stream, the platforms at their targets) would otherwise correct its model.
 fn instance() -> FarmController {
     let table = FarmController::variables(None).unwrap();
-    FarmController::instantiate(None, &table).unwrap()
+    let mut c = FarmController::instantiate(None, &table).unwrap();
+    c.set_boolean(vr::CALIBRATE, false).unwrap();
+    c
 }
 
 /// Sets the three turbines' inputs: turbine 1 unwaked, the others at 85 % of its speed.
@@ -175,6 +179,25 @@ fn at_rated_wind_after_a_turn_the_targets_return_to_the_unyawed_layout() {
         "{:?}",
         targets_y(&c)
     );
+}
+
+#[test]
+fn the_model_correction_follows_the_measured_rotor_winds() {
+    let table = FarmController::variables(None).unwrap();
+    let mut c = FarmController::instantiate(None, &table).unwrap();
+    let mut log = Log::new();
+    c.exit_initialization(&mut log).unwrap();
+    for i in 1..=3u32 {
+        assert_eq!(c.get_real(i * vr::STRIDE + vr::T_CORRECTION).unwrap(), 1.0);
+    }
+    // The platforms at their targets for 2 min; the downstream rotors at 85 % of 10 m/s.
+    run(&mut c, &mut log, 0.0, 121.0, 1.0, |_| (10.0, 0.0));
+    assert_eq!(c.get_integer(vr::REOPTIMISATIONS).unwrap(), 1);
+    let k: Vec<f64> = (1..=3u32)
+        .map(|i| c.get_real(i * vr::STRIDE + vr::T_CORRECTION).unwrap())
+        .collect();
+    assert!((k[0] - 1.0).abs() < 1e-9, "{k:?}");
+    assert!(k[1..].iter().all(|v| *v != 1.0 && (0.8..=1.2).contains(v)), "{k:?}");
 }
 
 #[test]

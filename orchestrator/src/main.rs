@@ -183,9 +183,37 @@ enum Cmd {
     /// static and the repositioned farm through the FMUs; writes the runs, study.csv, STUDY.md
     /// and the figures into DIR.
     Study {
-        /// The farm file (a grid or a list of turbines; see docs/study.md).
+        /// The farm file (a grid or a list of turbines; see docs/study.md). With --realtime the
+        /// paper's 1x3 when absent.
+        #[arg(long, required_unless_present = "realtime")]
+        farm: Option<PathBuf>,
+        /// The realtime study instead (docs/farm-controller.md §8): the wind farm controller in
+        /// the loop against the static farm and the one-shot layout, as the mean wind turns by
+        /// +-turn-deg and its speed goes to speed-to half way through each run, for both
+        /// scenarios and every seed. Writes realtime.csv, REALTIME.md and the figures.
         #[arg(long)]
-        farm: PathBuf,
+        realtime: bool,
+        /// Realtime study: seeds of the turbulence (one set of runs each).
+        #[arg(
+            long,
+            value_delimiter = ',',
+            default_value = "1,2,3",
+            requires = "realtime"
+        )]
+        seeds: Vec<u32>,
+        /// Realtime study: the turn of the mean direction [deg] (runs with + and -).
+        #[arg(long, default_value_t = 8.0, requires = "realtime")]
+        turn_deg: f64,
+        /// Realtime study: the mean speed after the speed change [m/s].
+        #[arg(long, default_value_t = 11.0, requires = "realtime")]
+        speed_to: f64,
+        /// Realtime study: duration of the change [s].
+        #[arg(long, default_value_t = 600.0, requires = "realtime")]
+        change_duration: f64,
+        /// Realtime study: runs at once, one thread each (default: the machine's cores; the
+        /// results do not depend on it).
+        #[arg(long, requires = "realtime")]
+        parallel_runs: Option<usize>,
         /// Output folder.
         #[arg(long, default_value = "out/study")]
         out: PathBuf,
@@ -205,8 +233,8 @@ enum Cmd {
         /// Von Karman length scale [m].
         #[arg(long, default_value_t = 170.0)]
         length_scale: f64,
-        /// Seed of the Von Karman phases.
-        #[arg(long, default_value_t = 1)]
+        /// Seed of the Von Karman phases (the realtime study: --seeds).
+        #[arg(long, default_value_t = 1, conflicts_with = "realtime")]
         seed: u32,
         /// Mean wind direction from the x axis [deg] (cross-wind U tan(direction)).
         #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
@@ -223,19 +251,20 @@ enum Cmd {
         /// Farm power demand [MW] (power tracking, the paper's scenario 2).
         #[arg(long)]
         demand_mw: Option<f64>,
-        /// Simulated time of each run [s].
-        #[arg(long, default_value_t = 3600.0)]
-        stop_time: f64,
+        /// Simulated time of each run [s] (default 3600; the realtime study 7200, the change
+        /// half way).
+        #[arg(long)]
+        stop_time: Option<f64>,
         /// The optimiser's objective evaluation: steady or episodes (default: episodes up to 3
         /// turbines, steady above).
         #[arg(long, value_parser = clap::builder::ValueParser::new(str::parse::<orchestrator::layout_control::Method>))]
         method: Option<orchestrator::layout_control::Method>,
         /// The controllers' prediction model: floating15 (the paper's) or reduced.
-        #[arg(long, default_value = "floating15", value_parser = clap::builder::ValueParser::new(str::parse::<turbine_control::PredictionModelKind>))]
+        #[arg(long, default_value = "floating15", conflicts_with = "realtime", value_parser = clap::builder::ValueParser::new(str::parse::<turbine_control::PredictionModelKind>))]
         model: turbine_control::PredictionModelKind,
         /// Worker threads of each co-simulation (default: the machine's cores; the output is the
-        /// same for any count).
-        #[arg(long)]
+        /// same for any count; the realtime study: --parallel-runs).
+        #[arg(long, conflicts_with = "realtime")]
         threads: Option<usize>,
         /// Only errors from the FMUs' logs.
         #[arg(long)]
@@ -475,6 +504,12 @@ fn run(cmd: Cmd) -> anyhow::Result<()> {
         }
         Cmd::Study {
             farm,
+            realtime,
+            seeds,
+            turn_deg,
+            speed_to,
+            change_duration,
+            parallel_runs,
             out,
             fmu_dir,
             preset,
@@ -494,6 +529,59 @@ fn run(cmd: Cmd) -> anyhow::Result<()> {
         } => {
             use orchestrator::reproduce::scenario::WindSpec;
             use orchestrator::study::{StudyObjective, StudyOptions};
+            if realtime {
+                use orchestrator::study::realtime::{
+                    Change, RealtimeOptions, RealtimeScenario, study,
+                };
+                if objective.is_some() || method.is_some() || wind_file.is_some() {
+                    anyhow::bail!(
+                        "--realtime runs both scenarios with the farm controller's steady method in a Von Karman wind: --objective, --method and --wind-file are not for it"
+                    );
+                }
+                if preset != "fowfsim" || direction_deg != 0.0 {
+                    anyhow::bail!(
+                        "--realtime uses the fowfsim preset (the farm controller's model) and a wind along x before the change: not --preset {preset} or --direction-deg {direction_deg}"
+                    );
+                }
+                let mut opts = RealtimeOptions::standard(farm, out.clone(), fmu_dir);
+                opts.mean_wind = wind_mean;
+                opts.turbulence_intensity = ti;
+                opts.length_scale = length_scale;
+                opts.seeds = seeds;
+                opts.stop_time = stop_time.unwrap_or(opts.stop_time);
+                opts.change_duration = change_duration;
+                opts.changes = vec![
+                    Change::Turn(turn_deg.to_radians()),
+                    Change::Turn(-turn_deg.to_radians()),
+                    Change::Speed(speed_to),
+                ];
+                opts.scenarios = vec![
+                    RealtimeScenario::MaxWind,
+                    RealtimeScenario::Demand(demand_mw.unwrap_or(13.0) * 1e6),
+                ];
+                opts.parallel_runs = parallel_runs
+                    .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+                let _ = (seed, model, threads);
+                let r = study(&opts, sink(quiet))?;
+                say!(
+                    "{} runs; {}; wrote {}/realtime.csv, {}/REALTIME.md and the figures",
+                    r.rows.len(),
+                    if r.shortfalls.is_empty() {
+                        "the re-optimising farm made at least as much energy after the change as the static and the one-shot farm in every run".to_string()
+                    } else {
+                        format!(
+                            "the re-optimising farm fell short in {}: {}",
+                            r.shortfalls.len(),
+                            r.shortfalls.join("; ")
+                        )
+                    },
+                    out.display(),
+                    out.display()
+                );
+                return Ok(());
+            }
+            let farm = farm.context("--farm FILE is needed (or --realtime)")?;
+            let stop_time = stop_time.unwrap_or(3600.0);
             let objective = match (
                 objective.as_deref().unwrap_or(if demand_mw.is_some() {
                     "demand"

@@ -118,6 +118,10 @@ impl FarmController {
             .map_or(0.0, |c| c.power_targets()[i])
     }
 
+    fn correction(&self, i: usize) -> f64 {
+        self.last.as_ref().map_or(1.0, |r| r.correction[i])
+    }
+
     fn yaw_plan(&self, i: usize) -> f64 {
         self.controller.as_ref().map_or(0.0, |c| c.yaw()[i])
     }

@@ -78,6 +78,9 @@ fmi2_export::variables! {
             [unit("1", None), limits(0.0, 1.0),
              describe("Least predicted gain of a yawed layout over the unyawed one, as a share of the farm's power: below it the unyawed layout is kept (the steady model's error in the closed loop)")],
             field(|m| m.settings.min_gain);
+        CALIBRATE = 31, "calibrate", Boolean, Parameter, Fixed,
+            [describe("Correct the model by the measured rotor winds: after a window with every platform at its target, each rotor's predicted winds are scaled by its measured mean incident speed over the model's (in [0.8, 1.2]) in the layouts' scores, the demand's check and the dispatch")],
+            field(|m| m.settings.calibrate);
         WINDOW = 14, "trigger.window", Real, Parameter, Fixed,
             [unit("s", None), limits(1.0, 86_400.0), describe("Averaging window of the estimate the trigger compares (the 10-min mean)")],
             field(|m| m.settings.window);
@@ -155,6 +158,9 @@ fmi2_export::variables! {
         T_POWER_TARGET = 22, "power_target", Real, Output, Discrete,
             [unit("W", Some("MW")), describe("Power target for the turbine controller: its capacity (objectives 0, 1) or its share of the demand (2)")],
             get(|m, i| m.power_target(i));
+        T_CORRECTION = 24, "model_correction", Real, Output, Discrete,
+            [unit("1", None), describe("The model correction of this rotor's winds at the last optimisation (1: none)")],
+            get(|m, i| m.correction(i));
         T_YAW_PLAN = 23, "yaw_plan", Real, Output, Discrete,
             [unit("rad", Some("deg")), describe("The yaw the optimised layout was found with (the turbine controller chooses its own)")],
             get(|m, i| m.yaw_plan(i));

@@ -24,7 +24,14 @@
 //!   to the unyawed layout where the turned wakes miss the rotors, and keeps its layout when
 //!   another predicts no more than the model's error. In scenario 2 the unyawed layout is
 //!   taken if it meets the demand with its headroom, else the held one if it does, else the
-//!   search's.
+//!   search's if it does and predicts `min_gain` more than the held one; otherwise the farm
+//!   makes what it can, chosen as in scenario 1.
+//! * Calibration: at each re-optimisation after a window in which every platform stood at its
+//!   target, turbine `i`'s predicted rotor winds are scaled by `c_i`, its measured mean
+//!   incident speed over the model's for the held layout in the window's mean wind (in
+//!   [0.8, 1.2]). The scores, the demand's check and the dispatch use the corrected winds; the
+//!   search does not. The steady model and the closed loop disagree most on the waked rotors
+//!   (curtailed rotors upstream, turned wakes): by 0.6-1.4 m/s at 11 m/s after an 8-deg turn.
 //! * Transition: each platform travels about a straight line from its current target to its
 //!   new one, at its own pace. Two platforms whose paths, or a path and a standing platform,
 //!   come closer than `min_spacing` do not move together: the moves are put in stages, and a
@@ -80,7 +87,16 @@ pub struct RealtimeSettings {
     /// model's error in the closed loop is of that size (scenario 1). In scenario 2 the
     /// unyawed layout is kept whenever it meets the demand with its headroom.
     pub min_gain: f64,
+    /// Correct the model by the measured rotor winds (true): at each re-optimisation after a
+    /// window in which every platform stood at its target, turbine `i`'s predicted winds are
+    /// scaled by `c_i` = its measured mean incident speed over the model's for the held layout
+    /// in the window's mean wind (clamped to [0.8, 1.2]), in the layouts' scores, the
+    /// demand's check and the dispatch.
+    pub calibrate: bool,
 }
+
+/// Bounds of a model correction factor.
+pub const CORRECTION_BOUNDS: [f64; 2] = [0.8, 1.2];
 
 impl Default for RealtimeSettings {
     fn default() -> Self {
@@ -96,6 +112,7 @@ impl Default for RealtimeSettings {
             reoptimise: true,
             reposition: true,
             min_gain: 0.01,
+            calibrate: true,
         }
     }
 }
@@ -135,7 +152,7 @@ pub enum LayoutChoice {
     Searched,
     /// The layout held now (its targets kept): the search's does not predict `min_gain` more,
     /// and the held one predicts `min_gain` more than the unyawed one (scenario 2: it still
-    /// meets the demand, the unyawed one does not).
+    /// meets the demand and the unyawed one does not, or none meets it).
     Held,
     /// Every yaw zero: no yawed layout predicts `min_gain` more (scenario 2: the unyawed
     /// layout meets the demand), or the farm does not reposition.
@@ -180,6 +197,8 @@ pub struct Reoptimisation {
     pub predicted_gain: f64,
     /// Which layout the optimisation chose.
     pub choice: LayoutChoice,
+    /// The model corrections `c_i` the choice and the dispatch used (1: none yet).
+    pub correction: Vec<f64>,
     /// Transition stages (1: every platform moves at once; 0: no move, the layout held or
     /// refused).
     pub stages: usize,
@@ -195,6 +214,11 @@ pub struct RealtimeFarmController {
     objective: Objective,
     settings: RealtimeSettings,
     window: VecDeque<(f64, f64, f64)>,
+    /// Beside each sample of `window`: the rotors' incident speeds, and whether every platform
+    /// stood at its final target.
+    rotors: VecDeque<(Vec<f64>, bool)>,
+    /// Model corrections per turbine (see [`RealtimeSettings::calibrate`]).
+    correction: Vec<f64>,
     /// The wind of the last optimisation (speed, direction).
     basis: Option<(f64, f64)>,
     last_time: f64,
@@ -235,6 +259,8 @@ impl RealtimeFarmController {
             objective,
             settings,
             window: VecDeque::new(),
+            rotors: VecDeque::new(),
+            correction: vec![1.0; n],
             basis: None,
             last_time: f64::NEG_INFINITY,
             yaw: vec![0.0; n],
@@ -325,15 +351,23 @@ impl RealtimeFarmController {
             return Err(LayoutError::Parameter(format!("time {t} s not finite")));
         }
         let (speed, direction) = free_stream(measurements, self.settings.free_share);
+        self.advance_transition(measurements);
+        let settled = self.pending.is_empty()
+            && measurements.iter().zip(&self.goal).all(|(m, g)| {
+                (m.position[0] - g[0]).hypot(m.position[1] - g[1])
+                    <= self.settings.arrival_tolerance
+            });
         self.window.push_back((t, speed, direction));
+        self.rotors
+            .push_back((measurements.iter().map(|m| m.wind_speed).collect(), settled));
         while let Some(&(t0, _, _)) = self.window.front() {
             if t0 < t - self.settings.window {
                 self.window.pop_front();
+                self.rotors.pop_front();
             } else {
                 break;
             }
         }
-        self.advance_transition(measurements);
         let Some((mean_speed, mean_direction)) = self.estimate(self.settings.window) else {
             return Ok(None);
         };
@@ -381,6 +415,9 @@ impl RealtimeFarmController {
         } else {
             (unyawed.clone(), 1, false)
         };
+        if self.settings.calibrate {
+            self.calibrate()?;
+        }
         // The layout held now, in the new wind (none while unyawed).
         let held = if self.yaw.iter().any(|g| *g != 0.0) {
             Some(episode.run(&self.yaw)?)
@@ -391,30 +428,45 @@ impl RealtimeFarmController {
         let expected =
             |r: &crate::EpisodeResult| self.expected_deliverable(&episode, &r.yaw, spread);
         let base = expected(&unyawed)?;
-        let choice = if !self.settings.reposition {
-            LayoutChoice::Unyawed
-        } else if let Objective::PowerTracking { .. } = self.objective {
-            if self.objective.meets_demand(&unyawed) {
-                LayoutChoice::Unyawed
-            } else if held
-                .as_ref()
-                .is_some_and(|h| self.objective.meets_demand(h))
-            {
-                LayoutChoice::Held
-            } else {
-                LayoutChoice::Searched
-            }
-        } else {
+        // Scenario 1, and scenario 2 when no layout meets the demand: the most power, the least
+        // move winning ties.
+        let by_power = || -> Result<LayoutChoice, LayoutError> {
             let margin = 1.0 + self.settings.min_gain;
             let e_searched = expected(&searched)?;
             let e_held = held.as_ref().map(&expected).transpose()?;
-            match e_held {
+            Ok(match e_held {
                 Some(e_held) if e_held >= margin * base && e_searched < margin * e_held => {
                     LayoutChoice::Held
                 }
                 _ if e_searched >= margin * base => LayoutChoice::Searched,
                 _ => LayoutChoice::Unyawed,
+            })
+        };
+        let choice = if !self.settings.reposition {
+            LayoutChoice::Unyawed
+        } else if let Objective::PowerTracking { .. } = self.objective {
+            let meets = |r: &crate::EpisodeResult| self.objective.meets_demand(&self.corrected(r));
+            if meets(&unyawed) {
+                LayoutChoice::Unyawed
+            } else if held.as_ref().is_some_and(meets) {
+                LayoutChoice::Held
+            } else if meets(&searched)
+                && match &held {
+                    // A held layout falling short is left only for one predicting min_gain
+                    // more: the model that says one meets the demand and the other does not
+                    // errs by more than that.
+                    Some(h) => {
+                        expected(&searched)? >= (1.0 + self.settings.min_gain) * expected(h)?
+                    }
+                    None => true,
+                }
+            {
+                LayoutChoice::Searched
+            } else {
+                by_power()?
             }
+        } else {
+            by_power()?
         };
         let best = match choice {
             LayoutChoice::Searched => searched,
@@ -429,7 +481,7 @@ impl RealtimeFarmController {
         let cost = self.objective.cost(&best);
         self.basis = Some((speed, direction));
         self.last_time = t;
-        let power_targets = self.objective.dispatch(&best);
+        let power_targets = self.objective.dispatch(&self.corrected(&best));
         let (targets, stages, refused) = if choice == LayoutChoice::Held {
             // The targets stay (an unfinished transition goes on); the power targets follow
             // the wind.
@@ -466,6 +518,7 @@ impl RealtimeFarmController {
             },
             predicted_gain,
             choice,
+            correction: self.correction.clone(),
             stages,
             refused,
         })
@@ -500,7 +553,9 @@ impl RealtimeFarmController {
         spread: f64,
     ) -> Result<f64, LayoutError> {
         if spread <= 0.0 {
-            return Ok(self.objective.deliverable(&episode.run(yaw)?));
+            return Ok(self
+                .objective
+                .deliverable(&self.corrected(&episode.run(yaw)?)));
         }
         let mut total = 0.0;
         for (offset, weight) in [
@@ -510,9 +565,49 @@ impl RealtimeFarmController {
         ] {
             let mut e = episode.clone();
             e.wind = (episode.wind + offset * spread).clamp(3.0, 40.0);
-            total += weight * self.objective.deliverable(&e.run(yaw)?);
+            total += weight * self.objective.deliverable(&self.corrected(&e.run(yaw)?));
         }
         Ok(total)
+    }
+
+    /// An episode's result with the model corrections applied to its rotor winds.
+    fn corrected(&self, r: &crate::EpisodeResult) -> crate::EpisodeResult {
+        let mut r = r.clone();
+        for (i, c) in self.correction.iter().enumerate() {
+            r.wind_normal[i] *= c;
+            r.wind_speed[i] *= c;
+        }
+        r
+    }
+
+    /// Updates the model corrections from the trigger window, if every platform stood at its
+    /// target throughout it and it spans at least `optimise_window`: the measured mean incident
+    /// speed of each rotor over the model's, for the held yaws in the window's mean wind.
+    fn calibrate(&mut self) -> Result<(), LayoutError> {
+        let (Some(first), Some(last)) = (self.window.front(), self.window.back()) else {
+            return Ok(());
+        };
+        if last.0 - first.0 < self.settings.optimise_window.max(1.0)
+            || !self.rotors.iter().all(|r| r.1)
+        {
+            return Ok(());
+        }
+        let Some((speed, direction)) = self.estimate(self.settings.window) else {
+            return Ok(());
+        };
+        let mut episode = self.episode.clone();
+        episode.wind = speed.clamp(3.0, 40.0);
+        episode.direction = direction.clamp(-0.5, 0.5);
+        let model = episode.run(&self.yaw)?;
+        let k = self.rotors.len() as f64;
+        for (i, c) in self.correction.iter_mut().enumerate() {
+            let measured = self.rotors.iter().map(|r| r.0[i]).sum::<f64>() / k;
+            if model.wind_speed[i] > 0.0 {
+                *c = (measured / model.wind_speed[i])
+                    .clamp(CORRECTION_BOUNDS[0], CORRECTION_BOUNDS[1]);
+            }
+        }
+        Ok(())
     }
 
     /// Power targets of the unyawed layout for a first estimate, until the first optimisation.
@@ -901,8 +996,10 @@ mod tests {
     fn the_unyawed_layout_is_kept_where_the_predicted_gain_is_below_the_margin() {
         // At 14 m/s from 8 deg the turned wakes mostly miss the rotors and every rotor is
         // above rated: no layout predicts 1 % more power, so the targets return to the
-        // unyawed equilibrium.
+        // unyawed equilibrium. (The rows' made-up downstream winds, 85 % of the free stream,
+        // would correct the model, so calibration is off: this is the margin's test.)
         let mut c = controller(true);
+        c.settings.calibrate = false;
         let r = hold(&mut c, 0.0, 121, 10.0, 0.0);
         assert!(r[0].choice == LayoutChoice::Searched && r[0].yaw.iter().any(|g| g.abs() > 0.05));
         let r = hold(&mut c, 121.0, 1500, 14.0, 8f64.to_radians());
@@ -1003,6 +1100,54 @@ mod tests {
         assert_eq!(first[0].choice, LayoutChoice::Unyawed);
         assert_eq!(last.choice, LayoutChoice::Unyawed);
         assert!(c.yaw().iter().all(|g| *g == 0.0));
+    }
+
+    #[test]
+    fn the_model_is_corrected_by_the_measured_rotor_winds() {
+        // The rotors downstream measure 20 % less than the steady model says, the free one what
+        // it says: the corrections are those ratios, and without calibration they stay 1.
+        let mut e = Episode::paper(Layout::paper_1x3(), FarmParams::default());
+        e.method = Method::Steady;
+        e.wind = 10.0;
+        let model = e.run(&[0.0; 3]).unwrap().wind_speed;
+        for calibrate in [true, false] {
+            let mut c = controller(true);
+            c.settings.calibrate = calibrate;
+            let mut last = None;
+            for k in 0..=120 {
+                let m: Vec<Measurement> = (0..3)
+                    .map(|i| Measurement {
+                        position: c.targets()[i],
+                        wind_speed: if i == 0 { 10.0 } else { 0.8 * model[i] },
+                        wind_direction: 0.0,
+                    })
+                    .collect();
+                last = c.step(k as f64, &m).unwrap().or(last);
+            }
+            let r = last.expect("the start-up optimisation");
+            if calibrate {
+                assert!((r.correction[0] - 1.0).abs() < 1e-9, "{:?}", r.correction);
+                for i in 1..3 {
+                    assert!((r.correction[i] - 0.8).abs() < 1e-9, "{:?}", r.correction);
+                }
+            } else {
+                assert_eq!(r.correction, vec![1.0; 3]);
+            }
+        }
+        // Platforms that have not reached their targets do not calibrate.
+        let mut c = controller(true);
+        let mut last = None;
+        for k in 0..=120 {
+            let m: Vec<Measurement> = (0..3)
+                .map(|i| Measurement {
+                    position: [c.targets()[i][0] + 50.0, c.targets()[i][1]],
+                    wind_speed: if i == 0 { 10.0 } else { 0.8 * model[i] },
+                    wind_direction: 0.0,
+                })
+                .collect();
+            last = c.step(k as f64, &m).unwrap().or(last);
+        }
+        assert_eq!(last.unwrap().correction, vec![1.0; 3]);
     }
 
     #[test]

@@ -21,6 +21,7 @@
 //! ([`crate::reproduce`]).
 
 mod layout_map;
+pub mod realtime;
 mod report;
 
 use crate::optimize::{OptimizeError, STEADY_BUDGET, Setpoints, default_method, search};
@@ -101,6 +102,15 @@ pub enum StudyError {
     Run {
         /// The run.
         run: &'static str,
+        /// Why.
+        #[source]
+        source: Box<crate::Error>,
+    },
+    /// A co-simulation of the realtime study (the runs finished before it keep their files).
+    #[error("{}: {source}", dir.display())]
+    RealtimeRun {
+        /// The run's folder.
+        dir: PathBuf,
         /// Why.
         #[source]
         source: Box<crate::Error>,
