@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="farm_controller" guid="{22c76d47-0dde-52c6-975f-c66df7527393}" description="Wind farm controller in the loop (3 turbines): free-stream estimate, re-optimisation trigger, pattern search for the target layout, staged transitions" version="0.1.0" generationTool="fowf-fmu fmi2 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="farm_controller" guid="{3f4eadd0-7582-59fa-8673-5c721ec4e9fc}" description="Wind farm controller in the loop (3 turbines): free-stream estimate, re-optimisation trigger, pattern search for the target layout, staged transitions" version="0.1.0" generationTool="fowf-fmu fmi2 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="farm_controller" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -195,7 +195,7 @@
       <Real unit="W" displayUnit="MW"/>
     </ScalarVariable>
     <!-- index 41 -->
-    <ScalarVariable name="turbine[1].model_correction" valueReference="1024" description="The model correction of this rotor&apos;s winds at the last optimisation (1: none)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="turbine[1].model_correction" valueReference="1024" description="The model correction of this rotor&apos;s winds now (1: none yet); renewed at each optimisation and once per trigger.window with the platforms at their targets" causality="output" variability="discrete" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 42 -->
@@ -239,7 +239,7 @@
       <Real unit="W" displayUnit="MW"/>
     </ScalarVariable>
     <!-- index 52 -->
-    <ScalarVariable name="turbine[2].model_correction" valueReference="2024" description="The model correction of this rotor&apos;s winds at the last optimisation (1: none)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="turbine[2].model_correction" valueReference="2024" description="The model correction of this rotor&apos;s winds now (1: none yet); renewed at each optimisation and once per trigger.window with the platforms at their targets" causality="output" variability="discrete" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 53 -->
@@ -283,7 +283,7 @@
       <Real unit="W" displayUnit="MW"/>
     </ScalarVariable>
     <!-- index 63 -->
-    <ScalarVariable name="turbine[3].model_correction" valueReference="3024" description="The model correction of this rotor&apos;s winds at the last optimisation (1: none)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="turbine[3].model_correction" valueReference="3024" description="The model correction of this rotor&apos;s winds now (1: none yet); renewed at each optimisation and once per trigger.window with the platforms at their targets" causality="output" variability="discrete" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 64 -->

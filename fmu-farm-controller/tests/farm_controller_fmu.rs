@@ -197,7 +197,10 @@ fn the_model_correction_follows_the_measured_rotor_winds() {
         .map(|i| c.get_real(i * vr::STRIDE + vr::T_CORRECTION).unwrap())
         .collect();
     assert!((k[0] - 1.0).abs() < 1e-9, "{k:?}");
-    assert!(k[1..].iter().all(|v| *v != 1.0 && (0.8..=1.2).contains(v)), "{k:?}");
+    assert!(
+        k[1..].iter().all(|v| *v != 1.0 && (0.8..=1.2).contains(v)),
+        "{k:?}"
+    );
 }
 
 #[test]

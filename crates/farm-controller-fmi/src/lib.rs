@@ -119,7 +119,7 @@ impl FarmController {
     }
 
     fn correction(&self, i: usize) -> f64 {
-        self.last.as_ref().map_or(1.0, |r| r.correction[i])
+        self.controller.as_ref().map_or(1.0, |c| c.correction()[i])
     }
 
     fn yaw_plan(&self, i: usize) -> f64 {

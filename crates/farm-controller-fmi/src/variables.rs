@@ -159,7 +159,7 @@ fmi2_export::variables! {
             [unit("W", Some("MW")), describe("Power target for the turbine controller: its capacity (objectives 0, 1) or its share of the demand (2)")],
             get(|m, i| m.power_target(i));
         T_CORRECTION = 24, "model_correction", Real, Output, Discrete,
-            [unit("1", None), describe("The model correction of this rotor's winds at the last optimisation (1: none)")],
+            [unit("1", None), describe("The model correction of this rotor's winds now (1: none yet); renewed at each optimisation and once per trigger.window with the platforms at their targets")],
             get(|m, i| m.correction(i));
         T_YAW_PLAN = 23, "yaw_plan", Real, Output, Discrete,
             [unit("rad", Some("deg")), describe("The yaw the optimised layout was found with (the turbine controller chooses its own)")],

@@ -8,7 +8,9 @@
 //! * Trigger: the mean of the estimates over the last `window` (10 min) has moved from the wind
 //!   of the last optimisation by more than `direction_trigger` (2 deg) or `speed_trigger`
 //!   (1 m/s), and the last optimisation is at least `min_interval` (5 min) old. The layout is
-//!   then optimised for the mean of the last `optimise_window` (2 min), the wind now. The
+//!   then optimised for the mean of the last `optimise_window` (2 min), the wind now, once
+//!   that mean is within half the triggers of the 2 min before it (the wind has stopped
+//!   turning; at most `window` after the trigger fired, for a turn that goes on). The
 //!   first optimisation comes once the estimates span `optimise_window`, on their mean: one
 //!   sample's nacelle directions scatter by degrees in turbulence. Until then the layout is
 //!   the unyawed one, with the power targets dispatched for the first sample's estimate.
@@ -30,7 +32,12 @@
 //!   target, turbine `i`'s predicted rotor winds are scaled by `c_i`, its measured mean
 //!   incident speed over the model's for the held layout in the window's mean wind (in
 //!   [0.8, 1.2]). The scores, the demand's check and the dispatch use the corrected winds; the
-//!   search does not. The steady model and the closed loop disagree most on the waked rotors
+//!   search does not. Between optimisations the corrections are renewed once per window with
+//!   the platforms still.
+//! * Dispatch: scenario 1 asks every turbine for rated power. Scenario 2 splits the demand in
+//!   proportion to the capacities: at an optimisation the corrected model's, and between
+//!   optimisations, every minute with the platforms at their targets, the capacities the
+//!   rotors show (their measured winds). The steady model and the closed loop disagree most on the waked rotors
 //!   (curtailed rotors upstream, turned wakes): by 0.6-1.4 m/s at 11 m/s after an 8-deg turn.
 //! * Transition: each platform travels about a straight line from its current target to its
 //!   new one, at its own pace. Two platforms whose paths, or a path and a standing platform,
@@ -94,6 +101,9 @@ pub struct RealtimeSettings {
     /// demand's check and the dispatch.
     pub calibrate: bool,
 }
+
+/// Seconds between two dispatches of the demand from the measured capacities (scenario 2).
+pub const DISPATCH_INTERVAL: f64 = 60.0;
 
 /// Bounds of a model correction factor.
 pub const CORRECTION_BOUNDS: [f64; 2] = [0.8, 1.2];
@@ -233,6 +243,12 @@ pub struct RealtimeFarmController {
     history: Vec<Reoptimisation>,
     /// Time of the first sample.
     first_time: Option<f64>,
+    /// When the trigger fired, while it waits for the wind to settle.
+    fired_at: Option<f64>,
+    /// Time of the last calibration.
+    calibrated_at: f64,
+    /// Time of the last dispatch from the measured capacities.
+    dispatched_at: f64,
 }
 
 impl RealtimeFarmController {
@@ -271,6 +287,9 @@ impl RealtimeFarmController {
             moving: Vec::new(),
             history: Vec::new(),
             first_time: None,
+            fired_at: None,
+            calibrated_at: f64::NEG_INFINITY,
+            dispatched_at: f64::NEG_INFINITY,
         })
     }
 
@@ -383,12 +402,33 @@ impl RealtimeFarmController {
                 let moved = (mean_direction - d0).abs() > self.settings.direction_trigger
                     || (mean_speed - s0).abs() > self.settings.speed_trigger;
                 let rested = t - self.last_time >= self.settings.min_interval;
-                (self.settings.reoptimise && moved && rested)
+                let fired = self.settings.reoptimise && moved && rested;
+                if !fired {
+                    self.fired_at = None;
+                }
+                let waited = t - *self.fired_at.get_or_insert(t) >= self.settings.window;
+                (fired && (self.steady() || waited))
                     .then(|| self.estimate(self.settings.optimise_window))
                     .flatten()
             }
         };
         let Some((s, d)) = due else {
+            // Between optimisations the corrections are renewed once per window in which the
+            // platforms stood still, and the power targets dispatched again with them (not by
+            // the one-shot controller, which holds what it started with).
+            if self.settings.calibrate
+                && self.settings.reoptimise
+                && self.basis.is_some()
+                && t - self.calibrated_at >= self.settings.window
+            {
+                self.calibrate()?;
+            }
+            if self.settings.reoptimise
+                && self.basis.is_some()
+                && t - self.dispatched_at >= DISPATCH_INTERVAL
+            {
+                self.measured_dispatch(t)?;
+            }
             return Ok(None);
         };
         let r = self.reoptimise(t, s, d)?;
@@ -524,6 +564,43 @@ impl RealtimeFarmController {
         })
     }
 
+    /// The wind has stopped changing: the mean estimate of the last `optimise_window` is within
+    /// half the triggers of the one of the `optimise_window` before it (true while the window
+    /// holds less than both).
+    fn steady(&self) -> bool {
+        let span = self.settings.optimise_window;
+        let Some(&(t_last, _, _)) = self.window.back() else {
+            return true;
+        };
+        let mean = |a: f64, b: f64| {
+            let (mut s, mut d, mut n) = (0.0, 0.0, 0.0);
+            for w in self.window.iter().filter(|w| w.0 > a && w.0 <= b) {
+                s += w.1;
+                d += w.2;
+                n += 1.0;
+            }
+            (n > 0.0).then(|| (s / n, d / n))
+        };
+        if span <= 0.0
+            || self
+                .window
+                .front()
+                .is_none_or(|w| w.0 > t_last - 2.0 * span)
+        {
+            return true;
+        }
+        match (
+            mean(t_last - span, t_last),
+            mean(t_last - 2.0 * span, t_last - span),
+        ) {
+            (Some((s1, d1)), Some((s0, d0))) => {
+                (d1 - d0).abs() <= 0.5 * self.settings.direction_trigger
+                    && (s1 - s0).abs() <= 0.5 * self.settings.speed_trigger
+            }
+            _ => true,
+        }
+    }
+
     /// Standard deviation of the free-stream speed estimates over the trigger window [m/s]:
     /// the turbulence and the gusts a layout must hold through.
     fn speed_spread(&self) -> f64 {
@@ -583,17 +660,17 @@ impl RealtimeFarmController {
     /// Updates the model corrections from the trigger window, if every platform stood at its
     /// target throughout it and it spans at least `optimise_window`: the measured mean incident
     /// speed of each rotor over the model's, for the held yaws in the window's mean wind.
-    fn calibrate(&mut self) -> Result<(), LayoutError> {
-        let (Some(first), Some(last)) = (self.window.front(), self.window.back()) else {
-            return Ok(());
+    fn calibrate(&mut self) -> Result<bool, LayoutError> {
+        let (Some(&first), Some(&last)) = (self.window.front(), self.window.back()) else {
+            return Ok(false);
         };
         if last.0 - first.0 < self.settings.optimise_window.max(1.0)
             || !self.rotors.iter().all(|r| r.1)
         {
-            return Ok(());
+            return Ok(false);
         }
         let Some((speed, direction)) = self.estimate(self.settings.window) else {
-            return Ok(());
+            return Ok(false);
         };
         let mut episode = self.episode.clone();
         episode.wind = speed.clamp(3.0, 40.0);
@@ -607,7 +684,67 @@ impl RealtimeFarmController {
                     .clamp(CORRECTION_BOUNDS[0], CORRECTION_BOUNDS[1]);
             }
         }
+        self.calibrated_at = last.0;
+        Ok(true)
+    }
+
+    /// Scenario 2, between optimisations: the demand split in proportion to the capacities the
+    /// rotors show, once every platform has stood at its target for `optimise_window`. A
+    /// rotor's capacity is [`crate::objective::PowerModel::available`] at its measured mean
+    /// incident speed of that span times the model's rotor-normal share for the held layout.
+    /// Capacities from the model alone leave a rotor it overrates short of its share while
+    /// the others hold back.
+    fn measured_dispatch(&mut self, t: f64) -> Result<(), LayoutError> {
+        let Objective::PowerTracking { demand, power } = self.objective else {
+            return Ok(());
+        };
+        let span = self.settings.optimise_window.max(1.0);
+        let Some(&(t_last, _, _)) = self.window.back() else {
+            return Ok(());
+        };
+        if self.window.front().is_none_or(|w| w.0 > t_last - span) {
+            return Ok(());
+        }
+        let recent: Vec<&(Vec<f64>, bool)> = self
+            .window
+            .iter()
+            .zip(&self.rotors)
+            .filter(|(w, _)| w.0 > t_last - span)
+            .map(|(_, r)| r)
+            .collect();
+        if recent.is_empty() || !recent.iter().all(|r| r.1) {
+            return Ok(());
+        }
+        let Some((speed, direction)) = self.estimate(span) else {
+            return Ok(());
+        };
+        let mut episode = self.episode.clone();
+        episode.wind = speed.clamp(3.0, 40.0);
+        episode.direction = direction.clamp(-0.5, 0.5);
+        let held = episode.run(&self.yaw)?;
+        let k = recent.len() as f64;
+        let capacity: Vec<f64> = (0..self.yaw.len())
+            .map(|i| {
+                let measured = recent.iter().map(|r| r.0[i]).sum::<f64>() / k;
+                let normal = if held.wind_speed[i] > 0.0 {
+                    held.wind_normal[i] / held.wind_speed[i]
+                } else {
+                    1.0
+                };
+                power.available(measured * normal)
+            })
+            .collect();
+        let total: f64 = capacity.iter().sum();
+        if total > 0.0 {
+            self.power_targets = capacity.iter().map(|c| c * demand / total).collect();
+        }
+        self.dispatched_at = t;
         Ok(())
+    }
+
+    /// The model corrections now (1 until the first calibration).
+    pub fn correction(&self) -> &[f64] {
+        &self.correction
     }
 
     /// Power targets of the unyawed layout for a first estimate, until the first optimisation.
@@ -940,7 +1077,13 @@ mod tests {
             }
         }
         let r = fired.expect("a re-optimisation after the turn");
-        assert!(r.time > 1320.0 && r.time < 1520.0, "{}", r.time);
+        // The trigger fires about 150 s after the step; the layout comes once the last 2 min
+        // agree with the 2 min before (the wind has stopped turning): 4 min after the step.
+        assert!(
+            r.time >= 1320.0 + 240.0 - 15.0 && r.time < 1600.0,
+            "{}",
+            r.time
+        );
         // It optimised for the wind of the last 2 minutes, 8 deg, not the lagging 10-min mean.
         assert!(
             (r.direction - 8f64.to_radians()).abs() < 1e-12,
@@ -1134,6 +1277,40 @@ mod tests {
                 assert_eq!(r.correction, vec![1.0; 3]);
             }
         }
+        // Between optimisations the corrections are renewed once per window: the rotors now
+        // measure 90 % of the model for the layout held.
+        let mut c = controller(true);
+        let mut first = None;
+        for k in 0..=120 {
+            let m: Vec<Measurement> = (0..3)
+                .map(|i| Measurement {
+                    position: c.targets()[i],
+                    wind_speed: if i == 0 { 10.0 } else { 0.8 * model[i] },
+                    wind_direction: 0.0,
+                })
+                .collect();
+            first = c.step(k as f64, &m).unwrap().or(first);
+        }
+        let held = e.run(c.yaw()).unwrap().wind_speed;
+        for k in 121..=800 {
+            let m: Vec<Measurement> = (0..3)
+                .map(|i| Measurement {
+                    position: c.targets()[i],
+                    wind_speed: if i == 0 { 10.0 } else { 0.9 * held[i] },
+                    wind_direction: 0.0,
+                })
+                .collect();
+            assert!(c.step(k as f64, &m).unwrap().is_none());
+        }
+        assert_eq!(c.history().len(), 1);
+        // (The window's first sample is still the old 80 %.)
+        for i in 1..3 {
+            assert!(
+                (c.correction()[i] - 0.9).abs() < 1e-3,
+                "{:?}",
+                c.correction()
+            );
+        }
         // Platforms that have not reached their targets do not calibrate.
         let mut c = controller(true);
         let mut last = None;
@@ -1148,6 +1325,51 @@ mod tests {
             last = c.step(k as f64, &m).unwrap().or(last);
         }
         assert_eq!(last.unwrap().correction, vec![1.0; 3]);
+    }
+
+    #[test]
+    fn between_optimisations_the_demand_follows_the_measured_capacities() {
+        let mut e = Episode::paper(Layout::paper_1x3(), FarmParams::default());
+        e.method = Method::Steady;
+        let search = PatternSearch {
+            threads: 1,
+            ..PatternSearch::default()
+        };
+        let power = crate::objective::PowerModel::default();
+        let objective = Objective::PowerTracking { demand: 8e6, power };
+        // Without calibration the optimisation's dispatch is the model's own.
+        let settings = RealtimeSettings {
+            calibrate: false,
+            ..RealtimeSettings::default()
+        };
+        let mut c = RealtimeFarmController::new(e, search, objective, settings).unwrap();
+        let speeds = [11.0, 9.5, 8.0];
+        let mut first = None;
+        for k in 0..=300 {
+            let m: Vec<Measurement> = (0..3)
+                .map(|i| Measurement {
+                    position: c.targets()[i],
+                    wind_speed: speeds[i],
+                    wind_direction: 0.0,
+                })
+                .collect();
+            first = c.step(k as f64, &m).unwrap().or(first);
+        }
+        let first = first.expect("the start-up optimisation");
+        assert_eq!(c.history().len(), 1);
+        let p = c.power_targets();
+        assert!((p.iter().sum::<f64>() - 8e6).abs() < 1.0, "{p:?}");
+        // Each share follows its rotor's measured capacity (the unyawed ones: the winds'
+        // cubes below rated), not the model's first dispatch.
+        assert_ne!(p, &first.power_targets[..]);
+        let cap = |v: f64| power.available(v);
+        if c.yaw().iter().all(|g| *g == 0.0) {
+            for i in 1..3 {
+                let want = p[0] * cap(speeds[i]) / cap(speeds[0]);
+                assert!((p[i] - want).abs() < 1.0, "{p:?}");
+            }
+        }
+        assert!(p[0] > p[1] && p[1] > p[2], "{p:?}");
     }
 
     #[test]

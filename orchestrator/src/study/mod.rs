@@ -283,21 +283,8 @@ fn validate(opts: &StudyOptions) -> Result<(), StudyError> {
 /// runs finished before it keep their files).
 pub fn study(opts: &StudyOptions, log: fmi2_host::LogSink) -> Result<StudyResult, StudyError> {
     validate(opts)?;
-    let text = std::fs::read_to_string(&opts.farm).map_err(io(&opts.farm))?;
-    let layout = Layout::from_toml(&text)
-        .and_then(|l| l.validate(crate::farm_fmu::MIN_SPACING).map(|()| l))
-        .map_err(|e| StudyError::Farm {
-            path: opts.farm.clone(),
-            message: e.to_string(),
-        })?;
-    let fmu = |n: &str| -> Result<PathBuf, StudyError> {
-        let p = opts.fmu_dir.join(n);
-        if p.is_file() {
-            Ok(p)
-        } else {
-            Err(StudyError::MissingFmu(p))
-        }
-    };
+    let layout = read_farm(&opts.farm)?;
+    let fmu = |n: &str| packaged_fmu(&opts.fmu_dir, n);
     let (template, controller_src) = (fmu("plant.fmu")?, fmu("controller.fmu")?);
     let (speed, direction) = mean_wind(&opts.wind)?;
     if direction.to_degrees().abs() > MAX_DIRECTION_DEG {
@@ -426,6 +413,27 @@ pub fn study(opts: &StudyOptions, log: fmi2_host::LogSink) -> Result<StudyResult
         direction,
     )?;
     Ok(result)
+}
+
+/// A farm file's layout, checked for the plant's least spacing.
+fn read_farm(path: &Path) -> Result<Layout, StudyError> {
+    let text = std::fs::read_to_string(path).map_err(io(path))?;
+    Layout::from_toml(&text)
+        .and_then(|l| l.validate(crate::farm_fmu::MIN_SPACING).map(|()| l))
+        .map_err(|e| StudyError::Farm {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })
+}
+
+/// `dir/name`, a packaged FMU that must exist.
+fn packaged_fmu(dir: &Path, name: &str) -> Result<PathBuf, StudyError> {
+    let p = dir.join(name);
+    if p.is_file() {
+        Ok(p)
+    } else {
+        Err(StudyError::MissingFmu(p))
+    }
 }
 
 /// The spacing of the velocity snapshot: 10 m, coarser for large farms (at most about 150 000

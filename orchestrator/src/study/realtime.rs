@@ -254,25 +254,10 @@ pub fn study(
 ) -> Result<RealtimeResult, StudyError> {
     validate(opts)?;
     let layout = match &opts.farm {
-        Some(path) => {
-            let text = std::fs::read_to_string(path).map_err(super::io(path))?;
-            Layout::from_toml(&text)
-                .and_then(|l| l.validate(crate::farm_fmu::MIN_SPACING).map(|()| l))
-                .map_err(|e| StudyError::Farm {
-                    path: path.clone(),
-                    message: e.to_string(),
-                })?
-        }
+        Some(path) => super::read_farm(path)?,
         None => Layout::paper_1x3(),
     };
-    let fmu = |n: &str| -> Result<PathBuf, StudyError> {
-        let p = opts.fmu_dir.join(n);
-        if p.is_file() {
-            Ok(p)
-        } else {
-            Err(StudyError::MissingFmu(p))
-        }
-    };
+    let fmu = |n: &str| super::packaged_fmu(&opts.fmu_dir, n);
     let sources = [
         fmu("plant.fmu")?,
         fmu("controller.fmu")?,
@@ -779,6 +764,47 @@ fn smoothed(
     Ok(out)
 }
 
+/// The re-optimising farm's sway positions and targets, with the one-shot layout's targets
+/// (grey) when given; named in the legend up to six turbines.
+fn sway_lines(
+    reoptimising: &RunData,
+    one_shot: Option<&RunData>,
+    n: usize,
+) -> Result<Vec<Line>, PlotError> {
+    let named = |s: String| if n <= 6 { s } else { String::new() };
+    let suffix = |f: Farm| {
+        if one_shot.is_some() {
+            format!(" ({})", f.name())
+        } else {
+            String::new()
+        }
+    };
+    let mut lines = Vec::new();
+    for i in 1..=n {
+        if let Some(d) = one_shot {
+            lines.push(Line {
+                label: named(format!("target {i}{}", suffix(Farm::OneShot))),
+                points: series(d, &format!("farm.turbine[{i}].target_y"), 1.0)?,
+                color: RGBColor(200, 200, 200),
+                width: 2,
+            });
+        }
+        lines.push(Line {
+            label: named(format!("target {i}{}", suffix(Farm::Reoptimising))),
+            points: series(reoptimising, &format!("farm.turbine[{i}].target_y"), 1.0)?,
+            color: light(i - 1),
+            width: 2,
+        });
+        lines.push(Line {
+            label: named(format!("turbine {i}{}", suffix(Farm::Reoptimising))),
+            points: series(reoptimising, &format!("plant.turbine[{i}].y"), 1.0)?,
+            color: color(i - 1),
+            width: 2,
+        });
+    }
+    Ok(lines)
+}
+
 /// The farm power of the three farms (`data` in [`Farm::ALL`]'s order), `span`-s moving means:
 /// the re-optimising farm first and widest, so that the others show where they coincide.
 fn power_lines(
@@ -813,7 +839,6 @@ fn power_lines(
 fn figures(opts: &RealtimeOptions, layout: &Layout, out: &Path) -> Result<(), StudyError> {
     let seed = opts.seeds[0];
     let n = layout.len();
-    let named = n <= 6;
     let runs = out.join("runs");
     let load = |c: Change, s: RealtimeScenario, f: Farm| {
         RunData::load(&runs.join(run_name(seed, c, s, f)))
@@ -831,36 +856,7 @@ fn figures(opts: &RealtimeOptions, layout: &Layout, out: &Path) -> Result<(), St
                 change.text(opts.mean_wind),
                 opts.change_start()
             );
-            let mut sway = Vec::new();
-            for i in 0..n {
-                for (k, farm) in [Farm::OneShot, Farm::Reoptimising].iter().enumerate() {
-                    let d = &data[if k == 0 { 1 } else { 2 }];
-                    sway.push(Line {
-                        label: if named {
-                            format!("target {} ({})", i + 1, farm.name())
-                        } else {
-                            String::new()
-                        },
-                        points: series(d, &format!("farm.turbine[{}].target_y", i + 1), 1.0)?,
-                        color: if k == 0 {
-                            RGBColor(200, 200, 200)
-                        } else {
-                            light(i)
-                        },
-                        width: 2,
-                    });
-                }
-                sway.push(Line {
-                    label: if named {
-                        format!("turbine {} (re-optimising)", i + 1)
-                    } else {
-                        String::new()
-                    },
-                    points: series(&data[2], &format!("plant.turbine[{}].y", i + 1), 1.0)?,
-                    color: color(i),
-                    width: 2,
-                });
-            }
+            let sway = sway_lines(&data[2], Some(&data[1]), n)?;
             let path = out.join(format!("sway_{}_{}.png", change.name(), sc.name()));
             line_panels(
                 &path,
@@ -932,29 +928,7 @@ fn figures(opts: &RealtimeOptions, layout: &Layout, out: &Path) -> Result<(), St
         .iter()
         .map(|f| load(change, sc, *f))
         .collect::<Result<_, _>>()?;
-    let mut sway = Vec::new();
-    for i in 0..n {
-        sway.push(Line {
-            label: if named {
-                format!("target {}", i + 1)
-            } else {
-                String::new()
-            },
-            points: series(&data[2], &format!("farm.turbine[{}].target_y", i + 1), 1.0)?,
-            color: light(i),
-            width: 2,
-        });
-        sway.push(Line {
-            label: if named {
-                format!("turbine {}", i + 1)
-            } else {
-                String::new()
-            },
-            points: series(&data[2], &format!("plant.turbine[{}].y", i + 1), 1.0)?,
-            color: color(i),
-            width: 2,
-        });
-    }
+    let sway = sway_lines(&data[2], None, n)?;
     let (last_change, last_sc) = (
         opts.changes[opts.changes.len() - 1],
         opts.scenarios[opts.scenarios.len() - 1],
@@ -1030,8 +1004,8 @@ fn write_markdown(
     let _ = writeln!(
         s,
         "{} turbines; Von Karman wind {} m/s (TI {}, L = {} m), seeds {:?}; runs of {} s; the mean \
-         wind changes from t = {} s over {} s. Written by `orchestrator study --realtime`; every \
-         run is in `runs/` with its scenario.\n",
+         wind changes from t = {} s over {} s. Written by `orchestrator study --realtime --out \
+         DIR`; `DIR/runs/` holds every run with its scenario.\n",
         layout.len(),
         opts.mean_wind,
         opts.turbulence_intensity,
