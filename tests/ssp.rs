@@ -274,9 +274,10 @@ fn events_input_files_and_conversions_are_not_exported() {
 }
 
 /// The three control tiers in one loop (plant, farm controller, three turbine controllers;
-/// 54 connections) on a wind that steps to 8 deg at 60 s, so that the farm controller
-/// re-optimises at 300 s within the run: libcosim from the SSP and from the OSP file gives the
-/// orchestrator's Jacobi run bit for bit.
+/// 54 connections) on a wind that steps to 8 deg at 60 s. The farm controller optimises at
+/// start-up (120 s, on the first 2 min of estimates) and re-optimises at about 420 s (5 min
+/// later, the wind settled), both within the run: libcosim from the SSP and from the OSP file
+/// gives the orchestrator's Jacobi run bit for bit.
 #[test]
 fn the_three_tier_farm_runs_identically_in_libcosim() {
     require_fmus();
@@ -284,7 +285,7 @@ fn the_three_tier_farm_runs_identically_in_libcosim() {
     let text = std::fs::read_to_string(root().join("scenarios/paper_1x3_realtime.toml"))
         .unwrap()
         .replace("algorithm = \"gauss_seidel\"", "algorithm = \"jacobi\"")
-        .replace("stop_time = 3600.0", "stop_time = 330.0")
+        .replace("stop_time = 3600.0", "stop_time = 600.0")
         .replace(
             "\"wind.change.start\" = 1500.0",
             "\"wind.change.start\" = 60.0",
@@ -301,7 +302,7 @@ fn the_three_tier_farm_runs_identically_in_libcosim() {
     let cut = text.find("[record]").expect("the scenario records");
     let sc = tmp.path().join("three_tier.toml");
     std::fs::write(&sc, &text[..cut]).unwrap();
-    check_farm(tmp.path(), &sc, 330.0);
+    check_farm(tmp.path(), &sc, 600.0);
     let (_, ours) = table(&tmp.path().join("ours/timeseries.csv"));
     let count = ours["farm.reoptimisations"].last().copied();
     assert_eq!(count, Some(2.0), "the run covers a re-optimisation");
