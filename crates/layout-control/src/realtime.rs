@@ -1245,6 +1245,22 @@ mod tests {
         assert!(c.yaw().iter().all(|g| *g == 0.0));
     }
 
+    /// Measurements of the 1x3 with every platform at its target (offset by `dx` in x), the
+    /// first rotor at 10 m/s and rotor `i` at `downstream(i)`.
+    fn at_targets(
+        c: &RealtimeFarmController,
+        dx: f64,
+        downstream: impl Fn(usize) -> f64,
+    ) -> Vec<Measurement> {
+        (0..3)
+            .map(|i| Measurement {
+                position: [c.targets()[i][0] + dx, c.targets()[i][1]],
+                wind_speed: if i == 0 { 10.0 } else { downstream(i) },
+                wind_direction: 0.0,
+            })
+            .collect()
+    }
+
     #[test]
     fn the_model_is_corrected_by_the_measured_rotor_winds() {
         // The rotors downstream measure 20 % less than the steady model says, the free one what
@@ -1258,13 +1274,7 @@ mod tests {
             c.settings.calibrate = calibrate;
             let mut last = None;
             for k in 0..=120 {
-                let m: Vec<Measurement> = (0..3)
-                    .map(|i| Measurement {
-                        position: c.targets()[i],
-                        wind_speed: if i == 0 { 10.0 } else { 0.8 * model[i] },
-                        wind_direction: 0.0,
-                    })
-                    .collect();
+                let m = at_targets(&c, 0.0, |i| 0.8 * model[i]);
                 last = c.step(k as f64, &m).unwrap().or(last);
             }
             let r = last.expect("the start-up optimisation");
@@ -1282,24 +1292,12 @@ mod tests {
         let mut c = controller(true);
         let mut first = None;
         for k in 0..=120 {
-            let m: Vec<Measurement> = (0..3)
-                .map(|i| Measurement {
-                    position: c.targets()[i],
-                    wind_speed: if i == 0 { 10.0 } else { 0.8 * model[i] },
-                    wind_direction: 0.0,
-                })
-                .collect();
+            let m = at_targets(&c, 0.0, |i| 0.8 * model[i]);
             first = c.step(k as f64, &m).unwrap().or(first);
         }
         let held = e.run(c.yaw()).unwrap().wind_speed;
         for k in 121..=800 {
-            let m: Vec<Measurement> = (0..3)
-                .map(|i| Measurement {
-                    position: c.targets()[i],
-                    wind_speed: if i == 0 { 10.0 } else { 0.9 * held[i] },
-                    wind_direction: 0.0,
-                })
-                .collect();
+            let m = at_targets(&c, 0.0, |i| 0.9 * held[i]);
             assert!(c.step(k as f64, &m).unwrap().is_none());
         }
         assert_eq!(c.history().len(), 1);
@@ -1315,13 +1313,7 @@ mod tests {
         let mut c = controller(true);
         let mut last = None;
         for k in 0..=120 {
-            let m: Vec<Measurement> = (0..3)
-                .map(|i| Measurement {
-                    position: [c.targets()[i][0] + 50.0, c.targets()[i][1]],
-                    wind_speed: if i == 0 { 10.0 } else { 0.8 * model[i] },
-                    wind_direction: 0.0,
-                })
-                .collect();
+            let m = at_targets(&c, 50.0, |i| 0.8 * model[i]);
             last = c.step(k as f64, &m).unwrap().or(last);
         }
         assert_eq!(last.unwrap().correction, vec![1.0; 3]);

@@ -248,15 +248,7 @@ fn validate(opts: &StudyOptions) -> Result<(), StudyError> {
         ..
     } = &opts.wind
     {
-        let range = |name: &str, v: f64, lo: f64, hi: f64, unit: &str| {
-            if v.is_finite() && (lo..=hi).contains(&v) {
-                Ok(())
-            } else {
-                Err(StudyError::Option(format!(
-                    "{name} {v} {unit} outside [{lo}, {hi}] {unit}"
-                )))
-            }
-        };
+        let range = check_range;
         range("--wind-mean", *mean_u, 4.0, 25.0, "m/s")?;
         range(
             "--direction-deg",
@@ -413,6 +405,17 @@ pub fn study(opts: &StudyOptions, log: fmi2_host::LogSink) -> Result<StudyResult
         direction,
     )?;
     Ok(result)
+}
+
+/// An option's value within `[lo, hi]`, or an error naming the option, the value and the range.
+fn check_range(name: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<(), StudyError> {
+    if v.is_finite() && (lo..=hi).contains(&v) {
+        Ok(())
+    } else {
+        Err(StudyError::Option(format!(
+            "{name} {v} {unit} outside [{lo}, {hi}] {unit}"
+        )))
+    }
 }
 
 /// A farm file's layout, checked for the plant's least spacing.

@@ -335,15 +335,7 @@ pub fn study(
 }
 
 fn validate(opts: &RealtimeOptions) -> Result<(), StudyError> {
-    let range = |name: &str, v: f64, lo: f64, hi: f64, unit: &str| {
-        if v.is_finite() && (lo..=hi).contains(&v) {
-            Ok(())
-        } else {
-            Err(StudyError::Option(format!(
-                "{name} {v} {unit} outside [{lo}, {hi}] {unit}"
-            )))
-        }
-    };
+    let range = super::check_range;
     range("--wind-mean", opts.mean_wind, 4.0, 25.0, "m/s")?;
     range("--ti", opts.turbulence_intensity, 0.0, 0.3, "")?;
     range("--length-scale", opts.length_scale, 1.0, 5000.0, "m")?;
