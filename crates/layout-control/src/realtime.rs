@@ -442,9 +442,7 @@ impl RealtimeFarmController {
         speed: f64,
         direction: f64,
     ) -> Result<Reoptimisation, LayoutError> {
-        let mut episode = self.episode.clone();
-        episode.wind = speed.clamp(3.0, 40.0);
-        episode.direction = direction.clamp(-0.5, 0.5);
+        let episode = self.episode_in(speed, direction);
         let n = self.yaw.len();
         let unyawed = episode.run(&vec![0.0; n])?;
         let (searched, episodes, budget_hit) = if self.settings.reposition {
@@ -464,23 +462,22 @@ impl RealtimeFarmController {
         } else {
             None
         };
+        // Each layout's expected deliverable power, scored once.
         let spread = self.speed_spread();
         let expected =
             |r: &crate::EpisodeResult| self.expected_deliverable(&episode, &r.yaw, spread);
         let base = expected(&unyawed)?;
+        let e_searched = expected(&searched)?;
+        let e_held = held.as_ref().map(&expected).transpose()?;
+        let margin = 1.0 + self.settings.min_gain;
         // Scenario 1, and scenario 2 when no layout meets the demand: the most power, the least
         // move winning ties.
-        let by_power = || -> Result<LayoutChoice, LayoutError> {
-            let margin = 1.0 + self.settings.min_gain;
-            let e_searched = expected(&searched)?;
-            let e_held = held.as_ref().map(&expected).transpose()?;
-            Ok(match e_held {
-                Some(e_held) if e_held >= margin * base && e_searched < margin * e_held => {
-                    LayoutChoice::Held
-                }
-                _ if e_searched >= margin * base => LayoutChoice::Searched,
-                _ => LayoutChoice::Unyawed,
-            })
+        let by_power = match e_held {
+            Some(e_held) if e_held >= margin * base && e_searched < margin * e_held => {
+                LayoutChoice::Held
+            }
+            _ if e_searched >= margin * base => LayoutChoice::Searched,
+            _ => LayoutChoice::Unyawed,
         };
         let choice = if !self.settings.reposition {
             LayoutChoice::Unyawed
@@ -491,33 +488,27 @@ impl RealtimeFarmController {
             } else if held.as_ref().is_some_and(meets) {
                 LayoutChoice::Held
             } else if meets(&searched)
-                && match &held {
-                    // A held layout falling short is left only for one predicting min_gain
-                    // more: the model that says one meets the demand and the other does not
-                    // errs by more than that.
-                    Some(h) => {
-                        expected(&searched)? >= (1.0 + self.settings.min_gain) * expected(h)?
-                    }
-                    None => true,
-                }
+                // A held layout falling short is left only for one predicting min_gain more:
+                // the model that says one meets the demand and the other does not errs by more
+                // than that.
+                && e_held.is_none_or(|e_held| e_searched >= margin * e_held)
             {
                 LayoutChoice::Searched
             } else {
-                by_power()?
+                by_power
             }
         } else {
-            by_power()?
+            by_power
         };
-        let best = match choice {
-            LayoutChoice::Searched => searched,
-            LayoutChoice::Held => held.expect("a held layout is yawed"),
-            LayoutChoice::Unyawed => unyawed,
+        let (best, e_best) = match choice {
+            LayoutChoice::Searched => (searched, e_searched),
+            LayoutChoice::Held => (
+                held.expect("a held layout is yawed"),
+                e_held.expect("a held layout is scored"),
+            ),
+            LayoutChoice::Unyawed => (unyawed, base),
         };
-        let predicted_gain = if base > 0.0 {
-            expected(&best)? / base - 1.0
-        } else {
-            0.0
-        };
+        let predicted_gain = if base > 0.0 { e_best / base - 1.0 } else { 0.0 };
         let cost = self.objective.cost(&best);
         self.basis = Some((speed, direction));
         self.last_time = t;
@@ -647,6 +638,14 @@ impl RealtimeFarmController {
         Ok(total)
     }
 
+    /// The controller's farm in an estimated wind (clamped to the model's range).
+    fn episode_in(&self, speed: f64, direction: f64) -> Episode {
+        let mut episode = self.episode.clone();
+        episode.wind = speed.clamp(3.0, 40.0);
+        episode.direction = direction.clamp(-0.5, 0.5);
+        episode
+    }
+
     /// An episode's result with the model corrections applied to its rotor winds.
     fn corrected(&self, r: &crate::EpisodeResult) -> crate::EpisodeResult {
         let mut r = r.clone();
@@ -672,9 +671,7 @@ impl RealtimeFarmController {
         let Some((speed, direction)) = self.estimate(self.settings.window) else {
             return Ok(false);
         };
-        let mut episode = self.episode.clone();
-        episode.wind = speed.clamp(3.0, 40.0);
-        episode.direction = direction.clamp(-0.5, 0.5);
+        let episode = self.episode_in(speed, direction);
         let model = episode.run(&self.yaw)?;
         let k = self.rotors.len() as f64;
         for (i, c) in self.correction.iter_mut().enumerate() {
@@ -718,9 +715,7 @@ impl RealtimeFarmController {
         let Some((speed, direction)) = self.estimate(span) else {
             return Ok(());
         };
-        let mut episode = self.episode.clone();
-        episode.wind = speed.clamp(3.0, 40.0);
-        episode.direction = direction.clamp(-0.5, 0.5);
+        let episode = self.episode_in(speed, direction);
         let held = episode.run(&self.yaw)?;
         let k = recent.len() as f64;
         let capacity: Vec<f64> = (0..self.yaw.len())
@@ -749,9 +744,7 @@ impl RealtimeFarmController {
 
     /// Power targets of the unyawed layout for a first estimate, until the first optimisation.
     fn provisional_dispatch(&mut self, speed: f64, direction: f64) -> Result<(), LayoutError> {
-        let mut episode = self.episode.clone();
-        episode.wind = speed.clamp(3.0, 40.0);
-        episode.direction = direction.clamp(-0.5, 0.5);
+        let episode = self.episode_in(speed, direction);
         let unyawed = episode.run(&vec![0.0; self.yaw.len()])?;
         self.power_targets = self.objective.dispatch(&unyawed);
         Ok(())
@@ -917,6 +910,21 @@ mod tests {
     use super::*;
     use crate::Method;
     use plant_model::{FarmParams, Layout};
+
+    /// A scenario-2 controller of the 1x3 (steady method, one thread) for `demand` \[W].
+    fn tracking_controller(demand: f64, settings: RealtimeSettings) -> RealtimeFarmController {
+        let mut episode = Episode::paper(Layout::paper_1x3(), FarmParams::default());
+        episode.method = Method::Steady;
+        let search = PatternSearch {
+            threads: 1,
+            ..PatternSearch::default()
+        };
+        let objective = Objective::PowerTracking {
+            demand,
+            power: crate::objective::PowerModel::default(),
+        };
+        RealtimeFarmController::new(episode, search, objective, settings).unwrap()
+    }
 
     fn controller(reoptimise: bool) -> RealtimeFarmController {
         let mut episode = Episode::paper(Layout::paper_1x3(), FarmParams::default());
@@ -1175,21 +1183,14 @@ mod tests {
 
     #[test]
     fn demand_met_unyawed_keeps_the_unyawed_layout_and_the_static_farm_never_yaws() {
-        let mut episode = Episode::paper(Layout::paper_1x3(), FarmParams::default());
-        episode.method = Method::Steady;
-        let search = PatternSearch {
-            threads: 1,
-            ..PatternSearch::default()
-        };
-        let power = crate::objective::PowerModel::default();
         let tracking = |demand: f64, reposition: bool| {
-            let settings = RealtimeSettings {
-                reposition,
-                ..RealtimeSettings::default()
-            };
-            let objective = Objective::PowerTracking { demand, power };
-            RealtimeFarmController::new(episode.clone(), search.clone(), objective, settings)
-                .unwrap()
+            tracking_controller(
+                demand,
+                RealtimeSettings {
+                    reposition,
+                    ..RealtimeSettings::default()
+                },
+            )
         };
         // 6 MW from a 1x3 row in 14 m/s: met unyawed.
         let mut c = tracking(6e6, true);
@@ -1321,20 +1322,13 @@ mod tests {
 
     #[test]
     fn between_optimisations_the_demand_follows_the_measured_capacities() {
-        let mut e = Episode::paper(Layout::paper_1x3(), FarmParams::default());
-        e.method = Method::Steady;
-        let search = PatternSearch {
-            threads: 1,
-            ..PatternSearch::default()
-        };
         let power = crate::objective::PowerModel::default();
-        let objective = Objective::PowerTracking { demand: 8e6, power };
         // Without calibration the optimisation's dispatch is the model's own.
         let settings = RealtimeSettings {
             calibrate: false,
             ..RealtimeSettings::default()
         };
-        let mut c = RealtimeFarmController::new(e, search, objective, settings).unwrap();
+        let mut c = tracking_controller(8e6, settings);
         let speeds = [11.0, 9.5, 8.0];
         let mut first = None;
         for k in 0..=300 {

@@ -88,6 +88,14 @@ impl RealtimeScenario {
             RealtimeScenario::Demand(_) => 2,
         }
     }
+
+    /// The demand \[W], in scenario 2.
+    pub fn demand(self) -> Option<f64> {
+        match self {
+            RealtimeScenario::MaxWind => None,
+            RealtimeScenario::Demand(d) => Some(d),
+        }
+    }
 }
 
 /// The three farms compared.
@@ -452,11 +460,10 @@ fn run_scenario_text(
     for (k, v) in farm.parameters() {
         parameters.insert(k.into(), spanned(Value::Bool(v)));
     }
-    for (name, v) in preset.controller_parameters() {
-        if name == "mooring.line_length" {
-            parameters.insert(name.into(), real(v));
-        }
-    }
+    parameters.insert(
+        "mooring.line_length".into(),
+        real(preset.params.mooring.line_length),
+    );
     // First in the Gauss-Seidel order: the controllers and the plant see its targets at t.
     s.instance.insert(
         0,
@@ -855,11 +862,7 @@ fn figures(opts: &RealtimeOptions, layout: &Layout, out: &Path) -> Result<(), St
                 &title,
                 &[("lateral position y and targets", "y [m]", sway)],
             )?;
-            let demand = match sc {
-                RealtimeScenario::Demand(p) => Some(p),
-                RealtimeScenario::MaxWind => None,
-            };
-            let power = power_lines(&data, 300, demand, opts.stop_time)?;
+            let power = power_lines(&data, 300, sc.demand(), opts.stop_time)?;
             let path = out.join(format!("power_{}_{}.png", change.name(), sc.name()));
             line_panels(
                 &path,
@@ -929,10 +932,6 @@ fn figures(opts: &RealtimeOptions, layout: &Layout, out: &Path) -> Result<(), St
         .iter()
         .map(|f| load(last_change, last_sc, *f))
         .collect::<Result<_, _>>()?;
-    let last_demand = match last_sc {
-        RealtimeScenario::Demand(p) => Some(p),
-        RealtimeScenario::MaxWind => None,
-    };
     let first_title = format!(
         "scenario {}, {}: farm power, 10-min moving mean",
         &sc.name()[1..],
@@ -957,7 +956,7 @@ fn figures(opts: &RealtimeOptions, layout: &Layout, out: &Path) -> Result<(), St
         (
             last_title.as_str(),
             "P [MW]",
-            power_lines(&last, 300, last_demand, opts.stop_time)?,
+            power_lines(&last, 300, last_sc.demand(), opts.stop_time)?,
         ),
     ];
     line_panels(
