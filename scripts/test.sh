@@ -45,4 +45,5 @@ cargo run --release --quiet -p plant-model --example plant_row
 cargo run --release --quiet -p turbine-control --example move_platform
 cargo run --release --quiet -p layout-control --example optimize_row
 cargo run --release --quiet -p fmi2-host --example step_fmu -- target/fmu/plant.fmu > /dev/null
+cargo run --release --quiet -p cosim --example two_fmus > /dev/null
 echo "== all tests passed"

@@ -7,5 +7,5 @@ use common::md::round_trip;
 
 #[test]
 fn the_controller_table_reads_back_as_written() {
-    round_trip(&fmu_controller::variables::variables());
+    round_trip(&controller_fmi::variables::variables());
 }

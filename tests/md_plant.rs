@@ -8,7 +8,7 @@ use plant_model::{GridLayout, Layout};
 
 #[test]
 fn the_plant_tables_read_back_as_written() {
-    round_trip(&fmu_plant::variables::variables(&Layout::paper_1x3()));
+    round_trip(&plant_fmi::variables::variables(&Layout::paper_1x3()));
     let grid = Layout::grid(&GridLayout {
         rows: 2,
         columns: 5,
@@ -18,5 +18,5 @@ fn the_plant_tables_read_back_as_written() {
         initial_offset_y: 0.0,
     })
     .unwrap();
-    round_trip(&fmu_plant::variables::variables(&grid));
+    round_trip(&plant_fmi::variables::variables(&grid));
 }

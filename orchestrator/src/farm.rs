@@ -26,14 +26,44 @@
 //! controller whose neutral position is not its plant turbine's.
 
 use crate::scenario::{
-    ConnectionSection, FmuSection, InstanceSection, RecordSection, ScenarioError, ScenarioFile,
-    Value, spanned,
+    ConnectionSection, Expander, FmuSection, InstanceSection, RecordSection, ScenarioError,
+    ScenarioFile, Value, spanned,
 };
 use plant_model::Layout;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use toml::Spanned;
+
+/// The `[farm]` section of a scenario file ([`cosim::scenario::Expander`]).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct FarmExpander;
+
+impl Expander for FarmExpander {
+    fn key(&self) -> &str {
+        "farm"
+    }
+
+    fn expand(&self, file: &mut ScenarioFile) -> Result<(), ScenarioError> {
+        expand(file)
+    }
+}
+
+/// Reads a scenario file of the orchestrator: the engine's format with the `[farm]` section.
+///
+/// # Errors
+/// As [`ScenarioFile::load_with`].
+pub fn load_scenario(path: &Path) -> Result<ScenarioFile, ScenarioError> {
+    ScenarioFile::load_with(path, &[&FarmExpander])
+}
+
+/// As [`load_scenario`], from text (`path` for messages and relative paths).
+///
+/// # Errors
+/// As [`ScenarioFile::parse_with`].
+pub fn parse_scenario(path: &Path, text: String) -> Result<ScenarioFile, ScenarioError> {
+    ScenarioFile::parse_with(path, text, &[&FarmExpander])
+}
 
 /// `[farm]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -161,7 +191,7 @@ fn relative(file: &ScenarioFile, p: &str) -> PathBuf {
 /// An unreadable or invalid farm file or plant FMU, per-turbine lists of the wrong length,
 /// turbine numbers out of range, names that clash with the file's own, with the file and line.
 pub fn expand(file: &mut ScenarioFile) -> Result<(), ScenarioError> {
-    let Some(farm) = file.scenario.farm.take() else {
+    let Some(farm) = file.section::<FarmSection>(FarmExpander.key())? else {
         return Ok(());
     };
     let at = |s: &Spanned<String>, m: String| file.error_at(s.span().start, m);
@@ -433,7 +463,7 @@ pub fn write_new_scenario(farm: &Path, out: &Path, fmu_dir: &Path) -> anyhow::Re
     let text = std::fs::read_to_string(farm).with_context(|| farm.display().to_string())?;
     let layout = Layout::from_toml(&text).with_context(|| farm.display().to_string())?;
     layout
-        .validate(crate::farm_fmu::MIN_SPACING)
+        .validate(crate::farm_fmu::min_spacing())
         .with_context(|| farm.display().to_string())?;
     let abs = |p: &Path| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
     let q = |p: &Path| toml::Value::String(abs(p).display().to_string()).to_string();
@@ -463,10 +493,10 @@ threads = 2
 layout = {layout}
 plant_fmu = {plant}
 controller_fmu = {controller}
-# Rotor mode and the paper's Von Karman free stream (14 m/s, TI 0.036, L = 170 m, seed 1).
-plant_parameters = {{ "wind.source" = 1, "wind.mean_u" = 14.0, "wind.mean_v" = 0.0, "wind.turbulence_intensity" = 0.036, "wind.length_scale" = 170.0, "wind.seed" = 1, "mooring.line_length" = 920.0 }}
+# Rotor mode and the paper's Von Karman free stream ({wind} m/s, TI {ti}, L = {length} m, seed 1).
+plant_parameters = {{ "wind.source" = 1, "wind.mean_u" = {wind:?}, "wind.mean_v" = 0.0, "wind.turbulence_intensity" = {ti:?}, "wind.length_scale" = {length:?}, "wind.seed" = 1, "mooring.line_length" = {line:?} }}
 # On every controller (the parameters shared with the plant must match the plant's).
-controller_parameters = {{ "mooring.line_length" = 920.0, power_target = 5.0e6 }}
+controller_parameters = {{ "mooring.line_length" = {line:?}, power_target = {rated:e} }}
 
 # One value per turbine, in the farm file's order. The targets are positions [m]; a target at
 # the start position holds the platform there (the static farm).
@@ -488,6 +518,13 @@ start_delay = {delay}
         tx = list(&|s| s.initial_position()[0]),
         ty = list(&|s| s.initial_position()[1]),
         delay = list(&|_| 0.0),
+        wind = plant_model::reference::PAPER_MEAN_WIND,
+        ti = plant_model::reference::TURBULENCE_INTENSITY,
+        length = plant_model::reference::LENGTH_SCALE,
+        line = plant_model::reference::LINE_LENGTH,
+        rated = plant_model::TurbineType::nrel_5mw_oc4()
+            .operation
+            .rated_power,
     );
     if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).with_context(|| dir.display().to_string())?;

@@ -1,7 +1,7 @@
 //! The plant FMU, or the farm controller FMU, of any farm layout, made without cargo or the
 //! source tree: a packaged FMU (the template, any layout) is copied entry by entry, with
 //! `resources/farm.toml` replaced by the layout and `modelDescription.xml` by the one generated
-//! for it from the FMU's variable table ([`fmu_plant::variables`],
+//! for it from the FMU's variable table ([`plant_fmi::variables`],
 //! [`farm_controller_fmi::variables`]: the same tables the binaries serve, one source of truth).
 //! The binaries read their layout from `resources/farm.toml` at instantiation, so no rebuild is
 //! needed.
@@ -40,7 +40,9 @@ pub enum FarmFmuError {
 }
 
 /// Rotor diameter of the plant's turbines \[m]: the closest two neutral positions may be.
-pub const MIN_SPACING: f64 = 126.0;
+pub fn min_spacing() -> f64 {
+    plant_model::TurbineType::nrel_5mw_oc4().rotor.diameter
+}
 
 /// The FMUs whose interface follows the layout.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -61,7 +63,7 @@ impl LayoutFmu {
 
     fn table(self, layout: &Layout) -> fmi2::VarTable {
         match self {
-            LayoutFmu::Plant => fmu_plant::variables::variables(layout),
+            LayoutFmu::Plant => plant_fmi::variables::variables(layout),
             LayoutFmu::FarmController => farm_controller_fmi::variables::variables(layout),
         }
     }
@@ -95,7 +97,7 @@ pub fn fmu_for(
     out: &Path,
 ) -> Result<(), FarmFmuError> {
     layout
-        .validate(MIN_SPACING)
+        .validate(min_spacing())
         .map_err(|e| FarmFmuError::Layout(e.to_string()))?;
     // The binary re-reads the canonical file, so the description is made from exactly that.
     let canonical = layout.to_toml();

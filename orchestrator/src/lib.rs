@@ -1,12 +1,8 @@
-//! The Rust FMI 2.0 master of the floating-wind-farm toolkit: it co-simulates the plant FMU with
-//! one controller FMU per turbine (or any FMI 2.0 CS FMUs), reaching them only through the C ABI
-//! ([`fmi2_host`]).
+//! The orchestrator of the floating-wind-farm toolkit: the CLI and the studies on top of the
+//! co-simulation engine [`cosim`], which co-simulates the plant FMU with one controller FMU per
+//! turbine (or any FMI 2.0 CS FMUs) through the C ABI. The engine's modules are re-exported
+//! ([`scenario`], [`master`], [`record`], [`ssp`], [`inspect`]); this crate adds:
 //!
-//! * [`scenario`]: TOML scenario files (FMUs, instances, parameters, connections, events,
-//!   recording), checked with file and line;
-//! * [`master`]: the resolved plan (names to value references and bus slots) and the
-//!   fixed-step Jacobi / Gauss-Seidel loop;
-//! * [`record`]: the CSV recorder and a progress bar;
 //! * [`summary`]: the farm summary (`summary.json`);
 //! * [`farm`]: `[farm]` scenario sections (any farm file, generated instances and connections);
 //! * [`farm_fmu`]: the plant FMU of any layout, from a packaged plant FMU;
@@ -18,20 +14,16 @@
 //! * [`reproduce`]: the paper's case study end to end.
 #![forbid(unsafe_code)]
 
+pub use cosim::{inspect, master, record, scenario, ssp, threads_warning};
 pub use layout_control;
 
 pub mod farm;
 pub mod farm_fmu;
-pub mod inspect;
 pub mod limits;
-pub mod master;
 pub mod optimize;
 pub mod plot;
 pub mod presets;
-pub mod record;
 pub mod reproduce;
-pub mod scenario;
-pub mod ssp;
 pub mod study;
 pub mod summary;
 pub mod sweep;
@@ -82,30 +74,6 @@ pub enum Error {
     Ssp(#[from] ssp::SspError),
 }
 
-/// Why `run.threads > 1` cannot speed a plan up, if it cannot: under Gauss-Seidel only
-/// neighbours that do not read each other's outputs step together.
-pub fn threads_warning(plan: &master::Plan) -> Option<String> {
-    let run = &plan.file.scenario.run;
-    if run.threads <= 1 {
-        return None;
-    }
-    let widest = match run.algorithm {
-        scenario::Algorithm::Jacobi => plan.instances.len(),
-        scenario::Algorithm::GaussSeidel => master::stages(&plan.instances)
-            .iter()
-            .map(|s| s.len())
-            .max()
-            .unwrap_or(0),
-    };
-    (widest <= 1).then(|| {
-        format!(
-            "{} threads have nothing to do in parallel: under gauss_seidel each instance of {} reads the outputs of the one before it (order independent instances, e.g. every controller, next to each other, or use jacobi)",
-            run.threads,
-            plan.file.path.display()
-        )
-    })
-}
-
 /// Loads, resolves and runs a scenario, writing `timeseries.csv` and `summary.json` into `out`.
 /// `threads` overrides the scenario's `run.threads` when given.
 ///
@@ -117,7 +85,7 @@ pub fn run_scenario(
     threads: Option<usize>,
     log: fmi2_host::LogSink,
 ) -> Result<RunReport, Error> {
-    let mut file = scenario::ScenarioFile::load(scenario)?;
+    let mut file = farm::load_scenario(scenario)?;
     if let Some(n) = threads {
         if n == 0 || n > 256 {
             return Err(file.error(format!("--threads {n} outside [1, 256]")).into());

@@ -5,7 +5,7 @@
 use crate::master::Plan;
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
-const RPM: f64 = std::f64::consts::TAU / 60.0;
+use plant_model::reference::RPM;
 
 /// The controller FMU's parameters of the limits, in the order of [`Limits`]' fields.
 pub const LIMIT_PARAMETERS: [&str; 9] = [

@@ -225,13 +225,13 @@ enum Cmd {
         #[arg(long, default_value = "fowfsim")]
         preset: String,
         /// Mean downwind wind speed [m/s] (Von Karman free stream).
-        #[arg(long, default_value_t = 14.0)]
+        #[arg(long, default_value_t = plant_model::reference::PAPER_MEAN_WIND)]
         wind_mean: f64,
         /// Turbulence intensity.
-        #[arg(long, default_value_t = 0.036)]
+        #[arg(long, default_value_t = plant_model::reference::TURBULENCE_INTENSITY)]
         ti: f64,
         /// Von Karman length scale [m].
-        #[arg(long, default_value_t = 170.0)]
+        #[arg(long, default_value_t = plant_model::reference::LENGTH_SCALE)]
         length_scale: f64,
         /// Seed of the Von Karman phases (the realtime study: --seeds).
         #[arg(long, default_value_t = 1, conflicts_with = "realtime")]
@@ -456,8 +456,8 @@ fn run(cmd: Cmd) -> anyhow::Result<()> {
             format,
             out,
         } => {
-            let file = orchestrator::scenario::ScenarioFile::load(&scenario)
-                .map_err(orchestrator::Error::from)?;
+            let file =
+                orchestrator::farm::load_scenario(&scenario).map_err(orchestrator::Error::from)?;
             let plan =
                 orchestrator::master::Plan::resolve(file).map_err(orchestrator::Error::from)?;
             let r = orchestrator::ssp::export(&plan, format, &out)
@@ -557,7 +557,9 @@ fn run(cmd: Cmd) -> anyhow::Result<()> {
                 ];
                 opts.scenarios = vec![
                     RealtimeScenario::MaxWind,
-                    RealtimeScenario::Demand(demand_mw.unwrap_or(13.0) * 1e6),
+                    RealtimeScenario::Demand(
+                        demand_mw.map_or(plant_model::reference::DEMAND, |mw| mw * 1e6),
+                    ),
                 ];
                 opts.parallel_runs = parallel_runs
                     .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));

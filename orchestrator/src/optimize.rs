@@ -140,16 +140,16 @@ fn d_wind() -> f64 {
     plant_model::reference::PAPER_MEAN_WIND
 }
 fn d_a() -> f64 {
-    0.3
+    plant_model::reference::EPISODE_INDUCTION
 }
 fn d_duration() -> f64 {
-    2000.0
+    plant_model::reference::EPISODE_DURATION
 }
 fn d_average() -> f64 {
-    200.0
+    plant_model::reference::EPISODE_AVERAGE
 }
 fn d_step() -> f64 {
-    2.0
+    plant_model::reference::EPISODE_STEP
 }
 
 #[derive(Debug, Deserialize)]

@@ -155,7 +155,7 @@ impl PlotError {
 fn display(unit: Option<&str>) -> (f64, &'static str) {
     match unit {
         Some("rad") => (180.0 / std::f64::consts::PI, "deg"),
-        Some("rad/s") => (60.0 / std::f64::consts::TAU, "rpm"),
+        Some("rad/s") => (plant_model::reference::RAD_S_IN_RPM, "rpm"),
         Some("W") => (1e-6, "MW"),
         Some("N.m") => (1e-3, "kN m"),
         Some("N") => (1e-3, "kN"),

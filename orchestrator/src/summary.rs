@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
-const RPM: f64 = std::f64::consts::TAU / 60.0;
+use plant_model::reference::RPM;
 
 /// The content of `summary.json`, written by [`FarmSummary`] and read back by
 /// [`Summary::read`]. Fields are in alphabetical order, the order of the keys in the file.
@@ -396,7 +396,7 @@ impl Observer for FarmSummary {
         for tb in &mut self.turbines {
             let (p, x, y) = (bus[tb.power], bus[tb.x], bus[tb.y]);
             if tick > 0 {
-                tb.energy += 0.5 * (p + self.bus_prev[tb.power]) * dt;
+                tb.energy += farm_metrics::energy::segment(self.bus_prev[tb.power], p, dt);
                 if p > tb.rated * (1.0 + ABOVE_RATED) {
                     tb.above_rated += dt;
                 }

@@ -1,7 +1,8 @@
 //! The wind farm controller in the loop as an FMI 2.0 Co-Simulation model: a thin adapter over
 //! [`layout_control::realtime`], one instance per farm. The crate `fmu-farm-controller` exports
-//! it through the FMI C ABI; this one has no exports, so that a host linking another FMU crate
-//! can use its variable table (two FMU crates in one binary would define `fmi2DoStep` twice).
+//! it through the FMI C ABI; this one has no exports (the pattern of every FMU of the
+//! workspace: `crates/<name>-fmi` the adapter and its table, `fmu-<name>` only the exports), so
+//! that a host can use its variable table without linking an FMU's C symbols.
 //!
 //! * The layout comes from `resources/farm.toml` (the paper's 1x3 row when absent), and the
 //!   per-turbine `neutral_x/y` parameters can move its sites.
@@ -91,7 +92,7 @@ impl FarmController {
             settings: RealtimeSettings::default(),
             search,
             objective: objective::MAX_WIND,
-            demand: 13e6,
+            demand: plant_model::reference::DEMAND,
             method: 0,
             regulated: false,
             sample_time: 1.0,
@@ -192,12 +193,14 @@ impl FarmController {
 
 impl CoSimModel for FarmController {
     fn variables(resources: Option<&Path>) -> Result<VarTable, ModelError> {
-        let layout = Layout::from_resources(resources).map_err(ModelError::error)?;
+        let layout =
+            Layout::from_resources(resources).map_err(|e| ModelError::error(e.to_string()))?;
         Ok(variables::variables(&layout))
     }
 
     fn instantiate(resources: Option<&Path>, _table: &VarTable) -> Result<Self, ModelError> {
-        let layout = Layout::from_resources(resources).map_err(ModelError::error)?;
+        let layout =
+            Layout::from_resources(resources).map_err(|e| ModelError::error(e.to_string()))?;
         Ok(Self::new(&layout))
     }
 

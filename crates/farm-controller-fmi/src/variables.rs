@@ -136,7 +136,7 @@ fmi2_export::variables! {
             [unit("m", None), limits(-POSITION_LIMIT, POSITION_LIMIT), describe("Measured platform y")],
             field(|m, i| m.measured[i].position[1]);
         T_WIND_SPEED = 3, "wind_speed", Real, Input, Continuous,
-            [unit("m/s", None), limits(0.0, 80.0), describe("Incident wind speed at the rotor")],
+            [unit("m/s", None), limits(0.0, plant_model::wind::MAX_WIND_SPEED), describe("Incident wind speed at the rotor")],
             field(|m, i| m.measured[i].wind_speed);
         T_WIND_DIRECTION = 4, "wind_direction", Real, Input, Continuous,
             [unit("rad", Some("deg")), limits(-std::f64::consts::PI, std::f64::consts::PI),

@@ -26,6 +26,8 @@
 //! ```
 #![forbid(unsafe_code)]
 
+pub mod energy;
+
 /// The paper's arrival band around a target \[m].
 pub const ARRIVAL_BAND: f64 = 2.0;
 

@@ -1,4 +1,5 @@
-//! Unpacking an FMU: the temporary folder, safe extraction, and the `resources/` URI.
+//! Unpacking a zip archive (an FMU, or an SSP through [`extract`]): the temporary folder, safe
+//! extraction with a cap on the unpacked size, the `resources/` URI and its percent-decoding.
 
 use crate::HostError;
 use std::fs::File;
@@ -194,28 +195,98 @@ pub(crate) fn entry_targets<R: Read + Seek>(
     Ok(targets)
 }
 
-/// Reads every entry to its end (decompression and CRC checks) without writing anything.
+/// Reads every entry to its end (decompression and CRC checks) without writing anything, up to
+/// [`MAX_UNPACKED_BYTES`] in all.
 pub(crate) fn read_all<R: Read + Seek>(
     path: &Path,
     archive: &mut ZipArchive<R>,
 ) -> Result<(), HostError> {
+    let mut total: u64 = 0;
     for (i, (name, _, is_dir)) in entry_targets(path, archive)?.into_iter().enumerate() {
         if is_dir {
             continue;
         }
-        let mut entry = archive
+        let entry = archive
             .by_index(i)
             .map_err(|e| corrupt(path, &name, e.to_string()))?;
-        io::copy(&mut entry, &mut io::sink()).map_err(|e| corrupt(path, &name, e.to_string()))?;
+        // The same cap as an extraction: what would be written is counted, not what is claimed.
+        let room = MAX_UNPACKED_BYTES - total;
+        let n = io::copy(&mut entry.take(room + 1), &mut io::sink())
+            .map_err(|e| corrupt(path, &name, e.to_string()))?;
+        total += n;
+        if n > room {
+            return Err(HostError::TooLarge {
+                path: path.to_path_buf(),
+                limit: MAX_UNPACKED_BYTES,
+            });
+        }
     }
     Ok(())
 }
 
-/// Checks every entry name, then extracts all entries into `dir`.
+/// The most an archive may unpack to: 16 GiB of written bytes (a guard against zip bombs). It
+/// is the cap of [`Fmu::open`](crate::Fmu::open), and the one to give [`extract`] and
+/// [`Archive::extract`] unless a caller needs another.
+pub const MAX_UNPACKED_BYTES: u64 = 16 << 30;
+
+/// An opened zip archive, not yet extracted: opening it first lets a caller refuse a file that
+/// is not a zip before it prepares the folder to extract into.
+#[derive(Debug)]
+pub struct Archive {
+    path: PathBuf,
+    zip: ZipArchive<File>,
+}
+
+impl Archive {
+    /// Opens the zip archive `path`.
+    ///
+    /// # Errors
+    /// [`HostError::NotFound`], [`HostError::Read`] (also for a folder) or
+    /// [`HostError::NotZip`], naming `path`.
+    pub fn open(path: &Path) -> Result<Archive, HostError> {
+        Ok(Archive {
+            path: path.to_path_buf(),
+            zip: open_archive(path)?,
+        })
+    }
+
+    /// Checks every entry name, then extracts every entry into `dir` (created as needed),
+    /// refusing an archive that unpacks to more than `max_bytes` (counted as written, not as
+    /// the archive claims; usually [`MAX_UNPACKED_BYTES`]).
+    ///
+    /// # Errors
+    /// [`HostError::UnsafeEntry`] (before anything is written), [`HostError::CorruptZip`],
+    /// [`HostError::TooLarge`] or [`HostError::Unpack`], naming the archive.
+    pub fn extract(mut self, dir: &Path, max_bytes: u64) -> Result<(), HostError> {
+        extract_all(&self.path, &mut self.zip, dir, max_bytes)
+    }
+}
+
+/// Extracts the zip archive `zip_path` into `dest` (created as needed): every entry name is
+/// checked first (no absolute path, drive or `..`, see [`safe_relative_path`]), and an archive
+/// that unpacks to more than `max_bytes` is refused (usually [`MAX_UNPACKED_BYTES`]).
+///
+/// # Errors
+/// As [`Archive::open`] and [`Archive::extract`].
+pub fn extract(zip_path: &Path, dest: &Path, max_bytes: u64) -> Result<(), HostError> {
+    Archive::open(zip_path)?.extract(dest, max_bytes)
+}
+
+/// `n` bytes for a message: in GiB when a whole number of them.
+pub(crate) fn shown_bytes(n: u64) -> String {
+    if n >= 1 << 30 && n.is_multiple_of(1 << 30) {
+        format!("{} GiB", n >> 30)
+    } else {
+        format!("{n} bytes")
+    }
+}
+
+/// Checks every entry name, then extracts all entries into `dir`, writing at most `max_bytes`.
 pub(crate) fn extract_all<R: Read + Seek>(
     path: &Path,
     archive: &mut ZipArchive<R>,
     dir: &Path,
+    max_bytes: u64,
 ) -> Result<(), HostError> {
     let targets = entry_targets(path, archive)?;
     let unpack = |target: &Path, source: io::Error| HostError::Unpack {
@@ -224,6 +295,8 @@ pub(crate) fn extract_all<R: Read + Seek>(
         source,
     };
     let mut buf = vec![0u8; 64 * 1024];
+    // The cap counts the bytes written, not the sizes the archive claims.
+    let mut total: u64 = 0;
     for (i, (name, rel, is_dir)) in targets.into_iter().enumerate() {
         let target = dir.join(&rel);
         if is_dir || rel.as_os_str().is_empty() {
@@ -244,11 +317,45 @@ pub(crate) fn extract_all<R: Read + Seek>(
                 Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
                 Err(e) => return Err(corrupt(path, &name, e.to_string())),
             };
+            total = total.saturating_add(n as u64);
+            if total > max_bytes {
+                return Err(HostError::TooLarge {
+                    path: path.to_path_buf(),
+                    limit: max_bytes,
+                });
+            }
             out.write_all(&buf[..n]).map_err(|e| unpack(&target, e))?;
         }
         out.flush().map_err(|e| unpack(&target, e))?;
     }
     Ok(())
+}
+
+/// A URI reference's path with its `%XX` escapes decoded (an FMU's `file:` URI, an SSP
+/// `source`, which is an `xs:anyURI`); malformed escapes stay as they are, and bytes that are
+/// not UTF-8 after decoding become U+FFFD.
+pub fn percent_decode(s: &str) -> String {
+    let b = s.as_bytes();
+    let hex = |c: u8| char::from(c).to_digit(16);
+    let mut out = Vec::with_capacity(b.len());
+    let mut i = 0;
+    while i < b.len() {
+        match (
+            b[i],
+            b.get(i + 1).copied().and_then(hex),
+            b.get(i + 2).copied().and_then(hex),
+        ) {
+            (b'%', Some(h), Some(l)) => {
+                out.push((h * 16 + l) as u8);
+                i += 3;
+            }
+            (c, _, _) => {
+                out.push(c);
+                i += 1;
+            }
+        }
+    }
+    String::from_utf8_lossy(&out).into_owned()
 }
 
 /// `file://` URI of an absolute path: every byte outside `A-Z a-z 0-9 - . _ ~ /` is
@@ -308,6 +415,56 @@ mod tests {
             "file:///tmp/a%20b/100%25/%23%3F/%C3%A9/resources"
         );
         assert_eq!(file_uri(Path::new("/x/y_z-1.2~")), "file:///x/y_z-1.2~");
+    }
+
+    #[test]
+    fn percent_escapes_are_decoded() {
+        assert_eq!(
+            percent_decode("resources/my%20shapes.fmu"),
+            "resources/my shapes.fmu"
+        );
+        assert_eq!(percent_decode("%C3%a9%2"), "é%2");
+        assert_eq!(percent_decode("100%zz"), "100%zz");
+        let encoded = file_uri(Path::new("/tmp/a b/100%/#?/é"));
+        assert_eq!(
+            percent_decode(encoded.strip_prefix("file://").unwrap()),
+            "/tmp/a b/100%/#?/é"
+        );
+    }
+
+    fn zip_of(entries: &[(&str, &[u8])]) -> Vec<u8> {
+        let mut zip = zip::ZipWriter::new(io::Cursor::new(Vec::new()));
+        for (name, bytes) in entries {
+            zip.start_file(*name, zip::write::SimpleFileOptions::default())
+                .unwrap();
+            zip.write_all(bytes).unwrap();
+        }
+        zip.finish().unwrap().into_inner()
+    }
+
+    #[test]
+    fn extraction_is_capped_and_checks_names() {
+        let dir = UnpackedDir::create().unwrap();
+        let zip_path = dir.path().join("a.zip");
+        std::fs::write(&zip_path, zip_of(&[("a/x", b"12345"), ("y", b"6789")])).unwrap();
+        // Exactly the cap is fine.
+        extract(&zip_path, &dir.path().join("ok"), 9).unwrap();
+        assert_eq!(std::fs::read(dir.path().join("ok/a/x")).unwrap(), b"12345");
+        assert_eq!(std::fs::read(dir.path().join("ok/y")).unwrap(), b"6789");
+        // One byte less is refused, naming the archive and the limit.
+        let e = extract(&zip_path, &dir.path().join("no"), 8).unwrap_err();
+        assert!(matches!(e, HostError::TooLarge { .. }), "{e:?}");
+        let m = e.to_string();
+        assert!(
+            m.contains("a.zip") && m.contains("more than 8 bytes"),
+            "{m}"
+        );
+        assert_eq!(shown_bytes(MAX_UNPACKED_BYTES), "16 GiB");
+        // An unsafe name is refused before anything is written.
+        std::fs::write(&zip_path, zip_of(&[("fine", b"1"), ("../evil", b"2")])).unwrap();
+        let e = extract(&zip_path, &dir.path().join("bad"), MAX_UNPACKED_BYTES).unwrap_err();
+        assert!(matches!(e, HostError::UnsafeEntry { .. }), "{e:?}");
+        assert!(!dir.path().join("bad").exists());
     }
 
     #[test]

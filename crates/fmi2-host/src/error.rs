@@ -49,6 +49,19 @@ pub enum HostError {
         /// The entry's name.
         entry: String,
     },
+    /// The archive unpacks to more than the cap ([`MAX_UNPACKED_BYTES`](crate::archive::MAX_UNPACKED_BYTES)
+    /// unless the caller gave another); extraction stopped there.
+    #[error(
+        "'{}' unpacks to more than {}: refused",
+        .path.display(),
+        crate::archive::shown_bytes(*.limit)
+    )]
+    TooLarge {
+        /// The archive's path.
+        path: PathBuf,
+        /// The cap \[bytes].
+        limit: u64,
+    },
     /// The temporary folder could not be created or written.
     #[error("cannot unpack '{}' into '{}': {source}", .path.display(), .dir.display())]
     Unpack {

@@ -1,8 +1,9 @@
 //! The master (importer) side of FMI 2.0 Co-Simulation.
 //!
-//! [`Fmu::open`] unpacks a `.fmu` into a private temporary folder, parses its
-//! `modelDescription.xml` ([`md`]), loads `binaries/linux64/<modelIdentifier>.so` and resolves
-//! all 34 FMI 2.0 Co-Simulation functions. [`Fmu::instantiate`] creates any number of
+//! [`Fmu::open`] unpacks a `.fmu` into a private temporary folder (checking every entry name
+//! and refusing more than [`archive::MAX_UNPACKED_BYTES`]; [`archive::extract`] does the same
+//! for any zip archive, such as an `.ssp`), parses its `modelDescription.xml` ([`md`]), loads
+//! `binaries/linux64/<modelIdentifier>.so` and resolves all 34 FMI 2.0 Co-Simulation functions. [`Fmu::instantiate`] creates any number of
 //! independent [`Instance`]s from the one loaded library; each instance logs through its own
 //! [`LogSink`] and translates every `fmi2Status` into `Ok(`[`Outcome`]`)` (OK, Warning) or
 //! `Err(`[`Stop`]`)` (Discard, Error, Fatal, Pending) carrying the FMU's last logged message.
@@ -39,7 +40,7 @@
 
 pub mod md;
 
-mod archive;
+pub mod archive;
 mod error;
 mod instance;
 mod library;
@@ -385,7 +386,7 @@ impl Fmu {
             dir: std::env::temp_dir(),
             source,
         })?;
-        archive::extract_all(path, &mut archive, dir.path())?;
+        archive::extract_all(path, &mut archive, dir.path(), archive::MAX_UNPACKED_BYTES)?;
         drop(archive);
         let so_path = dir.path().join(&binary);
         if !so_path.is_file() {

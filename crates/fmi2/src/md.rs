@@ -1,11 +1,14 @@
 //! `modelDescription.xml` writer and the GUID of a variable table.
 //!
-//! The XML is written by hand (element order fixed by the FMI 2.0 XSD: CoSimulation,
-//! UnitDefinitions, LogCategories, DefaultExperiment, ModelVariables, ModelStructure), with
-//! proper escaping, in UTF-8, deterministic byte for byte so the committed copy can be diffed.
+//! The XML is written with quick-xml's writer (element order fixed by the FMI 2.0 XSD:
+//! CoSimulation, UnitDefinitions, LogCategories, DefaultExperiment, ModelVariables,
+//! ModelStructure), every attribute value escaped by quick-xml, in UTF-8, deterministic byte for
+//! byte so the committed copy can be diffed.
 
 use crate::table::{Causality, Initial, ScalarType, Start, VarTable};
-use std::fmt::Write as _;
+use quick_xml::Writer;
+use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, BytesText, Event};
+use std::borrow::Cow;
 
 /// Name written into `generationTool`.
 pub const GENERATION_TOOL: &str = "fowf-fmu fmi2 (Rust)";
@@ -39,23 +42,6 @@ pub fn guid_of(table: &VarTable) -> String {
     format!("{{{}}}", id.hyphenated())
 }
 
-/// Escapes text for an XML attribute value.
-pub fn xml_escape(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&apos;"),
-            c if (c as u32) < 0x20 => out.push(' '),
-            c => out.push(c),
-        }
-    }
-    out
-}
-
 /// Formats an f64 so that it round-trips exactly and reads naturally (`14`, `0.5`, `1e-06`).
 pub fn fmt_real(x: f64) -> String {
     if x == x.trunc() && x.abs() < 1e15 {
@@ -72,29 +58,99 @@ pub fn write_model_description(table: &VarTable) -> String {
     render(table, &guid_of(table))
 }
 
+/// An indenting quick-xml writer into memory: every element on its own line, two spaces a
+/// level. Attribute values go through quick-xml's escaping (`push_attribute`) and nothing else.
+struct Xml(Writer<Vec<u8>>);
+
+impl Xml {
+    fn new() -> Self {
+        let mut x = Xml(Writer::new_with_indent(Vec::new(), b' ', 2));
+        x.event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)));
+        x
+    }
+
+    fn event<'e>(&mut self, event: impl Into<Event<'e>>) {
+        self.0
+            .write_event(event)
+            .expect("writing into memory cannot fail");
+    }
+
+    fn start(&mut self, e: BytesStart<'_>) {
+        self.event(Event::Start(e));
+    }
+
+    fn empty(&mut self, e: BytesStart<'_>) {
+        self.event(Event::Empty(e));
+    }
+
+    fn end(&mut self, name: &str) {
+        self.event(Event::End(BytesEnd::new(name)));
+    }
+
+    /// The document, ending with a line break.
+    fn finish(mut self) -> String {
+        self.event(Event::Text(BytesText::new("\n")));
+        String::from_utf8(self.0.into_inner()).expect("UTF-8 in, UTF-8 out")
+    }
+}
+
+/// `<name>` with `attributes`, in order. XML 1.0 cannot hold the control characters below
+/// U+0020, and a parser turns a raw tab or line break in an attribute into a space anyway:
+/// they are written as spaces.
+fn element<'a>(name: &'a str, attributes: &[(&str, &str)]) -> BytesStart<'a> {
+    let mut e = BytesStart::new(name);
+    for (key, value) in attributes {
+        let value: Cow<'_, str> = if value.chars().any(|c| (c as u32) < 0x20) {
+            value
+                .chars()
+                .map(|c| if (c as u32) < 0x20 { ' ' } else { c })
+                .collect::<String>()
+                .into()
+        } else {
+            Cow::Borrowed(value)
+        };
+        e.push_attribute((*key, value.as_ref()));
+    }
+    e
+}
+
 /// The XML of `table` with the given `guid` attribute.
 fn render(t: &VarTable, guid: &str) -> String {
-    let mut x = String::new();
-    let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
-    let _ = writeln!(
-        x,
-        r#"<fmiModelDescription fmiVersion="2.0" modelName="{}" guid="{}" description="{}" version="{}" generationTool="{}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
-        xml_escape(&t.model_name),
-        guid,
-        xml_escape(&t.description),
-        xml_escape(&t.version),
-        GENERATION_TOOL
-    );
+    let mut x = Xml::new();
+    x.start(element(
+        "fmiModelDescription",
+        &[
+            ("fmiVersion", "2.0"),
+            ("modelName", &t.model_name),
+            ("guid", guid),
+            ("description", &t.description),
+            ("version", &t.version),
+            ("generationTool", GENERATION_TOOL),
+            ("variableNamingConvention", "structured"),
+            ("numberOfEventIndicators", "0"),
+        ],
+    ));
     let state = if t.can_get_and_set_fmu_state {
         "true"
     } else {
         "false"
     };
-    let _ = writeln!(
-        x,
-        r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="{state}" canSerializeFMUstate="false" providesDirectionalDerivative="false"/>"#,
-        xml_escape(&t.model_identifier)
-    );
+    x.empty(element(
+        "CoSimulation",
+        &[
+            ("modelIdentifier", &t.model_identifier),
+            ("needsExecutionTool", "false"),
+            ("canHandleVariableCommunicationStepSize", "true"),
+            ("canInterpolateInputs", "false"),
+            ("maxOutputDerivativeOrder", "0"),
+            ("canRunAsynchronuously", "false"),
+            ("canBeInstantiatedOnlyOncePerProcess", "false"),
+            ("canNotUseMemoryManagementFunctions", "true"),
+            ("canGetAndSetFMUstate", state),
+            ("canSerializeFMUstate", "false"),
+            ("providesDirectionalDerivative", "false"),
+        ],
+    ));
     // Only the units in use are written.
     let used: Vec<&crate::table::UnitDef> = t
         .units
@@ -102,133 +158,109 @@ fn render(t: &VarTable, guid: &str) -> String {
         .filter(|u| t.variables.iter().any(|v| v.unit == Some(u.name)))
         .collect();
     if !used.is_empty() {
-        let _ = writeln!(x, "  <UnitDefinitions>");
+        x.start(element("UnitDefinitions", &[]));
         const BASE: [&str; 8] = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
         for u in used {
-            let _ = writeln!(x, r#"    <Unit name="{}">"#, xml_escape(u.name));
-            let mut base = String::from("      <BaseUnit");
-            for (name, e) in BASE.iter().zip(u.base) {
-                if e != 0 {
-                    let _ = write!(base, r#" {name}="{e}""#);
-                }
-            }
-            base.push_str("/>");
-            let _ = writeln!(x, "{base}");
+            x.start(element("Unit", &[("name", u.name)]));
+            let exponents: Vec<(&str, String)> = BASE
+                .iter()
+                .zip(u.base)
+                .filter(|(_, e)| *e != 0)
+                .map(|(name, e)| (*name, e.to_string()))
+                .collect();
+            let exponents: Vec<(&str, &str)> =
+                exponents.iter().map(|(n, e)| (*n, e.as_str())).collect();
+            x.empty(element("BaseUnit", &exponents));
             for (name, factor, offset) in &u.display {
-                if *offset == 0.0 {
-                    let _ = writeln!(
-                        x,
-                        r#"      <DisplayUnit name="{}" factor="{}"/>"#,
-                        xml_escape(name),
-                        fmt_real(*factor)
-                    );
-                } else {
-                    let _ = writeln!(
-                        x,
-                        r#"      <DisplayUnit name="{}" factor="{}" offset="{}"/>"#,
-                        xml_escape(name),
-                        fmt_real(*factor),
-                        fmt_real(*offset)
-                    );
+                let (factor, offset_text) = (fmt_real(*factor), fmt_real(*offset));
+                let mut attributes = vec![("name", *name), ("factor", factor.as_str())];
+                if *offset != 0.0 {
+                    attributes.push(("offset", offset_text.as_str()));
                 }
+                x.empty(element("DisplayUnit", &attributes));
             }
-            let _ = writeln!(x, "    </Unit>");
+            x.end("Unit");
         }
-        let _ = writeln!(x, "  </UnitDefinitions>");
+        x.end("UnitDefinitions");
     }
     if !t.log_categories.is_empty() {
-        let _ = writeln!(x, "  <LogCategories>");
+        x.start(element("LogCategories", &[]));
         for c in &t.log_categories {
-            let _ = writeln!(
-                x,
-                r#"    <Category name="{}" description="{}"/>"#,
-                xml_escape(c.name),
-                xml_escape(c.description)
-            );
+            x.empty(element(
+                "Category",
+                &[("name", c.name), ("description", c.description)],
+            ));
         }
-        let _ = writeln!(x, "  </LogCategories>");
+        x.end("LogCategories");
     }
     if let Some(de) = t.default_experiment {
-        let tol = de
-            .tolerance
-            .map(|v| format!(r#" tolerance="{}""#, fmt_real(v)))
-            .unwrap_or_default();
-        let _ = writeln!(
-            x,
-            r#"  <DefaultExperiment startTime="{}" stopTime="{}"{tol} stepSize="{}"/>"#,
+        let (start, stop, step) = (
             fmt_real(de.start_time),
             fmt_real(de.stop_time),
-            fmt_real(de.step_size)
+            fmt_real(de.step_size),
         );
+        let tolerance = de.tolerance.map(fmt_real);
+        let mut attributes = vec![("startTime", start.as_str()), ("stopTime", stop.as_str())];
+        if let Some(tol) = &tolerance {
+            attributes.push(("tolerance", tol));
+        }
+        attributes.push(("stepSize", &step));
+        x.empty(element("DefaultExperiment", &attributes));
     }
-    let _ = writeln!(x, "  <ModelVariables>");
+    x.start(element("ModelVariables", &[]));
     for (i, v) in t.variables.iter().enumerate() {
-        let _ = writeln!(x, "    <!-- index {} -->", i + 1);
-        let mut line = format!(
-            r#"    <ScalarVariable name="{}" valueReference="{}""#,
-            xml_escape(&v.name),
-            v.vr
-        );
+        x.event(Event::Comment(BytesText::new(&format!(
+            " index {} ",
+            i + 1
+        ))));
+        let vr = v.vr.to_string();
+        let mut attributes = vec![("name", v.name.as_str()), ("valueReference", &vr)];
         if !v.description.is_empty() {
-            let _ = write!(line, r#" description="{}""#, xml_escape(&v.description));
+            attributes.push(("description", &v.description));
         }
-        let _ = write!(
-            line,
-            r#" causality="{}" variability="{}""#,
-            v.causality.xml_name(),
-            v.variability.xml_name()
-        );
+        attributes.push(("causality", v.causality.xml_name()));
+        attributes.push(("variability", v.variability.xml_name()));
         if let Some(init) = v.initial {
-            let _ = write!(line, r#" initial="{}""#, init.xml_name());
+            attributes.push(("initial", init.xml_name()));
         }
-        line.push('>');
-        let _ = writeln!(x, "{line}");
-        let mut ty = format!("      <{}", v.ty.xml_name());
-        if let Some(u) = v.unit {
-            let _ = write!(ty, r#" unit="{}""#, xml_escape(u));
+        x.start(element("ScalarVariable", &attributes));
+        let number = |val: f64| {
+            if v.ty == ScalarType::Integer {
+                format!("{}", val as i64)
+            } else {
+                fmt_real(val)
+            }
+        };
+        let ranged = matches!(v.ty, ScalarType::Real | ScalarType::Integer);
+        let min = v.min.filter(|_| ranged).map(number);
+        let max = v.max.filter(|_| ranged).map(number);
+        let start = match &v.start {
+            Some(Start::Real(s)) => Some(fmt_real(*s)),
+            Some(Start::Integer(s)) => Some(s.to_string()),
+            Some(Start::Boolean(s)) => Some(s.to_string()),
+            Some(Start::String(s)) => Some(s.clone()),
+            None => None,
+        };
+        let mut attributes = Vec::new();
+        let optional = [
+            ("unit", v.unit),
+            ("displayUnit", v.display_unit),
+            ("min", min.as_deref()),
+            ("max", max.as_deref()),
+            ("start", start.as_deref()),
+        ];
+        for (key, value) in optional {
+            if let Some(value) = value {
+                attributes.push((key, value));
+            }
         }
-        if let Some(u) = v.display_unit {
-            let _ = write!(ty, r#" displayUnit="{}""#, xml_escape(u));
-        }
-        if matches!(v.ty, ScalarType::Real | ScalarType::Integer) {
-            let int = v.ty == ScalarType::Integer;
-            let f = |val: f64| {
-                if int {
-                    format!("{}", val as i64)
-                } else {
-                    fmt_real(val)
-                }
-            };
-            if let Some(m) = v.min {
-                let _ = write!(ty, r#" min="{}""#, f(m));
-            }
-            if let Some(m) = v.max {
-                let _ = write!(ty, r#" max="{}""#, f(m));
-            }
-        }
-        match &v.start {
-            Some(Start::Real(s)) => {
-                let _ = write!(ty, r#" start="{}""#, fmt_real(*s));
-            }
-            Some(Start::Integer(s)) => {
-                let _ = write!(ty, r#" start="{s}""#);
-            }
-            Some(Start::Boolean(s)) => {
-                let _ = write!(ty, r#" start="{s}""#);
-            }
-            Some(Start::String(s)) => {
-                let _ = write!(ty, r#" start="{}""#, xml_escape(s));
-            }
-            None => {}
-        }
-        ty.push_str("/>");
-        let _ = writeln!(x, "{ty}");
-        let _ = writeln!(x, "    </ScalarVariable>");
+        x.empty(element(v.ty.xml_name(), &attributes));
+        x.end("ScalarVariable");
     }
-    let _ = writeln!(x, "  </ModelVariables>");
+    x.end("ModelVariables");
     // ModelStructure refers to 1-based indices into ModelVariables.
     let index_of_vr = |vr: u32| t.variables.iter().position(|v| v.vr == vr).map(|p| p + 1);
-    let _ = writeln!(x, "  <ModelStructure>");
+    x.start(element("ModelStructure", &[]));
     let outputs: Vec<(usize, &crate::table::VarSpec)> = t
         .variables
         .iter()
@@ -237,25 +269,23 @@ fn render(t: &VarTable, guid: &str) -> String {
         .map(|(i, v)| (i + 1, v))
         .collect();
     if !outputs.is_empty() {
-        let _ = writeln!(x, "    <Outputs>");
+        x.start(element("Outputs", &[]));
         for (idx, v) in &outputs {
+            let idx = idx.to_string();
             match &v.dependencies {
                 Some(deps) => {
                     let mut d: Vec<usize> = deps.iter().filter_map(|vr| index_of_vr(*vr)).collect();
                     d.sort_unstable();
                     let d: Vec<String> = d.iter().map(|i| i.to_string()).collect();
-                    let _ = writeln!(
-                        x,
-                        r#"      <Unknown index="{idx}" dependencies="{}"/>"#,
-                        d.join(" ")
-                    );
+                    x.empty(element(
+                        "Unknown",
+                        &[("index", &idx), ("dependencies", &d.join(" "))],
+                    ));
                 }
-                None => {
-                    let _ = writeln!(x, r#"      <Unknown index="{idx}"/>"#);
-                }
+                None => x.empty(element("Unknown", &[("index", &idx)])),
             }
         }
-        let _ = writeln!(x, "    </Outputs>");
+        x.end("Outputs");
     }
     // InitialUnknowns: outputs with initial approx/calculated and all calculated parameters,
     // in ascending index order. Dependencies omitted: they may depend on every known.
@@ -271,15 +301,15 @@ fn render(t: &VarTable, guid: &str) -> String {
         .map(|(i, _)| i + 1)
         .collect();
     if !initial_unknowns.is_empty() {
-        let _ = writeln!(x, "    <InitialUnknowns>");
+        x.start(element("InitialUnknowns", &[]));
         for idx in initial_unknowns {
-            let _ = writeln!(x, r#"      <Unknown index="{idx}"/>"#);
+            x.empty(element("Unknown", &[("index", &idx.to_string())]));
         }
-        let _ = writeln!(x, "    </InitialUnknowns>");
+        x.end("InitialUnknowns");
     }
-    let _ = writeln!(x, "  </ModelStructure>");
-    let _ = writeln!(x, "</fmiModelDescription>");
-    x
+    x.end("ModelStructure");
+    x.end("fmiModelDescription");
+    x.finish()
 }
 
 #[cfg(test)]
@@ -339,6 +369,25 @@ mod tests {
             "unused units are not written"
         );
         assert!(x.contains(r#"stepSize="0.01""#));
+    }
+
+    #[test]
+    fn attributes_are_escaped_by_quick_xml_and_control_characters_become_spaces() {
+        let mut t = table();
+        t.description = "a\tb\r\nc\u{1}\"'<>&".into();
+        t.variables.push(VarSpec {
+            ty: ScalarType::String,
+            start: Some(Start::String("x\ty".into())),
+            ..VarSpec::real("s", 4, Causality::Parameter, Variability::Fixed)
+        });
+        let x = write_model_description(&t);
+        assert!(
+            x.contains(r#" description="a b  c &quot;&apos;&lt;&gt;&amp;" "#),
+            "{x}"
+        );
+        assert!(x.contains(r#"<String start="x y"/>"#), "{x}");
+        assert!(x.starts_with("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<fmiModelDescription "));
+        assert!(x.ends_with("  </ModelStructure>\n</fmiModelDescription>\n"));
     }
 
     #[test]

@@ -18,7 +18,7 @@
 
 pub use fmi2_sequence::{CONTROLLER_MD, Described, PLANT_MD, assert_instantiates, fmi_sequence};
 
-use orchestrator::master::{Model, Plan, Slave};
+use cosim::master::{Model, Plan, Slave};
 use std::path::Path;
 
 /// A fuzz target's body: any bytes in, no panic out.
@@ -40,7 +40,7 @@ pub fn model_description(data: &[u8]) {
         return;
     };
     if let Ok(md) = fmi2_host::md::parse(text) {
-        let i = orchestrator::inspect::Inspection::of(Path::new("fuzz.fmu"), &md);
+        let i = cosim::inspect::Inspection::of(Path::new("fuzz.fmu"), &md);
         let _ = i.table();
         for v in &md.model_variables {
             let _ = (md.unit_of(v), md.range_of(v), md.items_of(v));
@@ -77,7 +77,7 @@ pub fn scenario(data: &[u8]) {
     let Ok(text) = std::str::from_utf8(data) else {
         return;
     };
-    let Ok(file) = orchestrator::scenario::ScenarioFile::parse(
+    let Ok(file) = cosim::scenario::ScenarioFile::parse(
         Path::new("/nonexistent-fuzz-dir/fuzz.toml"),
         text.to_string(),
     ) else {
@@ -112,16 +112,20 @@ pub fn ssp(data: &[u8]) {
     let Ok(text) = std::str::from_utf8(data) else {
         return;
     };
-    let _ = orchestrator::ssp::parse_parameter_set(text, "fuzz.ssv");
-    let no_sources = |source: &str| Err(format!("no parameter source '{source}' when fuzzing"));
-    let Ok(system) = orchestrator::ssp::parse_ssd(text, "fuzz.ssd", &no_sources) else {
+    let _ = cosim::ssp::parse_parameter_set(text, "fuzz.ssv");
+    let no_sources = |source: &str| {
+        Err(cosim::ssp::SsvError::new(format!(
+            "no parameter source '{source}' when fuzzing"
+        )))
+    };
+    let Ok(system) = cosim::ssp::parse_ssd(text, "fuzz.ssd", &no_sources) else {
         return;
     };
     if let Ok(toml_text) = system.to_scenario(Path::new("/nonexistent-fuzz-out"), None, None) {
         if let Err(e) = toml_text.parse::<toml::Table>() {
             panic!("the translated scenario is not valid TOML: {e}\n{toml_text}");
         }
-        let _ = orchestrator::scenario::ScenarioFile::parse(
+        let _ = cosim::scenario::ScenarioFile::parse(
             Path::new("/nonexistent-fuzz-out/scenario.toml"),
             toml_text,
         );

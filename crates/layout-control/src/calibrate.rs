@@ -33,13 +33,10 @@ use plant_model::aero::CpCtTable;
 use plant_model::farm::{ActuationMode, Controls, FarmModel, FarmParams};
 use plant_model::mooring::MooringSystem;
 use plant_model::mooring::{CatenaryLine, TensionTable};
-use plant_model::reference::{GEARBOX_RATIO, RATED_POWER};
 use plant_model::trim::{PitchBranch, available_power, rotor_trim_moored};
 use plant_model::wake::WakeInit;
 use plant_model::wind::WindField;
 use std::sync::Arc;
-use turbine_control::controller::AVAILABLE_POWER_SHARE;
-use turbine_control::params::GENERATOR_SPEED_REF_RPM;
 
 /// The steady state of a turbine controller's power regulator (mirrors `turbine-control`'s
 /// defaults; the end-to-end tests compare a real closed-loop run against it).
@@ -83,10 +80,13 @@ impl SteadyRegulator {
 
 impl Default for SteadyRegulator {
     fn default() -> Self {
+        let t = plant_model::TurbineType::nrel_5mw_oc4();
         Self {
-            rotor_speed: GENERATOR_SPEED_REF_RPM / GEARBOX_RATIO * std::f64::consts::TAU / 60.0,
-            power_target: RATED_POWER,
-            available_fraction: AVAILABLE_POWER_SHARE,
+            rotor_speed: t.operation.generator_speed_ref_rpm / t.drivetrain.gear_ratio
+                * std::f64::consts::TAU
+                / 60.0,
+            power_target: t.operation.rated_power,
+            available_fraction: t.operation.available_power_share,
         }
     }
 }

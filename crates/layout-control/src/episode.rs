@@ -17,6 +17,7 @@ use plant_model::Layout;
 use plant_model::aero::CpCtTable;
 use plant_model::farm::{ActuationMode, Controls, FarmModel, FarmParams};
 use plant_model::mooring::{CatenaryLine, TensionTable};
+use plant_model::reference;
 use plant_model::wind::WindField;
 use std::sync::Arc;
 
@@ -138,13 +139,13 @@ impl Episode {
         Self {
             layout,
             params,
-            wind: 14.0,
+            wind: reference::PAPER_MEAN_WIND,
             direction: 0.0,
             method: Method::Episodes,
-            axial_induction: 0.3,
-            duration: 2000.0,
-            average: 200.0,
-            step: 2.0,
+            axial_induction: reference::EPISODE_INDUCTION,
+            duration: reference::EPISODE_DURATION,
+            average: reference::EPISODE_AVERAGE,
+            step: reference::EPISODE_STEP,
             table: Arc::new(CpCtTable::fowfsim()),
             tension,
             regulated: None,

@@ -39,13 +39,14 @@ pub struct PowerModel {
 impl Default for PowerModel {
     fn default() -> Self {
         let rotor = plant_model::RotorParams::default();
+        let turbine = plant_model::TurbineType::nrel_5mw_oc4();
         Self {
-            efficiency: plant_model::reference::GENERATOR_EFFICIENCY,
+            efficiency: turbine.drivetrain.generator_efficiency,
             air_density: rotor.air_density,
             diameter: rotor.diameter,
-            cp_max: 0.482,
-            rated: plant_model::reference::RATED_POWER,
-            regulator_margin: turbine_control::controller::AVAILABLE_POWER_SHARE,
+            cp_max: turbine.rotor.cp_max,
+            rated: turbine.operation.rated_power,
+            regulator_margin: turbine.operation.available_power_share,
             headroom: 0.1,
         }
     }

@@ -46,6 +46,23 @@ pub struct AeroCoefficients {
     pub clamped: bool,
 }
 
+/// The records of a comma-separated table: `#` comment lines and blank lines skipped, fields
+/// trimmed, rows of any length; each with its 1-based line.
+pub(crate) fn csv_records(
+    text: &str,
+) -> impl Iterator<Item = Result<(u64, csv::StringRecord), csv::Error>> + '_ {
+    csv::ReaderBuilder::new()
+        .has_headers(false)
+        .comment(Some(b'#'))
+        .trim(csv::Trim::All)
+        .flexible(true)
+        .from_reader(text.as_bytes())
+        .into_records()
+        .map(|r| r.map(|rec| (rec.position().map_or(0, csv::Position::line), rec)))
+        // An indented comment line is a record to the reader.
+        .filter(|r| !matches!(r, Ok((_, rec)) if rec.get(0).is_some_and(|f| f.starts_with('#'))))
+}
+
 impl CpCtTable {
     /// Parses the long-format CSV (`pitch_deg,tsr,cp,ct[,cq]`, `#` comment lines).
     ///
@@ -54,38 +71,31 @@ impl CpCtTable {
     pub fn from_csv(text: &str) -> Result<Self, ModelError> {
         let mut rows: Vec<(f64, f64, f64, f64)> = Vec::new();
         let mut header_seen = false;
-        for (lineno, line) in text.lines().enumerate() {
-            let line = line.trim();
-            if line.is_empty() || line.starts_with('#') {
-                continue;
-            }
+        for record in csv_records(text) {
+            let (line, f) = record.map_err(|e| ModelError::Data(format!("Cp/Ct table: {e}")))?;
             if !header_seen {
                 header_seen = true;
-                if line.starts_with("pitch") {
+                if f.get(0).is_some_and(|h| h.starts_with("pitch")) {
                     continue;
                 }
             }
-            let f: Vec<&str> = line.split(',').collect();
             if f.len() < 4 {
                 return Err(ModelError::Data(format!(
-                    "Cp/Ct table line {}: expected pitch_deg,tsr,cp,ct",
-                    lineno + 1
+                    "Cp/Ct table line {line}: expected pitch_deg,tsr,cp,ct"
                 )));
             }
             let mut v = [0.0; 4];
-            for k in 0..4 {
-                v[k] = f[k].trim().parse::<f64>().map_err(|e| {
+            for (k, value) in v.iter_mut().enumerate() {
+                *value = f[k].parse::<f64>().map_err(|e| {
                     ModelError::Data(format!(
-                        "Cp/Ct table line {}: field {} '{}': {e}",
-                        lineno + 1,
+                        "Cp/Ct table line {line}: field {} '{}': {e}",
                         k + 1,
-                        f[k]
+                        &f[k]
                     ))
                 })?;
-                if !v[k].is_finite() {
+                if !value.is_finite() {
                     return Err(ModelError::Data(format!(
-                        "Cp/Ct table line {}: non-finite value",
-                        lineno + 1
+                        "Cp/Ct table line {line}: non-finite value"
                     )));
                 }
             }

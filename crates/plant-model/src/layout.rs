@@ -66,7 +66,7 @@ pub struct GridLayout {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct LayoutFile {
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     grid: Option<GridLayout>,
     #[serde(default)]
     turbine: Vec<Site>,
@@ -139,7 +139,7 @@ impl Layout {
     ///
     /// # Errors
     /// An unreadable or invalid farm file, named with its path.
-    pub fn from_resources(dir: Option<&std::path::Path>) -> Result<Self, String> {
+    pub fn from_resources(dir: Option<&std::path::Path>) -> Result<Self, ModelError> {
         let Some(dir) = dir else {
             return Ok(Self::paper_1x3());
         };
@@ -148,8 +148,8 @@ impl Layout {
             return Ok(Self::paper_1x3());
         }
         let text = std::fs::read_to_string(&path)
-            .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-        Self::from_toml(&text).map_err(|e| format!("{}: {e}", path.display()))
+            .map_err(|e| ModelError::Data(format!("cannot read {}: {e}", path.display())))?;
+        Self::from_toml(&text).map_err(|e| ModelError::Data(format!("{}: {e}", path.display())))
     }
 
     /// Parses a layout file (grid or explicit list).
@@ -182,19 +182,24 @@ impl Layout {
         }
     }
 
-    /// Writes the layout back as an explicit TOML list.
+    /// Writes the layout back as an explicit TOML list (through `toml`, so that it reads back
+    /// to the same sites, bit for bit).
     pub fn to_toml(&self) -> String {
-        let mut s = String::from(
-            "# Farm layout: neutral (anchor-pattern centre) and initial platform positions [m], x downwind.\n",
-        );
-        for site in &self.sites {
-            let i = site.initial_position();
-            s.push_str(&format!(
-                "\n[[turbine]]\nneutral = [{:?}, {:?}]\ninitial = [{:?}, {:?}]\n",
-                site.neutral[0], site.neutral[1], i[0], i[1]
-            ));
-        }
-        s
+        let file = LayoutFile {
+            grid: None,
+            turbine: self
+                .sites
+                .iter()
+                .map(|s| Site {
+                    neutral: s.neutral,
+                    initial: Some(s.initial_position()),
+                })
+                .collect(),
+        };
+        let body = toml::to_string(&file).expect("a layout of finite numbers serialises");
+        format!(
+            "# Farm layout: neutral (anchor-pattern centre) and initial platform positions [m], x downwind.\n\n{body}"
+        )
     }
 
     /// Number of turbines.

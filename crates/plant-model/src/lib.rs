@@ -26,6 +26,7 @@ pub mod mean_wind;
 pub mod mooring;
 pub mod reference;
 pub mod trim;
+pub mod turbine_type;
 pub mod wake;
 pub mod wind;
 
@@ -33,6 +34,7 @@ pub use farm::{
     ActuationMode, Controls, FarmModel, FarmParams, PlatformParams, RotorParams, TurbineOutputs,
 };
 pub use layout::{GridLayout, Layout, Site};
+pub use turbine_type::TurbineType;
 
 /// Errors of the plant model. Outcomes of a simulation (e.g. a diverged state) are errors too,
 /// because the model cannot continue from them.

@@ -59,15 +59,27 @@ pub struct MooringParams {
 
 impl Default for MooringParams {
     fn default() -> Self {
+        Self::of(
+            crate::TurbineType::nrel_5mw_oc4(),
+            crate::reference::LINE_LENGTH,
+        )
+    }
+}
+
+impl MooringParams {
+    /// The mooring system of a turbine type, with lines of `line_length` (a farm's choice; the
+    /// type's own is `t.mooring.line_length`).
+    pub fn of(t: &crate::TurbineType, line_length: f64) -> Self {
+        let m = &t.mooring;
         Self {
-            line_length: crate::reference::LINE_LENGTH,
-            weight_per_length: 9.81 * 108.63,
-            axial_stiffness: 753.6e6,
-            seabed_friction: 1.0,
-            vertical_span: 186.0,
-            fairlead_radius: 40.87,
-            anchor_radius: 837.6,
-            headings: vec![60f64.to_radians(), 180f64.to_radians(), 300f64.to_radians()],
+            line_length,
+            weight_per_length: m.weight_per_length,
+            axial_stiffness: m.axial_stiffness,
+            seabed_friction: m.seabed_friction,
+            vertical_span: t.mooring_vertical_span(),
+            fairlead_radius: m.fairlead_radius,
+            anchor_radius: m.anchor_radius,
+            headings: m.headings.clone(),
         }
     }
 }

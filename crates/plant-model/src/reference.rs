@@ -1,32 +1,12 @@
-//! Facts of the reference turbine (NREL 5-MW, Jonkman et al. 2009, NREL/TP-500-38060) and of the
-//! paper's case study that more than one crate needs: the one place each is typed.
-//!
-//! Speeds are given in rpm as published (`_RPM`); convert at the point of use with
-//! [`RPM`] (`value_rpm * RPM` is rad/s).
+//! Facts of the paper's case study that more than one crate needs, and the rpm conversion: the
+//! one place each is typed. The turbine's own facts (the NREL 5-MW on the OC4
+//! semi-submersible) are in [`crate::turbine_type`].
 
 /// One rpm in rad/s.
 pub const RPM: f64 = std::f64::consts::TAU / 60.0;
 
-/// Rated electrical power \[W].
-pub const RATED_POWER: f64 = 5.0e6;
-
-/// Rated (and upper limit of the) generator speed \[rpm].
-pub const GENERATOR_SPEED_MAX_RPM: f64 = 1173.7;
-
-/// Lower limit of the generator speed \[rpm] (the rotor's 6.9 rpm cut-in speed times the gearbox
-/// ratio).
-pub const GENERATOR_SPEED_MIN_RPM: f64 = 669.3;
-
-/// Gearbox ratio [-].
-pub const GEARBOX_RATIO: f64 = 97.0;
-
-/// Generator efficiency [-].
-pub const GENERATOR_EFFICIENCY: f64 = 0.944;
-
-/// Rated generator torque on the high-speed shaft [N m]: rated power over efficiency times rated
-/// generator speed.
-pub const RATED_GENERATOR_TORQUE: f64 =
-    RATED_POWER / (GENERATOR_EFFICIENCY * GENERATOR_SPEED_MAX_RPM * std::f64::consts::TAU / 60.0);
+/// One rad/s in rpm (for display: `value * RAD_S_IN_RPM` is rpm).
+pub const RAD_S_IN_RPM: f64 = 60.0 / std::f64::consts::TAU;
 
 /// Unstretched mooring-line length of the paper's farm \[m] (the OC4 definition has 835.5 m).
 pub const LINE_LENGTH: f64 = 920.0;
@@ -38,20 +18,23 @@ pub const PAPER_MEAN_WIND: f64 = 14.0;
 /// (downwind).
 pub const INITIAL_SURGE_OFFSET: f64 = 84.0;
 
-#[cfg(test)]
-mod tests {
-    use super::*;
+/// Turbulence intensity of the paper's Von Karman wind [-].
+pub const TURBULENCE_INTENSITY: f64 = 0.036;
 
-    #[test]
-    fn rated_torque_is_the_published_value() {
-        // Jonkman et al. (2009) Table 7-1: 43,093.55 N m rated generator torque at 1173.7 rpm
-        // and 94.4 % efficiency gives 5 MW electrical (their table uses the mechanical 5.297 MW).
-        let electrical =
-            RATED_GENERATOR_TORQUE * GENERATOR_SPEED_MAX_RPM * RPM * GENERATOR_EFFICIENCY;
-        assert!((electrical - RATED_POWER).abs() < 1e-6);
-        assert!(
-            (RATED_GENERATOR_TORQUE - 43_093.55).abs() < 1.0,
-            "{RATED_GENERATOR_TORQUE}"
-        );
-    }
-}
+/// Length scale of the paper's Von Karman wind \[m].
+pub const LENGTH_SCALE: f64 = 170.0;
+
+/// The farm's power demand in the paper's scenario 2 \[W].
+pub const DEMAND: f64 = 13.0e6;
+
+/// The constant axial induction of the paper's optimiser episodes [-].
+pub const EPISODE_INDUCTION: f64 = 0.3;
+
+/// Length of the paper's optimiser episodes \[s].
+pub const EPISODE_DURATION: f64 = 2000.0;
+
+/// Averaging window at the end of an optimiser episode \[s].
+pub const EPISODE_AVERAGE: f64 = 200.0;
+
+/// Time step of an optimiser episode \[s].
+pub const EPISODE_STEP: f64 = 2.0;

@@ -141,7 +141,10 @@ pub fn available_power(
     rotor_speed: f64,
 ) -> f64 {
     let tsr = rotor_speed * 0.5 * rotor.diameter / wind.max(0.1);
-    let best = table.max_cp(tsr, (-30f64).to_radians(), 0.0).max(0.0);
+    let limits = &crate::TurbineType::nrel_5mw_oc4().limits;
+    let best = table
+        .max_cp(tsr, limits.pitch_min, limits.pitch_max)
+        .max(0.0);
     rotor.generator_efficiency * 0.5 * rotor.air_density * rotor.area() * wind.powi(3) * best
 }
 

@@ -16,6 +16,10 @@
 //! instant.
 
 use crate::{Bounds, ModelError};
+
+/// Highest wind speed the models accept \[m/s] (far beyond any storm: a larger value is a unit
+/// mistake).
+pub const MAX_WIND_SPEED: f64 = 80.0;
 use rand::{Rng, SeedableRng};
 use serde::{Deserialize, Serialize};
 
@@ -57,8 +61,8 @@ impl Default for VonKarmanParams {
         Self {
             mean_u: crate::reference::PAPER_MEAN_WIND,
             mean_v: 0.0,
-            turbulence_intensity: 0.036,
-            length_scale: 170.0,
+            turbulence_intensity: crate::reference::TURBULENCE_INTENSITY,
+            length_scale: crate::reference::LENGTH_SCALE,
             seed: 1,
             duration: 3600.0,
             dt: 0.5,
@@ -195,26 +199,25 @@ impl WindSeries {
         let mut t = Vec::new();
         let (mut u, mut v, mut du, mut dv) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         let mut has_derivatives = true;
-        for (lineno, line) in text.lines().enumerate() {
-            let line = line.trim();
-            if line.is_empty() || line.starts_with('#') || line.starts_with('t') {
+        for record in crate::aero::csv_records(text) {
+            let (line, record) =
+                record.map_err(|e| ModelError::Data(format!("wind series: {e}")))?;
+            if record.get(0).is_some_and(|h| h.starts_with('t')) {
                 continue;
             }
-            let f: Vec<f64> = line
-                .split(',')
-                .map(|s| s.trim().parse::<f64>())
+            let f: Vec<f64> = record
+                .iter()
+                .map(str::parse::<f64>)
                 .collect::<Result<_, _>>()
-                .map_err(|e| ModelError::Data(format!("wind series line {}: {e}", lineno + 1)))?;
+                .map_err(|e| ModelError::Data(format!("wind series line {line}: {e}")))?;
             if f.len() < 3 || f.iter().any(|x| !x.is_finite()) {
                 return Err(ModelError::Data(format!(
-                    "wind series line {}: need finite t,u,v",
-                    lineno + 1
+                    "wind series line {line}: need finite t,u,v"
                 )));
             }
-            if f[1] < 0.0 || f[1] > 80.0 {
+            if f[1] < 0.0 || f[1] > MAX_WIND_SPEED {
                 return Err(ModelError::Data(format!(
-                    "wind series line {}: u = {} m/s outside [0, 80]",
-                    lineno + 1,
+                    "wind series line {line}: u = {} m/s outside [0, {MAX_WIND_SPEED}]",
                     f[1]
                 )));
             }

@@ -12,7 +12,9 @@ fn main() -> Result<(), ControlError> {
     let targets = Targets {
         x: ct.outputs().position[0],
         y: 40.0,
-        power: plant_model::reference::RATED_POWER,
+        power: plant_model::TurbineType::nrel_5mw_oc4()
+            .operation
+            .rated_power,
     };
     let mut arrived = None;
     let rpm = plant_model::reference::RPM;

@@ -27,15 +27,9 @@
 
 use crate::prediction::{PredictionModel, StateLayout, TurbineData};
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
+use plant_model::TurbineType;
 use plant_model::mooring::CatenaryLine;
-
-const RHO_W: f64 = 1025.0;
-const G: f64 = 9.81;
-const CG_DEPTH: f64 = 9.889;
-/// Freeboard of the OC4 offset (upper) columns above the still-water line [m].
-const UPPER_FREEBOARD: f64 = 12.0;
-/// Freeboard of the OC4 main column [m].
-const MAIN_FREEBOARD: f64 = 10.0;
+use plant_model::turbine_type::GRAVITY as G;
 
 #[derive(Debug, Clone, Copy)]
 struct Segment {
@@ -63,6 +57,12 @@ pub struct Floating15 {
     j_g: f64,
     k_d: f64,
     c_d: f64,
+    /// Water density [kg/m^3].
+    rho_w: f64,
+    /// Depth of the centre of gravity below the still-water line [m].
+    cg_depth: f64,
+    /// Axial drag coefficient of the heave plates [-].
+    plate_axial_cd: f64,
 }
 
 fn skew(r: &Vector3<f64>) -> Matrix3<f64> {
@@ -72,12 +72,16 @@ fn skew(r: &Vector3<f64>) -> Matrix3<f64> {
 impl Floating15 {
     /// Builds the model around the plant's turbine data (rotor, table, mooring line length).
     pub fn new(data: TurbineData) -> Self {
-        let mass = 14_072_718.0;
-        let offset = [(-28.87, 0.0), (14.43, -25.0), (14.43, 25.0)];
+        let turbine = TurbineType::nrel_5mw_oc4();
+        let hull = &turbine.platform.hull;
+        let drivetrain = &turbine.drivetrain;
+        let rho_w = hull.water_density;
+        let cg_depth = hull.cg_depth;
+        let mass = hull.mass;
         let mut segments = Vec::new();
         let mut m_add = Matrix6::<f64>::zeros();
         let mut add = |s: &Segment, ca: f64, m_axial: f64| {
-            let m_perp = ca * RHO_W * s.area * s.wet_length;
+            let m_perp = ca * rho_w * s.area * s.wet_length;
             let ms = Matrix3::from_diagonal(&Vector3::new(m_perp, m_perp, m_axial));
             let mut h = nalgebra::Matrix3x6::<f64>::zeros();
             h.fixed_view_mut::<3, 3>(0, 0)
@@ -86,97 +90,102 @@ impl Floating15 {
                 .copy_from(&(-skew(&s.centre)));
             m_add += h.transpose() * ms * h;
         };
-        let plate_mass = 0.67 * RHO_W * (2.0 / 3.0) * std::f64::consts::PI * 12f64.powi(3);
-        for (cx, cy) in offset {
+        let (plate, base, upper, main) = (
+            &hull.heave_plate,
+            &hull.base_column,
+            &hull.upper_column,
+            &hull.main_column,
+        );
+        let plate_mass = hull.heave_plate_added_mass_coefficient
+            * rho_w
+            * (2.0 / 3.0)
+            * std::f64::consts::PI
+            * (0.5 * plate.diameter).powi(3);
+        let ca = hull.added_mass_coefficient;
+        for [cx, cy] in hull.offset_columns.iter().copied() {
             let a = Segment {
-                centre: Vector3::new(cx, cy, -7.11),
-                length: 6.0,
-                wet_length: 6.0,
-                area: 452.39,
-                diameter: 24.0,
-                cd: 0.68,
+                centre: Vector3::new(cx, cy, plate.centre_z),
+                length: plate.length,
+                wet_length: plate.length,
+                area: plate.area,
+                diameter: plate.diameter,
+                cd: plate.drag_coefficient,
                 heave_plate: true,
             };
             let b = Segment {
-                centre: Vector3::new(cx, cy, -2.06),
-                length: 4.11,
-                wet_length: 4.11,
-                area: 113.097,
-                diameter: 12.0,
-                cd: 0.61,
+                centre: Vector3::new(cx, cy, base.centre_z),
+                length: base.length,
+                wet_length: base.length,
+                area: base.area,
+                diameter: base.diameter,
+                cd: base.drag_coefficient,
                 heave_plate: false,
             };
-            // The still-water segment runs on through the 12 m freeboard of the OC4 upper
-            // columns, so a tilted platform gains buoyancy on its low side.
+            // The still-water segment runs on through the freeboard of the upper columns, so a
+            // tilted platform gains buoyancy on its low side.
             let c = Segment {
-                centre: Vector3::new(cx, cy, 0.5 * (CG_DEPTH + UPPER_FREEBOARD)),
-                length: CG_DEPTH + UPPER_FREEBOARD,
-                wet_length: CG_DEPTH,
-                area: 113.097,
-                diameter: 12.0,
-                cd: 0.61,
+                centre: Vector3::new(cx, cy, 0.5 * (cg_depth + hull.upper_freeboard)),
+                length: cg_depth + hull.upper_freeboard,
+                wet_length: cg_depth,
+                area: upper.area,
+                diameter: upper.diameter,
+                cd: upper.drag_coefficient,
                 heave_plate: false,
             };
-            add(&a, 0.63, plate_mass);
-            add(&b, 0.63, 0.0);
-            add(&c, 0.63, 0.0);
+            add(&a, ca, plate_mass);
+            add(&b, ca, 0.0);
+            add(&c, ca, 0.0);
             segments.extend([a, b, c]);
         }
         for (z, l, wet) in [
-            (-7.11, 6.0, 6.0),
-            (-2.06, 4.11, 4.11),
+            (plate.centre_z, plate.length, plate.length),
+            (base.centre_z, base.length, base.length),
             (
-                0.5 * (CG_DEPTH + MAIN_FREEBOARD),
-                CG_DEPTH + MAIN_FREEBOARD,
-                CG_DEPTH,
+                0.5 * (cg_depth + hull.main_freeboard),
+                cg_depth + hull.main_freeboard,
+                cg_depth,
             ),
         ] {
             let s = Segment {
                 centre: Vector3::new(0.0, 0.0, z),
                 length: l,
                 wet_length: wet,
-                area: 50.946,
-                diameter: 8.054,
-                cd: 0.56,
+                area: main.area,
+                diameter: main.diameter,
+                cd: main.drag_coefficient,
                 heave_plate: false,
             };
-            add(&s, 0.41034, 0.0);
+            add(&s, hull.main_added_mass_coefficient, 0.0);
             segments.push(s);
         }
         let mut m_rb = Matrix6::<f64>::zeros();
         m_rb[(0, 0)] = mass;
         m_rb[(1, 1)] = mass;
         m_rb[(2, 2)] = mass;
-        m_rb[(3, 3)] = 1.1323e10;
-        m_rb[(4, 4)] = 1.1308e10;
-        m_rb[(5, 5)] = 1.2284e10;
-        m_rb[(3, 5)] = -9.69e6;
-        m_rb[(5, 3)] = -9.69e6;
+        m_rb[(3, 3)] = hull.inertia[0];
+        m_rb[(4, 4)] = hull.inertia[1];
+        m_rb[(5, 5)] = hull.inertia[2];
+        m_rb[(3, 5)] = hull.inertia_xz;
+        m_rb[(5, 3)] = hull.inertia_xz;
         let inv_mass = (m_rb + m_add)
             .try_inverse()
             .expect("mass matrix is positive definite");
-        let fairleads = vec![
-            Vector3::new(-40.868, 0.0, -4.11),
-            Vector3::new(20.434, -35.3927, -4.11),
-            Vector3::new(20.434, 35.3927, -4.11),
-        ];
-        let anchors = vec![
-            Vector3::new(-837.6, 0.0, -200.0),
-            Vector3::new(418.8, -725.3829, -200.0),
-            Vector3::new(418.8, 725.3829, -200.0),
-        ];
+        let point = |p: &[f64; 3]| Vector3::new(p[0], p[1], p[2]);
         Self {
             data,
             segments,
             mass,
             inv_mass,
-            fairleads,
-            anchors,
-            hub: Vector3::new(-7.748, 0.0, 99.889),
-            j_r: 38_677_041.0,
-            j_g: 534.116,
-            k_d: 867_637_000.0,
-            c_d: 6_215_000.0,
+            fairleads: hull.fairleads.iter().map(point).collect(),
+            anchors: hull.anchors.iter().map(point).collect(),
+            hub: point(&hull.hub),
+            j_r: drivetrain.rotor_inertia,
+            j_g: drivetrain.generator_inertia,
+            k_d: drivetrain.shaft_stiffness,
+            c_d: drivetrain.shaft_damping,
+            rho_w,
+            cg_depth,
+            plate_axial_cd: hull.heave_plate_axial_drag,
         }
     }
 
@@ -212,7 +221,7 @@ impl PredictionModel for Floating15 {
     }
 
     fn derivative(&self, s: &[f64], u: [f64; 2], v: f64, power: f64, dx: &mut [f64]) {
-        let pos = Vector3::new(s[0], s[1], s[2] - CG_DEPTH);
+        let pos = Vector3::new(s[0], s[1], s[2] - self.cg_depth);
         let th = Vector3::new(s[3], s[4], s[5]);
         let vel = Vector3::new(s[6], s[7], s[8]);
         let omega = Vector3::new(s[9], s[10], s[11]);
@@ -234,15 +243,15 @@ impl PredictionModel for Floating15 {
                 continue;
             }
             let at = bottom + e_z * (0.5 * sub);
-            let fb = Vector3::new(0.0, 0.0, RHO_W * G * seg.area * sub);
+            let fb = Vector3::new(0.0, 0.0, self.rho_w * G * seg.area * sub);
             force += fb;
             moment += (at - pos).cross(&fb);
             let vs = vel + omega.cross(&arm_c);
             let v_ax = vs.dot(&e_z);
             let v_perp = vs - e_z * v_ax;
-            let mut fd = -0.5 * RHO_W * seg.cd * seg.diameter * sub * v_perp.norm() * v_perp;
+            let mut fd = -0.5 * self.rho_w * seg.cd * seg.diameter * sub * v_perp.norm() * v_perp;
             if seg.heave_plate {
-                fd += -0.5 * RHO_W * 4.8 * seg.area * v_ax.abs() * v_ax * e_z;
+                fd += -0.5 * self.rho_w * self.plate_axial_cd * seg.area * v_ax.abs() * v_ax * e_z;
             }
             force += fd;
             moment += arm_c.cross(&fd);

@@ -2,7 +2,7 @@
 
 use crate::{ControlError, check_range};
 use plant_model::Bounds;
-use plant_model::reference::{GENERATOR_SPEED_MAX_RPM, GENERATOR_SPEED_MIN_RPM};
+use plant_model::TurbineType;
 use serde::{Deserialize, Serialize};
 
 /// Which prediction model the MPC uses.
@@ -152,7 +152,17 @@ pub struct ControllerParams {
 
 impl Default for ControllerParams {
     fn default() -> Self {
-        let rpm = std::f64::consts::TAU / 60.0;
+        Self::of(TurbineType::nrel_5mw_oc4())
+    }
+}
+
+impl ControllerParams {
+    /// The controller of a turbine type: its limits (the paper's Table 1 for the NREL 5-MW),
+    /// generator-speed range and rated power, with the tuning of docs/controller.md §13.
+    pub fn of(t: &TurbineType) -> Self {
+        let rpm = plant_model::reference::RPM;
+        let l = &t.limits;
+        let o = &t.operation;
         Self {
             model: PredictionModelKind::Reduced,
             sample_time: 1.0,
@@ -165,31 +175,31 @@ impl Default for ControllerParams {
             weight_pitch: 1.0 / 5f64.to_radians(),
             weight_yaw: 1.0 / 5f64.to_radians(),
             slack_weight: 1.0e4,
-            pitch_min: (-30f64).to_radians(),
-            pitch_max: 0.0,
-            pitch_rate_max: 8f64.to_radians(),
-            yaw_max: 60f64.to_radians(),
-            yaw_rate_max: 0.3f64.to_radians(),
+            pitch_min: l.pitch_min,
+            pitch_max: l.pitch_max,
+            pitch_rate_max: l.pitch_rate_max,
+            yaw_max: l.yaw_max,
+            yaw_rate_max: l.yaw_rate_max,
             yaw_excursion_max: 8f64.to_radians(),
-            torque_max: 47_402.91,
-            torque_rate_max: 15_000.0,
-            generator_speed_min: GENERATOR_SPEED_MIN_RPM * rpm,
-            generator_speed_max: GENERATOR_SPEED_MAX_RPM * rpm,
-            generator_speed_ref: GENERATOR_SPEED_REF_RPM * rpm,
+            torque_max: l.torque_max,
+            torque_rate_max: l.torque_rate_max,
+            generator_speed_min: o.generator_speed_min(),
+            generator_speed_max: o.generator_speed_max(),
+            generator_speed_ref: o.generator_speed_ref(),
             speed_margin: 0.03,
             surge_min: 0.0,
             surge_max: 95.0,
             sway_max: 150.0,
             trim_yaw_max: 30f64.to_radians(),
             start_delay: 0.0,
-            rated_power: plant_model::reference::RATED_POWER,
+            rated_power: o.rated_power,
             schedule_points: 4,
             reschedule_wind: 0.75,
             wind_filter_time: 30.0,
             max_invalid_samples: 3,
             command_delay: 0,
             speed_guard: true,
-            cut_out_speed: 25.0,
+            cut_out_speed: o.cut_out_speed,
             cut_in_speed: 20.0,
             cut_out_window: 600.0,
             fallback_hold: 10,
@@ -274,9 +284,6 @@ impl ControllerParams {
     /// Range of `command_delay`.
     pub const COMMAND_DELAY: Bounds = Bounds::new("command_delay", 0.0, 1.0, "samples");
 }
-
-/// The regulator's generator-speed reference \[rpm] (3.7 % below the upper limit).
-pub const GENERATOR_SPEED_REF_RPM: f64 = 1130.0;
 
 /// One degree in radians (as `f64::to_radians` computes it).
 const DEG: f64 = std::f64::consts::PI / 180.0;

@@ -46,7 +46,9 @@ fn run(target_y: f64, turbulent: bool, kind: PredictionModelKind, duration: f64)
     let targets = Targets {
         x: tb.outputs().position[0],
         y: target_y,
-        power: plant_model::reference::RATED_POWER,
+        power: plant_model::TurbineType::nrel_5mw_oc4()
+            .operation
+            .rated_power,
     };
     let n = (duration / ts).round() as usize;
     let mut prev = tb.controller.commands();

@@ -6,7 +6,7 @@ fn main() {
         eprintln!("usage: controller-describe");
         std::process::exit(2);
     }
-    let table = fmu_controller::variables::variables();
+    let table = controller_fmi::variables::variables();
     if let Err(p) = table.check() {
         eprintln!("controller-describe: inconsistent variable table: {p:?}");
         std::process::exit(1);

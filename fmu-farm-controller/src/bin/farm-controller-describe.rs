@@ -6,7 +6,7 @@ fn main() {
         eprintln!("usage: farm-controller-describe");
         std::process::exit(2);
     }
-    let table = fmu_farm_controller::variables::variables(&plant_model::Layout::paper_1x3());
+    let table = farm_controller_fmi::variables::variables(&plant_model::Layout::paper_1x3());
     if let Err(p) = table.check() {
         eprintln!("farm-controller-describe: inconsistent variable table: {p:?}");
         std::process::exit(1);

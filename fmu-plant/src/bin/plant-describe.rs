@@ -37,7 +37,7 @@ fn main() {
         }
         None => Layout::paper_1x3(),
     };
-    if let Err(e) = layout.validate(126.0) {
+    if let Err(e) = layout.validate(plant_model::TurbineType::nrel_5mw_oc4().rotor.diameter) {
         eprintln!("plant-describe: {e}");
         std::process::exit(1);
     }
@@ -50,7 +50,7 @@ fn main() {
             std::process::exit(1)
         });
     }
-    let table = fmu_plant::variables::variables(&layout);
+    let table = plant_fmi::variables::variables(&layout);
     if let Err(p) = table.check() {
         eprintln!("plant-describe: inconsistent variable table: {p:?}");
         std::process::exit(1);

@@ -138,7 +138,7 @@ fn io(path: &Path) -> impl Fn(std::io::Error) -> ReproduceError + '_ {
 /// Free stream of the case study [m/s].
 pub const MEAN_WIND: f64 = plant_model::reference::PAPER_MEAN_WIND;
 /// Scenario 2 farm demand \[W].
-pub const DEMAND: f64 = 13.0e6;
+pub const DEMAND: f64 = plant_model::reference::DEMAND;
 /// Delay of turbine 3 in scenario 1 \[s].
 pub const DELAY_T3: f64 = 500.0;
 /// Time of the contour snapshots \[s].
@@ -149,12 +149,17 @@ pub fn snapshot_time(stop: f64) -> f64 {
     SNAPSHOT_TIME.min(stop - 1.0)
 }
 
-/// Rated power \[W] (scenario 1 power targets).
-pub const RATED: f64 = plant_model::reference::RATED_POWER;
 /// Turbulence intensity of the free stream.
-pub const TURBULENCE_INTENSITY: f64 = 0.036;
+pub const TURBULENCE_INTENSITY: f64 = plant_model::reference::TURBULENCE_INTENSITY;
 /// Von Karman length scale of the free stream \[m].
-pub const LENGTH_SCALE: f64 = 170.0;
+pub const LENGTH_SCALE: f64 = plant_model::reference::LENGTH_SCALE;
+
+/// Rated power \[W] (scenario 1 power targets).
+pub fn rated() -> f64 {
+    plant_model::TurbineType::nrel_5mw_oc4()
+        .operation
+        .rated_power
+}
 /// Grid spacing of the velocity snapshots \[m].
 pub const SNAPSHOT_SPACING: f64 = 10.0;
 /// Start-up time excluded from the initial powers and the peaks: before the controllers' first

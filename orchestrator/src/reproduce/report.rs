@@ -113,9 +113,12 @@ pub fn context(inputs: &ReportInputs<'_>, results: &[(String, Metrics)]) -> BTre
         plant_model::FarmParams::default(),
     )
     .axial_induction;
-    let rpm = 60.0 / std::f64::consts::TAU;
+    let rpm = plant_model::reference::RAD_S_IN_RPM;
+    let gear_ratio = plant_model::TurbineType::nrel_5mw_oc4()
+        .drivetrain
+        .gear_ratio;
     let generator_rpm =
-        layout_control::calibrate::SteadyRegulator::default().rotor_speed * 97.0 * rpm;
+        layout_control::calibrate::SteadyRegulator::default().rotor_speed * gear_ratio * rpm;
     for (k, v) in [
         ("stop_time", inputs.stop_time),
         ("mean_wind", MEAN_WIND),
@@ -223,7 +226,10 @@ fn margins(results: &[(String, Metrics)]) -> String {
                 m.worst_speed,
                 m.peak_power,
                 m.peak_power_at,
-                plant_model::reference::RATED_POWER / 1e6
+                plant_model::TurbineType::nrel_5mw_oc4()
+                    .operation
+                    .rated_power
+                    / 1e6
             )
         })
         .collect::<Vec<_>>()

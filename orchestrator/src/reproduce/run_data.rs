@@ -56,12 +56,6 @@ impl RunData {
     /// # Errors
     /// No such column.
     pub fn integral(&self, name: &str) -> Result<f64, PlotError> {
-        let c = self.col(name)?;
-        Ok(self
-            .t
-            .windows(2)
-            .zip(c.windows(2))
-            .map(|(t, v)| 0.5 * (v[0] + v[1]) * (t[1] - t[0]))
-            .sum())
+        Ok(farm_metrics::energy::total(&self.t, self.col(name)?))
     }
 }

@@ -211,7 +211,6 @@ pub fn scenario(
             variables: variables.iter().map(|v| spanned(v.to_string())).collect(),
             for_each: each.clone(),
         }),
-        farm: None,
     }
 }
 
@@ -306,7 +305,7 @@ mod tests {
         );
         let text = scenario_text(&sc, &reproduce_header(&preset, &opts)).unwrap();
         assert!(text.starts_with("# Written by `orchestrator reproduce` (preset 'fowfsim')"));
-        let back = crate::scenario::ScenarioFile::parse(Path::new("s.toml"), text).unwrap();
+        let back = crate::farm::parse_scenario(Path::new("s.toml"), text).unwrap();
         assert_eq!(back.scenario, sc);
         // Exact numbers: the same bits as the set-points.
         let t2 = &back.scenario.instance[1].parameters["target_y"];

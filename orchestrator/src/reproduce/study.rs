@@ -6,7 +6,7 @@ use super::figures::figures;
 use super::metrics::{Metrics, metrics, steady_values, write_comparison};
 use super::report::{ReportInputs, write_report};
 use super::scenario::{RunSpec, TurbineSetup, WindSpec, reproduce_header, scenario, scenario_text};
-use super::{DELAY_T3, DEMAND, Options, RATED, ReproduceError, io, snapshot_time};
+use super::{DELAY_T3, DEMAND, Options, ReproduceError, io, rated, snapshot_time};
 use crate::optimize::{Setpoints, search};
 use crate::presets::{PRESETS, Preset, PresetError};
 use layout_control::PatternSearch;
@@ -223,11 +223,11 @@ fn setups(layout: &Layout, run: Run, s1: &Setpoints, s2: &Setpoints) -> Vec<Turb
         .map(|(i, site)| {
             let start = site.initial_position();
             let (target, power, delay) = match run {
-                Run::S1Static => (start, RATED, 0.0),
+                Run::S1Static => (start, rated(), 0.0),
                 Run::S2Static => (start, s2.power_target[i], 0.0),
                 Run::S1Repositioned => (
                     [s1.target_x[i], s1.target_y[i]],
-                    RATED,
+                    rated(),
                     if i == 2 { DELAY_T3 } else { 0.0 },
                 ),
                 Run::S2Repositioned => ([s2.target_x[i], s2.target_y[i]], s2.power_target[i], 0.0),

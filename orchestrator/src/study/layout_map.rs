@@ -31,7 +31,7 @@ pub(super) fn layout_map(
     let after = episode
         .steady_model(&yaw)
         .map_err(|e| StudyError::Option(format!("layout map: {e}")))?;
-    let d = 126.0;
+    let d = plant_model::TurbineType::nrel_5mw_oc4().rotor.diameter;
     let (mut x0, mut x1, mut y0, mut y1) = (
         f64::INFINITY,
         f64::NEG_INFINITY,

@@ -422,7 +422,7 @@ fn check_range(name: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<(), S
 fn read_farm(path: &Path) -> Result<Layout, StudyError> {
     let text = std::fs::read_to_string(path).map_err(io(path))?;
     Layout::from_toml(&text)
-        .and_then(|l| l.validate(crate::farm_fmu::MIN_SPACING).map(|()| l))
+        .and_then(|l| l.validate(crate::farm_fmu::min_spacing()).map(|()| l))
         .map_err(|e| StudyError::Farm {
             path: path.to_path_buf(),
             message: e.to_string(),
@@ -442,7 +442,7 @@ fn packaged_fmu(dir: &Path, name: &str) -> Result<PathBuf, StudyError> {
 /// The spacing of the velocity snapshot: 10 m, coarser for large farms (at most about 150 000
 /// points).
 fn snapshot_spacing(layout: &Layout) -> f64 {
-    let d = 126.0;
+    let d = plant_model::TurbineType::nrel_5mw_oc4().rotor.diameter;
     let (mut x0, mut x1, mut y0, mut y1) = (
         f64::INFINITY,
         f64::NEG_INFINITY,
@@ -494,7 +494,7 @@ fn setups(
                 StudyRun::Repositioned => [sp.target_x[i], sp.target_y[i]],
             };
             let power = match objective {
-                StudyObjective::MaxPower | StudyObjective::MaxWind => crate::reproduce::RATED,
+                StudyObjective::MaxPower | StudyObjective::MaxWind => crate::reproduce::rated(),
                 StudyObjective::Demand(_) => sp.power_target[i],
             };
             TurbineSetup {

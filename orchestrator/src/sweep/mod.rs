@@ -339,16 +339,16 @@ fn start_at_operating_point(s: &mut Scenario, plant: usize, wind: f64) -> Result
     use plant_model::trim::{PitchBranch, available_power, rotor_trim};
     let farm = plant_model::farm::FarmParams::default();
     let table = plant_model::aero::CpCtTable::fowfsim();
-    let generator_speed =
-        turbine_control::params::GENERATOR_SPEED_REF_RPM * plant_model::reference::RPM;
+    let turbine = plant_model::TurbineType::nrel_5mw_oc4();
+    let generator_speed = turbine.operation.generator_speed_ref();
     let rotor_speed = generator_speed / farm.rotor.gearbox_ratio;
     // The share of rated (or of what the wind gives) the regulator asks for: a waked rotor, in
     // less wind, speeds up on this stall-side pitch until its controller acts, and the 3 % keep
     // its power under rated meanwhile.
-    let share = turbine_control::controller::AVAILABLE_POWER_SHARE;
+    let share = turbine.operation.available_power_share;
     let power = share
         * available_power(&farm.rotor, &table, wind, rotor_speed)
-            .min(plant_model::reference::RATED_POWER);
+            .min(turbine.operation.rated_power);
     // No trim (a wind below cut-in): the case starts from the base's start and fails or not
     // in its own run, as a row of the table.
     let Ok(trim) = rotor_trim(&farm, &table, wind, rotor_speed, power, PitchBranch::Stall) else {
@@ -400,7 +400,7 @@ pub fn plan(
 ) -> Result<SweepPlan, SweepError> {
     // Absolute, so that the cases' FMU paths are too.
     let base = std::fs::canonicalize(base).map_err(io(base))?;
-    let file = ScenarioFile::load(&base)?;
+    let file = crate::farm::load_scenario(&base)?;
     if let Some(t) = stop_time
         && !(t.is_finite() && t > file.scenario.run.start_time)
     {

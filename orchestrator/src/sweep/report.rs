@@ -189,7 +189,10 @@ pub(super) fn report(plan: &SweepPlan, rows: &[Row]) -> String {
         None => "| pitch travel, busiest / calmest turbine | - | - | - |\n".to_string(),
     });
     // Violations: rows outside a limit, by limit.
-    let rated = plant_model::reference::RATED_POWER / 1e6;
+    let rated = plant_model::TurbineType::nrel_5mw_oc4()
+        .operation
+        .rated_power
+        / 1e6;
     let count =
         |f: &dyn Fn(&Row) -> bool| rows.iter().filter(|r| r.turbine.is_some() && f(r)).count();
     s.push_str("\n| limit | rows violating |\n| --- | ---: |\n");

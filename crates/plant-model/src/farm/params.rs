@@ -4,6 +4,7 @@
 
 use crate::aero::ActuatorDisc;
 use crate::mooring::MooringParams;
+use crate::turbine_type::TurbineType;
 use crate::wake::WakeParams;
 use crate::{Bounds, ModelError};
 use serde::{Deserialize, Serialize};
@@ -43,15 +44,22 @@ pub struct RotorParams {
 
 impl Default for RotorParams {
     fn default() -> Self {
+        Self::of(TurbineType::nrel_5mw_oc4())
+    }
+}
+
+impl RotorParams {
+    /// The rotor and drivetrain of a turbine type.
+    pub fn of(t: &TurbineType) -> Self {
         Self {
-            diameter: 126.0,
+            diameter: t.rotor.diameter,
             air_density: 1.225,
-            drivetrain_inertia: 4.3703e7,
-            gearbox_ratio: crate::reference::GEARBOX_RATIO,
-            generator_efficiency: crate::reference::GENERATOR_EFFICIENCY,
-            cut_in_speed: 3.0,
+            drivetrain_inertia: t.drivetrain.inertia,
+            gearbox_ratio: t.drivetrain.gear_ratio,
+            generator_efficiency: t.drivetrain.generator_efficiency,
+            cut_in_speed: t.operation.cut_in_speed,
             actuator_disc: ActuatorDisc::Vortex,
-            initial_rotor_speed: 12.1 * std::f64::consts::TAU / 60.0,
+            initial_rotor_speed: t.operation.initial_rotor_speed(),
         }
     }
 }
@@ -90,11 +98,18 @@ impl PlatformParams {
 
 impl Default for PlatformParams {
     fn default() -> Self {
+        Self::of(TurbineType::nrel_5mw_oc4())
+    }
+}
+
+impl PlatformParams {
+    /// The platform of a turbine type (free to move).
+    pub fn of(t: &TurbineType) -> Self {
         Self {
-            mass: 1.4e7,
-            added_mass: 8_779_898.6,
-            drag_factor: 346_436.0,
-            linear_damping: 1.0e6,
+            mass: t.platform.mass,
+            added_mass: t.platform.added_mass,
+            drag_factor: t.platform.drag_factor,
+            linear_damping: t.platform.linear_damping,
             fixed: false,
         }
     }
@@ -201,9 +216,9 @@ impl Default for Controls {
     /// generator torque); yaw 0.
     fn default() -> Self {
         Self {
-            axial_induction: 0.3,
+            axial_induction: crate::reference::EPISODE_INDUCTION,
             pitch: (-7.358f64).to_radians(),
-            generator_torque: crate::reference::RATED_GENERATOR_TORQUE,
+            generator_torque: TurbineType::nrel_5mw_oc4().rated_generator_torque(),
             yaw: 0.0,
         }
     }

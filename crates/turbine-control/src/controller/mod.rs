@@ -22,7 +22,7 @@ mod schedule;
 #[cfg(test)]
 mod tests;
 
-pub use regulator::{AVAILABLE_POWER_SHARE, MIN_POWER_TARGET, POWER_HEADROOM, SPEED_DROOP_START};
+pub use regulator::{MIN_POWER_TARGET, POWER_HEADROOM, SPEED_DROOP_START, available_power_share};
 
 /// Rebuild the schedule when the low-passed wind direction drifts by more than this \[deg].
 pub const RESCHEDULE_DIRECTION_DEG: f64 = 2.0;

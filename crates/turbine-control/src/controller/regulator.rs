@@ -24,8 +24,13 @@ use crate::trim::available_power;
 use super::{Commands, Measurements, TurbineController};
 
 /// Share of the available power the regulator asks for: the 3 % left over keeps the rotor on the
-/// stable side of its power curve when the wind dips between samples.
-pub const AVAILABLE_POWER_SHARE: f64 = 0.97;
+/// stable side of its power curve when the wind dips between samples (the turbine type's
+/// `operation.available_power_share`, which the farm controller's power model uses too).
+pub fn available_power_share() -> f64 {
+    plant_model::TurbineType::nrel_5mw_oc4()
+        .operation
+        .available_power_share
+}
 
 /// Smallest power target the regulator plans for \[W]: below it the rotor has no trim worth
 /// tracking.
@@ -192,7 +197,7 @@ impl TurbineController {
         let direction = self.direction_filtered.unwrap_or(0.0);
         let wind = self.wind_filtered.unwrap_or(0.0) * (yaw - direction).cos();
         let available =
-            AVAILABLE_POWER_SHARE * available_power(&self.data, wind.max(0.1), self.rotor_ref());
+            available_power_share() * available_power(&self.data, wind.max(0.1), self.rotor_ref());
         // Below the speed range the generator is off line (a rotor starting from standstill
         // on the stall-side pitch has a starting torque of a few kN m only).
         let speed_factor = if generator_speed < p.generator_speed_min {
@@ -212,7 +217,7 @@ impl TurbineController {
         let reserve = match self.schedule_share {
             Some(share) => {
                 share
-                    * AVAILABLE_POWER_SHARE
+                    * available_power_share()
                     * available_power(
                         &self.data,
                         self.wind_filtered.unwrap_or(0.0).max(0.1),

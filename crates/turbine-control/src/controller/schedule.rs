@@ -9,7 +9,7 @@ use crate::mpc::Mpc;
 use crate::trim::{OperatingPoint, available_power, trim};
 use nalgebra::{DMatrix, DVector};
 
-use super::regulator::{AVAILABLE_POWER_SHARE, MIN_POWER_TARGET};
+use super::regulator::{MIN_POWER_TARGET, available_power_share};
 use super::{Targets, TurbineController};
 
 /// Power reductions tried before a target position is called unreachable.
@@ -196,14 +196,14 @@ impl TurbineController {
         let data = &self.data;
         let direction = data.wind_direction;
         let mut p = power_target
-            .min(AVAILABLE_POWER_SHARE * available_power(data, wind, w_ref))
+            .min(available_power_share() * available_power(data, wind, w_ref))
             .max(MIN_POWER_TARGET);
         for _ in 0..POWER_REDUCTIONS {
             match trim(model, y, w_ref, wind, p) {
                 Ok(op) if (op.inputs[1] - direction).abs() <= yaw_lim => {
                     let yaw = (op.inputs[1] - direction).abs() + TRIM_YAW_MARGIN_DEG.to_radians();
                     let at_yaw =
-                        AVAILABLE_POWER_SHARE * available_power(data, wind * yaw.cos(), w_ref);
+                        available_power_share() * available_power(data, wind * yaw.cos(), w_ref);
                     if at_yaw >= p {
                         return Some((p, op.inputs[1]));
                     }
@@ -315,7 +315,7 @@ impl TurbineController {
         let avail = available_power(&self.data, wind, self.rotor_ref());
         let power = target
             .power
-            .min(AVAILABLE_POWER_SHARE * avail)
+            .min(available_power_share() * avail)
             .max(MIN_POWER_TARGET);
         if power < target.power {
             self.diag.events.push(format!(
@@ -377,10 +377,10 @@ impl TurbineController {
         // Below rated the pitch is held near its trim (see `BELOW_RATED_PITCH_RATE_FACTOR`).
         self.below_rated = power < BELOW_RATED_SHARE * self.params.rated_power;
         // Largest yaw at which the rotor still gives this power (bounds the planned yaw).
-        let ratio = (power / (AVAILABLE_POWER_SHARE * avail)).clamp(0.0, 1.0);
+        let ratio = (power / (available_power_share() * avail)).clamp(0.0, 1.0);
         self.yaw_power_limit = ratio.cbrt().acos();
-        let share = power / (AVAILABLE_POWER_SHARE * avail);
-        self.schedule_share = (power < target.power.min(AVAILABLE_POWER_SHARE * avail)
+        let share = power / (available_power_share() * avail);
+        self.schedule_share = (power < target.power.min(available_power_share() * avail)
             || share >= THRUST_RESERVE_SHARE)
             .then_some(share.min(1.0));
         let mut points = Vec::with_capacity(n);

@@ -299,7 +299,9 @@ mod envelope {
     use crate::controller::{Status, Targets};
     use crate::params::ControllerParams;
     use crate::testbed::SingleTurbine;
-    use plant_model::reference::{GENERATOR_SPEED_MAX_RPM, GENERATOR_SPEED_MIN_RPM, RPM};
+    use plant_model::reference::RPM;
+    const GENERATOR_SPEED_MIN_RPM: f64 = 669.3;
+    const GENERATOR_SPEED_MAX_RPM: f64 = 1173.7;
     use plant_model::wind::WindField;
 
     const HOLD: Targets = Targets {
