@@ -229,19 +229,40 @@ def controller_checks(fmu, md, unzipdir):
     vr = {v.name: v.valueReference for v in md.modelVariables}
     s.doStep(0.0, 1.0)
     s.setReal([vr["x"]], [float("nan")])
-    warned = False
     failed_at = None
-    for k in range(1, 8):
+    states = []
+    for k in range(1, 30):
+        if k == 20:
+            s.setReal([vr["x"]], [84.0])
         try:
             s.doStep(float(k), 1.0)
-            warned = warned or any("not finite" in m for _, _, m in log)
         except FMICallException:
             failed_at = k
             break
-    check("a NaN measurement holds the plan with a warning", warned, (log[-1][2] if log else "no log"))
-    check("persistent NaN measurements end in fmi2Error", failed_at is not None and failed_at >= 3,
-          f"error at sample {failed_at}: " + (log[-1][2] if log else ""))
+        states.append(s.getInteger([vr["operating_state"]])[0])
+    warned = sum("unusable" in m for _, _, m in log)
+    check("a NaN measurement follows the plan, then parks (said once each)", warned == 2 and 4 in states,
+          f"{warned} warnings, states {states}")
+    check("a dead sensor is no error, and the turbine recovers when it returns",
+          failed_at is None and states[-1] in (0, 5) and s.getInteger([vr["invalid_samples"]])[0] == 19,
+          f"error at sample {failed_at}, states {states}")
     s.freeInstance()
+    # No wind is an error: calm and below cut-in park the turbine, a storm cuts it out.
+    for wind, state in ((0.0, 2), (3.0, 2), (30.0, 3)):
+        log = []
+        s = make_slave(md, unzipdir, f"wind{wind:g}", log)
+        s.setupExperiment(startTime=0.0)
+        s.enterInitializationMode()
+        s.setReal([vr["wind_speed"]], [wind])
+        s.exitInitializationMode()
+        try:
+            for k in range(700):
+                s.doStep(float(k), 1.0)
+            got = s.getInteger([vr["operating_state"]])[0]
+            check(f"wind_speed {wind:g} m/s for 700 s runs (operating_state {state})", got == state, f"state {got}")
+        except FMICallException as e:
+            check(f"wind_speed {wind:g} m/s for 700 s runs", False, str(e) + " " + (log[-1][2] if log else ""))
+        s.freeInstance()
     log = []
     s = make_slave(md, unzipdir, "bad", log)
     s.setupExperiment(startTime=0.0)

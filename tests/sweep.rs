@@ -97,9 +97,13 @@ fn a_planned_sweep_run_case_by_case_collects_the_in_process_table() {
     for r in &rows {
         let wind: f64 = r[col("wind_mean")].parse().unwrap();
         if wind == 2.0 {
-            // Below cut-in: the controllers refuse to start; the case is a row with its error.
-            assert_eq!(&r[col("completed")], "0");
-            assert!(r[col("error")].contains("fmi2DoStep"), "{r:?}");
+            // Below cut-in: the turbines park (no error), make next to no energy, and leave no
+            // sample in the generator-speed range check.
+            assert_eq!(&r[col("completed")], "1", "{r:?}");
+            assert_eq!(&r[col("error")], "", "{r:?}");
+            let energy: f64 = r[col("energy_MWh")].parse().unwrap();
+            assert!(energy < 0.01, "{r:?}");
+            assert_eq!(&r[col("speed_max_rpm")], "", "{r:?}");
         } else {
             assert_eq!(&r[col("completed")], "1", "{r:?}");
             assert_eq!(&r[col("error")], "");
@@ -118,7 +122,33 @@ fn a_planned_sweep_run_case_by_case_collects_the_in_process_table() {
         "the speed-margin figure"
     );
     let md = std::fs::read_to_string(whole.join(orchestrator::sweep::SUMMARY)).unwrap();
-    assert!(md.contains("4 cases, 12 rows (2 failed cases)"), "{md}");
+    assert!(
+        md.contains("**0 failed cases; 0 cases not run.** 4 cases, 12 rows."),
+        "{md}"
+    );
+
+    // A job array with holes: a case whose folder is gone and one whose time series is gone are
+    // "not run" rows, and collect says which cases to resubmit and exits 4.
+    std::fs::remove_dir_all(planned.join("cases/001")).unwrap();
+    std::fs::remove_file(planned.join("cases/003/timeseries.csv")).unwrap();
+    let out = orchestrator()
+        .args(["sweep", "--collect", planned.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(4), "{stderr}");
+    assert!(
+        stderr.contains("2 of 4 cases") && stderr.contains("for K in 1 3"),
+        "{stderr}"
+    );
+    let md = std::fs::read_to_string(planned.join(orchestrator::sweep::SUMMARY)).unwrap();
+    assert!(md.contains("2 cases not run: 1, 3.**"), "{md}");
+    let table = table(&planned);
+    assert_eq!(
+        table.matches("not run: no timeseries.csv").count(),
+        2,
+        "{table}"
+    );
 }
 
 #[test]

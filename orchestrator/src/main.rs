@@ -339,9 +339,15 @@ fn main() -> ExitCode {
     }
 }
 
-/// 3 when an FMU failed mid-run (the files written so far are complete), else 2 (a refused
-/// command: bad scenario, FMU or input).
+/// 3 when an FMU failed mid-run (the files written so far are complete), 4 when a sweep's
+/// `--collect` found cases that did not run (the table is written; the message lists them),
+/// else 2 (a refused command: bad scenario, FMU or input).
 fn exit_code(e: &anyhow::Error) -> ExitCode {
+    if let Some(orchestrator::sweep::SweepError::Incomplete { .. }) =
+        e.downcast_ref::<orchestrator::sweep::SweepError>()
+    {
+        return ExitCode::from(4);
+    }
     match e.downcast_ref::<orchestrator::Error>() {
         Some(orchestrator::Error::Run(_)) => ExitCode::from(3),
         _ => ExitCode::from(2),
@@ -690,6 +696,11 @@ fn run(cmd: Cmd) -> anyhow::Result<()> {
                     rows.len(),
                     dir.join(sweep::SUMMARY).display()
                 );
+                let cases = sweep::unfinished(&dir)?;
+                if !cases.is_empty() {
+                    let total = sweep::read_plan(&dir)?.cases.len();
+                    return Err(sweep::SweepError::Incomplete { dir, cases, total }.into());
+                }
             } else {
                 let dir =
                     out.context("one of --out DIR, --plan DIR, --run-case DIR K, --collect DIR")?;

@@ -236,6 +236,8 @@ struct Turbine {
     cut_out_time: f64,
     /// Whether the controller was cut out at the last sample.
     cut_out: bool,
+    /// Parked or cut out at the last sample (no generator-speed range).
+    idle: bool,
 }
 
 struct Ctl {
@@ -247,6 +249,8 @@ struct Ctl {
     target: Option<usize>,
     requested: Option<usize>,
     cut_out: Option<usize>,
+    /// `operating_state` (this toolkit's controller; absent for others).
+    operating_state: Option<usize>,
 }
 
 /// Share of rated power above which a sample counts as above rated (0.1 %).
@@ -315,6 +319,7 @@ impl FarmSummary {
                     target: plan.read(&format!("{c}.target_y_used")),
                     requested: plan.read(&format!("{c}.target_y_requested")),
                     cut_out: plan.read(&format!("{c}.cut_out")),
+                    operating_state: plan.read(&format!("{c}.operating_state")),
                     name: c,
                 })
             });
@@ -343,6 +348,7 @@ impl FarmSummary {
                 pitch_travel: 0.0,
                 cut_out_time: 0.0,
                 cut_out: false,
+                idle: false,
             });
         }
         if turbines.is_empty() {
@@ -412,6 +418,11 @@ impl Observer for FarmSummary {
                     tb.cut_out_time += dt;
                 }
                 tb.cut_out = cut_out;
+                // Parked (below cut-in, or a sensor fault), cut out or starting up: the rotor
+                // idles outside the generator-speed range, or spins up into it.
+                tb.idle = cut_out
+                    || c.operating_state
+                        .is_some_and(|s| matches!(bus[s] as i32, 2..=5));
                 // A new request starts a new measurement, from now; a new clip of the same
                 // request measures again from the request's start.
                 let target = c.target.map_or(f64::NAN, |s| bus[s]);
@@ -487,7 +498,7 @@ impl Observer for FarmSummary {
                 let w = bus[s] / RPM;
                 // Rotor mode only (axial-induction mode has no rotor speed: 0); a cut-out rotor
                 // idles outside the range.
-                if w > 0.0 && tick > 0 && !tb.cut_out {
+                if w > 0.0 && tick > 0 && !tb.idle {
                     tb.speed_range = Some(match tb.speed_range {
                         Some((lo, hi)) => (lo.min(w), hi.max(w)),
                         None => (w, w),

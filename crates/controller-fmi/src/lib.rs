@@ -27,6 +27,7 @@ use turbine_control::{Commands, ControllerParams, Measurements, Targets, Turbine
 
 /// The controller instance: every parameter and input in its library type, mapped to the FMU's
 /// variables by [`variables`].
+#[derive(Clone)]
 pub struct Controller {
     params: ControllerParams,
     /// The plant parameters of the prediction model (mooring line, linear damper).
@@ -40,25 +41,6 @@ pub struct Controller {
     commands: Commands,
     start_time: f64,
     clock: SampleClock,
-}
-
-impl Clone for Controller {
-    /// The FMU declares `canGetAndSetFMUstate="false"`, so the runtime never clones a running
-    /// instance; a clone carries the values but not the controller (it re-initialises).
-    fn clone(&self) -> Self {
-        Self {
-            params: self.params.clone(),
-            plant: self.plant.clone(),
-            neutral: self.neutral,
-            initial: self.initial,
-            measured: self.measured,
-            targets: self.targets,
-            controller: None,
-            commands: self.commands,
-            start_time: self.start_time,
-            clock: SampleClock::new(self.start_time, self.params.sample_time),
-        }
-    }
 }
 
 impl Default for Controller {
@@ -167,7 +149,9 @@ impl CoSimModel for Controller {
                 Err(e) => return Err(ModelError::error(format!("t = {s} s: {e}"))),
             }
             for e in &c.diagnostics().events {
-                if e.contains("not finite")
+                if e.contains("unusable")
+                    || e.contains("parked:")
+                    || e.contains("no new schedule")
                     || e.contains("fallback")
                     || e.contains("clipped")
                     || e.contains("above the")

@@ -89,7 +89,7 @@ fmi2_export::variables! {
             get(|m| m.commands.yaw);
         SOLVER_STATUS = 30, "solver_status", Integer, Output, Discrete,
             [depends_on(inputs()),
-             describe("0 solved, 1 almost solved, 2 fallback, 3 holding, 4 invalid measurement")],
+             describe("0 solved, 1 almost solved, 2 fallback, 3 holding, 4 invalid measurement, 5 cut out, 6 parked")],
             get(|m| m.diagnostics().map_or(turbine_control::controller::Status::Hold, |d| d.solver_status).code());
         ITERATIONS = 31, "solve_iterations", Integer, Output, Discrete,
             [depends_on(inputs()), describe("Interior-point iterations of the last QP (0: solved by the qp_shortcut, no Clarabel call)")],
@@ -109,6 +109,13 @@ fmi2_export::variables! {
         CUT_OUT = 39, "cut_out", Integer, Output, Discrete,
             [depends_on(inputs()), describe("1 while cut out (mean wind above cut_out_speed until below cut_in_speed), else 0")],
             get(|m| m.diagnostics().map_or(0, |d| i32::from(d.cut_out)));
+        OPERATING_STATE = 41, "operating_state", Integer, Output, Discrete,
+            [depends_on(inputs()),
+             describe("0 operating, 1 holding (start delay, or no measurement yet), 2 parked (below idle_wind_speed, or no operating point yet), 3 cut out, 4 sensor fault (parked), 5 start-up (spinning up into the generator-speed range)")],
+            get(|m| m.diagnostics().map_or(1, |d| d.operating_state.code()));
+        INVALID_SAMPLES = 42, "invalid_samples", Integer, Output, Discrete,
+            [depends_on(inputs()), describe("Samples so far with an unusable measurement (not finite or outside its physical range)")],
+            get(|m| m.diagnostics().map_or(0, |d| i32::try_from(d.invalid_samples).unwrap_or(i32::MAX)));
         SCHEDULE_INDEX = 34, "schedule_index", Integer, Output, Discrete,
             [depends_on(inputs()), describe("Active linearisation point (0 = start position)")],
             get(|m| m.diagnostics().map_or(0, |d| i32::try_from(d.schedule_index).unwrap_or(i32::MAX)));
@@ -275,8 +282,16 @@ fmi2_export::variables! {
             field(|m| m.params.cut_out_window);
         MAX_INVALID = 132, "max_invalid_samples", Integer, Parameter, Fixed,
             [limits(P::MAX_INVALID_SAMPLES.min, P::MAX_INVALID_SAMPLES.max),
-             describe("Consecutive non-finite measurements tolerated before fmi2Error")],
+             describe("Consecutive unusable measurements during which the last plan is followed; then the turbine parks until they return")],
             field(|m| m.params.max_invalid_samples);
+        IDLE_WIND = 141, "idle_wind_speed", Real, Parameter, Fixed,
+            [unit("m/s", None), limits(P::IDLE_WIND_SPEED.min, P::IDLE_WIND_SPEED.max),
+             describe("Park below this low-passed wind (the turbine's cut-in): rotor idling on the stalled pitch, no torque")],
+            field(|m| m.params.idle_wind_speed);
+        START_WIND = 142, "start_wind_speed", Real, Parameter, Fixed,
+            [unit("m/s", None), limits(P::START_WIND_SPEED.min, P::START_WIND_SPEED.max),
+             describe("A parked turbine starts up above this low-passed wind (hysteresis above idle_wind_speed)")],
+            field(|m| m.params.start_wind_speed);
         QP_SHORTCUT = 140, "qp_shortcut", Boolean, Parameter, Fixed,
             [describe("Before Clarabel, solve the QP with the last solution's binding rows as equalities (then with the slack's bound alone); a candidate meeting the KKT conditions is the exact QP minimiser and Clarabel is not called (solve_iterations 0); false: Clarabel every sample")],
             field(|m| m.params.qp_shortcut);
@@ -299,7 +314,7 @@ pub fn variables() -> VarTable {
             step_size: 1.0,
             tolerance: None,
         }),
-        can_get_and_set_fmu_state: false,
+        can_get_and_set_fmu_state: true,
     }
 }
 

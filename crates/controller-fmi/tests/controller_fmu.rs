@@ -59,6 +59,40 @@ fn outputs_follow_the_sample_instants_for_any_communication_step() {
 }
 
 #[test]
+fn a_saved_state_continues_as_the_instance_would() {
+    // canGetAndSetFMUstate: the runtime's fmi2GetFMUstate is a clone of the model. A clone taken
+    // mid-run (schedule, estimator, QP solutions, filters) gives the same outputs bit for bit,
+    // through a target change, and restoring it rewinds the instance.
+    let table = Controller::variables(None).unwrap();
+    let mut a = Controller::instantiate(None, &table).unwrap();
+    let mut log = Log::new();
+    a.set_real(vr::TARGET_Y, 40.0).unwrap();
+    a.exit_initialization(&mut log).unwrap();
+    let outputs =
+        |c: &Controller| [vr::PITCH, vr::TORQUE, vr::YAW].map(|v| c.get_real(v).unwrap().to_bits());
+    for k in 0..30 {
+        a.do_step(f64::from(k), 1.0, &mut log).unwrap();
+    }
+    let saved = a.clone();
+    let mut b = saved.clone();
+    let mut run = |c: &mut Controller| {
+        let mut out = Vec::new();
+        for k in 30..90 {
+            if k == 60 {
+                c.set_real(vr::TARGET_Y, -30.0).unwrap();
+            }
+            c.do_step(f64::from(k), 1.0, &mut log).unwrap();
+            out.push(outputs(c));
+        }
+        out
+    };
+    let (ra, rb) = (run(&mut a), run(&mut b));
+    assert_eq!(ra, rb);
+    let mut rewound = saved;
+    assert_eq!(run(&mut rewound), ra);
+}
+
+#[test]
 fn the_shared_line_length_reaches_the_prediction_model() {
     // `mooring.line_length` is the plant's parameter name too, so one scenario value sets
     // both; a shorter line stiffens the mooring the MPC predicts with, and the plan changes.

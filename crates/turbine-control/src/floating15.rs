@@ -343,6 +343,10 @@ impl PredictionModel for Floating15 {
         vec![6, 7, 8, 9, 10, 11, 12, 13]
     }
 
+    fn clone_box(&self) -> Box<dyn PredictionModel> {
+        Box::new(self.clone())
+    }
+
     fn name(&self) -> &'static str {
         "floating15"
     }

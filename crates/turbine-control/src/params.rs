@@ -136,6 +136,10 @@ pub struct ControllerParams {
     pub cut_out_speed: f64,
     /// Resume normal operation when the mean wind falls below this [m/s] (20).
     pub cut_in_speed: f64,
+    /// Below this low-passed wind the turbine parks (the turbine type's cut-in) \[m/s].
+    pub idle_wind_speed: f64,
+    /// Above this low-passed wind a parked turbine starts up (above `idle_wind_speed`) \[m/s].
+    pub start_wind_speed: f64,
     /// Averaging window of the cut-out decision \[s] (600: the 10-min mean).
     pub cut_out_window: f64,
     /// Samples the last plan is followed after a failed QP before the safe trim input.
@@ -201,6 +205,8 @@ impl ControllerParams {
             speed_guard: true,
             cut_out_speed: o.cut_out_speed,
             cut_in_speed: 20.0,
+            idle_wind_speed: o.cut_in_speed,
+            start_wind_speed: o.cut_in_speed + 0.5,
             cut_out_window: 600.0,
             fallback_hold: 10,
             max_iterations: 60,
@@ -279,6 +285,10 @@ impl ControllerParams {
     pub const CUT_OUT_SPEED: Bounds = Bounds::new("cut_out_speed", 1.0, 100.0, "m/s");
     /// Range of `cut_in_speed` (and below `cut_out_speed`).
     pub const CUT_IN_SPEED: Bounds = Bounds::new("cut_in_speed", 0.5, 100.0, "m/s");
+    /// Range of `idle_wind_speed` (and below `start_wind_speed`).
+    pub const IDLE_WIND_SPEED: Bounds = Bounds::new("idle_wind_speed", 0.0, 20.0, "m/s");
+    /// Range of `start_wind_speed` (and below `cut_in_speed`).
+    pub const START_WIND_SPEED: Bounds = Bounds::new("start_wind_speed", 0.0, 25.0, "m/s");
     /// Range of `cut_out_window`.
     pub const CUT_OUT_WINDOW: Bounds = Bounds::new("cut_out_window", 1.0, 86_400.0, "s");
     /// Range of `command_delay`.
@@ -382,6 +392,13 @@ impl ControllerParams {
             self.cut_out_speed - 0.5,
         )?;
         check(Self::CUT_OUT_WINDOW, self.cut_out_window)?;
+        check(Self::IDLE_WIND_SPEED, self.idle_wind_speed)?;
+        within(
+            Self::START_WIND_SPEED,
+            self.start_wind_speed,
+            self.idle_wind_speed,
+            self.cut_in_speed.min(Self::START_WIND_SPEED.max),
+        )?;
         check_range(
             "max_iterations",
             f64::from(self.max_iterations),

@@ -72,6 +72,14 @@ pub trait PredictionModel: Send + Sync {
     fn name(&self) -> &'static str;
     /// Sets the mean wind direction from the x axis \[rad] the wind `v` blows along.
     fn set_wind_direction(&mut self, direction: f64);
+    /// A copy of the model (a controller's state is copied with its model).
+    fn clone_box(&self) -> Box<dyn PredictionModel>;
+}
+
+impl Clone for Box<dyn PredictionModel> {
+    fn clone(&self) -> Self {
+        self.clone_box()
+    }
 }
 
 /// Shared turbine data of the prediction models (from the plant's parameter set).
@@ -203,6 +211,10 @@ impl PredictionModel for ReducedModel {
 
     fn balance_rows(&self) -> Vec<usize> {
         vec![2, 3, 4]
+    }
+
+    fn clone_box(&self) -> Box<dyn PredictionModel> {
+        Box::new(self.clone())
     }
 
     fn name(&self) -> &'static str {

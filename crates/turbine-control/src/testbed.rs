@@ -42,6 +42,7 @@ impl From<Controls> for Commands {
 }
 
 /// The closed loop.
+#[derive(Clone)]
 pub struct SingleTurbine {
     /// The plant (one turbine, rotor mode).
     pub plant: FarmModel,

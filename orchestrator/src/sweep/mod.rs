@@ -166,6 +166,23 @@ pub enum SweepError {
         /// Why.
         message: String,
     },
+    /// Cases of a plan that never ran or left no complete output (`--collect`): the table is
+    /// written with them as "not run" rows, and these are the case numbers to resubmit.
+    #[error(
+        "{} of {total} cases of {} did not run to the end (no summary.json, or no timeseries.csv beside it): resubmit them with `orchestrator sweep --run-case {} K` for K in {}",
+        cases.len(),
+        dir.display(),
+        dir.display(),
+        cases.iter().map(usize::to_string).collect::<Vec<_>>().join(" ")
+    )]
+    Incomplete {
+        /// The sweep's folder.
+        dir: PathBuf,
+        /// The case numbers.
+        cases: Vec<usize>,
+        /// Cases in the plan.
+        total: usize,
+    },
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> SweepError + '_ {
@@ -503,6 +520,29 @@ fn run_planned(dir: &Path, case: &Case, log: fmi2_host::LogSink) -> Result<(), S
     Ok(())
 }
 
+/// Whether a case ran to the end: it left `error.txt` (a run that failed is a result), or a
+/// `summary.json` with the `timeseries.csv` beside it.
+fn ran(dir: &Path, case: &Case) -> bool {
+    let folder = dir.join("cases").join(case.folder());
+    folder.join("error.txt").is_file()
+        || (folder.join("summary.json").is_file() && folder.join("timeseries.csv").is_file())
+}
+
+/// The cases of the plan in `dir` that did not run to the end (no `error.txt`, and no
+/// `summary.json` with a `timeseries.csv` beside it): the ones to resubmit.
+///
+/// # Errors
+/// A missing or unreadable plan.
+pub fn unfinished(dir: &Path) -> Result<Vec<usize>, SweepError> {
+    let plan = read_plan(dir)?;
+    Ok(plan
+        .cases
+        .iter()
+        .filter(|c| !ran(dir, c))
+        .map(|c| c.index)
+        .collect())
+}
+
 /// The rows of one case from its folder.
 fn case_rows(dir: &Path, case: &Case) -> Vec<Row> {
     let folder = dir.join("cases").join(case.folder());
@@ -536,6 +576,9 @@ fn case_rows(dir: &Path, case: &Case) -> Vec<Row> {
             error: error.clone(),
         }
     };
+    if error.is_empty() && !folder.join("timeseries.csv").is_file() {
+        return vec![row(None, false, "not run: no timeseries.csv".into())];
+    }
     match Summary::read(&folder.join("summary.json")) {
         Ok(s) if !s.turbines.is_empty() => s
             .turbines

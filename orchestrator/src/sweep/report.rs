@@ -107,16 +107,36 @@ pub const ARRIVAL_DEADLINE_S: f64 = 900.0;
 
 /// The summary's text: the matrix, and the worst case of each limit.
 pub(super) fn report(plan: &SweepPlan, rows: &[Row]) -> String {
-    let mut s = format!(
-        "# Sweep of {}\n\n{} cases, {} rows ({} failed cases).\n\n",
-        plan.base.display(),
-        plan.cases.len(),
-        rows.len(),
+    let cases_where = |f: &dyn Fn(&Row) -> bool| {
         rows.iter()
-            .filter(|r| !r.error.is_empty())
+            .filter(|r| f(r))
             .map(|r| r.case)
             .collect::<std::collections::BTreeSet<_>>()
-            .len()
+    };
+    let not_run = cases_where(&|r| r.error.starts_with("not run"));
+    let failed = cases_where(&|r| !r.error.is_empty() && !r.error.starts_with("not run"));
+    let list = |c: &std::collections::BTreeSet<usize>| {
+        if c.is_empty() {
+            String::new()
+        } else {
+            format!(
+                ": {}",
+                c.iter()
+                    .map(usize::to_string)
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        }
+    };
+    let mut s = format!(
+        "# Sweep of {}\n\n**{} failed cases{}; {} cases not run{}.** {} cases, {} rows.\n\n",
+        plan.base.display(),
+        failed.len(),
+        list(&failed),
+        not_run.len(),
+        list(&not_run),
+        plan.cases.len(),
+        rows.len(),
     );
     let worst = |key: &dyn Fn(&Row) -> Option<f64>, low: bool| {
         rows.iter()

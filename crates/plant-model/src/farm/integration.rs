@@ -61,6 +61,14 @@ impl FarmModel {
             sc,
         );
         rk_stage(ctx, wind, controls, t + dt, dt, Stage::K4, state, rk, sc);
+        // A rotor braked to standstill stays there: the stages' guard keeps the derivative from
+        // pushing a stopped rotor backwards, and this keeps a step from overshooting past zero.
+        for i in 0..ctx.neutral.len() {
+            let w = &mut state[TURBINE_STATES * i + 4];
+            if *w < 0.0 {
+                *w = 0.0;
+            }
+        }
     }
 }
 

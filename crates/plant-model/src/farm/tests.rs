@@ -458,3 +458,37 @@ fn the_steady_state_keeps_fixed_platforms_and_refuses_rotor_mode() {
         .unwrap_err();
     assert!(e.to_string().contains("axial-induction mode only"), "{e}");
 }
+
+#[test]
+fn a_braked_rotor_stops_and_never_turns_backwards() {
+    // The rated torque on a rotor in 4 m/s stops it within a minute; it then stays at zero
+    // speed (no negative speed, no power), whatever the step.
+    let p = FarmParams {
+        actuation: ActuationMode::Rotor,
+        ..fixed()
+    };
+    let mut m = model(p, WindField::Constant { u: 4.0, v: 0.0 });
+    for i in 0..3 {
+        let c = Controls {
+            pitch: 0.0,
+            generator_torque: Controls::default().generator_torque,
+            ..m.controls(i)
+        };
+        m.set_controls(i, c).unwrap();
+    }
+    let mut stopped_at = None;
+    for k in 0..300 {
+        m.step(f64::from(k), 1.0).unwrap();
+        for i in 0..3 {
+            let o = m.outputs(i);
+            assert!(o.rotor_speed >= 0.0, "t = {k} s: {}", o.rotor_speed);
+            assert!(o.power >= 0.0, "t = {k} s: {}", o.power);
+        }
+        if stopped_at.is_none() && (0..3).all(|i| m.outputs(i).rotor_speed == 0.0) {
+            stopped_at = Some(k);
+        }
+    }
+    let k = stopped_at.expect("the rotors stop");
+    assert!(k < 120, "stopped after {k} s");
+    assert!((0..3).all(|i| m.outputs(i).rotor_speed == 0.0 && m.outputs(i).power == 0.0));
+}

@@ -33,15 +33,7 @@ impl TurbineController {
                     p.cut_out_window, p.cut_in_speed
                 ));
                 // A fresh schedule and estimate from where the platform is now.
-                self.schedule.clear();
-                self.posterior = None;
-                self.requested = None;
-                self.plan.clear();
-                self.predicted_speed = None;
-                // The storm's winds are no worst case for the restart, and the sway correction
-                // was learnt for a platform that has since drifted.
-                self.recent_winds.clear();
-                self.sway_bias = (0.0, f64::NAN);
+                self.restart();
                 return None;
             }
         } else if full && mean > p.cut_out_speed {
@@ -53,6 +45,17 @@ impl TurbineController {
         } else {
             return None;
         }
+        let c = self.parking_commands();
+        self.diag.solver_status = Status::CutOut;
+        Some(c)
+    }
+
+    /// The commands of a parked rotor, one sample on from the last: pitch toward the stall
+    /// limit, no generator torque, the nacelle toward the wind, each at its rate limit (inside
+    /// Table 1); no power demand.
+    pub(super) fn parking_commands(&mut self) -> Commands {
+        let p = &self.params;
+        let ts = p.sample_time;
         let toward = |from: f64, to: f64, rate: f64| {
             let step = rate * ts * super::regulator::RATE_INSIDE;
             from + (to - from).clamp(-step, step)
@@ -69,8 +72,21 @@ impl TurbineController {
         };
         self.last = c;
         self.power_demand = 0.0;
-        self.diag.solver_status = Status::CutOut;
         self.diag.power_target = 0.0;
-        Some(c)
+        c
+    }
+
+    /// Forgets the schedule and the estimate, to start afresh from where the platform is now
+    /// (after a cut-out, a park or a sensor fault).
+    pub(super) fn restart(&mut self) {
+        self.schedule.clear();
+        self.posterior = None;
+        self.requested = None;
+        self.plan.clear();
+        self.predicted_speed = None;
+        // The winds before are no worst case for the restart, and the sway correction was
+        // learnt for a platform that has since drifted.
+        self.recent_winds.clear();
+        self.sway_bias = (0.0, f64::NAN);
     }
 }

@@ -17,6 +17,7 @@
 
 mod cut_out;
 mod fallback;
+mod park;
 mod regulator;
 mod schedule;
 #[cfg(test)]
@@ -73,19 +74,29 @@ pub struct Measurements {
 }
 
 impl Measurements {
-    /// The first non-finite field, if any.
+    /// The first field a controller cannot use, if any: not finite, or outside its physical
+    /// range (a negative speed, a wind beyond [`plant_model::wind::MAX_WIND_SPEED`], a platform
+    /// faster than 100 m/s, a direction beyond a full turn: a sensor fault, not a wind).
     pub fn invalid_field(&self) -> Option<&'static str> {
+        let speed_limit = plant_model::wind::MAX_WIND_SPEED;
         let f = [
-            ("x", self.x),
-            ("y", self.y),
-            ("vx", self.vx),
-            ("vy", self.vy),
-            ("rotor_speed", self.rotor_speed),
-            ("generator_speed", self.generator_speed),
-            ("wind_speed", self.wind_speed),
-            ("wind_direction", self.wind_direction),
+            ("x", self.x, f64::NEG_INFINITY, f64::INFINITY),
+            ("y", self.y, f64::NEG_INFINITY, f64::INFINITY),
+            ("vx", self.vx, -100.0, 100.0),
+            ("vy", self.vy, -100.0, 100.0),
+            ("rotor_speed", self.rotor_speed, 0.0, f64::INFINITY),
+            ("generator_speed", self.generator_speed, 0.0, f64::INFINITY),
+            ("wind_speed", self.wind_speed, 0.0, speed_limit),
+            (
+                "wind_direction",
+                self.wind_direction,
+                -std::f64::consts::TAU,
+                std::f64::consts::TAU,
+            ),
         ];
-        f.iter().find(|(_, v)| !v.is_finite()).map(|(n, _)| *n)
+        f.iter()
+            .find(|(_, v, lo, hi)| !v.is_finite() || v < lo || v > hi)
+            .map(|(n, ..)| *n)
     }
 }
 
@@ -127,11 +138,14 @@ pub enum Status {
     InvalidInput,
     /// Cut out: the mean wind is above `cut_out_speed` (no repositioning, rotor slowing).
     CutOut,
+    /// Parked: the low-passed wind is below `idle_wind_speed`, or no operating point exists yet
+    /// for the wind (no repositioning, rotor idling on the stalled pitch, no torque).
+    Parked,
 }
 
 impl Status {
     /// The integer code: 0 solved, 1 almost solved, 2 fallback, 3 holding, 4 invalid input,
-    /// 5 cut out.
+    /// 5 cut out, 6 parked.
     pub fn code(self) -> i32 {
         match self {
             Status::Solved => 0,
@@ -140,6 +154,43 @@ impl Status {
             Status::Hold => 3,
             Status::InvalidInput => 4,
             Status::CutOut => 5,
+            Status::Parked => 6,
+        }
+    }
+}
+
+/// What the turbine is doing (the FMU's `operating_state` is its code); entry and exit
+/// conditions in docs/controller.md §11 and §11.3.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum OperatingState {
+    /// Producing power under the MPC and the regulator (repositioning as asked).
+    #[default]
+    Operating,
+    /// Holding the start commands: before the start delay, or before the first measurement
+    /// (every measurement still zero).
+    Holding,
+    /// Parked below cut-in (or without an operating point for the wind): rotor idling.
+    Parked,
+    /// Cut out in a storm.
+    CutOut,
+    /// A measurement has been unusable for more than `max_invalid_samples`: parked until it
+    /// returns.
+    SensorFault,
+    /// Starting up after a park or a sensor fault: under the MPC and the regulator, the rotor
+    /// spinning up into the generator-speed range (the range does not hold yet).
+    StartUp,
+}
+
+impl OperatingState {
+    /// The integer code: 0 operating, 1 holding, 2 parked, 3 cut out, 4 sensor fault, 5 start-up.
+    pub fn code(self) -> i32 {
+        match self {
+            OperatingState::Operating => 0,
+            OperatingState::Holding => 1,
+            OperatingState::Parked => 2,
+            OperatingState::CutOut => 3,
+            OperatingState::SensorFault => 4,
+            OperatingState::StartUp => 5,
         }
     }
 }
@@ -173,11 +224,17 @@ pub struct Diagnostics {
     pub guard_samples: u64,
     /// Whether the turbine is cut out.
     pub cut_out: bool,
+    /// What the turbine is doing.
+    pub operating_state: OperatingState,
+    /// Samples so far with an unusable measurement (not finite or outside its physical range).
+    pub invalid_samples: u64,
     /// Messages for the log since the last sample (clipped targets, fallbacks, reschedules).
     pub events: Vec<String>,
 }
 
-/// The controller of one turbine.
+/// The controller of one turbine. A clone carries its whole state (schedule, estimators, the
+/// QPs' last solutions, filters, statistics) and continues exactly as the original would.
+#[derive(Clone)]
 pub struct TurbineController {
     params: ControllerParams,
     model: Box<dyn PredictionModel>,
@@ -212,6 +269,18 @@ pub struct TurbineController {
     plan: Vec<[f64; 2]>,
     plan_index: usize,
     invalid_run: usize,
+    /// Parked below cut-in or for want of an operating point (with the reason logged).
+    parked: bool,
+    /// Samples since the turbine parked.
+    park_samples: u64,
+    /// The last attempt to build a schedule failed (logged once until one succeeds).
+    schedule_failing: bool,
+    /// Consecutive samples at which a new schedule could not be built.
+    schedule_fail_samples: u64,
+    /// Spinning up after a park or a sensor fault, until the generator speed is in range.
+    starting: bool,
+    /// The first valid measurement has come (before it, all-zero inputs are no measurement).
+    measured: bool,
     posterior: Option<DVector<f64>>,
     diag: Diagnostics,
     power_demand: f64,
@@ -323,6 +392,12 @@ impl TurbineController {
             plan: Vec::new(),
             plan_index: 0,
             invalid_run: 0,
+            parked: false,
+            park_samples: 0,
+            schedule_failing: false,
+            schedule_fail_samples: 0,
+            starting: false,
+            measured: false,
             posterior: None,
             // Before the first step the FMU reports the targets it was given.
             diag: Diagnostics {
@@ -426,16 +501,25 @@ impl TurbineController {
         let ts = self.params.sample_time;
         if let Some(field) = m.invalid_field() {
             self.invalid_run += 1;
+            self.diag.invalid_samples += 1;
             self.diag.solver_status = Status::InvalidInput;
-            self.diag.events.push(format!(
-                "measurement {field} is not finite at t = {t} s: holding the last plan ({} of {})",
-                self.invalid_run, self.params.max_invalid_samples
-            ));
+            if self.invalid_run == 1 {
+                self.diag.events.push(format!(
+                    "t = {t} s: measurement {field} unusable (not finite or outside its physical range): following the last plan for up to {} samples",
+                    self.params.max_invalid_samples
+                ));
+            }
             if self.invalid_run > self.params.max_invalid_samples {
-                return Err(ControlError::Parameter(format!(
-                    "measurement {field} not finite for {} consecutive samples (limit {})",
-                    self.invalid_run, self.params.max_invalid_samples
-                )));
+                if self.invalid_run == self.params.max_invalid_samples + 1 {
+                    self.diag.events.push(format!(
+                        "t = {t} s: measurement {field} unusable for {} samples: parking until it returns",
+                        self.invalid_run
+                    ));
+                }
+                self.diag.operating_state = OperatingState::SensorFault;
+                let c = self.parking_commands();
+                self.diag.solve_time = started.elapsed().as_secs_f64();
+                return Ok(c);
             }
             let c = self.follow_plan();
             let power = targets.power.min(self.params.rated_power);
@@ -444,7 +528,26 @@ impl TurbineController {
                 .unwrap_or(self.params.generator_speed_ref);
             return Ok(self.apply(c, power, speed, None));
         }
+        if self.invalid_run > self.params.max_invalid_samples {
+            self.diag.events.push(format!(
+                "t = {t} s: the measurements are usable again after {} samples: restarting",
+                self.invalid_run
+            ));
+            self.restart();
+            self.starting = true;
+        }
         self.invalid_run = 0;
+        if !self.measured {
+            if m.wind_speed == 0.0 && m.generator_speed == 0.0 && m.rotor_speed == 0.0 {
+                // A master that starts every connector at zero before the first exchange: no
+                // measurement yet. Hold the start commands.
+                self.diag.solver_status = Status::Hold;
+                self.diag.operating_state = OperatingState::Holding;
+                self.diag.solve_time = started.elapsed().as_secs_f64();
+                return Ok(self.last);
+            }
+            self.measured = true;
+        }
         for (n, v) in [
             ("target_x", targets.x),
             ("target_y", targets.y),
@@ -472,6 +575,11 @@ impl TurbineController {
         self.direction_filtered = Some(direction);
         let design = self.update_design_wind(wf, direction);
         if let Some(c) = self.cut_out_sample(t, m) {
+            self.diag.operating_state = OperatingState::CutOut;
+            self.diag.solve_time = started.elapsed().as_secs_f64();
+            return Ok(c);
+        }
+        if let Some(c) = self.park_below_cut_in(t, wf) {
             self.diag.solve_time = started.elapsed().as_secs_f64();
             return Ok(c);
         }
@@ -521,9 +629,45 @@ impl TurbineController {
             };
             self.schedule_direction = direction;
             self.set_wind_direction(direction);
-            self.reschedule(from, &effective, wf.max(3.0), design)?;
-            self.requested = Some(effective);
+            let kept = (self.below_rated, self.yaw_power_limit, self.schedule_share);
+            if let Err(e) = self.reschedule(from, &effective, wf.max(3.0), design) {
+                (self.below_rated, self.yaw_power_limit, self.schedule_share) = kept;
+                self.schedule_fail_samples += 1;
+                if self.schedule.is_empty() || self.schedule_fail_samples >= park::RETRY_SAMPLES {
+                    // No operating point for this wind (a lull, a deep wake), now or for
+                    // `RETRY_SAMPLES` samples: park and try again later.
+                    let c = self.park_without_operating_point(t, &e);
+                    self.diag.solve_time = started.elapsed().as_secs_f64();
+                    return Ok(c);
+                }
+                // Keep flying the schedule there is; the next sample tries again.
+                if !self.schedule_failing {
+                    self.diag.events.push(format!(
+                        "t = {t} s: no new schedule ({e}); the previous one is kept until one can be built"
+                    ));
+                }
+                self.schedule_failing = true;
+            } else {
+                self.schedule_failing = false;
+                self.schedule_fail_samples = 0;
+                self.requested = Some(effective);
+            }
         }
+        self.diag.operating_state = if holding {
+            OperatingState::Holding
+        } else if self.starting {
+            if m.generator_speed >= self.params.generator_speed_min {
+                self.starting = false;
+                self.diag.events.push(format!(
+                    "t = {t} s: started: the generator speed is in its range"
+                ));
+                OperatingState::Operating
+            } else {
+                OperatingState::StartUp
+            }
+        } else {
+            OperatingState::Operating
+        };
         self.diag.target_y =
             self.reported_target.map_or(self.target_y, |r| r.used) + self.neutral[1];
         self.diag.target_y_requested = effective.y;

@@ -83,6 +83,7 @@ const BELOW_RATED_SHARE: f64 = 0.98;
 /// Bisections of the reachable sway range (2^-30 of the span: far below a millimetre).
 const REACH_BISECTIONS: usize = 30;
 
+#[derive(Clone)]
 pub(super) struct SchedulePoint {
     pub(super) op: OperatingPoint,
     pub(super) mpc: Mpc,

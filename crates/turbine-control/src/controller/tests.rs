@@ -205,7 +205,7 @@ fn an_unsolved_qp_falls_back_and_is_counted() {
 }
 
 #[test]
-fn non_finite_measurements_hold_then_fail() {
+fn unusable_measurements_follow_the_plan_then_park_and_recover() {
     let mut c = controller(ControllerParams::default());
     let t = Targets {
         x: 84.0,
@@ -213,21 +213,133 @@ fn non_finite_measurements_hold_then_fail() {
         power: 5e6,
     };
     c.step(0.0, &rated(), &t).unwrap();
+    for bad in [
+        Measurements {
+            y: f64::NAN,
+            ..rated()
+        },
+        Measurements {
+            wind_speed: -1.0,
+            ..rated()
+        },
+        Measurements {
+            generator_speed: -5.0,
+            ..rated()
+        },
+    ] {
+        assert!(bad.invalid_field().is_some(), "{bad:?}");
+    }
     let bad = Measurements {
         y: f64::NAN,
         ..rated()
     };
+    let mut events = Vec::new();
     for k in 1..=3 {
         let cmd = c.step(k as f64, &bad, &t).unwrap();
         assert!(cmd.pitch.is_finite());
         assert_eq!(c.diagnostics().solver_status, Status::InvalidInput);
+        assert_eq!(c.diagnostics().operating_state, OperatingState::Operating);
+        events.extend(c.diagnostics().events.clone());
     }
-    let e = c.step(4.0, &bad, &t).unwrap_err();
+    // Past max_invalid_samples: parked (pitch toward stall, torque toward 0 at their rates),
+    // never an error, and said once.
+    let before = c.last;
+    for k in 4..=40 {
+        let cmd = c.step(k as f64, &bad, &t).unwrap();
+        assert_eq!(c.diagnostics().operating_state, OperatingState::SensorFault);
+        assert!(cmd.generator_torque <= before.generator_torque);
+        events.extend(c.diagnostics().events.clone());
+    }
+    assert_eq!(c.diagnostics().invalid_samples, 40);
+    assert_eq!(events.len(), 2, "{events:?}");
+    assert!(events[0].contains("measurement y unusable"), "{events:?}");
+    assert!(events[1].contains("parking"), "{events:?}");
+    assert!(c.last.generator_torque < 0.5 * before.generator_torque);
+    // The measurement returns: a fresh schedule, operating again.
+    let cmd = c.step(41.0, &rated(), &t).unwrap();
+    assert!(cmd.pitch.is_finite());
+    assert_eq!(c.diagnostics().operating_state, OperatingState::Operating);
     assert!(
-        e.to_string()
-            .contains("measurement y not finite for 4 consecutive samples"),
-        "{e}"
+        c.diagnostics()
+            .events
+            .iter()
+            .any(|e| e.contains("usable again")),
+        "{:?}",
+        c.diagnostics().events
     );
+}
+
+#[test]
+fn zero_inputs_before_the_first_exchange_hold_the_start_commands() {
+    let mut c = controller(ControllerParams::default());
+    let t = Targets {
+        x: 84.0,
+        y: 0.0,
+        power: 5e6,
+    };
+    let zeros = Measurements {
+        x: 0.0,
+        y: 0.0,
+        vx: 0.0,
+        vy: 0.0,
+        rotor_speed: 0.0,
+        generator_speed: 0.0,
+        wind_speed: 0.0,
+        wind_direction: 0.0,
+    };
+    let start = c.last;
+    assert_eq!(c.step(0.0, &zeros, &t).unwrap(), start);
+    assert_eq!(c.diagnostics().operating_state, OperatingState::Holding);
+    c.step(1.0, &rated(), &t).unwrap();
+    assert_eq!(c.diagnostics().operating_state, OperatingState::Operating);
+}
+
+/// No wind is an error: from calm to below cut-in the turbine parks (no error), and it starts
+/// up when the wind returns, with Table 1 rates throughout (closed loop with the plant).
+#[test]
+fn a_calm_parks_the_turbine_and_the_wind_starts_it_again() {
+    use crate::testbed::SingleTurbine;
+    use plant_model::wind::WindField;
+    let params = ControllerParams::default();
+    let (pitch_rate, torque_rate) = (params.pitch_rate_max, params.torque_rate_max);
+    for calm in [0.0, 2.0, 3.06] {
+        let mut loop_ = SingleTurbine::new(params.clone(), false).unwrap();
+        let target = Targets {
+            x: 84.0,
+            y: 0.0,
+            power: 5e6,
+        };
+        let mut last = loop_.controller.last;
+        let mut states = Vec::new();
+        for k in 0..900 {
+            let u = if (60..600).contains(&k) { calm } else { 14.0 };
+            loop_.plant.set_wind(WindField::Constant { u, v: 0.0 });
+            let c = loop_.step(&target).unwrap();
+            assert!(
+                (c.pitch - last.pitch).abs() <= pitch_rate * 1.0 + 1e-9,
+                "{calm}: {k}"
+            );
+            assert!(
+                (c.generator_torque - last.generator_torque).abs() <= torque_rate * 1.0 + 1e-6,
+                "{calm}: {k}"
+            );
+            assert!(loop_.outputs().rotor_speed >= 0.0);
+            last = c;
+            states.push(loop_.controller.diagnostics().operating_state);
+        }
+        assert!(
+            states[300..600]
+                .iter()
+                .all(|s| *s == OperatingState::Parked),
+            "{calm}"
+        );
+        assert_eq!(states[899], OperatingState::Operating, "{calm}");
+        assert!(
+            loop_.outputs().power > 4.0e6,
+            "{calm}: {}",
+            loop_.outputs().power
+        );
+    }
 }
 
 #[test]
@@ -437,5 +549,53 @@ mod envelope {
             (GENERATOR_SPEED_MIN_RPM..=GENERATOR_SPEED_MAX_RPM).contains(&speed),
             "{speed} rpm after resuming"
         );
+    }
+}
+
+/// A copy of the controller (an FMU state) taken mid-run continues exactly as the original: the
+/// same commands and diagnostics, bit for bit, through a reschedule, with both prediction models.
+#[test]
+fn a_copied_controller_continues_bit_for_bit() {
+    use crate::params::PredictionModelKind;
+    use crate::testbed::SingleTurbine;
+    // The QP shortcut off too: the copy's own Clarabel solver then solves every sample.
+    for (model, qp_shortcut) in [
+        (PredictionModelKind::Reduced, true),
+        (PredictionModelKind::Floating15, true),
+        (PredictionModelKind::Reduced, false),
+    ] {
+        let params = ControllerParams {
+            model,
+            qp_shortcut,
+            ..ControllerParams::default()
+        };
+        let mut a = SingleTurbine::new(params, true).unwrap();
+        let target = |y: f64| Targets {
+            x: 84.0,
+            y,
+            power: 5e6,
+        };
+        for _ in 0..60 {
+            a.step(&target(40.0)).unwrap();
+        }
+        let mut b = a.clone();
+        let mut iterations = 0;
+        for k in 0..120 {
+            // A new target half way: both reschedule.
+            let t = target(if k < 60 { 40.0 } else { -30.0 });
+            let (ca, cb) = (a.step(&t).unwrap(), b.step(&t).unwrap());
+            assert_eq!(ca, cb, "{model:?} {qp_shortcut}, sample {k}");
+            let (da, db) = (a.controller.diagnostics(), b.controller.diagnostics());
+            assert_eq!(
+                (da.solver_status, da.iterations, da.slack.to_bits()),
+                (db.solver_status, db.iterations, db.slack.to_bits()),
+                "{model:?} {qp_shortcut}, sample {k}"
+            );
+            iterations += da.iterations;
+        }
+        assert_eq!(a.outputs(), b.outputs(), "{model:?}");
+        if !qp_shortcut {
+            assert!(iterations > 0, "Clarabel ran");
+        }
     }
 }

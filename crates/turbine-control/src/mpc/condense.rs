@@ -8,7 +8,7 @@ use super::{Mpc, MpcInputs, Theta, dense_csc, upper_csc};
 use crate::ControlError;
 use crate::linear::DiscreteModel;
 use crate::params::ControllerParams;
-use clarabel::solver::{DefaultSolver, NonnegativeConeT};
+use clarabel::solver::{DefaultSettings, DefaultSolver, NonnegativeConeT};
 use nalgebra::{DMatrix, DVector};
 
 impl Mpc {
@@ -220,16 +220,8 @@ impl Mpc {
         }
         let q = vec![0.0; nz];
         let b = vec![1.0; a_rows.len()];
-        let cones = [NonnegativeConeT(a_rows.len())];
-        let solver = DefaultSolver::new(
-            &upper_csc(&hess),
-            &q,
-            &dense_csc(&amat),
-            &b,
-            &cones,
-            settings(p)?,
-        )
-        .map_err(|e| ControlError::Numerical(format!("Clarabel setup: {e:?}")))?;
+        let solver_settings = settings(p)?;
+        let solver = new_solver(&hess, &amat, solver_settings.clone())?;
         // Not positive definite (it is for any positive weights): Clarabel every sample.
         let factor = if p.qp_shortcut {
             hess.clone().cholesky()
@@ -255,6 +247,7 @@ impl Mpc {
             q,
             b,
             solver,
+            solver_settings,
             factor,
             z: vec![0.0; nz],
             binding: Vec::with_capacity(nz),
@@ -292,4 +285,18 @@ impl Mpc {
             out.push([p, g]);
         }
     }
+}
+
+/// The Clarabel solver of a condensed QP `min 1/2 z'Pz + q'z` s.t. `A z <= b`, set up with
+/// `q = 0`, `b = 1` (every solve updates both first).
+pub(super) fn new_solver(
+    hess: &DMatrix<f64>,
+    amat: &DMatrix<f64>,
+    settings: DefaultSettings<f64>,
+) -> Result<DefaultSolver<f64>, ControlError> {
+    let q = vec![0.0; hess.nrows()];
+    let b = vec![1.0; amat.nrows()];
+    let cones = [NonnegativeConeT(amat.nrows())];
+    DefaultSolver::new(&upper_csc(hess), &q, &dense_csc(amat), &b, &cones, settings)
+        .map_err(|e| ControlError::Numerical(format!("Clarabel setup: {e:?}")))
 }

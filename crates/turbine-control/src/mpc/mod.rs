@@ -45,7 +45,7 @@ mod tests;
 
 pub use solve::{dense_csc, reference_solution, upper_csc};
 
-use clarabel::solver::{DefaultSolver, SolverStatus};
+use clarabel::solver::{DefaultSettings, DefaultSolver, SolverStatus};
 use nalgebra::{Cholesky, DMatrix, DVector, Dyn};
 
 /// What changes every sample (deviation coordinates of the operating point).
@@ -156,6 +156,8 @@ pub struct Mpc {
     q: Vec<f64>,
     b: Vec<f64>,
     solver: DefaultSolver<f64>,
+    /// The settings `solver` was made with (a clone makes its own solver from them).
+    solver_settings: DefaultSettings<f64>,
     /// Cholesky factor of the Hessian (`None`: shortcut off).
     factor: Option<Cholesky<f64, Dyn>>,
     /// The last solution `z` (from the shortcut or Clarabel) and its binding rows.
@@ -178,6 +180,52 @@ pub struct Mpc {
     /// Pitch-input rows a_b,k of the constraint/cost algebra (k = 0..Np-1) and yaw rows.
     pitch_rows: DMatrix<f64>,
     yaw_rows: DMatrix<f64>,
+}
+
+impl Clone for Mpc {
+    /// A copy with a solver of its own, set up as [`Mpc::new`] sets it up: Clarabel keeps no
+    /// state between solves (no warm start; every solve updates `q` and `b` first), so the copy
+    /// solves every later QP to the same bits.
+    fn clone(&self) -> Self {
+        let solver = condense::new_solver(&self.hess, &self.amat, self.solver_settings.clone())
+            .expect("a QP that was set up once sets up again");
+        Self {
+            np: self.np,
+            nm: self.nm,
+            nz: self.nz,
+            nx: self.nx,
+            nd: self.nd,
+            ts: self.ts,
+            k_pitch: self.k_pitch.clone(),
+            sampled: self.sampled.clone(),
+            block_of: self.block_of.clone(),
+            block_end: self.block_end.clone(),
+            theta: self.theta.clone(),
+            q_of_theta: self.q_of_theta.clone(),
+            b_of_theta: self.b_of_theta.clone(),
+            free_pitch: self.free_pitch.clone(),
+            q: self.q.clone(),
+            b: self.b.clone(),
+            solver,
+            solver_settings: self.solver_settings.clone(),
+            factor: self.factor.clone(),
+            z: self.z.clone(),
+            binding: self.binding.clone(),
+            candidate: self.candidate.clone(),
+            p_inv_q: self.p_inv_q.clone(),
+            p_inv_aw: self.p_inv_aw.clone(),
+            schur: self.schur.clone(),
+            multipliers: self.multipliers.clone(),
+            p_q: self.p_q.clone(),
+            z_try: self.z_try.clone(),
+            az: self.az.clone(),
+            hess: self.hess.clone(),
+            amat: self.amat.clone(),
+            slack_linear: self.slack_linear,
+            pitch_rows: self.pitch_rows.clone(),
+            yaw_rows: self.yaw_rows.clone(),
+        }
+    }
 }
 
 impl std::fmt::Debug for Mpc {
