@@ -11,6 +11,7 @@
 pub mod abi;
 pub mod md;
 pub mod table;
+pub mod xml;
 
 pub use md::{ModelDescription, guid_of, write_model_description};
 pub use table::{

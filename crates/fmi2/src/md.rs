@@ -6,8 +6,8 @@
 //! byte so the committed copy can be diffed.
 
 use crate::table::{Causality, Initial, ScalarType, Start, VarTable};
-use quick_xml::Writer;
-use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, BytesText, Event};
+use crate::xml::XmlWriter as Xml;
+use quick_xml::events::{BytesStart, BytesText, Event};
 use std::borrow::Cow;
 
 /// Name written into `generationTool`.
@@ -56,42 +56,6 @@ pub fn fmt_real(x: f64) -> String {
 /// `generation_date` is omitted on purpose: the file must not change unless the table does.
 pub fn write_model_description(table: &VarTable) -> String {
     render(table, &guid_of(table))
-}
-
-/// An indenting quick-xml writer into memory: every element on its own line, two spaces a
-/// level. Attribute values go through quick-xml's escaping (`push_attribute`) and nothing else.
-struct Xml(Writer<Vec<u8>>);
-
-impl Xml {
-    fn new() -> Self {
-        let mut x = Xml(Writer::new_with_indent(Vec::new(), b' ', 2));
-        x.event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)));
-        x
-    }
-
-    fn event<'e>(&mut self, event: impl Into<Event<'e>>) {
-        self.0
-            .write_event(event)
-            .expect("writing into memory cannot fail");
-    }
-
-    fn start(&mut self, e: BytesStart<'_>) {
-        self.event(Event::Start(e));
-    }
-
-    fn empty(&mut self, e: BytesStart<'_>) {
-        self.event(Event::Empty(e));
-    }
-
-    fn end(&mut self, name: &str) {
-        self.event(Event::End(BytesEnd::new(name)));
-    }
-
-    /// The document, ending with a line break.
-    fn finish(mut self) -> String {
-        self.event(Event::Text(BytesText::new("\n")));
-        String::from_utf8(self.0.into_inner()).expect("UTF-8 in, UTF-8 out")
-    }
 }
 
 /// `<name>` with `attributes`, in order. XML 1.0 cannot hold the control characters below

@@ -169,7 +169,7 @@ pub enum SweepError {
     /// Cases of a plan that never ran or left no complete output (`--collect`): the table is
     /// written with them as "not run" rows, and these are the case numbers to resubmit.
     #[error(
-        "{} of {total} cases of {} did not run to the end (no summary.json, or no timeseries.csv beside it): resubmit them with `orchestrator sweep --run-case {} K` for K in {}",
+        "{} of {total} cases of {} did not run to the end (no summary.json, or no timeseries.csv beside it; sweep.csv and sweep.md hold them as \"not run\" rows): resubmit them with `orchestrator sweep --run-case {} K` for K in {}",
         cases.len(),
         dir.display(),
         dir.display(),
@@ -528,21 +528,6 @@ fn ran(dir: &Path, case: &Case) -> bool {
         || (folder.join("summary.json").is_file() && folder.join("timeseries.csv").is_file())
 }
 
-/// The cases of the plan in `dir` that did not run to the end (no `error.txt`, and no
-/// `summary.json` with a `timeseries.csv` beside it): the ones to resubmit.
-///
-/// # Errors
-/// A missing or unreadable plan.
-pub fn unfinished(dir: &Path) -> Result<Vec<usize>, SweepError> {
-    let plan = read_plan(dir)?;
-    Ok(plan
-        .cases
-        .iter()
-        .filter(|c| !ran(dir, c))
-        .map(|c| c.index)
-        .collect())
-}
-
 /// The rows of one case from its folder.
 fn case_rows(dir: &Path, case: &Case) -> Vec<Row> {
     let folder = dir.join("cases").join(case.folder());
@@ -622,10 +607,12 @@ fn limit_scale(name: &str) -> Option<f64> {
         .reduce(f64::max)
 }
 
-/// Merges every case into `sweep.csv` and the summary [`SUMMARY`] in `dir`.
+/// Merges every case into `sweep.csv` and the summary [`SUMMARY`] in `dir`. A case that did
+/// not run to the end is a "not run" row, and once the files are written the cases to resubmit
+/// are the error [`SweepError::Incomplete`].
 ///
 /// # Errors
-/// A missing plan, or I/O.
+/// A missing plan, I/O, or cases that did not run.
 pub fn collect(dir: &Path) -> Result<Vec<Row>, SweepError> {
     let plan = read_plan(dir)?;
     let rows: Vec<Row> = plan.cases.iter().flat_map(|c| case_rows(dir, c)).collect();
@@ -648,6 +635,19 @@ pub fn collect(dir: &Path) -> Result<Vec<Row>, SweepError> {
         path: png.clone(),
         message: e.to_string(),
     })?;
+    let cases: Vec<usize> = plan
+        .cases
+        .iter()
+        .filter(|c| !ran(dir, c))
+        .map(|c| c.index)
+        .collect();
+    if !cases.is_empty() {
+        return Err(SweepError::Incomplete {
+            dir: dir.to_path_buf(),
+            cases,
+            total: plan.cases.len(),
+        });
+    }
     Ok(rows)
 }
 

@@ -3,10 +3,10 @@
 use super::{SspError, real_text};
 use crate::master::{Kind, Plan, VarRef};
 use crate::scenario::{Algorithm, Value};
+use fmi2::xml::XmlWriter as Xml;
 use fmi2_host::{Causality, ModelDescription, ScalarVariable, VariableType};
-use quick_xml::Writer;
 use quick_xml::events::attributes::Attribute;
-use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, BytesText, Event};
+use quick_xml::events::{BytesStart, BytesText, Event};
 use std::borrow::Cow;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -200,60 +200,6 @@ fn element<'a>(name: impl Into<Cow<'a, str>>, attributes: &[(&str, &str)]) -> By
         e.push_attribute(attribute(key, value));
     }
     e
-}
-
-/// An indenting quick-xml writer into memory: every element on its own line, two spaces a
-/// level, unless written with [`Xml::inline`].
-struct Xml(Writer<Vec<u8>>);
-
-impl Xml {
-    fn new() -> Self {
-        let mut x = Xml(Writer::new_with_indent(Vec::new(), b' ', 2));
-        x.event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)));
-        x
-    }
-
-    fn event<'e>(&mut self, event: impl Into<Event<'e>>) {
-        self.0
-            .write_event(event)
-            .expect("writing into memory cannot fail");
-    }
-
-    fn start(&mut self, e: BytesStart<'_>) {
-        self.event(Event::Start(e));
-    }
-
-    fn empty(&mut self, e: BytesStart<'_>) {
-        self.event(Event::Empty(e));
-    }
-
-    fn end(&mut self, name: &str) {
-        self.event(Event::End(BytesEnd::new(name)));
-    }
-
-    /// `<parent><child/></parent>` on one line.
-    fn inline(&mut self, parent: BytesStart<'_>, child: BytesStart<'_>) {
-        let name = String::from_utf8_lossy(parent.name().as_ref()).into_owned();
-        self.start(parent);
-        // After text the writer breaks no line; empty text writes nothing.
-        self.event(Event::Text(BytesText::new("")));
-        self.empty(child);
-        self.event(Event::Text(BytesText::new("")));
-        self.end(&name);
-    }
-
-    /// `<name>text</name>` on one line.
-    fn text_element(&mut self, name: &str, text: &str) {
-        self.start(BytesStart::new(name));
-        self.event(Event::Text(BytesText::new(text)));
-        self.end(name);
-    }
-
-    /// The document, ending with a line break.
-    fn finish(mut self) -> String {
-        self.event(Event::Text(BytesText::new("\n")));
-        String::from_utf8(self.0.into_inner()).expect("UTF-8 in, UTF-8 out")
-    }
 }
 
 fn write_ssp(plan: &Plan, files: &[(PathBuf, String)], out: &Path) -> Result<(), SspError> {
